@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(soilbin VERSION 0.1.0 DESCRIPTION "Soil-tool interaction research toolkit" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(SOILBIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(SOILBIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SOILBIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SOILBIN_BUILD_BENCHMARKS "Build the google/benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SoilbinDependencies)
+include(SoilbinHelpers)
+
+# Every library, app, test and benchmark folder that has a CMakeLists.txt is part of the build.
+# Libraries declare their own dependencies (see cmake/SoilbinHelpers.cmake), so the order in which
+# the folders are added does not matter; the dependency rules are in docs/architecture.md.
+foreach(area libs apps)
+  file(GLOB _dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*")
+  list(SORT _dirs)
+  foreach(dir IN LISTS _dirs)
+    if(EXISTS "${dir}/CMakeLists.txt")
+      add_subdirectory("${dir}")
+    endif()
+  endforeach()
+endforeach()
+
+if(SOILBIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SOILBIN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,46 @@
+# Helpers that give every soilbin target the same shape.
+
+# Warning and sanitizer flags shared by every target.
+add_library(soilbin_build_flags INTERFACE)
+target_compile_options(soilbin_build_flags INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${SOILBIN_WERROR}>:-Werror>)
+if(SOILBIN_SANITIZE)
+  target_compile_options(soilbin_build_flags INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(soilbin_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# soilbin_library(NAME <name> [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Builds libs/<name>/src/*.cpp into target soilbin_<name> with ALIAS soilbin::<name>; public
+# headers live in libs/<name>/include/soilbin/<name>/.
+function(soilbin_library)
+  cmake_parse_arguments(ARG "" "NAME" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+  set(_target soilbin_${ARG_NAME})
+  add_library(${_target} STATIC ${_srcs})
+  add_library(soilbin::${ARG_NAME} ALIAS ${_target})
+  target_include_directories(${_target} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
+                             PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+  target_link_libraries(${_target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS}
+                        soilbin_build_flags)
+  set_target_properties(${_target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# soilbin_app(NAME <program-name> SOURCES ... DEPS ...): a thin command-line main over libs/.
+function(soilbin_app)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_build_flags)
+  set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+endfunction()
+
+# soilbin_test(NAME <name> SOURCES ... DEPS ...): one GoogleTest binary, each test a CTest case.
+function(soilbin_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
+                        GTest::gtest_main soilbin_build_flags)
+  set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+endfunction()
