@@ -37,15 +37,15 @@ int RunCommand(const std::string& command, std::string* output);
 
 }  // namespace soilbin::testing
 
-#define SOILBIN_ASSERT_OK(expr)                                     \
-  do {                                                              \
-    const ::soilbin::Status soilbin_s_ = (expr);                    \
-    ASSERT_TRUE(soilbin_s_.ok()) << soilbin_s_.ToString();          \
+#define SOILBIN_ASSERT_OK(expr)                            \
+  do {                                                     \
+    const ::soilbin::Status soilbin_s_ = (expr);           \
+    ASSERT_TRUE(soilbin_s_.ok()) << soilbin_s_.ToString(); \
   } while (false)
-#define SOILBIN_EXPECT_OK(expr)                                     \
-  do {                                                              \
-    const ::soilbin::Status soilbin_s_ = (expr);                    \
-    EXPECT_TRUE(soilbin_s_.ok()) << soilbin_s_.ToString();          \
+#define SOILBIN_EXPECT_OK(expr)                            \
+  do {                                                     \
+    const ::soilbin::Status soilbin_s_ = (expr);           \
+    EXPECT_TRUE(soilbin_s_.ok()) << soilbin_s_.ToString(); \
   } while (false)
 
 #endif  // SOILBIN_TESTS_COMMON_TEST_UTIL_H_

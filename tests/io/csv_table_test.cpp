@@ -46,9 +46,7 @@ TEST(CsvTableTest, MissingColumnListsTheHeader) {
   EXPECT_NE(c.status().message().find("speed_mm_s, depth_mm"), std::string::npos);
 }
 
-TEST(CsvTableTest, UnclosedQuoteIsAnError) {
-  EXPECT_FALSE(ParseCsv("a\n\"open\n", "q.csv").ok());
-}
+TEST(CsvTableTest, UnclosedQuoteIsAnError) { EXPECT_FALSE(ParseCsv("a\n\"open\n", "q.csv").ok()); }
 
 TEST(CsvTableTest, FormatRoundTrips) {
   const std::string text = FormatCsv({"a", "b"}, {{"1", "x,y"}, {"2", "say \"hi\""}});

@@ -16,10 +16,13 @@ Verbosity GetVerbosity() { return g_verbosity.load(); }
 
 bool IsLogged(LogLevel level) {
   switch (level) {
-    case LogLevel::kError: return true;
+    case LogLevel::kError:
+      return true;
     case LogLevel::kWarning:
-    case LogLevel::kInfo: return GetVerbosity() >= Verbosity::kNormal;
-    case LogLevel::kDebug: return GetVerbosity() >= Verbosity::kVerbose;
+    case LogLevel::kInfo:
+      return GetVerbosity() >= Verbosity::kNormal;
+    case LogLevel::kDebug:
+      return GetVerbosity() >= Verbosity::kVerbose;
   }
   return true;
 }
@@ -28,10 +31,18 @@ void LogLine(LogLevel level, std::string_view message) {
   if (!IsLogged(level)) return;
   const char* prefix = "";
   switch (level) {
-    case LogLevel::kError: prefix = "error: "; break;
-    case LogLevel::kWarning: prefix = "warning: "; break;
-    case LogLevel::kInfo: prefix = ""; break;
-    case LogLevel::kDebug: prefix = "debug: "; break;
+    case LogLevel::kError:
+      prefix = "error: ";
+      break;
+    case LogLevel::kWarning:
+      prefix = "warning: ";
+      break;
+    case LogLevel::kInfo:
+      prefix = "";
+      break;
+    case LogLevel::kDebug:
+      prefix = "debug: ";
+      break;
   }
   std::string line = std::string("soilbin: ") + prefix + std::string(message) + "\n";
   std::lock_guard<std::mutex> lock(g_log_mutex);

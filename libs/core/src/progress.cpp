@@ -1,10 +1,9 @@
 #include "soilbin/core/progress.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
-
-#include <fmt/format.h>
 
 #include "soilbin/core/logging.h"
 

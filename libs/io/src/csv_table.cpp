@@ -137,9 +137,8 @@ Result<CsvTable> ParseCsv(std::string_view text, std::string source_name,
     ++i;
   }
   if (in_quotes) {
-    return ParseError(
-        fmt::format("{}:{}: a quoted field is not closed before the end of the file", source_name,
-                    record_line));
+    return ParseError(fmt::format("{}:{}: a quoted field is not closed before the end of the file",
+                                  source_name, record_line));
   }
   if (!at_record_start) end_record();
   if (records.empty()) {

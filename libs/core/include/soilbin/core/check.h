@@ -29,8 +29,8 @@ struct Voidify {
 
 }  // namespace soilbin::internal
 
-#define SOILBIN_CHECK(condition)          \
-  (condition) ? static_cast<void>(0)      \
+#define SOILBIN_CHECK(condition)                 \
+  (condition) ? static_cast<void>(0)             \
               : ::soilbin::internal::Voidify() & \
                     ::soilbin::internal::CheckFailure(__FILE__, __LINE__, #condition).stream()
 

@@ -32,7 +32,8 @@ void LogWarning(fmt::format_string<Args...> f, Args&&... args) {
 }
 template <typename... Args>
 void LogInfo(fmt::format_string<Args...> f, Args&&... args) {
-  if (IsLogged(LogLevel::kInfo)) LogLine(LogLevel::kInfo, fmt::format(f, std::forward<Args>(args)...));
+  if (IsLogged(LogLevel::kInfo))
+    LogLine(LogLevel::kInfo, fmt::format(f, std::forward<Args>(args)...));
 }
 template <typename... Args>
 void LogDebug(fmt::format_string<Args...> f, Args&&... args) {

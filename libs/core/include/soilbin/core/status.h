@@ -75,7 +75,7 @@ inline Status InternalError(std::string m) { return Status(StatusCode::kInternal
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}  // NOLINT: implicit by design.
+  Result(T value) : data_(std::move(value)) {}        // NOLINT: implicit by design.
   Result(Status status) : data_(std::move(status)) {  // NOLINT: implicit by design.
     SOILBIN_CHECK(!std::get<Status>(data_).ok()) << "Result constructed from an OK Status";
   }
@@ -113,9 +113,9 @@ class [[nodiscard]] Result {
 #define SOILBIN_STATUS_CONCAT_(a, b) SOILBIN_STATUS_CONCAT_INNER_(a, b)
 
 // Returns from the enclosing function if `expr` (a Status) is not OK.
-#define SOILBIN_RETURN_IF_ERROR(expr)                 \
-  do {                                                \
-    ::soilbin::Status soilbin_status_ = (expr);       \
+#define SOILBIN_RETURN_IF_ERROR(expr)                  \
+  do {                                                 \
+    ::soilbin::Status soilbin_status_ = (expr);        \
     if (!soilbin_status_.ok()) return soilbin_status_; \
   } while (false)
 

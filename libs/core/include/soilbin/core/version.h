@@ -6,8 +6,8 @@
 
 namespace soilbin {
 
-const char* Version();    // "0.1.0".
-const char* GitCommit();  // Short hash, with "-dirty" for a modified tree; "" outside git.
+const char* Version();        // "0.1.0".
+const char* GitCommit();      // Short hash, with "-dirty" for a modified tree; "" outside git.
 std::string VersionString();  // "soilbin 0.1.0 (git 1a2b3c4)".
 
 }  // namespace soilbin
