@@ -29,7 +29,7 @@ TEST(MetricsTest, HandComputedCaseMeasuredDenominator) {
   ExpectClose(m->rmse, std::sqrt(14.0 / 3.0), 1e-12);
   ExpectClose(m->mae, 2.0, 1e-12);
   ExpectClose(m->mean_bias, 2.0 / 3.0, 1e-12);
-  ExpectClose(m->r_squared, 1.0 - 14.0 / 200.0, 1e-12);
+  ExpectClose(*m->r_squared, 1.0 - 14.0 / 200.0, 1e-12);
 }
 
 TEST(MetricsTest, SimulatedDenominator) {
@@ -83,7 +83,7 @@ TEST(MetricsTest, PerfectModel) {
   ASSERT_TRUE(m.ok());
   EXPECT_EQ(m->aare_pct, 0.0);
   EXPECT_EQ(m->rmse, 0.0);
-  EXPECT_EQ(m->r_squared, 1.0);
+  EXPECT_EQ(*m->r_squared, 1.0);
   EXPECT_FALSE(m->chi_square.has_value());
 }
 
@@ -138,9 +138,13 @@ TEST(MetricsErrorTest, BadScatter) {
 
 TEST(MetricsErrorTest, NoSpreadMeansNoRSquared) {
   std::vector<PairedValue> p = {{"", 5, 4, {}, {}, {}, {}}, {"", 5, 6, {}, {}, {}, {}}};
+  EXPECT_FALSE(RSquared({5, 5}, {4, 6}).ok());
+  // The other metrics stay meaningful; R² is absent with the reason.
   const auto m = ComputeMetrics(p);
-  ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.status().message().find("R²"), std::string::npos);
+  ASSERT_TRUE(m.ok());
+  EXPECT_FALSE(m->r_squared.has_value());
+  EXPECT_NE(m->r_squared_note.find("Σ(y − ȳ)² = 0"), std::string::npos) << m->r_squared_note;
+  ExpectClose(m->aare_pct, 20.0, 1e-12);
 }
 
 TEST(MetricsErrorTest, MismatchedVectors) {

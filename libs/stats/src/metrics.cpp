@@ -171,7 +171,12 @@ Result<ValidationMetrics> ComputeMetrics(const std::vector<PairedValue>& pairs,
   m.mae /= n;
   m.mean_bias /= n;
   SOILBIN_ASSIGN_OR_RETURN(m.rmse, Rmse(measured, simulated));
-  SOILBIN_ASSIGN_OR_RETURN(m.r_squared, RSquared(measured, simulated));
+  auto r_squared = RSquared(measured, simulated);
+  if (r_squared.ok()) {
+    m.r_squared = *r_squared;
+  } else {
+    m.r_squared_note = r_squared.status().message();
+  }
   if (m.n_with_se > 0) {
     m.chi_square = chi2;
     m.chi_square_p = ChiSquareUpperTail(chi2, m.n_with_se);

@@ -20,8 +20,10 @@
 // are taken as exact; combining with a model's own scatter is the caller's job through
 // `simulated_sd`).
 //
-// Every input problem (no rows, a NaN or infinite value, a zero denominator, a negative SD, n < 1,
-// no spread in y for R²) is an error naming the row; nothing is silently skipped.
+// Every input problem (no rows, a NaN or infinite value, a zero denominator, a negative SD, n < 1)
+// is an error naming the row; nothing is silently skipped. R² alone is undefined when all y are
+// equal (one condition, say): ComputeMetrics then leaves r_squared empty and says why in
+// r_squared_note, since the other metrics are still meaningful; RSquared() returns the error.
 #ifndef SOILBIN_STATS_METRICS_H_
 #define SOILBIN_STATS_METRICS_H_
 
@@ -74,7 +76,8 @@ struct ValidationMetrics {
   double rmse = 0.0;
   double mae = 0.0;
   double mean_bias = 0.0;
-  double r_squared = 0.0;
+  std::optional<double> r_squared;  // Empty when Σ(y − ȳ)² = 0; see r_squared_note.
+  std::string r_squared_note;
   // Uncertainty-aware summary over the rows that have a standard error.
   int n_with_se = 0;
   std::optional<double> chi_square;

@@ -1,0 +1,2 @@
+soilbin_app(NAME soilbin-validate SOURCES main.cpp
+            DEPS soilbin::validation soilbin::io soilbin::core Boost::program_options)

@@ -1,0 +1,3 @@
+# validation: joins measured and simulated tables and writes the article's validation tables.
+soilbin_library(NAME validation PUBLIC_DEPS soilbin::core soilbin::io soilbin::stats
+                PRIVATE_DEPS nlohmann_json::nlohmann_json)

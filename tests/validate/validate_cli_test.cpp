@@ -1,0 +1,111 @@
+// End-to-end tests of the soilbin-validate program: flags, exit codes, outputs.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/io/csv_table.h"
+#include "test_util.h"
+
+namespace soilbin {
+namespace {
+
+using testing::BinaryPath;
+using testing::RunCommand;
+using testing::SampleDataPath;
+using testing::ScratchDir;
+using testing::SourcePath;
+
+std::string Tool() { return BinaryPath("soilbin-validate").string(); }
+
+std::string ArticleArgs() {
+  return " --experiment " + SampleDataPath("article/experiment_conditions.csv").string() +
+         " --simulation " + SampleDataPath("article/dem_results.csv").string() +
+         " --factors speed_mm_s,depth_mm --responses draft_N,rupture_mm2";
+}
+
+TEST(ValidateCliTest, HelpListsEveryFlag) {
+  std::string out;
+  EXPECT_EQ(RunCommand(Tool() + " --help", &out), 0);
+  for (const char* flag :
+       {"--experiment", "--simulation", "--factors", "--responses", "--denominator",
+        "--experiment-schema", "--out-dir", "--formats", "--require-all-matched", "--quiet"})
+    EXPECT_NE(out.find(flag), std::string::npos) << flag;
+}
+
+TEST(ValidateCliTest, UsageErrorsExitTwo) {
+  std::string out;
+  EXPECT_EQ(RunCommand(Tool() + " --experiment x.csv", &out), 2) << out;
+  EXPECT_EQ(RunCommand(Tool() + " --bogus", &out), 2) << out;
+  ScratchDir dir;
+  EXPECT_EQ(
+      RunCommand(Tool() + ArticleArgs() + " --denominator dem -o " + dir.path().string(), &out), 2)
+      << out;
+  EXPECT_NE(out.find("expected 'measured' or 'simulated'"), std::string::npos) << out;
+  EXPECT_EQ(
+      RunCommand(Tool() + ArticleArgs() + " --formats md,pdf -o " + dir.path().string(), &out), 2);
+}
+
+TEST(ValidateCliTest, MissingInputExitsOneAndNamesIt) {
+  ScratchDir dir;
+  std::string out;
+  EXPECT_EQ(RunCommand(Tool() +
+                           " --experiment /no/such.csv --simulation /no/sim.csv --factors a "
+                           "--responses b -o " +
+                           dir.path().string(),
+                       &out),
+            1);
+  EXPECT_NE(out.find("/no/such.csv"), std::string::npos) << out;
+}
+
+TEST(ValidateCliTest, WritesEveryFormatAndIsByteIdenticalOnRerun) {
+  ScratchDir dir;
+  std::string out;
+  const std::string cmd = Tool() + ArticleArgs() + " -q -o " + dir.path().string();
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  EXPECT_TRUE(out.empty()) << "-q must silence stderr: " << out;
+  for (const char* f : {"validation.md", "validation.csv", "validation_summary.csv",
+                        "validation.tex", "validation.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const std::string first = *ReadFileToString(dir / "validation.json");
+  ASSERT_EQ(RunCommand(cmd, &out), 0);
+  EXPECT_EQ(*ReadFileToString(dir / "validation.json"), first);
+  const auto summary = io::ReadCsvFile(dir / "validation_summary.csv");
+  ASSERT_TRUE(summary.ok());
+  const std::size_t aare = *summary->ColumnIndex("aare_pct");
+  testing::ExpectClose(*summary->Number(0, aare), 1.80, 0.005);
+  testing::ExpectClose(*summary->Number(1, aare), 6.75, 0.005);
+}
+
+TEST(ValidateCliTest, SchemaViolationExitsOneWithLineAndColumn) {
+  ScratchDir dir;
+  SOILBIN_ASSERT_OK(WriteFileAtomically(
+      dir / "exp.csv", "speed_mm_s,depth_mm,draft_N_mean,rupture_mm2_mean\n350,100,-,5\n"));
+  std::string out;
+  EXPECT_EQ(
+      RunCommand(Tool() + " --experiment " + (dir / "exp.csv").string() + " --simulation " +
+                     SampleDataPath("article/dem_results.csv").string() + " --experiment-schema " +
+                     SourcePath("data_schema/experiment_conditions.schema.json").string() +
+                     " --factors speed_mm_s,depth_mm --responses draft_N -o " + dir.path().string(),
+                 &out),
+      1);
+  EXPECT_NE(out.find("exp.csv:2:3 'draft_N_mean': found '-', expected a number"), std::string::npos)
+      << out;
+}
+
+TEST(ValidateCliTest, UnmatchedConditionsWarnAndCanFail) {
+  ScratchDir dir;
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "sim.csv",
+                                        "speed_mm_s,depth_mm,draft_N\n350,100,110\n350,200,120\n"));
+  const std::string cmd =
+      Tool() + " --experiment " + SampleDataPath("article/experiment_conditions.csv").string() +
+      " --simulation " + (dir / "sim.csv").string() +
+      " --factors speed_mm_s,depth_mm --responses draft_N -o " + dir.path().string();
+  std::string out;
+  EXPECT_EQ(RunCommand(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("unmatched condition (simulation only)"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(cmd + " --require-all-matched", &out), 1);
+}
+
+}  // namespace
+}  // namespace soilbin
