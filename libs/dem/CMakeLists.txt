@@ -1,0 +1,8 @@
+# dem: the compact DEM core (Hertz-Mindlin + effect catalogue, meshes, checkpoints).
+# Depends on core, Eigen and OpenMP only (docs/architecture.md).
+file(GLOB _effect_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/effects/*.cpp")
+soilbin_library(NAME dem PUBLIC_DEPS soilbin::core Eigen3::Eigen)
+target_sources(soilbin_dem PRIVATE ${_effect_srcs})
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(soilbin_dem PUBLIC OpenMP::OpenMP_CXX)
+endif()

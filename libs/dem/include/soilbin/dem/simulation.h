@@ -1,0 +1,193 @@
+// The DEM engine: spheres with Hertz-Mindlin contacts and the effect catalogue, walls and moving
+// meshes, gravity, velocity-Verlet integration with rotation.
+//
+// Contract
+//  - Units SI. Particles are spheres (radius r, mass m = rho 4/3 pi r^3, inertia 2/5 m r^2).
+//  - Integration (the standard DEM half-step, as LIGGGHTS nve/sphere):
+//      v += dt/2 F/m, w += dt/2 T/I;  x += dt v;  F, T = forces(x, v, w);  v += dt/2 F/m, ...
+//    so forces see the positions at t + dt and the half-step velocities.
+//  - Contact law (contact_law.cpp): Hertz normal F = 4/3 E* sqrt(R*) delta^3/2, Mindlin no-slip
+//    tangential spring S_t = 8 G* sqrt(R* delta) on the accumulated tangential displacement
+//    (projected onto the current tangent plane each step), damping -c sqrt(S m*) v on both, and
+//    the Coulomb limit |F_t| <= mu |F_n| with the spring reset to the limit while sliding.
+//  - Neighbours: cell list (cell >= largest diameter + skin), Verlet half list with a skin; the
+//    list is rebuilt when a particle has moved more than skin/2 (or a mesh more than skin minus
+//    the largest particle displacement), and particles are re-sorted along the cells every
+//    `sort_interval` steps (at a rebuild) for memory locality.
+//  - Determinism: each pair is computed once, by the particle with the smaller id, into its own
+//    slot; each particle then sums its slots in a fixed order (no atomics, no reductions whose
+//    order depends on the thread count). Sums over particles (energies, geometry forces) use
+//    fixed chunks. Output is bit-identical for any number of threads and across a checkpoint.
+//  - Health: every `health_interval` steps positions and velocities are checked; non-finite
+//    values, speeds above max_speed, or kinetic energy above the runaway bound stop the run with
+//    a DataError naming the step, the particle (id) and the cause.
+#ifndef SOILBIN_DEM_SIMULATION_H_
+#define SOILBIN_DEM_SIMULATION_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "soilbin/core/status.h"
+#include "soilbin/dem/geometry.h"
+#include "soilbin/dem/material.h"
+
+namespace soilbin::dem {
+
+// Structure-of-arrays particle state (one array per component, ready for a GPU back end).
+struct ParticleArrays {
+  std::vector<std::int64_t> id;  // Permanent identity (survives re-sorting).
+  std::vector<int> material;
+  std::vector<double> radius, inv_mass, inv_inertia;
+  std::vector<double> x, y, z;     // Position (m).
+  std::vector<double> vx, vy, vz;  // Velocity (m/s).
+  std::vector<double> wx, wy, wz;  // Angular velocity (rad/s).
+  std::vector<double> fx, fy, fz;  // Force (N) from the last evaluation.
+  std::vector<double> tx, ty, tz;  // Torque (N m).
+  std::vector<double> x0, y0, z0;  // Position at the start (for displacement output).
+  std::vector<int> contacts;       // Touching contacts in the last evaluation.
+  std::size_t size() const { return id.size(); }
+  void Resize(std::size_t n);
+};
+
+// One particle to add.
+struct ParticleSpec {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+  double radius = 0.0015;
+  int material = 0;
+};
+
+struct Geometry {
+  enum class Kind { kPlane, kMesh };
+  std::string name;
+  Kind kind = Kind::kPlane;
+  int material = 0;
+  // Plane: a point on it and the unit normal toward the particles.
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  // Mesh, in its reference position (the position at t = 0).
+  std::shared_ptr<const TriangleMesh> mesh;
+  MotionProfile motion;
+  // Torque is reported about reference_point + displacement(t).
+  Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();
+};
+
+struct SimulationOptions {
+  double time_step = 0;                // s; 0 means rayleigh_fraction x the Rayleigh step.
+  double rayleigh_fraction = 0.2;      // Used when time_step = 0.
+  double max_rayleigh_fraction = 0.5;  // A time step above this fraction is refused.
+  Eigen::Vector3d gravity{0, 0, -9.81};
+  double skin = 0;           // Verlet skin (m); 0 means 0.3 x the smallest diameter.
+  int sort_interval = 1000;  // Re-sort particles along the cells (steps; 0 = never).
+  DampingCalibration damping = DampingCalibration::kEdem;
+  int num_threads = 0;  // 0: OpenMP's default.
+  // Fewer particles than this per thread run on fewer threads (tiny systems lose to the OpenMP
+  // barriers). Results do not depend on it.
+  int min_particles_per_thread = 2000;
+  bool track_energy = true;      // Energy budget (costs a few % per step).
+  int health_interval = 100;     // Steps between health checks.
+  double max_speed = 100.0;      // m/s.
+  double runaway_factor = 10.0;  // Kinetic energy bound, see energy.h.
+  // Domain (for the cell grid); particles leaving it are an error naming the particle.
+  Eigen::Vector3d domain_min{-1, -1, -1};
+  Eigen::Vector3d domain_max{1, 1, 1};
+  bool IsValid(std::string* error) const;
+};
+
+// Energy budget (J). Balance: kinetic + potential + elastic + dissipated_* = initial +
+// work_geometry.
+struct EnergyBudget {
+  double time = 0;
+  double kinetic_translational = 0;
+  double kinetic_rotational = 0;
+  double potential_gravity = 0;   // -m g.x summed.
+  double elastic_normal = 0;      // Stored by the normal laws (Hertz, EEPA).
+  double elastic_tangential = 0;  // 1/2 |F_spring|^2 / S_t.
+  double dissipated_damping = 0;
+  double dissipated_friction = 0;
+  std::vector<double> effect_stored;      // Per active effect (MaterialTable::active_effects).
+  std::vector<double> effect_dissipated;  // Integral of power_in minus stored.
+  double work_geometry = 0;               // Work done on the particles by moving geometry.
+  double Total() const;                   // Everything on the left of the balance.
+};
+
+struct GeometryLoad {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // Force the particles exert on it (N).
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // About its moving reference point (N m).
+  int contacts = 0;
+};
+
+struct SimulationStats {
+  std::int64_t steps = 0;
+  std::int64_t neighbor_rebuilds = 0;
+  std::int64_t resorts = 0;
+  std::size_t neighbor_pairs = 0;  // Pairs in the current Verlet list.
+  std::size_t touching_pairs = 0;  // Particle-particle contacts in the last evaluation.
+};
+
+class Simulation {
+ public:
+  // The table must be finalized. Particles and geometry are added before Initialize().
+  Simulation(MaterialTable materials, SimulationOptions options);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  Status AddParticle(const ParticleSpec& p);
+  Status AddGeometry(Geometry g);
+
+  // Checks the time step (refused with the largest safe one when above max_rayleigh_fraction),
+  // builds the neighbour list and evaluates the initial forces.
+  Status Initialize();
+  // Advances `steps` steps (stops early with the health error).
+  Status Step(std::int64_t steps = 1);
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  double time_step() const { return dt_; }
+  double rayleigh_time_step() const { return rayleigh_dt_; }
+  const ParticleArrays& particles() const { return p_; }
+  const std::vector<Geometry>& geometries() const { return geometries_; }
+  const std::vector<GeometryLoad>& geometry_loads() const { return loads_; }
+  EnergyBudget Energy() const;
+  double initial_energy() const { return initial_energy_; }
+  const SimulationStats& stats() const { return stats_; }
+  const MaterialTable& materials() const { return materials_; }
+  const SimulationOptions& options() const { return options_; }
+  // Bytes held per particle (particle arrays, neighbour list, contact states, cells).
+  double BytesPerParticle() const;
+
+  // Binary, versioned checkpoint of the full dynamic state (particles in their current order,
+  // neighbour list and contact histories, geometry contacts, energy accumulators, time).
+  // `scenario_hash` is stored and checked on load.
+  Status SaveCheckpoint(const std::filesystem::path& path, std::uint64_t scenario_hash) const;
+  // Loads into an Initialize()d simulation with the same materials and geometry (particles added
+  // before are replaced). With `expected_hash` != 0 a different stored hash is an error; the
+  // stored one is returned in `*stored_hash`.
+  Status LoadCheckpoint(const std::filesystem::path& path, std::uint64_t expected_hash,
+                        std::uint64_t* stored_hash = nullptr);
+
+  struct Impl;
+
+ private:
+  MaterialTable materials_;
+  SimulationOptions options_;
+  ParticleArrays p_;
+  std::vector<Geometry> geometries_;
+  std::vector<GeometryLoad> loads_;
+  std::unique_ptr<Impl> impl_;
+  double dt_ = 0, rayleigh_dt_ = 0, time_ = 0;
+  std::int64_t step_ = 0;
+  double initial_energy_ = 0;
+  bool initialized_ = false;
+  SimulationStats stats_;
+};
+
+}  // namespace soilbin::dem
+
+#endif  // SOILBIN_DEM_SIMULATION_H_

@@ -1,0 +1,263 @@
+// Binary checkpoints: the full dynamic state, so a run continues bit-identically.
+//
+// Layout (little-endian, as written by this machine): magic "SOILBIN-DEM-CKPT" (16 bytes),
+// uint32 version, uint64 scenario hash, then named blocks: uint32 name length, name, uint64 byte
+// count, bytes. Unknown blocks are an error (the version says what a file holds).
+#include <fmt/format.h>
+
+#include <cstring>
+#include <map>
+
+#include "simulation_impl.h"
+#include "soilbin/core/file_util.h"
+
+namespace soilbin::dem {
+namespace {
+
+constexpr char kMagic[17] = "SOILBIN-DEM-CKPT";
+constexpr std::uint32_t kVersion = 1;
+
+class Writer {
+ public:
+  template <typename T>
+  void Pod(const T& v) {
+    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <typename T>
+  void Block(const std::string& name, const std::vector<T>& v) {
+    Pod(static_cast<std::uint32_t>(name.size()));
+    out_ += name;
+    Pod(static_cast<std::uint64_t>(v.size() * sizeof(T)));
+    if (!v.empty()) out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  std::string& str() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+struct Reader {
+  std::string_view s;
+  std::size_t pos = 0;
+  template <typename T>
+  bool Pod(T* v) {
+    if (pos + sizeof(T) > s.size()) return false;
+    std::memcpy(v, s.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return true;
+  }
+};
+
+}  // namespace
+
+Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
+                                  std::uint64_t scenario_hash) const {
+  if (!initialized_) return FailedPreconditionError("checkpoint before Initialize()");
+  const Impl& m = *impl_;
+  Writer w;
+  w.str().append(kMagic, 16);
+  w.Pod(kVersion);
+  w.Pod(scenario_hash);
+  const std::vector<double> scalars = {dt_,
+                                       time_,
+                                       static_cast<double>(step_),
+                                       initial_energy_,
+                                       static_cast<double>(m.last_sort_step),
+                                       static_cast<double>(geometries_.size())};
+  w.Block("scalars", scalars);
+  w.Block("id", p_.id);
+  w.Block("material", p_.material);
+  for (const auto& [name, v] : std::vector<std::pair<std::string, const std::vector<double>*>>{
+           {"radius", &p_.radius},
+           {"inv_mass", &p_.inv_mass},
+           {"inv_inertia", &p_.inv_inertia},
+           {"x", &p_.x},
+           {"y", &p_.y},
+           {"z", &p_.z},
+           {"vx", &p_.vx},
+           {"vy", &p_.vy},
+           {"vz", &p_.vz},
+           {"wx", &p_.wx},
+           {"wy", &p_.wy},
+           {"wz", &p_.wz},
+           {"fx", &p_.fx},
+           {"fy", &p_.fy},
+           {"fz", &p_.fz},
+           {"tx", &p_.tx},
+           {"ty", &p_.ty},
+           {"tz", &p_.tz},
+           {"x0", &p_.x0},
+           {"y0", &p_.y0},
+           {"z0", &p_.z0},
+           {"xr", &m.xr},
+           {"yr", &m.yr},
+           {"zr", &m.zr},
+           {"acc_damp", &m.acc_damp},
+           {"acc_fric", &m.acc_fric},
+           {"acc_wgeom", &m.acc_wgeom},
+           {"acc_eff", &m.acc_eff},
+           {"st_norm", &m.st_norm},
+           {"st_tang", &m.st_tang},
+           {"st_eff", &m.st_eff}}) {
+    w.Block(name, *v);
+  }
+  w.Block("contacts", p_.contacts);
+  w.Block("nl_offset", m.nl_offset);
+  w.Block("nl_j", m.nl_j);
+  w.Block("nl_jid", m.nl_jid);
+  w.Block("nl_state", m.nl_state);
+  w.Block("nl_touch", m.nl_touch);
+  w.Block("rev_offset", m.rev_offset);
+  w.Block("rev_slot", m.rev_slot);
+  w.Block("tri_offset", m.tri_offset);
+  w.Block("tri_entry", m.tri_entry);
+  w.Block("wall", m.wall);
+  w.Block("wall_count", m.wall_count);
+  std::vector<double> mesh_disp;
+  for (const auto& d : m.mesh_disp_build) mesh_disp.insert(mesh_disp.end(), {d.x(), d.y(), d.z()});
+  w.Block("mesh_disp_build", mesh_disp);
+  std::vector<std::int64_t> st = {stats_.steps, stats_.neighbor_rebuilds, stats_.resorts};
+  w.Block("stats", st);
+  return WriteFileAtomically(path, w.str());
+}
+
+Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64_t expected_hash,
+                                  std::uint64_t* stored_hash) {
+  if (!initialized_) return FailedPreconditionError("LoadCheckpoint() before Initialize()");
+  SOILBIN_ASSIGN_OR_RETURN(const std::string data, ReadFileToString(path));
+  const std::string where = path.string();
+  Reader r{data};
+  if (data.size() < 28 || std::memcmp(data.data(), kMagic, 16) != 0) {
+    return ParseError(where + ": not a soilbin DEM checkpoint");
+  }
+  r.pos = 16;
+  std::uint32_t version = 0;
+  std::uint64_t hash = 0;
+  r.Pod(&version);
+  r.Pod(&hash);
+  if (version != kVersion) {
+    return ParseError(
+        fmt::format("{}: checkpoint version {}, this build reads {}", where, version, kVersion));
+  }
+  if (stored_hash) *stored_hash = hash;
+  if (expected_hash != 0 && hash != expected_hash) {
+    return FailedPreconditionError(fmt::format(
+        "{}: checkpoint was written for scenario hash {:016x}, this scenario is {:016x}", where,
+        hash, expected_hash));
+  }
+  std::map<std::string, std::string_view> blocks;
+  while (r.pos < data.size()) {
+    std::uint32_t len = 0;
+    std::uint64_t bytes = 0;
+    if (!r.Pod(&len) || r.pos + len > data.size()) return ParseError(where + ": truncated block");
+    std::string name(data.data() + r.pos, len);
+    r.pos += len;
+    if (!r.Pod(&bytes) || r.pos + bytes > data.size()) {
+      return ParseError(where + ": truncated block '" + name + "'");
+    }
+    blocks[name] = std::string_view(data.data() + r.pos, bytes);
+    r.pos += bytes;
+  }
+  Status status;
+  auto get = [&](const std::string& name, auto* v) {
+    using T = typename std::remove_reference_t<decltype(*v)>::value_type;
+    const auto it = blocks.find(name);
+    if (it == blocks.end() || it->second.size() % sizeof(T) != 0) {
+      if (status.ok()) status = ParseError(where + ": missing or malformed block '" + name + "'");
+      return;
+    }
+    v->resize(it->second.size() / sizeof(T));
+    if (!v->empty()) std::memcpy(v->data(), it->second.data(), it->second.size());
+  };
+  std::vector<double> scalars;
+  get("scalars", &scalars);
+  if (!status.ok()) return status;
+  if (scalars.size() != 6 || static_cast<std::size_t>(scalars[5]) != geometries_.size()) {
+    return FailedPreconditionError(where + ": checkpoint has a different number of geometries");
+  }
+  Impl& m = *impl_;
+  get("id", &p_.id);
+  get("material", &p_.material);
+  for (const auto& [name, v] :
+       std::vector<std::pair<std::string, std::vector<double>*>>{{"radius", &p_.radius},
+                                                                 {"inv_mass", &p_.inv_mass},
+                                                                 {"inv_inertia", &p_.inv_inertia},
+                                                                 {"x", &p_.x},
+                                                                 {"y", &p_.y},
+                                                                 {"z", &p_.z},
+                                                                 {"vx", &p_.vx},
+                                                                 {"vy", &p_.vy},
+                                                                 {"vz", &p_.vz},
+                                                                 {"wx", &p_.wx},
+                                                                 {"wy", &p_.wy},
+                                                                 {"wz", &p_.wz},
+                                                                 {"fx", &p_.fx},
+                                                                 {"fy", &p_.fy},
+                                                                 {"fz", &p_.fz},
+                                                                 {"tx", &p_.tx},
+                                                                 {"ty", &p_.ty},
+                                                                 {"tz", &p_.tz},
+                                                                 {"x0", &p_.x0},
+                                                                 {"y0", &p_.y0},
+                                                                 {"z0", &p_.z0},
+                                                                 {"xr", &m.xr},
+                                                                 {"yr", &m.yr},
+                                                                 {"zr", &m.zr},
+                                                                 {"acc_damp", &m.acc_damp},
+                                                                 {"acc_fric", &m.acc_fric},
+                                                                 {"acc_wgeom", &m.acc_wgeom},
+                                                                 {"acc_eff", &m.acc_eff},
+                                                                 {"st_norm", &m.st_norm},
+                                                                 {"st_tang", &m.st_tang},
+                                                                 {"st_eff", &m.st_eff}}) {
+    get(name, v);
+  }
+  get("contacts", &p_.contacts);
+  get("nl_offset", &m.nl_offset);
+  get("nl_j", &m.nl_j);
+  get("nl_jid", &m.nl_jid);
+  get("nl_state", &m.nl_state);
+  get("nl_touch", &m.nl_touch);
+  get("rev_offset", &m.rev_offset);
+  get("rev_slot", &m.rev_slot);
+  get("tri_offset", &m.tri_offset);
+  get("tri_entry", &m.tri_entry);
+  get("wall", &m.wall);
+  get("wall_count", &m.wall_count);
+  std::vector<double> mesh_disp;
+  get("mesh_disp_build", &mesh_disp);
+  std::vector<std::int64_t> st;
+  get("stats", &st);
+  if (!status.ok()) return status;
+  const std::size_t n = p_.id.size();
+  for (int k : p_.material) {
+    if (k < 0 || k >= materials_.num_materials()) {
+      return FailedPreconditionError(where + ": particle material not in this scenario's table");
+    }
+  }
+  if (p_.x.size() != n || m.nl_offset.size() != n + 1 || m.wall.size() != n * kMaxWallContacts ||
+      m.acc_eff.size() != n * kMaxActiveEffects || mesh_disp.size() != 3 * geometries_.size() ||
+      m.nl_j.size() != m.nl_offset[n] || st.size() != 3) {
+    return ParseError(where + ": inconsistent block sizes");
+  }
+  dt_ = scalars[0];
+  time_ = scalars[1];
+  step_ = static_cast<std::int64_t>(scalars[2]);
+  initial_energy_ = scalars[3];
+  m.last_sort_step = static_cast<std::int64_t>(scalars[4]);
+  for (std::size_t g = 0; g < geometries_.size(); ++g) {
+    m.mesh_disp_build[g] =
+        Eigen::Vector3d(mesh_disp[3 * g], mesh_disp[3 * g + 1], mesh_disp[3 * g + 2]);
+  }
+  m.nl_out.assign(m.nl_j.size(), internal::ContactOut{});
+  m.r_max = 0;
+  for (double rr : p_.radius) m.r_max = std::max(m.r_max, rr);
+  stats_.steps = st[0];
+  stats_.neighbor_rebuilds = st[1];
+  stats_.resorts = st[2];
+  stats_.neighbor_pairs = m.nl_j.size();
+  // Cells are rebuilt at the next neighbour build; the cell assignment is needed only there.
+  return Status::Ok();
+}
+
+}  // namespace soilbin::dem

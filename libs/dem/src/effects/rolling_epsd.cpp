@@ -1,0 +1,70 @@
+// Rolling resistance, elastic-plastic spring-dashpot (EPSD, EDEM's "type C"; Ai et al. 2011,
+// model C, as LIGGGHTS `rolling_friction epsd2`).
+//
+// A rolling spring accumulates the relative rolling rotation:
+//   M_k <- M_k - ((M_k.n) n) - k_r w_r dt,     k_r = f_k mu_r^2 R*^2 k_n,
+// with k_n = F_n / delta the secant normal stiffness, f_k the stiffness factor (2.25 in Ai et al.
+// and LIGGGHTS epsd2), and it is capped at the full mobilisation torque
+//   |M_k| <= M_max = mu_r R* |F_n|    (plastic rolling once the cap is reached).
+// No rolling dashpot (as epsd2). Energy: stored 1/2 |M_k|^2 / k_r; power_in = -M_k.w_r.
+#include <cmath>
+
+#include "effects/builtin_effects.h"
+
+namespace soilbin::dem::internal {
+namespace {
+
+class RollingEpsd final : public ContactEffect {
+ public:
+  RollingEpsd() {
+    info_.name = "rolling_epsd";
+    info_.title = "Rolling resistance, elastic-plastic spring-dashpot (EPSD, type C)";
+    info_.description =
+        "Rolling spring k_r = f_k mu_r^2 R*^2 k_n capped at mu_r R* |F_n|; static equilibrium "
+        "on slopes below the rolling angle.";
+    info_.reference =
+        "Ai, Chen, Rotter, Ooi (2011) Powder Technology 206:269-282 (model C); Iwashita & Oda "
+        "(1998); LIGGGHTS rolling_friction epsd2";
+    info_.stage = EffectStage::kForce;
+    info_.state_size = 3;
+    info_.parameters = {
+        {"coefficient", "-", 0.0, 1.0, 0.0,
+         "rolling friction coefficient mu_r (default: the pair's rolling_friction)"},
+        {"stiffness_factor", "-", 0.0, 100.0, 2.25, "f_k in k_r = f_k mu_r^2 R*^2 k_n"},
+    };
+  }
+  const EffectInfo& info() const override { return info_; }
+
+  void Apply(const ContactFrame& f, const double* params, double* state, ContactTerms* terms,
+             EffectEnergy* energy) const override {
+    if (f.overlap <= 0.0) {
+      state[0] = state[1] = state[2] = 0.0;
+      return;
+    }
+    const double mu_r = params[0];
+    const double kn = std::fabs(terms->fn_elastic) / f.overlap;
+    const double kr = params[1] * mu_r * mu_r * f.r_eff * f.r_eff * kn;
+    const Eigen::Vector3d wr = f.omega_rel - f.omega_rel.dot(f.n) * f.n;
+    Eigen::Vector3d m(state[0], state[1], state[2]);
+    m -= m.dot(f.n) * f.n;
+    m -= kr * f.dt * wr;
+    const double m_max = mu_r * f.r_eff * terms->coulomb_normal;
+    const double mag2 = m.squaredNorm();
+    if (mag2 > m_max * m_max) m *= m_max / std::sqrt(mag2);
+    state[0] = m.x();
+    state[1] = m.y();
+    state[2] = m.z();
+    terms->torque_i += m;
+    energy->power_in = -m.dot(wr);
+    energy->stored = kr > 0.0 ? 0.5 * m.squaredNorm() / kr : 0.0;
+  }
+
+ private:
+  EffectInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<ContactEffect> MakeRollingEpsdEffect() { return std::make_unique<RollingEpsd>(); }
+
+}  // namespace soilbin::dem::internal

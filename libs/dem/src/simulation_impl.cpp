@@ -1,0 +1,778 @@
+// The engine's inner loops: neighbour search, pair and geometry forces, integration, health.
+#include "simulation_impl.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contact_law.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace soilbin::dem {
+
+using internal::ContactEnergyOut;
+using internal::ContactInput;
+using internal::ContactOut;
+using internal::ContactState;
+
+namespace {
+
+template <typename T>
+void ApplyOrder(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::size_t stride) {
+  std::vector<T> out(v.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    std::copy_n(v.begin() + order[i] * stride, stride, out.begin() + i * stride);
+  }
+  v.swap(out);
+}
+
+int Threads(const SimulationOptions& o, std::size_t n) {
+#ifdef _OPENMP
+  const int want = o.num_threads > 0 ? o.num_threads : omp_get_max_threads();
+  const std::size_t per = static_cast<std::size_t>(std::max(1, o.min_particles_per_thread));
+  return static_cast<int>(std::clamp<std::size_t>(n / per, 1, static_cast<std::size_t>(want)));
+#else
+  (void)o;
+  (void)n;
+  return 1;
+#endif
+}
+
+inline std::uint64_t WallKey(int geometry, MeshFeature f, int index) {
+  return (static_cast<std::uint64_t>(geometry) << 40) |
+         (static_cast<std::uint64_t>(static_cast<int>(f)) << 32) |
+         static_cast<std::uint64_t>(index);
+}
+
+}  // namespace
+
+Status Simulation::Impl::Setup(Simulation* s) {
+  const std::size_t n = s->p_.size();
+  r_max = 0;
+  double r_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    r_max = std::max(r_max, s->p_.radius[i]);
+    r_min = std::min(r_min, s->p_.radius[i]);
+  }
+  skin = s->options_.skin > 0 ? s->options_.skin : (n > 0 ? 0.6 * r_min : 1e-3);
+  const EffectCatalogue& cat = EffectCatalogue::Get();
+  eff_slot.assign(cat.effects().size(), -1);
+  num_active = 0;
+  for (int idx : s->materials_.active_effects()) {
+    if (num_active >= kMaxActiveEffects) {
+      return InvalidArgumentError(
+          fmt::format("more than {} distinct effects enabled", kMaxActiveEffects));
+    }
+    eff_slot[idx] = num_active++;
+  }
+  plane_ids.clear();
+  mesh_ids.clear();
+  for (std::size_t g = 0; g < s->geometries_.size(); ++g) {
+    (s->geometries_[g].kind == Geometry::Kind::kPlane ? plane_ids : mesh_ids)
+        .push_back(static_cast<int>(g));
+  }
+  wall.assign(n * kMaxWallContacts, WallSlot{});
+  wall_count.assign(n, 0);
+  for (auto* v : {&acc_damp, &acc_fric, &acc_wgeom, &st_norm, &st_tang}) v->assign(n, 0.0);
+  acc_eff.assign(n * kMaxActiveEffects, 0.0);
+  st_eff.assign(n * kMaxActiveEffects, 0.0);
+  nl_offset.assign(n + 1, 0);
+  mesh_disp_build.assign(s->geometries_.size(), Eigen::Vector3d::Zero());
+  return BuildNeighbors(s, s->options_.sort_interval > 0);
+}
+
+void Simulation::Impl::Permute(Simulation* s, const std::vector<std::uint32_t>& order) {
+  ParticleArrays& p = s->p_;
+  ApplyOrder(p.id, order, 1);
+  ApplyOrder(p.material, order, 1);
+  for (auto* v : {&p.radius, &p.inv_mass, &p.inv_inertia, &p.x,     &p.y,    &p.z,  &p.vx,
+                  &p.vy,     &p.vz,       &p.wx,          &p.wy,    &p.wz,   &p.fx, &p.fy,
+                  &p.fz,     &p.tx,       &p.ty,          &p.tz,    &p.x0,   &p.y0, &p.z0,
+                  &acc_damp, &acc_fric,   &acc_wgeom,     &st_norm, &st_tang}) {
+    ApplyOrder(*v, order, 1);
+  }
+  ApplyOrder(p.contacts, order, 1);
+  ApplyOrder(acc_eff, order, kMaxActiveEffects);
+  ApplyOrder(st_eff, order, kMaxActiveEffects);
+  ApplyOrder(wall, order, kMaxWallContacts);
+  ApplyOrder(wall_count, order, 1);
+}
+
+Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
+  ParticleArrays& p = s->p_;
+  const std::size_t n = p.size();
+  const int threads = Threads(s->options_, s->p_.size());
+  const Eigen::Vector3d& dmin = s->options_.domain_min;
+  const Eigen::Vector3d& dmax = s->options_.domain_max;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
+    if (!x.allFinite() || (x.array() < dmin.array()).any() || (x.array() > dmax.array()).any()) {
+      return DataError(fmt::format(
+          "step {}: particle {} at ({:.4g}, {:.4g}, {:.4g}) m left the domain [({}, {}, {}), ({}, "
+          "{}, {})]",
+          s->step_, p.id[i], x.x(), x.y(), x.z(), dmin.x(), dmin.y(), dmin.z(), dmax.x(), dmax.y(),
+          dmax.z()));
+    }
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  if (n == 0) lo = hi = Eigen::Vector3d::Zero();
+  // Cells at least as large as the largest interaction distance; coarser if the box is sparse.
+  cell = 2.0 * r_max + skin;
+  cell_min = lo - Eigen::Vector3d::Constant(1e-9);
+  const Eigen::Vector3d ext = hi - cell_min + Eigen::Vector3d::Constant(1e-9);
+  auto dims = [&](double h) {
+    nx = std::max(1, static_cast<int>(std::ceil(ext.x() / h)));
+    ny = std::max(1, static_cast<int>(std::ceil(ext.y() / h)));
+    nz = std::max(1, static_cast<int>(std::ceil(ext.z() / h)));
+  };
+  dims(cell);
+  while (static_cast<double>(nx) * ny * nz > 4.0 * static_cast<double>(n) + 64.0) {
+    cell *= 1.26;
+    dims(cell);
+  }
+  const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
+  cell_of.resize(n);
+  auto cell_index = [&](std::size_t i) {
+    const int cx = std::min(nx - 1, static_cast<int>((p.x[i] - cell_min.x()) / cell));
+    const int cy = std::min(ny - 1, static_cast<int>((p.y[i] - cell_min.y()) / cell));
+    const int cz = std::min(nz - 1, static_cast<int>((p.z[i] - cell_min.z()) / cell));
+    return static_cast<std::uint32_t>((static_cast<std::size_t>(cz) * ny + cy) * nx + cx);
+  };
+  for (std::size_t i = 0; i < n; ++i) cell_of[i] = cell_index(i);
+  // Counting sort of the particles by cell (stable, so deterministic).
+  cell_start.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[cell_of[i] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  cell_list.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_list[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  // Old lists, indexed by the old order.
+  std::vector<std::uint32_t> old_offset;
+  std::vector<std::int64_t> old_jid;
+  std::vector<ContactState> old_state;
+  std::vector<std::uint8_t> old_touch;
+  old_offset.swap(nl_offset);
+  old_jid.swap(nl_jid);
+  old_state.swap(nl_state);
+  old_touch.swap(nl_touch);
+  if (old_offset.size() != n + 1) old_offset.assign(n + 1, 0);
+  perm.resize(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>(i);
+  if (sort && n > 0) {
+    perm = cell_list;  // New particle k is old particle cell_list[k].
+    Permute(s, perm);
+    for (std::size_t k = 0; k < n; ++k) cell_list[k] = static_cast<std::uint32_t>(k);
+    ApplyOrder(cell_of, perm, 1);
+    s->stats_.resorts++;
+    last_sort_step = s->step_;
+  }
+  // Candidate pairs: j in the 27 neighbouring cells with id[j] > id[i], within r_i + r_j + skin.
+  nl_offset.assign(n + 1, 0);
+  std::vector<std::uint32_t> counts(n, 0);
+  auto scan = [&](std::size_t i, auto&& emit) {
+    const std::uint32_t c = cell_of[i];
+    const int cx = static_cast<int>(c % nx), cy = static_cast<int>((c / nx) % ny),
+              cz = static_cast<int>(c / (static_cast<std::size_t>(nx) * ny));
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    const std::int64_t idi = p.id[i];
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = cy + dy;
+        if (y < 0 || y >= ny) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx;
+          if (x < 0 || x >= nx) continue;
+          const std::size_t cc = (static_cast<std::size_t>(z) * ny + y) * nx + x;
+          for (std::uint32_t k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
+            const std::uint32_t j = cell_list[k];
+            if (p.id[j] <= idi) continue;
+            const double ddx = xi - p.x[j], ddy = yi - p.y[j], ddz = zi - p.z[j];
+            const double cut = ri + p.radius[j] + skin;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) emit(j);
+          }
+        }
+      }
+    }
+  };
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    scan(i, [&](std::uint32_t) { ++c; });
+    counts[i] = c;
+  }
+  for (std::size_t i = 0; i < n; ++i) nl_offset[i + 1] = nl_offset[i] + counts[i];
+  const std::size_t m = nl_offset[n];
+  nl_j.resize(m);
+  nl_jid.resize(m);
+  nl_state.resize(m);
+  nl_touch.resize(m);
+  nl_out.resize(m);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = nl_offset[i];
+    scan(i, [&](std::uint32_t j) { nl_j[k++] = j; });
+    // Carry each pair's history over from the old list of the same owner (looked up by id).
+    const std::uint32_t oi = perm[i];
+    const std::uint32_t ob = old_offset[oi], oe = old_offset[oi + 1];
+    for (std::uint32_t s2 = nl_offset[i]; s2 < nl_offset[i + 1]; ++s2) {
+      const std::int64_t jid = p.id[nl_j[s2]];
+      nl_jid[s2] = jid;
+      nl_touch[s2] = 0;
+      nl_state[s2].Clear();
+      for (std::uint32_t o = ob; o < oe; ++o) {
+        if (old_jid[o] == jid) {
+          nl_state[s2] = old_state[o];
+          nl_touch[s2] = old_touch[o];
+          break;
+        }
+      }
+    }
+  }
+  // Reverse lists (serial, fixed order).
+  rev_offset.assign(n + 1, 0);
+  for (std::size_t k = 0; k < m; ++k) ++rev_offset[nl_j[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
+  rev_slot.resize(m);
+  {
+    std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) rev_slot[fill[nl_j[k]]++] = k;
+    }
+  }
+  // Mesh triangle candidates within r + skin of each particle.
+  tri_offset.assign(n + 1, 0);
+  tri_entry.clear();
+  for (int g : mesh_ids) mesh_disp_build[g] = s->geometries_[g].motion.Displacement(s->time_);
+  if (!mesh_ids.empty()) {
+    std::vector<std::vector<std::uint64_t>> per(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int g : mesh_ids) {
+        const TriangleMesh& mesh = *s->geometries_[g].mesh;
+        const Eigen::Vector3d x = Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) - mesh_disp_build[g];
+        const double reach = p.radius[i] + skin;
+        if ((x.array() < mesh.min_corner().array() - reach).any() ||
+            (x.array() > mesh.max_corner().array() + reach).any()) {
+          continue;
+        }
+        for (int t = 0; t < mesh.num_triangles(); ++t) {
+          const auto& v = mesh.triangle_vertices(t);
+          MeshFeature f;
+          int idx;
+          const Eigen::Vector3d c = ClosestPointOnTriangle(x, mesh.vertex(v[0]), mesh.vertex(v[1]),
+                                                           mesh.vertex(v[2]), &f, &idx);
+          if ((x - c).squaredNorm() < reach * reach) {
+            per[i].push_back((static_cast<std::uint64_t>(g) << 32) | static_cast<std::uint32_t>(t));
+          }
+        }
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      tri_offset[i + 1] = tri_offset[i] + static_cast<std::uint32_t>(per[i].size());
+      tri_entry.insert(tri_entry.end(), per[i].begin(), per[i].end());
+    }
+  }
+  xr = p.x;
+  yr = p.y;
+  zr = p.z;
+  s->stats_.neighbor_rebuilds++;
+  s->stats_.neighbor_pairs = m;
+  return Status::Ok();
+}
+
+template <bool kEnergy>
+void Simulation::Impl::PairForces(Simulation* s) {
+  ParticleArrays& p = s->p_;
+  const std::size_t n = p.size();
+  const int nm = s->materials_.num_materials();
+  const double dt = s->dt_;
+  const int threads = Threads(s->options_, s->p_.size());
+  const MaterialTable& mt = s->materials_;
+  std::size_t touching = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : touching)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    const int mi = p.material[i];
+    double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
+    double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
+    for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) {
+      const std::uint32_t j = nl_j[k];
+      const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double rj = p.radius[j];
+      const double cut = ri + rj;
+      const PairModel& pm = mt.model(mi, p.material[j]);
+      if (d2 >= cut * cut && pm.num_effects == 0) {
+        if (nl_touch[k]) {
+          nl_state[k].Clear();
+          nl_touch[k] = 0;
+        }
+        continue;
+      }
+      ContactInput in;
+      in.d = Eigen::Vector3d(dx, dy, dz);
+      in.dist = std::sqrt(d2);
+      in.r_i = ri;
+      in.r_j = rj;
+      const double mi_ = 1.0 / p.inv_mass[i], mj_ = 1.0 / p.inv_mass[j];
+      in.m_eff = mi_ * mj_ / (mi_ + mj_);
+      in.r_eff = ri * rj / (ri + rj);
+      in.v_i = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]);
+      in.v_j = Eigen::Vector3d(p.vx[j], p.vy[j], p.vz[j]);
+      in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
+      in.w_j = Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]);
+      in.dt = dt;
+      ContactEnergyOut eo;
+      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], &nl_out[k], &eo)) {
+        nl_state[k].Clear();
+        nl_touch[k] = 0;
+        continue;
+      }
+      const bool over = in.dist < cut;
+      nl_touch[k] = over ? 2 : 1;
+      touching += over ? 1 : 0;
+      if constexpr (kEnergy) {
+        e_norm += eo.stored_normal;
+        e_tang += eo.stored_tangential;
+        e_damp += eo.damping_power * dt;
+        e_fric += eo.friction_loss;
+        for (int e = 0; e < pm.num_effects; ++e) {
+          const int slot = eff_slot[pm.effects[e].catalogue_index];
+          e_eff_w[slot] += eo.effect_power[e] * dt;
+          e_eff_s[slot] += eo.effect_stored[e];
+        }
+      }
+    }
+    if constexpr (kEnergy) {
+      st_norm[i] = e_norm;
+      st_tang[i] = e_tang;
+      acc_damp[i] += e_damp;
+      acc_fric[i] += e_fric;
+      for (int e = 0; e < num_active; ++e) {
+        acc_eff[i * kMaxActiveEffects + e] += e_eff_w[e];
+        st_eff[i * kMaxActiveEffects + e] = e_eff_s[e];
+      }
+    }
+  }
+  s->stats_.touching_pairs = touching;
+  (void)nm;
+  // Gather: each particle sums its own slots, then the slots in which it is j, in list order.
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+    int c = 0;
+    for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) {
+      if (!nl_touch[k]) continue;
+      const ContactOut& o = nl_out[k];
+      fx += o.force_i.x();
+      fy += o.force_i.y();
+      fz += o.force_i.z();
+      tx += o.torque_i.x();
+      ty += o.torque_i.y();
+      tz += o.torque_i.z();
+      c += nl_touch[k] == 2;
+    }
+    for (std::uint32_t r = rev_offset[i]; r < rev_offset[i + 1]; ++r) {
+      const std::uint32_t k = rev_slot[r];
+      if (!nl_touch[k]) continue;
+      const ContactOut& o = nl_out[k];
+      fx -= o.force_i.x();
+      fy -= o.force_i.y();
+      fz -= o.force_i.z();
+      tx += o.torque_j.x();
+      ty += o.torque_j.y();
+      tz += o.torque_j.z();
+      c += nl_touch[k] == 2;
+    }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.fz[i] = fz;
+    p.tx[i] = tx;
+    p.ty[i] = ty;
+    p.tz[i] = tz;
+    p.contacts[i] = c;
+  }
+}
+
+template <bool kEnergy>
+void Simulation::Impl::GeometryForces(Simulation* s) {
+  ParticleArrays& p = s->p_;
+  const std::size_t n = p.size();
+  const std::size_t ng = s->geometries_.size();
+  for (auto& l : s->loads_) l = GeometryLoad{};
+  if (ng == 0 || n == 0) return;
+  const double dt = s->dt_, t = s->time_;
+  const int threads = Threads(s->options_, s->p_.size());
+  const MaterialTable& mt = s->materials_;
+  // Geometry state at this time.
+  std::vector<Eigen::Vector3d> disp(ng), vel(ng);
+  for (std::size_t g = 0; g < ng; ++g) {
+    disp[g] = s->geometries_[g].motion.Displacement(t);
+    vel[g] = s->geometries_[g].motion.Velocity(t);
+  }
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  chunk_loads.assign(nchunks * ng * 8, 0.0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t ch = 0; ch < nchunks; ++ch) {
+    double* loads = &chunk_loads[ch * ng * 8];
+    struct Candidate {
+      int g, tri;
+      MeshFeature f;
+      int id;  // Face: triangle; edge: edge id; vertex: vertex id.
+      Eigen::Vector3d c;
+      double d2;
+    };
+    Candidate cand[kMaxMeshCandidates];
+    struct Accepted {
+      int g;
+      std::uint64_t key;
+      Eigen::Vector3d c;
+    };
+    Accepted acc[kMaxWallContacts];
+    WallSlot new_slots[kMaxWallContacts];
+    const std::size_t end = std::min(n, (ch + 1) * kChunk);
+    for (std::size_t i = ch * kChunk; i < end; ++i) {
+      const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
+      const double r = p.radius[i];
+      int na = 0;
+      for (int g : plane_ids) {
+        const Geometry& geo = s->geometries_[g];
+        const double dist = (x - geo.point - disp[g]).dot(geo.normal);
+        if (dist < r && na < kMaxWallContacts) {
+          acc[na++] = {g, WallKey(g, MeshFeature::kFace, 0), x - dist * geo.normal};
+        }
+      }
+      // Mesh candidates, then the face > edge > vertex acceptance rules (geometry.h).
+      int nc = 0;
+      for (std::uint32_t k = tri_offset[i]; k < tri_offset[i + 1]; ++k) {
+        const int g = static_cast<int>(tri_entry[k] >> 32);
+        const int tri = static_cast<int>(tri_entry[k] & 0xffffffffu);
+        const TriangleMesh& mesh = *s->geometries_[g].mesh;
+        const Eigen::Vector3d xl = x - disp[g];
+        const auto& v = mesh.triangle_vertices(tri);
+        MeshFeature f;
+        int idx;
+        const Eigen::Vector3d c = ClosestPointOnTriangle(xl, mesh.vertex(v[0]), mesh.vertex(v[1]),
+                                                         mesh.vertex(v[2]), &f, &idx);
+        const double d2 = (xl - c).squaredNorm();
+        if (d2 >= r * r || nc >= kMaxMeshCandidates) continue;
+        int id = tri;
+        if (f == MeshFeature::kEdge) id = mesh.triangle_edges(tri)[idx];
+        if (f == MeshFeature::kVertex) id = v[idx];
+        cand[nc++] = {g, tri, f, id, c + disp[g], d2};
+      }
+      for (int pass = 0; pass < 3 && nc > 0; ++pass) {
+        const MeshFeature want = static_cast<MeshFeature>(pass);
+        for (int a = 0; a < nc; ++a) {
+          const Candidate& cd = cand[a];
+          if (cd.f != want) continue;
+          const TriangleMesh& mesh = *s->geometries_[cd.g].mesh;
+          bool ok = true;
+          const std::uint64_t key = WallKey(cd.g, cd.f, cd.id);
+          for (int q = 0; q < na && ok; ++q) ok = acc[q].key != key;
+          if (ok && cd.f == MeshFeature::kEdge) {
+            ok = mesh.edge_active(cd.id);
+            const auto ev = mesh.edge_vertices(cd.id);
+            for (int b = 0; b < nc && ok; ++b) {
+              if (cand[b].g != cd.g || cand[b].f != MeshFeature::kFace) continue;
+              const auto& tv = mesh.triangle_vertices(cand[b].tri);
+              const bool has0 = tv[0] == ev[0] || tv[1] == ev[0] || tv[2] == ev[0];
+              const bool has1 = tv[0] == ev[1] || tv[1] == ev[1] || tv[2] == ev[1];
+              if (has0 && has1) ok = false;
+            }
+          }
+          if (ok && cd.f == MeshFeature::kVertex) {
+            ok = mesh.vertex_active(cd.id);
+            for (int b = 0; b < nc && ok; ++b) {
+              if (cand[b].g != cd.g) continue;
+              if (cand[b].f == MeshFeature::kFace) {
+                const auto& tv = mesh.triangle_vertices(cand[b].tri);
+                if (tv[0] == cd.id || tv[1] == cd.id || tv[2] == cd.id) ok = false;
+              } else if (cand[b].f == MeshFeature::kEdge) {
+                const auto ev = mesh.edge_vertices(cand[b].id);
+                // Only edges that were accepted exclude the vertex.
+                bool accepted = false;
+                const std::uint64_t ek = WallKey(cand[b].g, MeshFeature::kEdge, cand[b].id);
+                for (int q = 0; q < na; ++q) accepted |= acc[q].key == ek;
+                if (accepted && (ev[0] == cd.id || ev[1] == cd.id)) ok = false;
+              }
+            }
+          }
+          if (ok && na < kMaxWallContacts) acc[na++] = {cd.g, key, cd.c};
+        }
+      }
+      // Forces, with the history looked up by key among last step's contacts.
+      const int old_n = wall_count[i];
+      WallSlot* old = &wall[i * kMaxWallContacts];
+      Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), t_sum = Eigen::Vector3d::Zero();
+      int nn = 0, touching = 0;
+      double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0, e_wg = 0;
+      double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
+      const double m = 1.0 / p.inv_mass[i];
+      for (int a = 0; a < na; ++a) {
+        const Geometry& geo = s->geometries_[acc[a].g];
+        WallSlot& ns = new_slots[nn];
+        ns.key = acc[a].key;
+        ns.state.Clear();
+        for (int q = 0; q < old_n; ++q) {
+          if (old[q].key == ns.key) {
+            ns.state = old[q].state;
+            break;
+          }
+        }
+        ContactInput in;
+        in.d = x - acc[a].c;
+        in.dist = std::max(in.d.norm(), 1e-9 * r);
+        if (in.d.norm() < 1e-9 * r)
+          in.d = (geo.kind == Geometry::Kind::kPlane ? geo.normal : Eigen::Vector3d::UnitZ()) *
+                 in.dist;
+        in.r_i = r;
+        in.r_j = 0.0;
+        in.m_eff = m;
+        in.r_eff = r;
+        in.v_i = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]);
+        in.v_j = vel[acc[a].g];
+        in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
+        in.w_j = Eigen::Vector3d::Zero();
+        in.dt = dt;
+        const PairModel& pm = mt.model(p.material[i], geo.material);
+        ContactOut o;
+        ContactEnergyOut eo;
+        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, &o, &eo)) continue;
+        ++nn;
+        ++touching;
+        f_sum += o.force_i;
+        t_sum += o.torque_i;
+        double* l = &loads[acc[a].g * 8];
+        const Eigen::Vector3d ref = geo.reference_point + disp[acc[a].g];
+        const Eigen::Vector3d tg = (acc[a].c - ref).cross(-o.force_i) + o.torque_j;
+        l[0] -= o.force_i.x();
+        l[1] -= o.force_i.y();
+        l[2] -= o.force_i.z();
+        l[3] += tg.x();
+        l[4] += tg.y();
+        l[5] += tg.z();
+        l[6] += 1.0;
+        if constexpr (kEnergy) {
+          e_norm += eo.stored_normal;
+          e_tang += eo.stored_tangential;
+          e_damp += eo.damping_power * dt;
+          e_fric += eo.friction_loss;
+          e_wg += o.force_i.dot(in.v_j) * dt;
+          for (int e = 0; e < pm.num_effects; ++e) {
+            const int slot = eff_slot[pm.effects[e].catalogue_index];
+            e_eff_w[slot] += eo.effect_power[e] * dt;
+            e_eff_s[slot] += eo.effect_stored[e];
+          }
+        }
+      }
+      for (int q = 0; q < nn; ++q) old[q] = new_slots[q];
+      wall_count[i] = static_cast<std::uint8_t>(nn);
+      p.fx[i] += f_sum.x();
+      p.fy[i] += f_sum.y();
+      p.fz[i] += f_sum.z();
+      p.tx[i] += t_sum.x();
+      p.ty[i] += t_sum.y();
+      p.tz[i] += t_sum.z();
+      p.contacts[i] += touching;
+      if constexpr (kEnergy) {
+        st_norm[i] += e_norm;
+        st_tang[i] += e_tang;
+        acc_damp[i] += e_damp;
+        acc_fric[i] += e_fric;
+        acc_wgeom[i] += e_wg;
+        for (int e = 0; e < num_active; ++e) {
+          acc_eff[i * kMaxActiveEffects + e] += e_eff_w[e];
+          st_eff[i * kMaxActiveEffects + e] += e_eff_s[e];
+        }
+      }
+    }
+  }
+  for (std::size_t ch = 0; ch < nchunks; ++ch) {
+    for (std::size_t g = 0; g < ng; ++g) {
+      const double* l = &chunk_loads[(ch * ng + g) * 8];
+      GeometryLoad& L = s->loads_[g];
+      L.force += Eigen::Vector3d(l[0], l[1], l[2]);
+      L.torque += Eigen::Vector3d(l[3], l[4], l[5]);
+      L.contacts += static_cast<int>(l[6]);
+    }
+  }
+}
+
+void Simulation::Impl::ComputeForces(Simulation* s, bool accumulate) {
+  if (s->options_.track_energy) {
+    PairForces<true>(s);
+    GeometryForces<true>(s);
+  } else {
+    PairForces<false>(s);
+    GeometryForces<false>(s);
+  }
+  if (!accumulate) {
+    std::fill(acc_damp.begin(), acc_damp.end(), 0.0);
+    std::fill(acc_fric.begin(), acc_fric.end(), 0.0);
+    std::fill(acc_wgeom.begin(), acc_wgeom.end(), 0.0);
+    std::fill(acc_eff.begin(), acc_eff.end(), 0.0);
+  }
+}
+
+Status Simulation::Impl::Advance(Simulation* s) {
+  ParticleArrays& p = s->p_;
+  const std::size_t n = p.size();
+  const double dt = s->dt_, h = 0.5 * s->dt_;
+  const double gx = s->options_.gravity.x(), gy = s->options_.gravity.y(),
+               gz = s->options_.gravity.z();
+  const int threads = Threads(s->options_, s->p_.size());
+  double max_d2 = 0.0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : max_d2)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+    p.vx[i] += h * (p.fx[i] * im + gx);
+    p.vy[i] += h * (p.fy[i] * im + gy);
+    p.vz[i] += h * (p.fz[i] * im + gz);
+    p.wx[i] += h * p.tx[i] * ii;
+    p.wy[i] += h * p.ty[i] * ii;
+    p.wz[i] += h * p.tz[i] * ii;
+    p.x[i] += dt * p.vx[i];
+    p.y[i] += dt * p.vy[i];
+    p.z[i] += dt * p.vz[i];
+    const double dx = p.x[i] - xr[i], dy = p.y[i] - yr[i], dz = p.z[i] - zr[i];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+  }
+  s->time_ = static_cast<double>(s->step_ + 1) * dt;
+  double mesh_move = 0.0;
+  for (int g : mesh_ids) {
+    mesh_move = std::max(
+        mesh_move, (s->geometries_[g].motion.Displacement(s->time_) - mesh_disp_build[g]).norm());
+  }
+  const double max_d = std::sqrt(max_d2);
+  if (2.0 * max_d > skin || max_d + mesh_move > skin) {
+    const bool sort =
+        s->options_.sort_interval > 0 && s->step_ + 1 - last_sort_step >= s->options_.sort_interval;
+    SOILBIN_RETURN_IF_ERROR(BuildNeighbors(s, sort));
+  }
+  ComputeForces(s, /*accumulate=*/true);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+    p.vx[i] += h * (p.fx[i] * im + gx);
+    p.vy[i] += h * (p.fy[i] * im + gy);
+    p.vz[i] += h * (p.fz[i] * im + gz);
+    p.wx[i] += h * p.tx[i] * ii;
+    p.wy[i] += h * p.ty[i] * ii;
+    p.wz[i] += h * p.tz[i] * ii;
+  }
+  return Status::Ok();
+}
+
+Status Simulation::Impl::CheckHealth(Simulation* s) {
+  const ParticleArrays& p = s->p_;
+  const double vmax2 = s->options_.max_speed * s->options_.max_speed;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool finite = std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.z[i]) &&
+                        std::isfinite(p.vx[i]) && std::isfinite(p.vy[i]) &&
+                        std::isfinite(p.vz[i]) && std::isfinite(p.wx[i]) &&
+                        std::isfinite(p.wy[i]) && std::isfinite(p.wz[i]);
+    if (!finite) {
+      return DataError(fmt::format(
+          "step {}: particle {}: non-finite position or velocity (NaN/Inf)", s->step_, p.id[i]));
+    }
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    if (v2 > vmax2) {
+      return DataError(fmt::format(
+          "step {}: particle {}: speed {:.4g} m/s exceeds max_speed {:.4g} m/s (time step too "
+          "large or overlapping start?)",
+          s->step_, p.id[i], std::sqrt(v2), s->options_.max_speed));
+    }
+  }
+  if (s->options_.track_energy) {
+    const EnergyBudget e = Energy(s);
+    const double kin = e.kinetic_translational + e.kinetic_rotational;
+    // Kinetic energy can only come from the start, from falling, from moving geometry and from
+    // energy stored in contacts; far more than that means the integration is running away.
+    // An upper bound that ignores dissipation: the initial energy, what falling released and
+    // what the geometry put in.
+    const double available =
+        std::max(0.0, s->initial_energy_ - e.potential_gravity) + std::max(0.0, e.work_geometry);
+    double stored = std::fabs(e.elastic_normal) + e.elastic_tangential;
+    for (double x : e.effect_stored) stored += std::fabs(x);
+    const double bound = s->options_.runaway_factor * (available + stored) + 1e-12;
+    if (kin > bound) {
+      std::size_t worst = 0;
+      double wv = -1;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        if (v2 > wv) {
+          wv = v2;
+          worst = i;
+        }
+      }
+      return DataError(fmt::format(
+          "step {}: runaway energy: kinetic energy {:.4g} J exceeds {:.0f}x the energy available "
+          "({:.4g} J); fastest particle {} at {:.4g} m/s",
+          s->step_, kin, s->options_.runaway_factor, available + stored,
+          p.size() ? p.id[worst] : -1, std::sqrt(std::max(0.0, wv))));
+    }
+  }
+  return Status::Ok();
+}
+
+EnergyBudget Simulation::Impl::Energy(const Simulation* s) const {
+  const ParticleArrays& p = s->p_;
+  EnergyBudget e;
+  e.time = s->time_;
+  e.effect_stored.assign(num_active, 0.0);
+  e.effect_dissipated.assign(num_active, 0.0);
+  const Eigen::Vector3d& g = s->options_.gravity;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double m = 1.0 / p.inv_mass[i], I = 1.0 / p.inv_inertia[i];
+    e.kinetic_translational +=
+        0.5 * m * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    e.kinetic_rotational += 0.5 * I * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
+    e.potential_gravity -= m * (g.x() * p.x[i] + g.y() * p.y[i] + g.z() * p.z[i]);
+    if (!st_norm.empty()) {
+      e.elastic_normal += st_norm[i];
+      e.elastic_tangential += st_tang[i];
+      e.dissipated_damping += acc_damp[i];
+      e.dissipated_friction += acc_fric[i];
+      e.work_geometry += acc_wgeom[i];
+      for (int k = 0; k < num_active; ++k) {
+        e.effect_stored[k] += st_eff[i * kMaxActiveEffects + k];
+        e.effect_dissipated[k] += acc_eff[i * kMaxActiveEffects + k];
+      }
+    }
+  }
+  for (int k = 0; k < num_active; ++k) e.effect_dissipated[k] -= e.effect_stored[k];
+  return e;
+}
+
+std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
+  const ParticleArrays& p = s->p_;
+  std::size_t b = p.size() * (sizeof(std::int64_t) + 2 * sizeof(int) + 21 * sizeof(double));
+  b += nl_offset.capacity() * 4 + nl_j.capacity() * 4 + nl_jid.capacity() * 8 +
+       nl_state.capacity() * sizeof(ContactState) + nl_touch.capacity() +
+       nl_out.capacity() * sizeof(ContactOut) + rev_offset.capacity() * 4 + rev_slot.capacity() * 4;
+  b += (xr.capacity() + yr.capacity() + zr.capacity()) * 8;
+  b += wall.capacity() * sizeof(WallSlot) + wall_count.capacity();
+  b += (acc_damp.capacity() + acc_fric.capacity() + acc_wgeom.capacity() + acc_eff.capacity() +
+        st_norm.capacity() + st_tang.capacity() + st_eff.capacity()) *
+       8;
+  b += (cell_start.capacity() + cell_list.capacity() + cell_of.capacity() + perm.capacity()) * 4;
+  b += tri_offset.capacity() * 4 + tri_entry.capacity() * 8;
+  return b;
+}
+
+}  // namespace soilbin::dem

@@ -1,0 +1,74 @@
+// Internal state of the engine: neighbour lists with contact histories, cells, geometry
+// contacts and energy accumulators. See simulation.h for the contract.
+#ifndef SOILBIN_DEM_SRC_SIMULATION_IMPL_H_
+#define SOILBIN_DEM_SRC_SIMULATION_IMPL_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "contact_law.h"
+#include "soilbin/dem/simulation.h"
+
+namespace soilbin::dem {
+
+inline constexpr int kMaxWallContacts = 8;   // Geometry contacts per particle.
+inline constexpr int kMaxActiveEffects = 4;  // Distinct effects tracked in the energy budget.
+inline constexpr int kChunk = 256;           // Particles per deterministic reduction chunk.
+inline constexpr int kMaxMeshCandidates = 32;
+
+struct WallSlot {
+  std::uint64_t key = 0;  // geometry << 40 | feature << 32 | feature index.
+  internal::ContactState state;
+};
+
+struct Simulation::Impl {
+  // Verlet half list: pairs (i, j) with id[i] < id[j], listed under i, within r_i + r_j + cut.
+  std::vector<std::uint32_t> nl_offset;
+  std::vector<std::uint32_t> nl_j;
+  std::vector<std::int64_t> nl_jid;
+  std::vector<internal::ContactState> nl_state;
+  std::vector<std::uint8_t> nl_touch;  // 0: none, 1: interacting, 2: overlapping.
+  std::vector<internal::ContactOut> nl_out;
+  std::vector<std::uint32_t> rev_offset, rev_slot;  // Slots in which a particle is j.
+  // Positions at the last build, and mesh displacements then.
+  std::vector<double> xr, yr, zr;
+  std::vector<Eigen::Vector3d> mesh_disp_build;
+  // Triangle candidates per particle: geometry << 32 | triangle.
+  std::vector<std::uint32_t> tri_offset;
+  std::vector<std::uint64_t> tri_entry;
+  // Geometry contacts (history) per particle.
+  std::vector<WallSlot> wall;
+  std::vector<std::uint8_t> wall_count;
+  // Energy accumulators per particle.
+  std::vector<double> acc_damp, acc_fric, acc_wgeom, acc_eff;  // acc_eff: N x kMaxActiveEffects.
+  std::vector<double> st_norm, st_tang, st_eff;                // Stored now.
+  std::vector<int> eff_slot;  // Catalogue index -> energy slot (or -1).
+  int num_active = 0;
+  // Cells.
+  Eigen::Vector3d cell_min = Eigen::Vector3d::Zero();
+  double cell = 0;
+  int nx = 1, ny = 1, nz = 1;
+  std::vector<std::uint32_t> cell_start, cell_list, cell_of;
+  double skin = 0, r_max = 0;
+  std::int64_t last_sort_step = -1;
+  std::vector<double> chunk_loads;  // chunks x geometries x 8 (force, torque, count, work).
+  std::vector<std::uint32_t> perm;
+  std::vector<int> plane_ids, mesh_ids;
+
+  Status Setup(Simulation* s);
+  Status BuildNeighbors(Simulation* s, bool sort);
+  void ComputeForces(Simulation* s, bool accumulate);
+  template <bool kEnergy>
+  void PairForces(Simulation* s);
+  template <bool kEnergy>
+  void GeometryForces(Simulation* s);
+  Status Advance(Simulation* s);
+  Status CheckHealth(Simulation* s);
+  EnergyBudget Energy(const Simulation* s) const;
+  std::size_t Bytes(const Simulation* s) const;
+  void Permute(Simulation* s, const std::vector<std::uint32_t>& order);
+};
+
+}  // namespace soilbin::dem
+
+#endif  // SOILBIN_DEM_SRC_SIMULATION_IMPL_H_
