@@ -185,6 +185,14 @@ bool RuptureOptions::IsValid(std::string* error) const {
     *error = fmt::format("min_depth_mm must be > 0, got {}", min_depth_mm);
     return false;
   }
+  if (!(boundary_resolution_mm >= 0.0)) {
+    *error = fmt::format("boundary_resolution_mm must be >= 0, got {}", boundary_resolution_mm);
+    return false;
+  }
+  if (!(edge_sigmas >= 0.0)) {
+    *error = fmt::format("edge_sigmas must be >= 0, got {}", edge_sigmas);
+    return false;
+  }
   if (!(depth_sigmas >= 0.0)) {
     *error = fmt::format("depth_sigmas must be >= 0, got {}", depth_sigmas);
     return false;
@@ -285,30 +293,76 @@ Result<RuptureSummary> Delimit(const std::vector<ProfilePoint>& profile, const S
         "reach {:.2f} mm",
         d[deepest], needed));
   }
+  // Walk outwards from the deepest point until the profile comes within the noise level `tau`
+  // of the surface. Walking on to d = 0 would wander along the noisy surface, so the crossing
+  // is the tau-level crossing extended to d = 0 with the slope of that segment.
+  const double tau = std::min(options.edge_sigmas * surface.residual_sd_mm, 0.5 * d[deepest]);
   std::size_t lo = deepest;
-  while (lo > 0 && d[lo - 1] > 0) --lo;
+  while (lo > 0 && d[lo - 1] > tau) --lo;
   std::size_t hi = deepest;
-  while (hi + 1 < n && d[hi + 1] > 0) ++hi;
+  while (hi + 1 < n && d[hi + 1] > tau) ++hi;
   if (lo == 0 || hi + 1 == n) {
     return DataError(fmt::format(
         "the rupture runs off the {} end of the profile (x = {:.1f} mm) without returning to the "
         "surface",
         lo == 0 ? "left" : "right", lo == 0 ? profile.front().x_mm : profile.back().x_mm));
   }
-  // Interpolated zero crossings between lo-1/lo and hi/hi+1.
-  auto crossing = [&](std::size_t i, std::size_t j) {
-    const double t = d[i] / (d[i] - d[j]);  // d[i] <= 0 < d[j] or the reverse.
+  // Edge point on the surface. The wall just inside the edge (depths between d_a and d_b) is
+  // fitted with a straight line d(x) and intersected with d = 0: blur and the digitising
+  // round the corner where the wall meets the surface, the wall itself is not. Without enough
+  // wall points the segment from `inside` (d > tau) to `outside` (d <= tau) is extended to
+  // d = 0 instead.
+  const double d_a = std::max(2.0 * tau, 0.02 * d[deepest]);
+  const double d_b = std::max(2.0 * d_a, 0.12 * d[deepest]);
+  auto crossing = [&](std::size_t inside, std::size_t outside) {
+    const double di = d[inside], dout = d[outside];
+    double t = std::clamp(di / (di - dout), 0.0, 2.0);
+    double x = profile[inside].x_mm + t * (profile[outside].x_mm - profile[inside].x_mm);
+    // Wall points: walk inwards from `inside` while d stays below d_b.
+    const int dir = outside < inside ? 1 : -1;
+    double sw = 0, sx = 0, sd = 0, sxx = 0, sxd = 0;
+    for (std::ptrdiff_t i = static_cast<std::ptrdiff_t>(inside);
+         i >= 0 && i < static_cast<std::ptrdiff_t>(n); i += dir) {
+      const double di2 = d[static_cast<std::size_t>(i)];
+      if (di2 > d_b) break;
+      if (di2 < d_a) continue;
+      const double xi = profile[static_cast<std::size_t>(i)].x_mm;
+      sw += 1;
+      sx += xi;
+      sd += di2;
+      sxx += xi * xi;
+      sxd += xi * di2;
+    }
+    const double det = sw * sxx - sx * sx;
+    if (sw >= 3 && det > 1e-12) {
+      const double slope = (sw * sxd - sx * sd) / det;
+      const double icpt = (sd - slope * sx) / sw;
+      if (std::abs(slope) > 1e-6) {
+        const double xw = -icpt / slope;
+        // Accept a wall crossing near the noise-level one: within the horizontal run of the
+        // lowest wall depth d_a plus 3 segments (a sane extrapolation, not a wild one).
+        const double seg = std::abs(profile[outside].x_mm - profile[inside].x_mm);
+        if (std::abs(xw - x) <= 2.0 * d_a / std::abs(slope) + 3 * seg) x = xw;
+      }
+    }
     ProfilePoint p;
-    p.x_mm = profile[i].x_mm + t * (profile[j].x_mm - profile[i].x_mm);
-    p.z_mm = profile[i].z_mm + t * (profile[j].z_mm - profile[i].z_mm);
+    p.x_mm = x;
+    p.z_mm = surface.ZAt(x);
     return p;
   };
   RuptureSummary s;
   s.surface = surface;
   s.num_profile_points = static_cast<int>(n);
-  s.boundary.push_back(crossing(lo - 1, lo));
+  const ProfilePoint left = crossing(lo, lo - 1);
+  const ProfilePoint right = crossing(hi, hi + 1);
+  // Shallow points that the wall extrapolation left outside the edge are dropped.
+  const double dir_lr = profile[deepest].x_mm >= left.x_mm ? 1.0 : -1.0;
+  while (lo < deepest && d[lo] < d_a && dir_lr * (profile[lo].x_mm - left.x_mm) < 0) ++lo;
+  const double dir_rl = profile[deepest].x_mm <= right.x_mm ? 1.0 : -1.0;
+  while (hi > deepest && d[hi] < d_a && dir_rl * (right.x_mm - profile[hi].x_mm) < 0) --hi;
+  s.boundary.push_back(left);
   for (std::size_t i = lo; i <= hi; ++i) s.boundary.push_back(profile[i]);
-  s.boundary.push_back(crossing(hi + 1, hi));
+  s.boundary.push_back(right);
   s.area_mm2 = TrapezoidArea(s.boundary, surface);
   s.x_left_mm = s.boundary.front().x_mm;
   s.x_right_mm = s.boundary.back().x_mm;
@@ -326,7 +380,14 @@ Result<RuptureSummary> Delimit(const std::vector<ProfilePoint>& profile, const S
     sum_w2 += w * w;
   }
   const double var_boundary = std::pow(surface.residual_sd_mm, 2) * sum_w2;
-  s.area_sd_mm2 = std::sqrt(var_surface + var_boundary);
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < s.boundary.size(); ++i) {
+    length += std::hypot(s.boundary[i + 1].x_mm - s.boundary[i].x_mm,
+                         s.boundary[i + 1].z_mm - s.boundary[i].z_mm);
+  }
+  const double var_resolution =
+      std::pow(options.boundary_resolution_mm / std::sqrt(12.0) * length, 2);
+  s.area_sd_mm2 = std::sqrt(var_surface + var_boundary + var_resolution);
   return s;
 }
 
@@ -363,6 +424,7 @@ Result<RuptureSummary> AnalyzeRupture(const std::vector<ProfilePoint>& profile,
     extended.push_back({p1.x_mm + lift, surface.ZAt(p1.x_mm + lift) + lift});
     RuptureOptions o = options;
     o.depth_sigmas = 0.0;
+    o.edge_sigmas = 0.0;
     return Delimit(extended, surface, o);
   }
 

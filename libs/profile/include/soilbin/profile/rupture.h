@@ -13,7 +13,9 @@
 //      the line through the two end points (SurfaceMode::kEndpoints, for a digitised cavity whose
 //      ends lie on the surface).
 //   2. Depth below the surface d_i = z_s(x_i) - z_i. The rupture is the run of the profile around
-//      its deepest point where d > 0, cut at the two zero crossings of d (linear interpolation).
+//      its deepest point where d exceeds the noise level tau = edge_sigmas * residual SD; at
+//      each end the last segment is extended to d = 0 (linear), which gives the edge points
+//      on the surface. (Walking on to d = 0 itself would follow the noisy surface.)
 //   3. Area by the trapezoidal rule over the boundary polyline P_0..P_n (P_0, P_n on the surface):
 //        A = sum_i (x_{i+1} - x_i) (d_i + d_{i+1}) / 2      [mm^2]
 //      which is the exact area of the polygon bounded by the polyline and the surface line, also
@@ -21,8 +23,10 @@
 //   4. Disturbed width W = x_n - x_0 at the surface; rupture depth D = max_i d_i (measured
 //      vertically from the fitted surface).
 //   5. Standard uncertainty of A from the surface fit, W * sd(z_s(x_c)) at the rupture centre
-//      x_c, and from boundary scatter (the surface residual SD per point, trapezoid weights),
-//      combined in quadrature. It does not include the scale (calibration) uncertainty.
+//      x_c, from boundary scatter (the surface residual SD per point, trapezoid weights) and
+//      from the digitising resolution r (a common boundary offset, r / sqrt(12) times the
+//      boundary length), combined in quadrature. The scale (calibration) uncertainty is not
+//      included.
 #ifndef SOILBIN_PROFILE_RUPTURE_H_
 #define SOILBIN_PROFILE_RUPTURE_H_
 
@@ -98,16 +102,23 @@ struct RuptureOptions {
   // surface; otherwise the profile has no rupture (kDataError).
   double min_depth_mm = 2.0;
   double depth_sigmas = 6.0;
+  // The rupture edges: where the profile comes within edge_sigmas * residual SD of the surface
+  // (the noise level), extended to the surface along the boundary's last segment.
+  double edge_sigmas = 3.0;
   // After a first pass, refit the surface to every point farther than this from the rupture
   // (both sides), so wide frames use all their undisturbed surface. Negative disables.
   double refit_margin_mm = 10.0;
+  // Digitising resolution of the boundary (mm; the pixel size for an image, 0 if unknown). A
+  // common offset of the boundary, uniform within +-resolution/2, adds
+  // (resolution / sqrt(12)) * (boundary length) to the area uncertainty.
+  double boundary_resolution_mm = 0.0;
 
   bool IsValid(std::string* error) const;
 };
 
 struct RuptureSummary {
   SurfaceLine surface;
-  // From the left surface crossing to the right one, interpolated crossings included.
+  // From the left surface crossing to the right one, the crossings (on the surface) included.
   std::vector<ProfilePoint> boundary;
   double area_mm2 = 0.0;
   double area_sd_mm2 = 0.0;  // Standard uncertainty (step 5), calibration excluded.

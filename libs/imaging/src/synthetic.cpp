@@ -1,0 +1,347 @@
+#include "soilbin/imaging/synthetic.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+namespace soilbin::imaging {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRoughnessWavelengthMm = 23.0;
+constexpr double kMaxRasterPixels = 6.0e6;
+
+cv::Matx33d Rotation(double yaw, double pitch, double roll) {
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  const double cp = std::cos(pitch), sp = std::sin(pitch);
+  const double cr = std::cos(roll), sr = std::sin(roll);
+  const cv::Matx33d ry(cy, 0, sy, 0, 1, 0, -sy, 0, cy);
+  const cv::Matx33d rx(1, 0, 0, 0, cp, -sp, 0, sp, cp);
+  const cv::Matx33d rz(cr, -sr, 0, sr, cr, 0, 0, 0, 1);
+  return rz * rx * ry;
+}
+
+// Smooth noise with features of about `feature_px`, zero mean and unit SD, `rows` x `cols`.
+cv::Mat SmoothNoise(int rows, int cols, double feature_px, std::mt19937& rng) {
+  const int sr = std::max(2, static_cast<int>(rows / std::max(feature_px, 1.0)) + 2);
+  const int sc = std::max(2, static_cast<int>(cols / std::max(feature_px, 1.0)) + 2);
+  cv::Mat small(sr, sc, CV_32F);
+  std::normal_distribution<float> n(0.f, 1.f);
+  for (int r = 0; r < sr; ++r) {
+    for (int c = 0; c < sc; ++c) small.at<float>(r, c) = n(rng);
+  }
+  cv::Mat big;
+  cv::resize(small, big, cv::Size(cols, rows), 0, 0, cv::INTER_CUBIC);
+  return big;
+}
+
+}  // namespace
+
+bool SyntheticFrameOptions::IsValid(std::string* error) const {
+  if (width_px < 64 || height_px < 64 || width_px > 12000 || height_px > 12000) {
+    *error = fmt::format("frame size must be 64..12000 px, got {} x {}", width_px, height_px);
+    return false;
+  }
+  if (!layout.IsValid(error)) return false;
+  if (marker_ids.size() != 4) {
+    *error = "marker_ids must list 4 ids (TL, TR, BR, BL), -1 for none";
+    return false;
+  }
+  if (checkerboard && !checker.IsValid(error)) return false;
+  if (soil) {
+    if (!(rupture_half_width_mm >= 0) || !(rupture_depth_mm >= 0)) {
+      *error = "rupture half width and depth must be >= 0";
+      return false;
+    }
+    if (!(shape_exponent >= 1.0)) {
+      *error = fmt::format("shape_exponent must be >= 1, got {}", shape_exponent);
+      return false;
+    }
+    if (!(boundary_roughness_mm >= 0) ||
+        (rupture_depth_mm > 0 && boundary_roughness_mm >= rupture_depth_mm)) {
+      *error = "boundary_roughness_mm must be in [0, rupture_depth_mm)";
+      return false;
+    }
+  }
+  if (!(distance_mm > 100)) {
+    *error = fmt::format("distance_mm must be > 100, got {}", distance_mm);
+    return false;
+  }
+  if (std::abs(yaw_deg) > 60 || std::abs(pitch_deg) > 60 || std::abs(roll_deg) > 60) {
+    *error = "yaw, pitch and roll must be within +-60 degrees";
+    return false;
+  }
+  if (!(noise_sd >= 0) || !(blur_px >= 0) || jpeg_quality < 0 || jpeg_quality > 100) {
+    *error = "noise_sd and blur_px must be >= 0, jpeg_quality in 0..100";
+    return false;
+  }
+  if (!(light_gradient >= 0 && light_gradient < 1) || !(vignette >= 0 && vignette < 1) ||
+      !(shadow_strength >= 0 && shadow_strength < 1)) {
+    *error = "light_gradient, vignette and shadow_strength must be in [0, 1)";
+    return false;
+  }
+  return true;
+}
+
+Result<SyntheticFrame> RenderSyntheticFrame(const SyntheticFrameOptions& o) {
+  std::string error;
+  if (!o.IsValid(&error)) return InvalidArgumentError("synthetic frame options: " + error);
+  std::mt19937 rng(o.seed);
+  SyntheticFrame out;
+
+  // --- Camera: board (x, z, 1) -> image (u, v, 1). -----------------------------------------
+  const double f = o.focal_px > 0 ? o.focal_px : 0.92 * o.width_px * 1000.0 / 700.0;
+  const cv::Matx33d k(f, 0, 0.5 * o.width_px - 0.5, 0, f, 0.5 * o.height_px - 0.5, 0, 0, 1);
+  const cv::Matx33d rot =
+      Rotation(o.yaw_deg * kDegToRad, o.pitch_deg * kDegToRad, o.roll_deg * kDegToRad);
+  const cv::Vec3d e1 = rot * cv::Vec3d(1, 0, 0);
+  const cv::Vec3d e2 = rot * cv::Vec3d(0, -1, 0);
+  const cv::Vec3d t = cv::Vec3d(0, 0, o.distance_mm) - o.look_at_x_mm * e1 - o.look_at_z_mm * e2;
+  const cv::Matx33d rt(e1[0], e2[0], t[0], e1[1], e2[1], t[1], e1[2], e2[2], t[2]);
+  out.image_from_board = k * rt;
+  const cv::Matx33d board_from_image = out.image_from_board.inv();
+
+  // --- Truth. --------------------------------------------------------------------------------
+  out.true_surface.intercept_mm = o.surface_z_mm;
+  out.true_surface.slope = o.surface_slope;
+  const double phase = std::uniform_real_distribution<double>(0, 2 * std::numbers::pi)(rng);
+  auto depth_at = [&](double x) {
+    if (!o.soil || o.rupture_half_width_mm <= 0) return 0.0;
+    const double u = (x - o.rupture_center_x_mm) / o.rupture_half_width_mm;
+    if (std::abs(u) >= 1.0) return 0.0;
+    const double base = o.rupture_depth_mm * (1.0 - std::pow(std::abs(u), o.shape_exponent));
+    const double rough =
+        o.rupture_depth_mm > 0
+            ? 1.0 + o.boundary_roughness_mm / o.rupture_depth_mm *
+                        std::sin(2 * std::numbers::pi * x / kRoughnessWavelengthMm + phase)
+            : 1.0;
+    return base * rough;
+  };
+  auto boundary_z = [&](double x) { return out.true_surface.ZAt(x) - depth_at(x); };
+  if (o.soil && o.rupture_half_width_mm > 0 && o.rupture_depth_mm > 0) {
+    const double x0 = o.rupture_center_x_mm - o.rupture_half_width_mm;
+    const int n = std::max(200, static_cast<int>(2 * o.rupture_half_width_mm / 0.02));
+    double max_d = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      const double x = x0 + 2 * o.rupture_half_width_mm * i / n;
+      out.true_boundary.push_back({x, boundary_z(x)});
+      max_d = std::max(max_d, depth_at(x));
+    }
+    out.true_area_mm2 = profile::TrapezoidArea(out.true_boundary, out.true_surface);
+    out.true_width_mm = 2 * o.rupture_half_width_mm;
+    out.true_depth_mm = max_d;
+  }
+
+  // --- Board-plane raster covering the visible part of the plane. -----------------------------
+  double bx0 = 1e9, bx1 = -1e9, bz0 = 1e9, bz1 = -1e9;
+  for (const auto& c : {cv::Point2d(0, 0), cv::Point2d(o.width_px, 0),
+                        cv::Point2d(o.width_px, o.height_px), cv::Point2d(0, o.height_px)}) {
+    const cv::Vec3d p = board_from_image * cv::Vec3d(c.x, c.y, 1);
+    if (p[2] == 0) return InvalidArgumentError("synthetic camera sees the board edge-on");
+    bx0 = std::min(bx0, p[0] / p[2]);
+    bx1 = std::max(bx1, p[0] / p[2]);
+    bz0 = std::min(bz0, p[1] / p[2]);
+    bz1 = std::max(bz1, p[1] / p[2]);
+  }
+  bx0 = std::max(bx0 - 5, -3000.0);
+  bx1 = std::min(bx1 + 5, 3000.0);
+  bz0 = std::max(bz0 - 5, -3000.0);
+  bz1 = std::min(bz1 + 5, 3000.0);
+  const double cam_mm_per_px = o.distance_mm / f;
+  double ppm = 1.3 / cam_mm_per_px;
+  const double area_mm2 = (bx1 - bx0) * (bz1 - bz0);
+  ppm = std::min(ppm, std::sqrt(kMaxRasterPixels / area_mm2));
+  const int rcols = static_cast<int>(std::ceil((bx1 - bx0) * ppm));
+  const int rrows = static_cast<int>(std::ceil((bz1 - bz0) * ppm));
+  auto rx = [&](int c) { return bx0 + (c + 0.5) / ppm; };
+  auto rz = [&](int r) { return bz1 - (r + 0.5) / ppm; };
+
+  // Board extent.
+  const ArucoLayout& L = o.layout;
+  const double board_x0 = -0.5 * L.marker_dx_mm - 1.2 * L.marker_side_mm - 30;
+  const double board_x1 = -board_x0;
+  const double board_z1 = L.marker_dy_mm + 0.5 * L.marker_side_mm + 40;
+
+  cv::Mat raster(rrows, rcols, CV_32FC3);
+  const cv::Mat wall_noise = SmoothNoise(rrows, rcols, 30 * ppm, rng);
+  const cv::Mat board_noise = SmoothNoise(rrows, rcols, 60 * ppm, rng);
+  const cv::Mat soil_n1 = SmoothNoise(rrows, rcols, 25 * ppm, rng);
+  const cv::Mat soil_n2 = SmoothNoise(rrows, rcols, 6 * ppm, rng);
+  const cv::Mat soil_n3 = SmoothNoise(rrows, rcols, 1.5 * ppm, rng);
+  cv::Mat grain(rrows, rcols, CV_32F);
+  cv::RNG grain_rng(o.seed * 2246822519u + 7);
+  grain_rng.fill(grain, cv::RNG::NORMAL, 0.0, 1.0);
+  const cv::Vec3f board_col(222, 226, 229);  // BGR, near neutral, slightly warm.
+  const cv::Vec3f wall_col(70, 75, 80);
+  const cv::Vec3f soil_col(62, 92, 128);  // Sandy loam brown.
+
+  for (int r = 0; r < rrows; ++r) {
+    const double z = rz(r);
+    cv::Vec3f* row = raster.ptr<cv::Vec3f>(r);
+    for (int c = 0; c < rcols; ++c) {
+      const double x = rx(c);
+      const bool on_board = x >= board_x0 && x <= board_x1 && z <= board_z1;
+      cv::Vec3f col;
+      if (on_board) {
+        col = board_col * (1.0f + 0.015f * board_noise.at<float>(r, c)) +
+              cv::Vec3f::all(1.2f * grain.at<float>(r, c));
+        if (o.soil) {
+          // Soft shadow on the board above the soil, deeper inside the cavity.
+          const double above = z - boundary_z(x);
+          if (above > 0) {
+            const bool in_cavity = depth_at(x) > 0;
+            const double s = in_cavity ? o.shadow_strength * std::exp(-above / 18.0) *
+                                             std::min(1.0, depth_at(x) / 20.0)
+                                       : 0.3 * o.shadow_strength * std::exp(-above / 4.0);
+            col *= static_cast<float>(1.0 - s);
+          }
+        }
+      } else {
+        col = wall_col * (1.0f + 0.1f * wall_noise.at<float>(r, c));
+      }
+      row[c] = col;
+    }
+  }
+
+  // Printed targets.
+  if (o.checkerboard) {
+    const auto& cb = o.checker;
+    const double sq = cb.square_mm;
+    // Squares: (inner_x + 1) x (inner_y + 1); inner corner (i, j) at x = (i - (nx-1)/2) sq,
+    // z = bottom + (ny - 1 - j) sq.
+    for (int j = -1; j < cb.inner_corners_y; ++j) {
+      for (int i = -1; i < cb.inner_corners_x; ++i) {
+        if (((i + j) & 1) != 0) continue;
+        const double x0 = (i - 0.5 * (cb.inner_corners_x - 1)) * sq;
+        const double zt = o.checker_bottom_z_mm + (cb.inner_corners_y - 1 - j) * sq;
+        const cv::Point2d a((x0 - bx0) * ppm, (bz1 - zt) * ppm);
+        const cv::Point2d b((x0 + sq - bx0) * ppm, (bz1 - (zt - sq)) * ppm);
+        cv::rectangle(raster, cv::Point(static_cast<int>(a.x * 16), static_cast<int>(a.y * 16)),
+                      cv::Point(static_cast<int>(b.x * 16), static_cast<int>(b.y * 16)),
+                      cv::Scalar(25, 25, 25), cv::FILLED, cv::LINE_AA, 4);
+      }
+    }
+  } else {
+    const auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+    for (int pos = 0; pos < 4; ++pos) {
+      const int id = o.marker_ids[static_cast<std::size_t>(pos)];
+      if (id < 0) continue;
+      if (id >= 50) return InvalidArgumentError(fmt::format("marker id {} not in DICT_4X4_50", id));
+      const auto corners = L.CornersMm(pos);  // TL TR BR BL of position `pos`.
+      // Marker bitmap at 8 px per bit, placed with sub-pixel precision (affine warp).
+      constexpr int kBits = 6;  // 4 x 4 data bits and a 1-bit black border.
+      constexpr int kPxPerBit = 8;
+      cv::Mat m;
+      cv::aruco::drawMarker(dict, id, kBits * kPxPerBit, m, 1);
+      cv::Mat mf;
+      m.convertTo(mf, CV_32F, (228.0 - 22.0) / 255.0, 22.0);
+      const double scale = L.marker_side_mm * ppm / m.cols;
+      const double c0 = (corners[0].x - bx0) * ppm, r0 = (bz1 - corners[0].y) * ppm;
+      const cv::Rect box(static_cast<int>(std::floor(c0)) - 2, static_cast<int>(std::floor(r0)) - 2,
+                         static_cast<int>(std::ceil(L.marker_side_mm * ppm)) + 5,
+                         static_cast<int>(std::ceil(L.marker_side_mm * ppm)) + 5);
+      const cv::Rect clipped = box & cv::Rect(0, 0, rcols, rrows);
+      if (clipped.area() == 0) continue;
+      // Marker pixel (i, j) centre -> raster (c0 + (i + 0.5) scale - 0.5, ...), minus the box.
+      const cv::Matx23d a(scale, 0, c0 + 0.5 * scale - 0.5 - clipped.x, 0, scale,
+                          r0 + 0.5 * scale - 0.5 - clipped.y);
+      cv::Mat warped, cover;
+      cv::warpAffine(mf, warped, cv::Mat(a), clipped.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                     cv::Scalar(0));
+      cv::warpAffine(cv::Mat(m.size(), CV_32F, cv::Scalar(1.0)), cover, cv::Mat(a), clipped.size(),
+                     cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+      for (int r = 0; r < clipped.height; ++r) {
+        for (int c = 0; c < clipped.width; ++c) {
+          const float w = cover.at<float>(r, c);
+          if (w <= 0) continue;
+          cv::Vec3f& px = raster.at<cv::Vec3f>(clipped.y + r, clipped.x + c);
+          const float v = warped.at<float>(r, c);  // Already premultiplied by the coverage.
+          px = px * (1 - w) + cv::Vec3f(v, v, v);
+        }
+      }
+    }
+  }
+
+  // Soil below the boundary, with sub-pixel vertical coverage for a clean truth.
+  if (o.soil) {
+    for (int c = 0; c < rcols; ++c) {
+      const double x = rx(c);
+      const double zb = boundary_z(x);
+      for (int r = 0; r < rrows; ++r) {
+        const double z = rz(r);
+        const double cover = std::clamp(0.5 + (zb - z) * ppm, 0.0, 1.0);
+        if (cover <= 0) continue;
+        const float tex = 1.0f + 0.12f * soil_n1.at<float>(r, c) + 0.10f * soil_n2.at<float>(r, c) +
+                          0.08f * soil_n3.at<float>(r, c) + 0.06f * grain.at<float>(r, c);
+        const cv::Vec3f sc = soil_col * std::max(0.3f, tex);
+        cv::Vec3f& px = raster.at<cv::Vec3f>(r, c);
+        px = px * static_cast<float>(1 - cover) + sc * static_cast<float>(cover);
+      }
+    }
+    // Clods lying on the undisturbed surface, away from the cavity edges.
+    const double width_m = (bx1 - bx0) / 1000.0;
+    std::poisson_distribution<int> count(o.clods_per_m * width_m);
+    std::uniform_real_distribution<double> ux(bx0, bx1), u01(0, 1);
+    const int n = count(rng);
+    for (int i = 0; i < n; ++i) {
+      const double x = ux(rng);
+      const double rad = 3.0 + 8.0 * u01(rng);
+      if (std::abs(x - o.rupture_center_x_mm) < o.rupture_half_width_mm + rad + 25) continue;
+      const double zc = out.true_surface.ZAt(x) + (u01(rng) - 0.2) * rad * 0.8;
+      const cv::Point centre(static_cast<int>((x - bx0) * ppm * 16),
+                             static_cast<int>((bz1 - zc) * ppm * 16));
+      const cv::Size axes(static_cast<int>(rad * ppm * 16),
+                          static_cast<int>(rad * (0.6 + 0.3 * u01(rng)) * ppm * 16));
+      const float shade = static_cast<float>(0.75 + 0.4 * u01(rng));
+      cv::ellipse(raster, centre, axes, 360 * u01(rng), 0, 360,
+                  cv::Scalar(soil_col[0] * shade, soil_col[1] * shade, soil_col[2] * shade),
+                  cv::FILLED, cv::LINE_AA, 4);
+    }
+  }
+
+  // --- Photograph: warp the raster into the camera. ------------------------------------------
+  const cv::Matx33d board_from_raster(1.0 / ppm, 0, bx0 + 0.5 / ppm, 0, -1.0 / ppm, bz1 - 0.5 / ppm,
+                                      0, 0, 1);
+  const cv::Matx33d raster_from_image = board_from_raster.inv() * board_from_image;
+  cv::Mat img;
+  cv::warpPerspective(raster, img, cv::Mat(raster_from_image), cv::Size(o.width_px, o.height_px),
+                      cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT,
+                      cv::Scalar(60, 62, 65));
+  raster.release();
+  // Lighting: a linear gradient across the frame (light from the left and above) and vignetting.
+  const double ang = std::uniform_real_distribution<double>(-0.6, 0.6)(rng);
+  const double gx = std::cos(ang), gy = std::sin(ang);
+  for (int r = 0; r < img.rows; ++r) {
+    const double v = (r - 0.5 * img.rows) / img.rows;
+    cv::Vec3f* row = img.ptr<cv::Vec3f>(r);
+    for (int c = 0; c < img.cols; ++c) {
+      const double u = (c - 0.5 * img.cols) / img.cols;
+      const double gain =
+          (1.0 - o.light_gradient * (gx * u + gy * v)) * (1.0 - o.vignette * 2.0 * (u * u + v * v));
+      row[c] *= static_cast<float>(gain);
+    }
+  }
+  if (o.blur_px > 0.2) cv::GaussianBlur(img, img, cv::Size(), o.blur_px);
+  if (o.noise_sd > 0) {
+    cv::Mat noise(img.size(), CV_32FC3);
+    cv::RNG cv_rng(o.seed * 2654435761u + 1);
+    cv_rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(o.noise_sd));
+    img += noise;
+  }
+  img.convertTo(out.image, CV_8UC3);
+  if (o.jpeg_quality > 0) {
+    std::vector<uchar> buf;
+    cv::imencode(".jpg", out.image, buf, {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality});
+    out.encoded.assign(buf.begin(), buf.end());
+    out.image = cv::imdecode(buf, cv::IMREAD_COLOR);
+  }
+  return out;
+}
+
+}  // namespace soilbin::imaging
