@@ -222,3 +222,37 @@ TEST(ContactLawTest, RunawayIsReportedWithStepParticleAndCause) {
 
 }  // namespace
 }  // namespace soilbin::dem
+
+namespace soilbin::dem {
+namespace {
+
+TEST(ContactLawTest, DampingDissipationClosesTheEnergyLedger) {
+  for (double mu : {0.0, 0.5}) {
+    SimulationOptions o;
+    o.gravity.setZero();
+    o.time_step = 2e-5;
+    o.num_threads = 1;
+    Simulation sim(testing::OneMaterial(kRho, kG, kNu, 0.3, mu), o);
+    ParticleSpec a, b;
+    a.radius = b.radius = kR;
+    a.position = Eigen::Vector3d(-kR - 1e-5, 0.5 * kR, 0);
+    b.position = Eigen::Vector3d(kR + 1e-5, 0, 0);
+    a.velocity = Eigen::Vector3d(0.6, 0, 0);
+    b.velocity = Eigen::Vector3d(-0.6, 0, 0);
+    ASSERT_TRUE(sim.AddParticle(a).ok());
+    ASSERT_TRUE(sim.AddParticle(b).ok());
+    ASSERT_TRUE(sim.Initialize().ok());
+    const double e0 = sim.Energy().Total();
+    ASSERT_TRUE(sim.Step(400).ok());
+    const EnergyBudget e = sim.Energy();
+    EXPECT_EQ(sim.particles().contacts[0], 0);
+    std::printf("mu %.1f: KE %.4g, damping %.4g, friction %.4g, total %.6g vs %.6g\n", mu,
+                e.kinetic_translational + e.kinetic_rotational, e.dissipated_damping,
+                e.dissipated_friction, e.Total(), e0);
+    // O(dt) accounting of the damping power (see bed_test.cpp): 4 % at 12 steps per contact.
+    soilbin::testing::ExpectClose(e.Total(), e0, 0, 0.04, "ledger after a damped impact");
+  }
+}
+
+}  // namespace
+}  // namespace soilbin::dem

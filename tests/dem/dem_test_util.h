@@ -53,6 +53,52 @@ inline std::vector<double> State(const Simulation& s) {
   return out;
 }
 
+// Deterministic uniform numbers in [0, 1) (a 64-bit LCG; tests only).
+class TestRng {
+ public:
+  explicit TestRng(std::uint64_t seed) : s_(seed) {}
+  double Uniform() {
+    s_ = s_ * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(s_ >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  std::uint64_t s_;
+};
+
+// Five walls of an open box [0, lx] x [0, ly] x [0, ...) with material `material`.
+inline void AddOpenBox(Simulation* sim, double lx, double ly, int material = 0) {
+  const std::pair<Eigen::Vector3d, Eigen::Vector3d> walls[] = {{{0, 0, 0}, {0, 0, 1}},
+                                                               {{0, 0, 0}, {1, 0, 0}},
+                                                               {{lx, 0, 0}, {-1, 0, 0}},
+                                                               {{0, 0, 0}, {0, 1, 0}},
+                                                               {{0, ly, 0}, {0, -1, 0}}};
+  int k = 0;
+  for (const auto& [pt, nrm] : walls) {
+    Geometry g = Plane(pt, nrm, "wall" + std::to_string(k++));
+    g.material = material;
+    EXPECT_TRUE(sim->AddGeometry(g).ok());
+  }
+}
+
+// Simple-cubic lattice of spheres (diameter uniform in [d_min, d_max]) filling
+// [margin, lx - margin] x [margin, ly - margin] x [margin, ...) up to `count` particles.
+inline void FillLattice(Simulation* sim, double lx, double ly, int count, double d_min,
+                        double d_max, std::uint64_t seed) {
+  TestRng rng(seed);
+  const double a = d_max * 1.13;
+  const int nx = static_cast<int>((lx - a) / a) + 1, ny = static_cast<int>((ly - a) / a) + 1;
+  for (int k = 0; k < count; ++k) {
+    const int layer = k / (nx * ny), r = k % (nx * ny);
+    ParticleSpec p;
+    p.radius = 0.5 * (d_min + (d_max - d_min) * rng.Uniform());
+    p.position =
+        Eigen::Vector3d(a * (r % nx) + a * 0.5 + 1e-5 * rng.Uniform(),
+                        a * (r / nx) + a * 0.5 + 1e-5 * rng.Uniform(), a * layer + a * 0.5);
+    EXPECT_TRUE(sim->AddParticle(p).ok());
+  }
+}
+
 }  // namespace soilbin::dem::testing
 
 #endif  // SOILBIN_TESTS_DEM_DEM_TEST_UTIL_H_

@@ -7,9 +7,13 @@
 //   F_n^d = -c sqrt(S_n m*) v_n,
 //   S_t = 8 G* sqrt(R* delta),  F_t = -S_t xi - c sqrt(S_t m*) v_t,  |F_t| <= mu |F_n + F_n^d|,
 // xi the tangential displacement accumulated while in contact (rotated into the tangent plane
-// each step, keeping its length), reset to the Coulomb limit while sliding.
+// each step, keeping its length); while sliding F_t = mu |F_n| along the trial force and the
+// spring is reset to carry it alone (xi = -F_t / S_t).
 // Energy: stored normal 2/5 F_n delta, stored tangential 1/2 S_t |xi|^2, damping power
-// c sqrt(S_n m*) v_n^2 + c sqrt(S_t m*) |v_t|^2, friction loss 1/2 S_t (|xi_trial|^2 - |xi|^2).
+// c sqrt(S_n m*) v_n^2 (+ c sqrt(S_t m*) |v_t|^2 while sticking); while sliding, the friction
+// loss is the tangential work -F_t.v_t dt minus the change of the spring's energy. (The Mindlin
+// spring's stiffness changes with the overlap, so 1/2 S_t |xi|^2 is not an exact potential; the
+// balance closes to about 1 % in a settling bed.)
 #ifndef SOILBIN_DEM_SRC_CONTACT_LAW_H_
 #define SOILBIN_DEM_SRC_CONTACT_LAW_H_
 
@@ -36,7 +40,11 @@ struct ContactInput {
   double dist;        // |d| (m), > 0.
   double r_i, r_j;
   double m_eff, r_eff;
-  Eigen::Vector3d v_i, v_j, w_i, w_j;
+  Eigen::Vector3d v_i, v_j, w_i, w_j;  // Half-step velocities (what the forces see).
+  // Energy accounting only: the velocity change from the half step to the full step, predicted
+  // from the previous accelerations, so that power is F . v(t) (second order) rather than
+  // F . v(t - dt/2), which over-counts damping by O(dt F / m v).
+  Eigen::Vector3d dv_i, dv_j, dw_i, dw_j;
   double dt;
 };
 
@@ -87,6 +95,14 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
   const Eigen::Vector3d v_rel = in.v_i - in.v_j - c_i * in.w_i.cross(n) - c_j * in.w_j.cross(n);
   const double vn = v_rel.dot(n);
   const Eigen::Vector3d vt = v_rel - vn * n;
+  double vn_full = vn;
+  Eigen::Vector3d vt_full = vt;
+  if constexpr (kEnergy) {
+    const Eigen::Vector3d v_full =
+        v_rel + in.dv_i - in.dv_j - c_i * in.dw_i.cross(n) - c_j * in.dw_j.cross(n);
+    vn_full = v_full.dot(n);
+    vt_full = v_full - vn_full * n;
+  }
 
   ContactTerms terms;
   terms.torque_i.setZero();
@@ -99,7 +115,7 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
   }
   EffectEnergy eff_energy[kMaxEffectsPerPair];
   if (pm.num_effects > 0) {
-    frame.vn = vn;
+    frame.vn = vn_full;
     frame.omega_rel = in.w_i - in.w_j;
     if (pm.has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.
@@ -122,16 +138,17 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
       const double new_len2 = xi.squaredNorm();
       if (new_len2 > 0.0) xi *= std::sqrt(xi_len2 / new_len2);
     }
+    const double stored_before = 0.5 * terms.st * xi.squaredNorm();
     xi += vt * in.dt;
     ft = -terms.st * xi - gt * vt;
     const double limit = pm.friction * std::fabs(fn);
     const double ft2 = ft.squaredNorm();
-    double friction_loss = 0.0;
+    bool sliding = false;
     if (ft2 > limit * limit) {
-      const double xi_trial2 = xi.squaredNorm();
+      sliding = true;
       ft *= limit / std::sqrt(ft2);
-      xi = terms.st > 0 ? Eigen::Vector3d(-(ft + gt * vt) / terms.st) : Eigen::Vector3d::Zero();
-      if constexpr (kEnergy) friction_loss = 0.5 * terms.st * (xi_trial2 - xi.squaredNorm());
+      // While sliding the spring carries the whole friction force (no dashpot).
+      xi = terms.st > 0 ? Eigen::Vector3d(-ft / terms.st) : Eigen::Vector3d::Zero();
     }
     state->shear[0] = xi.x();
     state->shear[1] = xi.y();
@@ -139,8 +156,11 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
     if constexpr (kEnergy) {
       energy->stored_normal = terms.stored_normal;
       energy->stored_tangential = 0.5 * terms.st * xi.squaredNorm();
-      energy->damping_power = gn * vn * vn + gt * vt.squaredNorm();
-      energy->friction_loss = friction_loss;
+      // While sticking the dashpots dissipate; while sliding, all tangential work not stored in
+      // the spring is lost to friction.
+      energy->damping_power = gn * vn * vn_full + (sliding ? 0.0 : gt * vt.dot(vt_full));
+      energy->friction_loss =
+          sliding ? -ft.dot(vt_full) * in.dt - (energy->stored_tangential - stored_before) : 0.0;
     }
   } else {
     state->shear[0] = state->shear[1] = state->shear[2] = 0.0;

@@ -336,6 +336,13 @@ void Simulation::Impl::PairForces(Simulation* s) {
       in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
       in.w_j = Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]);
       in.dt = dt;
+      if constexpr (kEnergy) {
+        const double hi_ = 0.5 * dt * p.inv_mass[i], hj_ = 0.5 * dt * p.inv_mass[j];
+        in.dv_i = Eigen::Vector3d(p.fx[i], p.fy[i], p.fz[i]) * hi_;
+        in.dv_j = Eigen::Vector3d(p.fx[j], p.fy[j], p.fz[j]) * hj_;
+        in.dw_i = Eigen::Vector3d(p.tx[i], p.ty[i], p.tz[i]) * (0.5 * dt * p.inv_inertia[i]);
+        in.dw_j = Eigen::Vector3d(p.tx[j], p.ty[j], p.tz[j]) * (0.5 * dt * p.inv_inertia[j]);
+      }
       ContactEnergyOut eo;
       if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], &nl_out[k], &eo)) {
         nl_state[k].Clear();
@@ -370,6 +377,19 @@ void Simulation::Impl::PairForces(Simulation* s) {
   }
   s->stats_.touching_pairs = touching;
   (void)nm;
+  if constexpr (kEnergy) {
+    prev_f.resize(3 * n);
+    prev_t.resize(3 * n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t i = 0; i < n; ++i) {
+      prev_f[3 * i] = p.fx[i];
+      prev_f[3 * i + 1] = p.fy[i];
+      prev_f[3 * i + 2] = p.fz[i];
+      prev_t[3 * i] = p.tx[i];
+      prev_t[3 * i + 1] = p.ty[i];
+      prev_t[3 * i + 2] = p.tz[i];
+    }
+  }
   // Gather: each particle sums its own slots, then the slots in which it is j, in list order.
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
@@ -426,6 +446,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
   }
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   chunk_loads.assign(nchunks * ng * 8, 0.0);
+  const Eigen::Vector3d gravity = s->options_.gravity;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     double* loads = &chunk_loads[ch * ng * 8];
@@ -523,6 +544,11 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0, e_wg = 0;
       double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
       const double m = 1.0 / p.inv_mass[i];
+      Eigen::Vector3d f_prev = Eigen::Vector3d::Zero(), t_prev = Eigen::Vector3d::Zero();
+      if constexpr (kEnergy) {
+        f_prev = Eigen::Vector3d(prev_f[3 * i], prev_f[3 * i + 1], prev_f[3 * i + 2]);
+        t_prev = Eigen::Vector3d(prev_t[3 * i], prev_t[3 * i + 1], prev_t[3 * i + 2]);
+      }
       for (int a = 0; a < na; ++a) {
         const Geometry& geo = s->geometries_[acc[a].g];
         WallSlot& ns = new_slots[nn];
@@ -549,6 +575,12 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
         in.w_j = Eigen::Vector3d::Zero();
         in.dt = dt;
+        if constexpr (kEnergy) {
+          in.dv_i = (f_prev * p.inv_mass[i] + gravity) * (0.5 * dt);
+          in.dv_j = Eigen::Vector3d::Zero();
+          in.dw_i = t_prev * (0.5 * dt * p.inv_inertia[i]);
+          in.dw_j = Eigen::Vector3d::Zero();
+        }
         const PairModel& pm = mt.model(p.material[i], geo.material);
         ContactOut o;
         ContactEnergyOut eo;

@@ -53,6 +53,7 @@ struct Simulation::Impl {
   std::int64_t last_sort_step = -1;
   std::vector<double> chunk_loads;  // chunks x geometries x 8 (force, torque, count, work).
   std::vector<std::uint32_t> perm;
+  std::vector<double> prev_f, prev_t;  // Forces of the previous step (energy accounting).
   std::vector<int> plane_ids, mesh_ids;
 
   Status Setup(Simulation* s);
