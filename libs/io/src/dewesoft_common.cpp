@@ -286,8 +286,12 @@ Result<const LogChannel*> DewesoftLog::FindChannel(std::string_view name) const 
   const LogChannel* by_suffix = nullptr;
   int suffix_matches = 0;
   for (const auto& c : channels) {
-    if (AfterLastSlash(c.name) == wanted || MatSafeName(c.name) == MatSafeName(wanted) ||
-        MatSafeName(AfterLastSlash(c.name)) == MatSafeName(wanted)) {
+    // .mat variable names replace non-alphanumerics by '_': compare in that form there.
+    const bool mat = format == ExportFormat::kMat;
+    if (AfterLastSlash(c.name) == wanted ||
+        (mat && (MatSafeName(c.name) == MatSafeName(wanted) ||
+                 MatSafeName(AfterLastSlash(c.name)) == MatSafeName(wanted) ||
+                 MatSafeName(c.name) == MatSafeName(AfterLastSlash(wanted))))) {
       by_suffix = &c;
       ++suffix_matches;
     }
