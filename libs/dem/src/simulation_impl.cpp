@@ -505,8 +505,16 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
           bool ok = true;
           const std::uint64_t key = WallKey(cd.g, cd.f, cd.id);
           for (int q = 0; q < na && ok; ++q) ok = acc[q].key != key;
+          // A flat (inactive) edge or vertex is contacted only when the sphere's centre projects
+          // onto it exactly (the sphere sits on the seam): then both faces report the same point
+          // and the key de-duplicates it; anything else near a flat feature belongs to a face.
+          const bool on_normal = [&] {
+            const Eigen::Vector3d d = x - cd.c;
+            const double dn = std::fabs(d.dot(mesh.normal(cd.tri)));
+            return dn * dn >= (1.0 - 1e-12) * d.squaredNorm();
+          }();
           if (ok && cd.f == MeshFeature::kEdge) {
-            ok = mesh.edge_active(cd.id);
+            ok = mesh.edge_active(cd.id) || on_normal;
             const auto ev = mesh.edge_vertices(cd.id);
             for (int b = 0; b < nc && ok; ++b) {
               if (cand[b].g != cd.g || cand[b].f != MeshFeature::kFace) continue;
@@ -517,7 +525,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
             }
           }
           if (ok && cd.f == MeshFeature::kVertex) {
-            ok = mesh.vertex_active(cd.id);
+            ok = mesh.vertex_active(cd.id) || on_normal;
             for (int b = 0; b < nc && ok; ++b) {
               if (cand[b].g != cd.g) continue;
               if (cand[b].f == MeshFeature::kFace) {

@@ -10,12 +10,15 @@
 // Detection, 2005, 5.1.5). To count each physical contact once, a particle's candidate contacts
 // with one mesh are accepted in the order faces, edges, vertices:
 //   - a face contact is always accepted;
-//   - an edge contact only if the edge is convex or on the boundary ("active"), no face of a
+//   - an edge contact only if the edge is bent or on the boundary ("active"), no face of a
 //     triangle that shares the edge was accepted, and the edge was not accepted already (it is
 //     reported by both triangles of a seam);
 //   - a vertex contact only if the vertex is active (some active edge meets it), no accepted face
 //     contains it, no accepted edge ends in it, and it was not accepted already.
-// Flat and concave edges are never contacted as edges: the adjacent faces carry the contact.
+// An edge between coplanar triangles (flat) or a vertex with only flat edges is contacted only when
+// the sphere's centre projects exactly onto it (a sphere sitting on a seam); otherwise the faces
+// carry the contact. Bent edges are active from both sides (meshes are two-sided); on the concave
+// side the adjacent faces' contacts exclude them.
 #ifndef SOILBIN_DEM_GEOMETRY_H_
 #define SOILBIN_DEM_GEOMETRY_H_
 
