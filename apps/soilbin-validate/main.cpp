@@ -15,6 +15,7 @@
 #include "soilbin/io/csv_table.h"
 #include "soilbin/io/table_schema.h"
 #include "soilbin/validation/report_format.h"
+#include "soilbin/validation/validation_html.h"
 #include "soilbin/validation/validation_table.h"
 
 namespace po = boost::program_options;
@@ -52,6 +53,7 @@ struct Flags {
   bool keep_order = false;
   bool require_all_matched = false;
   bool print = false;
+  bool report = false;
 };
 
 Result<io::CsvTable> LoadTable(const std::string& path, const std::string& schema_path,
@@ -113,6 +115,14 @@ Status Run(const Flags& flags) {
       LogInfo("wrote {}", summary.string());
     }
   }
+  if (flags.report) {
+    validation::HtmlReportOptions html;
+    html.out_dir = dir;
+    html.prefix = flags.prefix;
+    html.format = options;
+    SOILBIN_ASSIGN_OR_RETURN(auto written, validation::WriteValidationHtml(report, html));
+    LogInfo("wrote {} ({} figure files)", written.html.string(), written.figures.size());
+  }
   for (const auto& rv : report.responses)
     LogInfo("{}: n = {}, AARE = {:.2f} %, RMSE = {:.3g} {}, R² = {} ({} denominator)", rv.response,
             rv.metrics.n, rv.metrics.aare_pct, rv.metrics.rmse, rv.unit,
@@ -170,6 +180,9 @@ int main(int argc, char** argv) {
       ("require-all-matched", po::bool_switch(&flags.require_all_matched),
        "fail (exit 1) if a condition is on one side only")
       ("print", po::bool_switch(&flags.print), "also print the Markdown table on stdout")
+      ("report", po::bool_switch(&flags.report),
+       "also write PREFIX.html: tables, parity plot and residuals against each factor "
+       "(figures also as PNG/SVG in OUT_DIR/figures/; needs gnuplot)")
       ("quiet,q", "only errors on stderr")
       ("verbose,v", "more detail on stderr");
   // clang-format on
