@@ -291,7 +291,8 @@ Result<const LogChannel*> DewesoftLog::FindChannel(std::string_view name) const 
     if (AfterLastSlash(c.name) == wanted ||
         (mat && (MatSafeName(c.name) == MatSafeName(wanted) ||
                  MatSafeName(AfterLastSlash(c.name)) == MatSafeName(wanted) ||
-                 MatSafeName(c.name) == MatSafeName(AfterLastSlash(wanted))))) {
+                 MatSafeName(c.name) == MatSafeName(AfterLastSlash(wanted)) ||
+                 EndsWith(c.name, "_" + MatSafeName(wanted))))) {
       by_suffix = &c;
       ++suffix_matches;
     }
