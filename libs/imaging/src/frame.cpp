@@ -302,6 +302,8 @@ cv::Mat DrawOverlay(const cv::Mat& image, const FrameSummary& summary, const Fra
   return out;
 }
 
+void SetInternalThreads(int threads) { cv::setNumThreads(std::max(0, threads)); }
+
 cv::Mat ContactSheet(const std::vector<cv::Mat>& images, const std::vector<std::string>& labels,
                      int tile_width_px, int columns) {
   SOILBIN_CHECK_EQ(images.size(), labels.size());

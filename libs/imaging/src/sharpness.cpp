@@ -124,4 +124,32 @@ Result<std::vector<SelectedFrame>> SelectSharpestFrames(const std::filesystem::p
   return out;
 }
 
+Status WriteMjpegVideoAtomically(const std::filesystem::path& path,
+                                 const std::vector<cv::Mat>& frames, double fps) {
+  if (frames.empty()) return InvalidArgumentError("no frames to write");
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  const std::filesystem::path tmp = path.string() + ".tmp.avi";
+  {
+    cv::VideoWriter writer(tmp.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                           frames.front().size());
+    if (!writer.isOpened()) {
+      return IoError(fmt::format("{}: cannot open a Motion-JPEG video writer", path.string()));
+    }
+    for (const auto& f : frames) {
+      if (f.size() != frames.front().size() || f.type() != CV_8UC3) {
+        std::filesystem::remove(tmp, ec);
+        return InvalidArgumentError("video frames must share one size and be 8-bit BGR");
+      }
+      writer.write(f);
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return IoError(fmt::format("{}: cannot rename the written video into place", path.string()));
+  }
+  return Status::Ok();
+}
+
 }  // namespace soilbin::imaging

@@ -344,4 +344,13 @@ Result<SyntheticFrame> RenderSyntheticFrame(const SyntheticFrameOptions& o) {
   return out;
 }
 
+cv::Mat MotionBlur(const cv::Mat& image, double length_px) {
+  const int n = std::max(1, static_cast<int>(std::lround(length_px)));
+  if (n <= 1) return image.clone();
+  cv::Mat kernel = cv::Mat::ones(1, n, CV_32F) / static_cast<float>(n);
+  cv::Mat out;
+  cv::filter2D(image, out, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+  return out;
+}
+
 }  // namespace soilbin::imaging

@@ -321,12 +321,16 @@ Result<RuptureSummary> Delimit(const std::vector<ProfilePoint>& profile, const S
     // Wall points: walk inwards from `inside` while d stays below d_b.
     const int dir = outside < inside ? 1 : -1;
     double sw = 0, sx = 0, sd = 0, sxx = 0, sxd = 0;
+    double x_shallowest = profile[inside].x_mm;
     for (std::ptrdiff_t i = static_cast<std::ptrdiff_t>(inside);
          i >= 0 && i < static_cast<std::ptrdiff_t>(n); i += dir) {
       const double di2 = d[static_cast<std::size_t>(i)];
-      if (di2 > d_b) break;
+      // Up to d_b, or the first 3 wall points on a steep wall (few columns per mm of depth).
+      if (di2 > d_b && sw >= 3) break;
+      if (sw >= 8 || i == static_cast<std::ptrdiff_t>(deepest)) break;
       if (di2 < d_a) continue;
       const double xi = profile[static_cast<std::size_t>(i)].x_mm;
+      if (sw == 0) x_shallowest = xi;
       sw += 1;
       sx += xi;
       sd += di2;
@@ -339,10 +343,11 @@ Result<RuptureSummary> Delimit(const std::vector<ProfilePoint>& profile, const S
       const double icpt = (sd - slope * sx) / sw;
       if (std::abs(slope) > 1e-6) {
         const double xw = -icpt / slope;
-        // Accept a wall crossing near the noise-level one: within the horizontal run of the
-        // lowest wall depth d_a plus 3 segments (a sane extrapolation, not a wild one).
+        // Accept a wall crossing that lies outside the shallowest wall point and not more than
+        // 3 segments beyond the noise-level crossing (a sane extrapolation, not a wild one).
         const double seg = std::abs(profile[outside].x_mm - profile[inside].x_mm);
-        if (std::abs(xw - x) <= 2.0 * d_a / std::abs(slope) + 3 * seg) x = xw;
+        const double out_dir = profile[outside].x_mm >= profile[inside].x_mm ? 1.0 : -1.0;
+        if ((xw - x_shallowest) * out_dir >= 0 && (xw - x) * out_dir <= 3 * seg) x = xw;
       }
     }
     ProfilePoint p;

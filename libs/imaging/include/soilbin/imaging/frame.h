@@ -65,6 +65,9 @@ Status WriteImageAtomically(const std::filesystem::path& path, const cv::Mat& im
 cv::Mat DrawOverlay(const cv::Mat& image, const FrameSummary& summary, const FrameOptions& options,
                     const std::string& label, int max_width_px = 1600);
 
+// Threads OpenCV may use inside one call (1 when the caller runs frames in parallel itself).
+void SetInternalThreads(int threads);
+
 // Tiles the images (scaled to `tile_width_px`) in a grid of `columns`, each with its label.
 cv::Mat ContactSheet(const std::vector<cv::Mat>& images, const std::vector<std::string>& labels,
                      int tile_width_px = 480, int columns = 4);

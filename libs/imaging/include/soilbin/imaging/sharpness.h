@@ -40,6 +40,11 @@ struct SelectedFrame {
 Result<std::vector<SelectedFrame>> SelectSharpestFrames(const std::filesystem::path& video,
                                                         const FrameSelectionOptions& options);
 
+// Writes `frames` (same size, 8-bit BGR) as a Motion-JPEG AVI at `fps`, atomically (a
+// temporary file in the same folder, then renamed).
+Status WriteMjpegVideoAtomically(const std::filesystem::path& path,
+                                 const std::vector<cv::Mat>& frames, double fps = 30.0);
+
 // True for the file extensions treated as videos (.avi .mp4 .mov .mkv .m4v, any case).
 bool IsVideoPath(const std::filesystem::path& path);
 // True for .jpg .jpeg .png (any case).

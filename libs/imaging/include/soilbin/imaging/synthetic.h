@@ -77,6 +77,9 @@ struct SyntheticFrame {
 
 Result<SyntheticFrame> RenderSyntheticFrame(const SyntheticFrameOptions& options);
 
+// Horizontal motion blur over `length_px` pixels (camera shake in synthetic video frames).
+cv::Mat MotionBlur(const cv::Mat& image, double length_px);
+
 }  // namespace soilbin::imaging
 
 #endif  // SOILBIN_IMAGING_SYNTHETIC_H_

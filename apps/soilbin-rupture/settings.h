@@ -1,0 +1,33 @@
+// The session settings file of soilbin-rupture (JSON, schema data_schema/rupture_settings.json):
+// how the board is calibrated, the region of interest, the grid resolution, the surface fit,
+// and how frames are picked from videos. Unknown keys are errors (they are usually typos).
+#ifndef SOILBIN_APPS_RUPTURE_SETTINGS_H_
+#define SOILBIN_APPS_RUPTURE_SETTINGS_H_
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "soilbin/core/status.h"
+#include "soilbin/imaging/frame.h"
+#include "soilbin/imaging/sharpness.h"
+
+namespace soilbin::rupture {
+
+struct Settings {
+  imaging::FrameOptions frame;
+  imaging::FrameSelectionOptions video;
+  bool roi_given = false;  // Otherwise the ROI follows the ArUco layout.
+};
+
+// Parses the settings document; `source` names it in errors ("settings.json: roi.x_min_mm:
+// expected a number").
+Result<Settings> ParseSettings(const nlohmann::json& doc, const std::string& source);
+Result<Settings> ReadSettings(const std::filesystem::path& path);
+
+// The settings as JSON (written next to the results, for provenance).
+nlohmann::json SettingsToJson(const Settings& s);
+
+}  // namespace soilbin::rupture
+
+#endif  // SOILBIN_APPS_RUPTURE_SETTINGS_H_
