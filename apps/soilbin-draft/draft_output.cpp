@@ -31,10 +31,12 @@ std::string RunsCsv(const std::vector<RunRecord>& runs) {
   std::vector<std::string> header = {
       "file",      "status",     "reason",  "speed_mm_s", "depth_mm",      "replicate",  "format",
       "time_base", "start_time", "samples", "rate_hz",    "timing_issues", "tare_source"};
-  for (const char* r : kRoleNames) header.push_back(fmt::format("{}_tare_n", r));
+  // Responses follow the project's convention: the unit after the last underscore (draft_N),
+  // qualifiers after it (draft_N_sd), so that other tools find them (data_schema/draft_runs.json).
+  for (const char* r : kRoleNames) header.push_back(fmt::format("{}_N_tare", r));
   for (const char* r : kRoleNames) {
-    header.push_back(fmt::format("{}_mean_n", r));
-    header.push_back(fmt::format("{}_sd_n", r));
+    header.push_back(fmt::format("{}_N", r));
+    header.push_back(fmt::format("{}_N_sd", r));
   }
   for (const char* c : {"window_start_s", "window_end_s", "window_samples", "samples_used",
                         "spikes", "in_band_share", "max_deviation", "outlier", "outlier_score"})
@@ -80,11 +82,13 @@ std::string RunsCsv(const std::vector<RunRecord>& runs) {
 
 std::string ConditionsCsv(const std::vector<ConditionRecord>& conditions) {
   std::vector<std::string> header = {"speed_mm_s", "depth_mm", "runs", "analysed"};
+  // R_mean, R_sd, R_n per response, as data_schema/experiment_conditions.schema.json and
+  // soilbin-validate expect.
   for (const char* r : kRoleNames) {
-    header.push_back(fmt::format("{}_mean_n", r));
-    header.push_back(fmt::format("{}_sd_n", r));
+    header.push_back(fmt::format("{}_N_mean", r));
+    header.push_back(fmt::format("{}_N_sd", r));
+    header.push_back(fmt::format("{}_N_n", r));
   }
-  header.push_back("n");
   header.push_back("outliers");
   std::vector<std::vector<std::string>> rows;
   for (const auto& c : conditions) {
@@ -95,8 +99,8 @@ std::string ConditionsCsv(const std::vector<ConditionRecord>& conditions) {
       const auto& st = c.stats[static_cast<std::size_t>(r)];
       row.push_back(has ? Num(st.mean) : "");
       row.push_back(has && st.n > 1 ? Num(st.sd) : "");
+      row.push_back(has ? std::to_string(st.n) : "");
     }
-    row.push_back(c.has[0] ? std::to_string(c.stats[0].n) : "0");
     std::string outliers;
     for (const auto& o : c.outliers) outliers += (outliers.empty() ? "" : ";") + o;
     row.push_back(outliers);

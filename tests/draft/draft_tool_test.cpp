@@ -63,20 +63,20 @@ TEST(DraftToolTest, EveryExportVariantWithinHalfPercentOfTruth) {
     ASSERT_TRUE(runs.count(file)) << file;
     const auto& row = runs.at(file);
     ASSERT_EQ(row.at("status"), "ok") << file << ": " << row.at("reason");
-    const double draft = Num(row.at("draft_mean_n"));
+    const double draft = Num(row.at("draft_N"));
     const double rel = std::abs(draft / t["steady_mean_n"]["draft"].get<double>() - 1.0);
     EXPECT_LT(rel, 0.005) << file;
     worst[t["variant"]] = std::max(worst[t["variant"]], rel);
     // Vertical and lateral over the draft's window: within 1 % of the draft level.
-    EXPECT_NEAR(Num(row.at("vertical_mean_n")), t["steady_mean_n"]["vertical"].get<double>(),
+    EXPECT_NEAR(Num(row.at("vertical_N")), t["steady_mean_n"]["vertical"].get<double>(),
                 0.01 * t["steady_mean_n"]["draft"].get<double>())
         << file;
-    EXPECT_NEAR(Num(row.at("lateral_mean_n")), t["steady_mean_n"]["lateral"].get<double>(),
+    EXPECT_NEAR(Num(row.at("lateral_N")), t["steady_mean_n"]["lateral"].get<double>(),
                 0.01 * t["steady_mean_n"]["draft"].get<double>())
         << file;
     // The tare is the recorded offset in the analysis sign (vertical is recorded negative).
-    EXPECT_NEAR(Num(row.at("draft_tare_n")), t["tare_offset_n"]["draft"].get<double>(), 0.1);
-    EXPECT_NEAR(Num(row.at("vertical_tare_n")), -t["tare_offset_n"]["vertical"].get<double>(), 0.1);
+    EXPECT_NEAR(Num(row.at("draft_N_tare")), t["tare_offset_n"]["draft"].get<double>(), 0.1);
+    EXPECT_NEAR(Num(row.at("vertical_N_tare")), -t["tare_offset_n"]["vertical"].get<double>(), 0.1);
     EXPECT_EQ(row.at("tare_source"), "segment");
     // The window lies on the plateau.
     EXPECT_GE(Num(row.at("window_start_s")), t["plateau_s"][0].get<double>() - 0.02) << file;
@@ -204,7 +204,7 @@ TEST(DraftToolTest, PlantedReplicateOutlierIsFlagged) {
   ASSERT_EQ(c->num_rows(), 1u);
   EXPECT_NE(c->cell(0, *c->ColumnIndex("outliers")).find("run_400_150_r1_csv.csv"),
             std::string::npos);
-  EXPECT_EQ(c->cell(0, *c->ColumnIndex("n")), "5");
+  EXPECT_EQ(c->cell(0, *c->ColumnIndex("draft_N_n")), "5");
 }
 
 TEST(DraftToolTest, ZeroFileTareAndFlaggedRun) {
@@ -230,10 +230,10 @@ TEST(DraftToolTest, ZeroFileTareAndFlaggedRun) {
   ASSERT_EQ(runs.size(), 1u);
   const auto& row = runs.begin()->second;
   EXPECT_EQ(row.at("tare_source"), "zero-file");
-  EXPECT_DOUBLE_EQ(Num(row.at("draft_tare_n")), 10.0);
-  EXPECT_DOUBLE_EQ(Num(row.at("vertical_tare_n")), 5.0);  // Sign -1 applied.
+  EXPECT_DOUBLE_EQ(Num(row.at("draft_N_tare")), 10.0);
+  EXPECT_DOUBLE_EQ(Num(row.at("vertical_N_tare")), 5.0);  // Sign -1 applied.
   // The real offset is 12.5 N, the zero file says 10: the draft is 2.5 N high, as it must be.
-  EXPECT_NEAR(Num(row.at("draft_mean_n")), 102.5, 0.6);
+  EXPECT_NEAR(Num(row.at("draft_N")), 102.5, 0.6);
   EXPECT_EQ(RunCommand(Draft() + " --no-figures --draft-channel 'AI 1/Draft Fx' --out " +
                            Q(dir / "out2") + " " + Q(dir / "ramp/ramp.csv"),
                        &out),
@@ -243,7 +243,7 @@ TEST(DraftToolTest, ZeroFileTareAndFlaggedRun) {
   EXPECT_EQ(runs.at("ramp.csv").at("status"), "flagged");
   EXPECT_NE(runs.at("ramp.csv").at("reason").find("no window of at least 0.500 s"),
             std::string::npos);
-  EXPECT_EQ(runs.at("ramp.csv").at("draft_mean_n"), "");
+  EXPECT_EQ(runs.at("ramp.csv").at("draft_N"), "");
   EXPECT_NE(out.find("flagged"), std::string::npos);
 }
 
@@ -264,13 +264,13 @@ TEST(DraftToolTest, GoldenTxtExport) {
       << out;
   const auto runs = ReadRuns(dir / "out/runs.csv");
   const auto& row = runs.at("golden_400_150_r1_txt-tab.txt");
-  testing::ExpectClose(Num(row.at("draft_mean_n")), truth["steady_mean_n"]["draft"], 0.0, 0.005,
+  testing::ExpectClose(Num(row.at("draft_N")), truth["steady_mean_n"]["draft"], 0.0, 0.005,
                        "draft");
-  testing::ExpectClose(Num(row.at("vertical_mean_n")), truth["steady_mean_n"]["vertical"], 0.0,
-                       0.02, "vertical");
+  testing::ExpectClose(Num(row.at("vertical_N")), truth["steady_mean_n"]["vertical"], 0.0, 0.02,
+                       "vertical");
   EXPECT_EQ(row.at("samples"), "457");
   EXPECT_EQ(row.at("rate_hz"), "100");
-  EXPECT_EQ(row.at("lateral_mean_n"), "");
+  EXPECT_EQ(row.at("lateral_N"), "");
 }
 
 TEST(DraftToolTest, UsageErrorsExitWithTwo) {
