@@ -199,7 +199,7 @@ TEST_P(RGoldenTest, AgreesWithRLmAnovaDrop1) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCases, RGoldenTest,
+INSTANTIATE_TEST_SUITE_P(RsmGolden, RGoldenTest,
                          ::testing::Combine(::testing::Range(0, 7),
                                             ::testing::Values(ModelOrder::kLinear,
                                                               ModelOrder::kInteraction,

@@ -57,7 +57,14 @@ struct Factor {
   double centre() const { return 0.5 * (low + high); }
   double half_range() const { return 0.5 * (high - low); }
   double ToCoded(double natural) const { return (natural - centre()) / half_range(); }
-  double ToNatural(double coded) const { return centre() + half_range() * coded; }
+  // Exact at the limits and the centre (interpolates low..high rather than adding to the centre,
+  // so coded −1 gives exactly `low`, not low plus rounding).
+  double ToNatural(double coded) const {
+    if (coded == -1.0) return low;
+    if (coded == 1.0) return high;
+    const double t = 0.5 * (coded + 1.0);
+    return (1.0 - t) * low + t * high;
+  }
 };
 
 // Checks names (non-empty, unique) and ranges (finite, low < high); the error names the factor.

@@ -1,0 +1,189 @@
+// soilbin-doe and soilbin-optimize end to end: the article's Table 3 from one command line, a fit
+// written and read back, usage and data errors with their exit codes, and the article's
+// operating-point optimisation with its reported optimum evaluated.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/io/csv_table.h"
+#include "test_util.h"
+
+namespace soilbin {
+namespace {
+
+using testing::BinaryPath;
+using testing::ExpectClose;
+using testing::RunCommand;
+using testing::SampleDataPath;
+using testing::ScratchDir;
+
+std::string Doe() { return BinaryPath("soilbin-doe").string(); }
+std::string Optimize() { return BinaryPath("soilbin-optimize").string(); }
+std::string Sample(const std::string& f) { return SampleDataPath("doe/" + f).string(); }
+
+nlohmann::json ReadJson(const std::filesystem::path& p) {
+  return nlohmann::json::parse(ReadFileToString(p).value());
+}
+
+TEST(DoeCliTest, HelpAndUsageErrors) {
+  std::string out;
+  EXPECT_EQ(RunCommand(Doe() + " --help", &out), 0);
+  EXPECT_NE(out.find("design"), std::string::npos);
+  EXPECT_EQ(RunCommand(Doe() + " design --help", &out), 0);
+  EXPECT_NE(out.find("--generator"), std::string::npos);
+  EXPECT_EQ(RunCommand(Doe() + " fit --help", &out), 0);
+  EXPECT_NE(out.find("--backward"), std::string::npos);
+  EXPECT_EQ(RunCommand(Doe(), &out), 2);
+  EXPECT_EQ(RunCommand(Doe() + " brew", &out), 2);
+  EXPECT_EQ(RunCommand(Doe() + " design --factor a:-:0:1", &out), 2) << out;  // No --out.
+  ScratchDir dir;
+  EXPECT_EQ(
+      RunCommand(Doe() + " design --type cube --factor a:-:0:1 --out " + (dir / "x.csv").string(),
+                 &out),
+      2);
+  EXPECT_NE(out.find("unknown design type 'cube'"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Doe() + " design --factor a:-:1:0 --factor b:-:0:1 --out " +
+                           (dir / "x.csv").string(),
+                       &out),
+            2);
+  EXPECT_NE(out.find("low (1) must be below high (0)"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
+  EXPECT_EQ(RunCommand(Optimize() + " --help", &out), 0);
+  EXPECT_EQ(RunCommand(Optimize(), &out), 2);
+}
+
+TEST(DoeCliTest, OneLineReproducesTable3AsASet) {
+  ScratchDir dir;
+  std::string out;
+  const std::string cmd = Doe() + " design --type ccd --factors " + Sample("table3_factors.csv") +
+                          " --generator E=-ABCD --alpha face --centre 2 --randomise --seed 3" +
+                          " --check-model quadratic --compare " + Sample("table3_ccd.csv") +
+                          " --out " + (dir / "runs.csv").string() + " --summary " +
+                          (dir / "design.json").string();
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("the same 28 runs as a set"), std::string::npos) << out;
+  const auto t = io::ReadCsvFile(dir / "runs.csv");
+  ASSERT_TRUE(t.ok()) << t.status().ToString();
+  EXPECT_EQ(t->num_rows(), 28u);
+  EXPECT_EQ(t->header()[3], "shear_modulus_pa");
+  EXPECT_EQ(t->header().back(), "surface_energy_j_m2_coded");
+  const auto j = ReadJson(dir / "design.json");
+  EXPECT_EQ(j["comparison"]["equal_as_set"], true);
+  EXPECT_EQ(j["resolution"], 5);
+  EXPECT_EQ(j["defining_relation"][0], "I=-ABCDE");
+
+  // The other half fraction is told apart, with exit code 1.
+  EXPECT_EQ(RunCommand(Doe() + " design --factors " + Sample("table3_factors.csv") +
+                           " --generator E=ABCD --centre 2 --compare " + Sample("table3_ccd.csv") +
+                           " --out " + (dir / "other.csv").string(),
+                       &out),
+            1);
+  EXPECT_NE(out.find("differs"), std::string::npos) << out;
+}
+
+TEST(DoeCliTest, CheckModelNamesAliasedTerms) {
+  ScratchDir dir;
+  std::string out;
+  // 2^(3−1) with C = AB and 4 centre points cannot support the 2FI model.
+  EXPECT_EQ(RunCommand(Doe() +
+                           " design --type fractional --factor a:-:0:1 --factor b:-:0:1 "
+                           "--factor c:-:0:1 --generator C=AB --centre 4 --check-model 2fi "
+                           "--out " +
+                           (dir / "f.csv").string(),
+                       &out),
+            1);
+  EXPECT_NE(out.find("AB is aliased with C"), std::string::npos) << out;
+}
+
+TEST(DoeCliTest, FitWritesTablesThatMatchTheLibrary) {
+  ScratchDir dir;
+  std::string out;
+  ASSERT_EQ(RunCommand(Doe() + " fit --data " +
+                           testing::TestDataPath("rsm/ccd3_rotatable.data.csv").string() +
+                           " --factor temp:C:10:20 --factor ratio:-:0.2:0.4 --factor "
+                           "speed:rpm:100:300 --response y --model quadratic -o " +
+                           dir.path().string(),
+                       &out),
+            0)
+      << out;
+  const auto j = ReadJson(dir / "y_fit.json");
+  // R's values (tests/data/rsm/ccd3_rotatable.quadratic.golden.csv).
+  ExpectClose(j["r_squared"].get<double>(), 0.95465827898222266, 0, 1e-10);
+  ExpectClose(j["pred_r_squared"].get<double>(), 0.70064809943866335, 0, 1e-10);
+  ExpectClose(j["coefficients"][1]["estimate"].get<double>(), 4.482001960602684, 0, 1e-10);
+  const auto anova = io::ReadCsvFile(dir / "y_anova.csv");
+  ASSERT_TRUE(anova.ok());
+  bool lof = false;
+  for (std::size_t r = 0; r < anova->num_rows(); ++r)
+    if (anova->cell(r, 0) == "Lack of fit") {
+      lof = true;
+      ExpectClose(anova->Number(r, 4).value(), 4.3991487007626855, 0, 1e-10);
+      ExpectClose(anova->Number(r, 5).value(), 0.064875043503319491, 0, 1e-10);
+    }
+  EXPECT_TRUE(lof);
+  EXPECT_TRUE(std::filesystem::exists(dir / "y_report.txt"));
+  // A missing response column is a data error naming the columns present.
+  EXPECT_EQ(
+      RunCommand(Doe() + " fit --data " +
+                     testing::TestDataPath("rsm/ccd3_rotatable.data.csv").string() +
+                     " --factor-columns temp,ratio,speed --response z -o " + dir.path().string(),
+                 &out),
+      1);
+  EXPECT_NE(out.find("temp"), std::string::npos) << out;
+}
+
+TEST(OptimizeCliTest, ArticleOptimisationAndItsReportedOptimum) {
+  ScratchDir dir;
+  std::string out;
+  ASSERT_EQ(RunCommand(Optimize() + " --problem " + Sample("article_optimisation.json") + " -o " +
+                           dir.path().string(),
+                       &out),
+            0)
+      << out;
+  const auto j = ReadJson(dir / "optimum.json");
+  const auto& best = j["optimum"];
+  EXPECT_NEAR(best["factors"]["speed_mm_s"].get<double>(), 395.7, 1.0);
+  EXPECT_NEAR(best["factors"]["depth_mm"].get<double>(), 194.9, 1.0);
+  EXPECT_NEAR(best["D"].get<double>(), 0.663, 0.002);
+  // Limits default to the observed ranges of the measured means.
+  EXPECT_EQ(j["fits"][0]["desirability"]["lower"].get<double>(), 36.2);
+  EXPECT_EQ(j["fits"][0]["desirability"]["upper"].get<double>(), 140.3);
+  EXPECT_EQ(j["fits"][1]["desirability"]["limits_from"], "observed range");
+  // The article's 450 mm/s, 150 mm scores far lower on the same surfaces...
+  EXPECT_LT(j["evaluated_points"][0]["D"].get<double>(), 0.4);
+  // ...and its reported responses (36.2 N, 8550 mm²) would score D = 1, not 0.884.
+  EXPECT_EQ(j["evaluated_responses"][0]["D"].get<double>(), 1.0);
+  for (const char* f : {"desirability_grid.csv", "desirability_grid.dat", "desirability_contour.gp",
+                        "local_optima.csv", "draft_N_anova.csv", "rupture_mm2_coefficients.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto grid = io::ReadCsvFile(dir / "desirability_grid.csv");
+  ASSERT_TRUE(grid.ok());
+  EXPECT_EQ(grid->num_rows(), 101u * 101u);
+  EXPECT_EQ(grid->header().back(), "D");
+}
+
+TEST(OptimizeCliTest, ProblemFileErrorsNameTheKey) {
+  ScratchDir dir;
+  std::string out;
+  const auto bad = dir / "bad.json";
+  std::ofstream(bad) << R"({"factors": [{"name": "speed_mm_s", "low": 350}],
+                            "responses": []})";
+  EXPECT_EQ(
+      RunCommand(Optimize() + " --problem " + bad.string() + " -o " + dir.path().string(), &out),
+      1);
+  EXPECT_NE(out.find("factors[0]: give both 'low' and 'high'"), std::string::npos) << out;
+  std::ofstream(bad) << R"({"factors": [{"name": "speed_mm_s"}],
+    "responses": [{"name": "d", "data": ")"
+                     << Sample("table6_draft.csv") << R"(", "column": "exp_mean_N",
+                    "goal": "smallest"}]})";
+  EXPECT_EQ(
+      RunCommand(Optimize() + " --problem " + bad.string() + " -o " + dir.path().string(), &out),
+      2);
+  EXPECT_NE(out.find("responses[0]: unknown goal 'smallest'"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace soilbin
