@@ -1,4 +1,5 @@
 # Tool-level tests of soilbin-rupture (they run the built binary).
 file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
-soilbin_test(NAME rupture_tool_test SOURCES ${_tests} DEPS soilbin::core nlohmann_json::nlohmann_json)
+soilbin_test(NAME rupture_tool_test SOURCES ${_tests} DEPS soilbin::core soilbin::io
+             nlohmann_json::nlohmann_json)
 add_dependencies(rupture_tool_test soilbin-rupture)

@@ -12,6 +12,8 @@
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/io/csv_table.h"
+#include "soilbin/io/table_schema.h"
 #include "test_util.h"
 
 namespace soilbin {
@@ -231,6 +233,39 @@ TEST(RuptureToolTest, VideoGivesItsSharpestFrames) {
   const auto truth = ReadRows(dir / "f" / "truth.csv");
   EXPECT_LT(std::abs(Num(rows[0], "area_mm2") / Num(truth[0], "true_area_mm2") - 1), 0.02);
   EXPECT_FALSE(fs::exists(dir / "out" / "overlays"));
+}
+
+// The README demo: the sample frames give their recorded truth, and every output table matches
+// its schema in data_schema/.
+TEST(RuptureToolTest, SampleDataMatchesTruthAndSchemas) {
+  ScratchDir dir;
+  std::string log;
+  const fs::path sample = soilbin::testing::SampleDataPath("rupture");
+  ASSERT_EQ(RunCommand(Tool() + " analyze -q -s " + (sample / "settings.json").string() + " -o " +
+                           (dir / "out").string() + " " + (sample / "pass1").string(),
+                       &log),
+            0)
+      << log;
+  const auto truth = ReadRows(sample / "pass1" / "truth.csv");
+  const auto rows = ReadRows(dir / "out" / "frames.csv");
+  ASSERT_EQ(rows.size(), truth.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_LT(std::abs(Num(rows[i], "area_mm2") / Num(truth[i], "true_area_mm2") - 1), 0.01);
+    EXPECT_NEAR(Num(rows[i], "width_mm"), Num(truth[i], "true_width_mm"), 2.0);
+    EXPECT_NEAR(Num(rows[i], "depth_mm"), Num(truth[i], "true_depth_mm"), 2.0);
+  }
+  const std::vector<std::pair<fs::path, std::string>> checks = {
+      {dir / "out" / "frames.csv", "rupture_frames.schema.json"},
+      {dir / "out" / "runs.csv", "rupture_runs.schema.json"},
+      {dir / "out" / "boundaries" / "pass1" / "pass1_001_boundary.csv",
+       "rupture_boundary.schema.json"}};
+  for (const auto& [csv, schema_name] : checks) {
+    auto schema = io::ReadTableSchema(soilbin::testing::SourcePath("data_schema/" + schema_name));
+    ASSERT_TRUE(schema.ok()) << schema.status().ToString();
+    auto table = io::ReadCsvFile(csv);
+    ASSERT_TRUE(table.ok()) << table.status().ToString();
+    SOILBIN_EXPECT_OK(io::ValidateTable(*table, *schema));
+  }
 }
 
 }  // namespace
