@@ -158,8 +158,8 @@ Result<DewesoftLog> ParseDewesoftText(std::string_view text, std::string source,
           SplitCells(lines[li].text, d, &cells);
           if (cells.size() >= 2 && IsTimeHeader(cells[0])) {
             return ParseError(fmt::format(
-                "{}:{}:1: the header row does not split with delimiter {}, expected {} cells "
-                "'Time (...)' then channels; it splits into {} cells with {}",
+                "{}:{}:1: the header row does not split with delimiter {}, expected cells "
+                "separated by {} ('Time (...)' then channels); it splits into {} cells with {}",
                 log.source, lines[li].number, DelimiterName(options.delimiter),
                 DelimiterName(options.delimiter), cells.size(), DelimiterName(d)));
           }
