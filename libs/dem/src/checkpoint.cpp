@@ -5,11 +5,13 @@
 // count, bytes. Unknown blocks are an error (the version says what a file holds).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 
 #include "simulation_impl.h"
 #include "soilbin/core/file_util.h"
+#include "soilbin/dem/scenario.h"
 
 namespace soilbin::dem {
 namespace {
@@ -258,6 +260,68 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   stats_.neighbor_pairs = m.nl_j.size();
   // Cells are rebuilt at the next neighbour build; the cell assignment is needed only there.
   return Status::Ok();
+}
+
+Result<std::vector<ParticleSpec>> ReadCheckpointParticles(const std::filesystem::path& path) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string data, ReadFileToString(path));
+  const std::string where = path.string();
+  if (data.size() < 28 || std::memcmp(data.data(), kMagic, 16) != 0) {
+    return ParseError(where + ": not a soilbin DEM checkpoint");
+  }
+  std::map<std::string, std::string_view> blocks;
+  Reader r{data};
+  r.pos = 28;
+  while (r.pos < data.size()) {
+    std::uint32_t len = 0;
+    std::uint64_t bytes = 0;
+    if (!r.Pod(&len) || r.pos + len > data.size()) return ParseError(where + ": truncated block");
+    std::string name(data.data() + r.pos, len);
+    r.pos += len;
+    if (!r.Pod(&bytes) || r.pos + bytes > data.size()) return ParseError(where + ": truncated");
+    blocks[name] = std::string_view(data.data() + r.pos, bytes);
+    r.pos += bytes;
+  }
+  auto doubles = [&](const char* name) -> std::vector<double> {
+    std::vector<double> v;
+    const auto it = blocks.find(name);
+    if (it == blocks.end()) return v;
+    v.resize(it->second.size() / sizeof(double));
+    if (!v.empty()) std::memcpy(v.data(), it->second.data(), v.size() * sizeof(double));
+    return v;
+  };
+  const auto radius = doubles("radius"), x = doubles("x"), y = doubles("y"), z = doubles("z"),
+             vx = doubles("vx"), vy = doubles("vy"), vz = doubles("vz"), wx = doubles("wx"),
+             wy = doubles("wy"), wz = doubles("wz");
+  std::vector<int> material;
+  std::vector<std::int64_t> id;
+  if (const auto it = blocks.find("material"); it != blocks.end()) {
+    material.resize(it->second.size() / sizeof(int));
+    std::memcpy(material.data(), it->second.data(), material.size() * sizeof(int));
+  }
+  if (const auto it = blocks.find("id"); it != blocks.end()) {
+    id.resize(it->second.size() / sizeof(std::int64_t));
+    std::memcpy(id.data(), it->second.data(), id.size() * sizeof(std::int64_t));
+  }
+  const std::size_t n = radius.size();
+  for (const auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz}) {
+    if (v->size() != n) return ParseError(where + ": inconsistent particle blocks");
+  }
+  if (material.size() != n || id.size() != n) return ParseError(where + ": missing particle ids");
+  // In id order, so the imported bed does not depend on the memory order it was saved in.
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  std::vector<ParticleSpec> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
+    out[k].radius = radius[i];
+    out[k].material = material[i];
+    out[k].position = Eigen::Vector3d(x[i], y[i], z[i]);
+    out[k].velocity = Eigen::Vector3d(vx[i], vy[i], vz[i]);
+    out[k].angular_velocity = Eigen::Vector3d(wx[i], wy[i], wz[i]);
+  }
+  return out;
 }
 
 }  // namespace soilbin::dem

@@ -1,0 +1,203 @@
+// soilbin-dem: the compact DEM core from the command line.
+//
+//   soilbin-dem run SCENARIO.yaml [--output-dir DIR] [--threads N] [--restart CKPT]
+//                                 [--steps N] [--summary-json FILE]
+//   soilbin-dem validate SCENARIO.yaml     check a scenario against the schema and build it
+//   soilbin-dem effects [--json FILE]      the contact-effect catalogue with parameters
+//   soilbin-dem shank --output FILE.stl [--rake-deg 45 --thickness 0.025 --fore-aft-width 0.11
+//                     --length 0.533 --tip X,Y,Z]
+//   soilbin-dem hash SCENARIO.yaml         the scenario hash that checkpoints carry
+//
+// Flags and outputs are documented in docs/soilbin-dem.md; the scenario format in
+// docs/dem-scenario.md. Exit codes: 0 ok, 1 failure, 2 usage.
+#include <fmt/format.h>
+
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "soilbin/core/cli.h"
+#include "soilbin/core/file_util.h"
+#include "soilbin/core/logging.h"
+#include "soilbin/core/strings.h"
+#include "soilbin/core/version.h"
+#include "soilbin/dem/effect.h"
+#include "soilbin/dem/geometry.h"
+#include "soilbin/dem/scenario.h"
+#include "soilbin/dem_scenario/scenario_file.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace soilbin {
+namespace {
+
+constexpr char kTool[] = "soilbin-dem";
+
+constexpr char kUsage[] =
+    "usage: soilbin-dem COMMAND [options]\n"
+    "commands:\n"
+    "  run SCENARIO       run a scenario (outputs: energy.csv, geometry_forces.csv, VTK, "
+    "checkpoint)\n"
+    "  validate SCENARIO  check a scenario file against the schema and build it\n"
+    "  effects            list the contact-effect catalogue\n"
+    "  shank              write the article's injector shank as STL\n"
+    "  hash SCENARIO      print the scenario hash carried by checkpoints\n"
+    "common options: -h/--help, -q/--quiet, -v/--verbose, --version\n";
+
+Status Usage(const std::string& m) { return InvalidArgumentError(m + "\n" + kUsage); }
+
+int Run(int argc, char** argv) {
+  if (argc < 2) return ReportAndExit(kTool, Usage("missing command"));
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h") {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  if (cmd == "--version") {
+    std::cout << VersionString() << "\n";
+    return kExitOk;
+  }
+  po::options_description opts("options");
+  opts.add_options()("help,h", "show this help")("quiet,q", "errors only")(
+      "verbose,v", "debug messages")("output-dir", po::value<std::string>(),
+                                     "run: output directory (default: the scenario's)")(
+      "threads", po::value<int>(), "run: OpenMP threads (0: all cores; default: the scenario's)")(
+      "restart", po::value<std::string>(), "run: continue from a checkpoint of this scenario")(
+      "steps", po::value<long long>(), "run: total steps (overrides duration)")(
+      "summary-json", po::value<std::string>(), "run: write the run summary as JSON")(
+      "json", po::value<std::string>(), "effects: write the catalogue as JSON")(
+      "output,o", po::value<std::string>(), "shank: STL file to write")(
+      "rake-deg", po::value<double>()->default_value(45.0), "shank: rake angle (deg)")(
+      "thickness", po::value<double>()->default_value(0.025), "shank: soil-facing width (m)")(
+      "fore-aft-width", po::value<double>()->default_value(0.110), "shank: fore-aft width (m)")(
+      "length", po::value<double>()->default_value(0.533), "shank: length along the axis (m)")(
+      "tip", po::value<std::string>()->default_value("0,0,0"), "shank: lowest point X,Y,Z (m)")(
+      "scenario", po::value<std::string>(), "scenario file");
+  po::positional_options_description pos;
+  pos.add("scenario", 1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc - 1, argv + 1).options(opts).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    return ReportAndExit(kTool, Usage(e.what()));
+  }
+  if (vm.count("help")) {
+    std::cout << kUsage << opts;
+    return kExitOk;
+  }
+  if (vm.count("quiet")) SetVerbosity(Verbosity::kQuiet);
+  if (vm.count("verbose")) SetVerbosity(Verbosity::kVerbose);
+
+  if (cmd == "effects") {
+    json all = json::array();
+    for (const auto& e : dem::EffectCatalogue::Get().effects()) {
+      const dem::EffectInfo& info = e->info();
+      std::cout << fmt::format("{}  ({}; stage {})\n  {}\n  reference: {}\n", info.name, info.title,
+                               dem::ToString(info.stage), info.description, info.reference);
+      json params = json::array();
+      for (const auto& p : info.parameters) {
+        std::cout << fmt::format("    {:<32} [{}] {:g} .. {:g}, default {:g}: {}\n", p.name, p.unit,
+                                 p.min_value, p.max_value, p.default_value, p.description);
+        params.push_back({{"name", p.name},
+                          {"unit", p.unit},
+                          {"min", p.min_value},
+                          {"max", p.max_value},
+                          {"default", p.default_value},
+                          {"description", p.description}});
+      }
+      all.push_back({{"name", info.name},
+                     {"title", info.title},
+                     {"stage", dem::ToString(info.stage)},
+                     {"description", info.description},
+                     {"reference", info.reference},
+                     {"state_size", info.state_size},
+                     {"parameters", params}});
+    }
+    if (vm.count("json")) {
+      const Status s = WriteFileAtomically(vm["json"].as<std::string>(), all.dump(2) + "\n");
+      if (!s.ok()) return ReportAndExit(kTool, s);
+    }
+    return kExitOk;
+  }
+  if (cmd == "shank") {
+    if (!vm.count("output"))
+      return ReportAndExit(kTool, Usage("shank: --output FILE.stl is required"));
+    dem::ShankParameters p;
+    p.rake_angle_deg = vm["rake-deg"].as<double>();
+    p.thickness = vm["thickness"].as<double>();
+    p.fore_aft_width = vm["fore-aft-width"].as<double>();
+    p.length = vm["length"].as<double>();
+    const auto parts = Split(vm["tip"].as<std::string>(), ',');
+    if (parts.size() != 3) return ReportAndExit(kTool, Usage("--tip takes X,Y,Z"));
+    for (int k = 0; k < 3; ++k) {
+      const auto v = ParseDouble(parts[k]);
+      if (!v) return ReportAndExit(kTool, Usage("--tip takes three numbers"));
+      p.tip[k] = *v;
+    }
+    std::string error;
+    if (!p.IsValid(&error)) return ReportAndExit(kTool, Usage("shank: " + error));
+    const Status s =
+        dem::WriteStlAscii(vm["output"].as<std::string>(), dem::GenerateShank(p), "shank");
+    if (!s.ok()) return ReportAndExit(kTool, s);
+    LogInfo("wrote {} (12 triangles)", vm["output"].as<std::string>());
+    return kExitOk;
+  }
+  if (cmd != "run" && cmd != "validate" && cmd != "hash") {
+    return ReportAndExit(kTool, Usage("unknown command '" + cmd + "'"));
+  }
+  if (!vm.count("scenario")) return ReportAndExit(kTool, Usage(cmd + ": missing SCENARIO"));
+  auto scenario = dem::LoadScenarioFile(vm["scenario"].as<std::string>());
+  if (!scenario.ok()) return ReportAndExit(kTool, scenario.status());
+  if (cmd == "hash") {
+    std::cout << fmt::format("{:016x}\n", scenario->Hash());
+    return kExitOk;
+  }
+  if (cmd == "validate") {
+    auto sim = dem::BuildSimulation(*scenario);
+    if (!sim.ok()) return ReportAndExit(kTool, sim.status());
+    LogInfo("{}: valid; {} particles, {} geometries, dt {:.4g} s ({:.0f}% of Rayleigh {:.4g} s)",
+            scenario->name, (*sim)->particles().size(), (*sim)->geometries().size(),
+            (*sim)->time_step(), 100 * (*sim)->time_step() / (*sim)->rayleigh_time_step(),
+            (*sim)->rayleigh_time_step());
+    return kExitOk;
+  }
+  dem::RunOptions ro;
+  if (vm.count("threads")) ro.num_threads = vm["threads"].as<int>();
+  if (ro.num_threads < -1) return ReportAndExit(kTool, Usage("--threads must be >= 0"));
+  if (vm.count("output-dir")) ro.output_directory = vm["output-dir"].as<std::string>();
+  if (vm.count("restart")) ro.restart = vm["restart"].as<std::string>();
+  if (vm.count("steps")) ro.steps_override = vm["steps"].as<long long>();
+  ro.progress = GetVerbosity() != Verbosity::kQuiet;
+  auto sum = dem::RunScenario(*scenario, ro);
+  if (!sum.ok()) return ReportAndExit(kTool, sum.status());
+  LogInfo("{}: {}", scenario->name, sum->ToString());
+  if (vm.count("summary-json")) {
+    json j = {{"scenario", scenario->name},
+              {"scenario_hash", fmt::format("{:016x}", sum->scenario_hash)},
+              {"steps", sum->steps},
+              {"particles", sum->particles},
+              {"time_step_s", sum->time_step},
+              {"rayleigh_time_step_s", sum->rayleigh_time_step},
+              {"loop_seconds", sum->wall_seconds},
+              {"particle_steps_per_second", sum->particle_steps_per_second},
+              {"bytes_per_particle", sum->bytes_per_particle},
+              {"energy_balance_error", sum->energy_balance_error},
+              {"version", VersionString()}};
+    json outs = json::array();
+    for (const auto& p : sum->outputs) outs.push_back(p.string());
+    j["outputs"] = outs;
+    const Status s = WriteFileAtomically(vm["summary-json"].as<std::string>(), j.dump(2) + "\n");
+    if (!s.ok()) return ReportAndExit(kTool, s);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace soilbin
+
+int main(int argc, char** argv) { return soilbin::Run(argc, argv); }

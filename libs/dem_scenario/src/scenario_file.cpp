@@ -1,0 +1,363 @@
+#include "soilbin/dem_scenario/scenario_file.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/core/strings.h"
+
+namespace soilbin::dem {
+namespace {
+
+using nlohmann::json;
+
+// YAML -> JSON, remembering where each value came from ("line:column", 1-based).
+json ToJson(const YAML::Node& n, const std::string& path,
+            std::map<std::string, std::string>* marks) {
+  const YAML::Mark m = n.Mark();
+  if (m.line >= 0) (*marks)[path] = fmt::format("{}:{}", m.line + 1, m.column + 1);
+  switch (n.Type()) {
+    case YAML::NodeType::Map: {
+      json o = json::object();
+      for (const auto& kv : n) {
+        const std::string key = kv.first.as<std::string>();
+        o[key] = ToJson(kv.second, path.empty() ? key : path + "." + key, marks);
+      }
+      return o;
+    }
+    case YAML::NodeType::Sequence: {
+      json a = json::array();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        a.push_back(ToJson(n[i], fmt::format("{}[{}]", path, i), marks));
+      }
+      return a;
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string s = n.Scalar();
+      if (n.Tag() == "!") return s;  // Quoted: always a string.
+      if (s == "true" || s == "True") return true;
+      if (s == "false" || s == "False") return false;
+      if (!s.empty() && s.find_first_not_of("+-0123456789") == std::string::npos) {
+        try {
+          return std::stoll(s);
+        } catch (...) {
+        }
+      }
+      if (const auto d = ParseDouble(s)) return *d;
+      return s;
+    }
+    default:
+      return nullptr;
+  }
+}
+
+class Validator {
+ public:
+  explicit Validator(const json& root) : root_(root) {}
+
+  Status Check(const json& v, const json& schema, const std::string& path) const {
+    if (schema.contains("$ref")) {
+      const std::string ref = schema["$ref"];
+      if (!StartsWith(ref, "#/")) return InternalError("schema: only local $ref: " + ref);
+      const json* node = &root_;
+      for (auto part : Split(std::string_view(ref).substr(2), '/'))
+        node = &(*node)[std::string(part)];
+      return Check(v, *node, path);
+    }
+    const std::string where = path.empty() ? "(top level)" : path;
+    if (schema.contains("enum")) {
+      bool found = false;
+      for (const auto& e : schema["enum"]) found |= e == v;
+      if (!found) {
+        return InvalidArgumentError(
+            fmt::format("{}: {} is not one of {}", where, v.dump(), schema["enum"].dump()));
+      }
+    }
+    if (schema.contains("type")) {
+      const std::string t = schema["type"];
+      const bool ok = (t == "object" && v.is_object()) || (t == "array" && v.is_array()) ||
+                      (t == "string" && v.is_string()) || (t == "boolean" && v.is_boolean()) ||
+                      (t == "integer" && v.is_number_integer()) || (t == "number" && v.is_number());
+      if (!ok)
+        return InvalidArgumentError(fmt::format("{}: expected {}, found {}", where, t, v.dump()));
+    }
+    if (v.is_number()) {
+      const double x = v.get<double>();
+      if (schema.contains("minimum") && x < schema["minimum"].get<double>()) {
+        return InvalidArgumentError(fmt::format("{}: {} is below the minimum {}", where, x,
+                                                schema["minimum"].get<double>()));
+      }
+      if (schema.contains("maximum") && x > schema["maximum"].get<double>()) {
+        return InvalidArgumentError(fmt::format("{}: {} is above the maximum {}", where, x,
+                                                schema["maximum"].get<double>()));
+      }
+      if (schema.contains("exclusiveMinimum") && x <= schema["exclusiveMinimum"].get<double>()) {
+        return InvalidArgumentError(fmt::format("{}: {} must be greater than {}", where, x,
+                                                schema["exclusiveMinimum"].get<double>()));
+      }
+      if (schema.contains("exclusiveMaximum") && x >= schema["exclusiveMaximum"].get<double>()) {
+        return InvalidArgumentError(fmt::format("{}: {} must be less than {}", where, x,
+                                                schema["exclusiveMaximum"].get<double>()));
+      }
+    }
+    if (v.is_array()) {
+      if (schema.contains("minItems") && v.size() < schema["minItems"].get<std::size_t>()) {
+        return InvalidArgumentError(fmt::format("{}: needs at least {} items, has {}", where,
+                                                schema["minItems"].get<std::size_t>(), v.size()));
+      }
+      if (schema.contains("maxItems") && v.size() > schema["maxItems"].get<std::size_t>()) {
+        return InvalidArgumentError(fmt::format("{}: allows at most {} items, has {}", where,
+                                                schema["maxItems"].get<std::size_t>(), v.size()));
+      }
+      if (schema.contains("items")) {
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          SOILBIN_RETURN_IF_ERROR(Check(v[i], schema["items"], fmt::format("{}[{}]", path, i)));
+        }
+      }
+    }
+    if (v.is_object()) {
+      if (schema.contains("required")) {
+        for (const auto& r : schema["required"]) {
+          if (!v.contains(r.get<std::string>())) {
+            return InvalidArgumentError(
+                fmt::format("{}: missing required key '{}'", where, r.get<std::string>()));
+          }
+        }
+      }
+      const json props = schema.value("properties", json::object());
+      for (auto it = v.begin(); it != v.end(); ++it) {
+        const std::string child = path.empty() ? it.key() : path + "." + it.key();
+        if (props.contains(it.key())) {
+          SOILBIN_RETURN_IF_ERROR(Check(it.value(), props[it.key()], child));
+        } else if (schema.contains("additionalProperties")) {
+          const json& ap = schema["additionalProperties"];
+          if (ap.is_boolean() && !ap.get<bool>()) {
+            std::string known;
+            for (auto p = props.begin(); p != props.end(); ++p)
+              known += (known.empty() ? "" : ", ") + p.key();
+            return InvalidArgumentError(
+                fmt::format("{}: unknown key '{}' (expected one of: {})", where, it.key(), known));
+          }
+          if (ap.is_object()) SOILBIN_RETURN_IF_ERROR(Check(it.value(), ap, child));
+        }
+      }
+    }
+    return Status::Ok();
+  }
+
+ private:
+  const json& root_;
+};
+
+Eigen::Vector3d Vec(const json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+}  // namespace
+
+Status ValidateJson(std::string_view document_json, std::string_view schema_json) {
+  json doc, schema;
+  try {
+    doc = json::parse(document_json);
+    schema = json::parse(schema_json);
+  } catch (const std::exception& e) {
+    return ParseError(std::string("JSON: ") + e.what());
+  }
+  return Validator(schema).Check(doc, schema, "");
+}
+
+Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem::path& source) {
+  const std::string name = source.string();
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  std::map<std::string, std::string> marks;
+  const json j = ToJson(root, "", &marks);
+  static const json schema = json::parse(ScenarioSchemaText());
+  Status valid = Validator(schema).Check(j, schema, "");
+  if (!valid.ok()) {
+    // Prefix the line of the innermost path that has one.
+    std::string path = valid.message().substr(0, valid.message().find(':'));
+    std::string mark;
+    while (true) {
+      if (const auto it = marks.find(path); it != marks.end()) {
+        mark = it->second;
+        break;
+      }
+      const auto cut = path.find_last_of(".[");
+      if (cut == std::string::npos) break;
+      path = path.substr(0, cut);
+    }
+    return Status(valid.code(),
+                  fmt::format("{}:{}: {}", name, mark.empty() ? "1:1" : mark, valid.message()));
+  }
+  Scenario s;
+  s.source = source;
+  s.name = j.value("name", source.stem().string());
+  s.seed = j.value("seed", 1ull);
+  s.duration = j.value("duration", 0.0);
+  s.steps = j.value("steps", 0ll);
+  SimulationOptions& o = s.options;
+  o.time_step = j.value("time_step", 0.0);
+  o.rayleigh_fraction = j.value("rayleigh_fraction", o.rayleigh_fraction);
+  o.max_rayleigh_fraction = j.value("max_rayleigh_fraction", o.max_rayleigh_fraction);
+  if (j.contains("gravity")) o.gravity = Vec(j["gravity"]);
+  o.skin = j.value("skin", 0.0);
+  o.sort_interval = j.value("sort_interval", o.sort_interval);
+  o.damping = j.value("damping", std::string("edem")) == "exact" ? DampingCalibration::kExact
+                                                                 : DampingCalibration::kEdem;
+  o.num_threads = j.value("threads", 0);
+  o.track_energy = j.value("track_energy", true);
+  o.max_speed = j.value("max_speed", o.max_speed);
+  if (j.contains("domain")) {
+    o.domain_min = Vec(j["domain"]["min"]);
+    o.domain_max = Vec(j["domain"]["max"]);
+  }
+  for (const auto& m : j["materials"]) {
+    s.materials.push_back({m["name"], m["density"], m["shear_modulus"], m["poisson_ratio"]});
+  }
+  for (const auto& p : j["pairs"]) {
+    Scenario::Pair pair;
+    pair.a = p["materials"][0];
+    pair.b = p["materials"][1];
+    pair.properties.restitution = p["restitution"];
+    pair.properties.friction = p["friction"];
+    pair.properties.rolling_friction = p.value("rolling_friction", 0.0);
+    for (const auto& e : p.value("effects", json::array())) {
+      EffectSetting es;
+      es.name = e["name"];
+      const json params = e.value("parameters", json::object());
+      for (auto it = params.begin(); it != params.end(); ++it) {
+        es.given.emplace_back(it.key(), it.value().get<double>());
+      }
+      pair.properties.effects.push_back(std::move(es));
+    }
+    s.pairs.push_back(std::move(pair));
+  }
+  int k = 0;
+  for (const auto& p : j["particles"]) {
+    ParticleSourceSpec src;
+    const std::string where = fmt::format("{}: particles[{}]", name, k++);
+    if (p.size() != 1) {
+      return InvalidArgumentError(where +
+                                  ": give exactly one of lattice, liggghts_dump, checkpoint");
+    }
+    if (p.contains("lattice")) {
+      const json& l = p["lattice"];
+      src.kind = ParticleSourceSpec::Kind::kLattice;
+      src.min = Vec(l["min"]);
+      src.max = Vec(l["max"]);
+      src.count = l.value("count", 0);
+      src.material = l["material"];
+      src.jitter = l.value("jitter", src.jitter);
+      if (l.contains("velocity")) src.velocity = Vec(l["velocity"]);
+      const json& d = l["diameter"];
+      SOILBIN_ASSIGN_OR_RETURN(src.diameter.distribution,
+                               SizeDistributionFromString(d["distribution"].get<std::string>()));
+      src.diameter.value = d.value("value", src.diameter.value);
+      src.diameter.min = d.value("min", src.diameter.min);
+      src.diameter.max = d.value("max", src.diameter.max);
+      src.diameter.mean = d.value("mean", src.diameter.mean);
+      src.diameter.sd = d.value("sd", src.diameter.sd);
+      if (src.diameter.distribution != SizeDistribution::kFixed &&
+          !(src.diameter.max >= src.diameter.min)) {
+        return InvalidArgumentError(where + ": diameter max < min");
+      }
+    } else if (p.contains("liggghts_dump")) {
+      src.kind = ParticleSourceSpec::Kind::kLiggghtsDump;
+      src.file = p["liggghts_dump"]["file"].get<std::string>();
+      src.material = p["liggghts_dump"]["material"];
+    } else {
+      src.kind = ParticleSourceSpec::Kind::kCheckpoint;
+      src.file = p["checkpoint"]["file"].get<std::string>();
+    }
+    s.particles.push_back(std::move(src));
+  }
+  k = 0;
+  for (const auto& g : j.value("geometry", json::array())) {
+    GeometrySpec gs;
+    const std::string where = fmt::format("{}: geometry[{}]", name, k++);
+    gs.name = g["name"];
+    gs.material = g["material"];
+    int kinds = 0;
+    if (g.contains("plane")) {
+      ++kinds;
+      gs.kind = GeometrySpec::Kind::kPlane;
+      gs.point = Vec(g["plane"]["point"]);
+      gs.normal = Vec(g["plane"]["normal"]);
+    }
+    if (g.contains("box")) {
+      ++kinds;
+      gs.kind = GeometrySpec::Kind::kBox;
+      gs.box_min = Vec(g["box"]["min"]);
+      gs.box_max = Vec(g["box"]["max"]);
+      gs.open_top = g["box"].value("open_top", true);
+    }
+    if (g.contains("stl")) {
+      ++kinds;
+      gs.kind = GeometrySpec::Kind::kStl;
+      gs.stl = g["stl"]["file"].get<std::string>();
+      gs.scale = g["stl"].value("scale", 1.0);
+      if (g["stl"].contains("offset")) gs.offset = Vec(g["stl"]["offset"]);
+    }
+    if (g.contains("shank")) {
+      ++kinds;
+      gs.kind = GeometrySpec::Kind::kShank;
+      const json& sh = g["shank"];
+      gs.shank.rake_angle_deg = sh.value("rake_angle_deg", gs.shank.rake_angle_deg);
+      gs.shank.thickness = sh.value("thickness", gs.shank.thickness);
+      gs.shank.fore_aft_width = sh.value("fore_aft_width", gs.shank.fore_aft_width);
+      gs.shank.length = sh.value("length", gs.shank.length);
+      if (sh.contains("tip")) gs.shank.tip = Vec(sh["tip"]);
+    }
+    if (kinds != 1)
+      return InvalidArgumentError(where + ": give exactly one of plane, box, stl, shank");
+    if (g.contains("write_stl")) {
+      gs.write_stl = g["write_stl"].get<std::string>();  // Relative: to the output directory.
+    }
+    if (g.contains("motion")) {
+      const json& m = g["motion"];
+      if (m.contains("velocity")) {
+        gs.motion_times = {0.0};
+        gs.motion_velocities = {Vec(m["velocity"])};
+      }
+      if (m.contains("profile")) {
+        gs.motion_times.clear();
+        gs.motion_velocities.clear();
+        for (const auto& kn : m["profile"]) {
+          gs.motion_times.push_back(kn[0]);
+          gs.motion_velocities.emplace_back(kn[1], kn[2], kn[3]);
+        }
+      }
+    }
+    if (g.contains("reference_point")) gs.reference_point = Vec(g["reference_point"]);
+    gs.carve_distance = g.value("carve_distance", 0.0);
+    s.geometry.push_back(std::move(gs));
+  }
+  if (j.contains("output")) {
+    const json& out = j["output"];
+    s.output.directory = out.value("directory", std::string("dem_out"));
+    s.output.energy_interval = out.value("energy_interval", 0ll);
+    s.output.force_interval = out.value("force_interval", 0ll);
+    s.output.vtk_interval = out.value("vtk_interval", 0ll);
+    s.output.vtk = out.value("vtk", true);
+    if (out.contains("checkpoint")) s.output.checkpoint = out["checkpoint"].get<std::string>();
+  }
+  if (s.duration <= 0 && s.steps <= 0) {
+    return InvalidArgumentError(name + ": give duration (s) or steps");
+  }
+  return s;
+}
+
+Result<Scenario> LoadScenarioFile(const std::filesystem::path& path) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  return ParseScenarioYaml(text, path);
+}
+
+}  // namespace soilbin::dem
