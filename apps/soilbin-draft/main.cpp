@@ -35,9 +35,13 @@ constexpr char kTool[] = "soilbin-draft";
 const std::set<std::string> kExtensions = {".csv", ".txt", ".asc", ".mat", ".dxd", ".d7d"};
 
 // Files of the inputs: a file as given, a folder searched recursively for export extensions.
-// Files named in `skip` (the manifest, config and zero file) are left out of folder scans.
+// Files named in `skip` (the manifest, config and zero file) and everything under the output
+// folder are left out of folder scans.
 Result<std::vector<std::pair<fs::path, fs::path>>> ExpandInputs(
-    const std::vector<std::string>& inputs, const std::vector<std::string>& skip) {
+    const std::vector<std::string>& inputs, const std::vector<std::string>& skip,
+    const fs::path& out) {
+  std::error_code out_ec;
+  const fs::path out_dir = out.empty() ? fs::path() : fs::weakly_canonical(out, out_ec);
   std::set<fs::path> skipped;
   for (const auto& s : skip) {
     std::error_code ec;
@@ -55,7 +59,10 @@ Result<std::vector<std::pair<fs::path, fs::path>>> ExpandInputs(
         const std::string ext = ToLower(it->path().extension().string());
         const std::string name = it->path().filename().string();
         std::error_code canon_ec;
-        if (skipped.count(fs::weakly_canonical(it->path(), canon_ec))) continue;
+        const fs::path canonical = fs::weakly_canonical(it->path(), canon_ec);
+        if (skipped.count(canonical)) continue;
+        // Nothing under the output folder (a rerun must not read its own runs.csv).
+        if (!out_dir.empty() && canonical.string().rfind(out_dir.string() + "/", 0) == 0) continue;
         if (kExtensions.count(ext) && !StartsWith(name, ".")) found.push_back(it->path());
       }
       if (ec) return IoError(fmt::format("{}: cannot list: {}", in, ec.message()));
@@ -247,7 +254,7 @@ int Main(int argc, char** argv) {
     return ReportAndExit(kTool, InvalidArgumentError("--speed-mm-s and --depth-mm go together and "
                                                      "must be > 0"));
 
-  auto files = ExpandInputs(inputs, {manifest, config, zero_file});
+  auto files = ExpandInputs(inputs, {manifest, config, zero_file}, out_dir);
   if (!files.ok()) return ReportAndExit(kTool, files.status());
   const fs::path out(out_dir);
   std::vector<RunRecord> runs;

@@ -273,6 +273,20 @@ TEST(DraftToolTest, GoldenTxtExport) {
   EXPECT_EQ(row.at("lateral_N"), "");
 }
 
+TEST(DraftToolTest, RerunWithTheOutputInsideTheInputFolder) {
+  testing::ScratchDir dir;
+  std::string out;
+  ASSERT_EQ(
+      RunCommand(Synth() + " log -q --variant csv --replicates 2 --out " + Q(dir / "logs"), &out),
+      0);
+  const std::string cmd = Draft() + " -q --no-figures --config " + Q(dir / "logs/channels.json") +
+                          " --manifest " + Q(dir / "logs/manifest.csv") + " --out " +
+                          Q(dir / "logs/results") + " " + Q(dir / "logs");
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;  // Its own runs.csv is not read as a log.
+  EXPECT_EQ(ReadRuns(dir / "logs/results/runs.csv").size(), 2u);
+}
+
 TEST(DraftToolTest, UsageErrorsExitWithTwo) {
   std::string out;
   EXPECT_EQ(RunCommand(Draft() + " --help", &out), 0);
