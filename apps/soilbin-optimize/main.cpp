@@ -81,6 +81,22 @@ Status Get(const json& o, const char* key, const std::string& where, T* out, boo
   return Status::Ok();
 }
 
+// Unknown keys are errors, so that a misspelt "importance" is not silently ignored.
+Status CheckKeys(const json& o, std::initializer_list<const char*> allowed,
+                 const std::string& where) {
+  if (!o.is_object()) return ParseError(fmt::format("{}: expected a JSON object", where));
+  for (const auto& [key, value] : o.items()) {
+    bool known = false;
+    for (const char* a : allowed) known = known || key == a;
+    if (!known) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      return ParseError(fmt::format("{}: unknown key '{}' (known: {})", where, key, list));
+    }
+  }
+  return Status::Ok();
+}
+
 Result<Problem> ReadProblem(const std::string& path) {
   SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
   json j;
@@ -89,7 +105,10 @@ Result<Problem> ReadProblem(const std::string& path) {
   } catch (const json::parse_error& e) {
     return ParseError(fmt::format("{}: {}", path, e.what()));
   }
-  if (!j.is_object()) return ParseError(fmt::format("{}: expected a JSON object", path));
+  SOILBIN_RETURN_IF_ERROR(CheckKeys(j,
+                                    {"description", "factors", "responses", "optimizer", "grid",
+                                     "evaluate", "evaluate_responses"},
+                                    path));
   Problem p;
   const fs::path base = fs::path(path).parent_path();
   if (!j.contains("factors") || !j["factors"].is_array() || j["factors"].empty())
@@ -97,6 +116,7 @@ Result<Problem> ReadProblem(const std::string& path) {
   for (std::size_t i = 0; i < j["factors"].size(); ++i) {
     const json& f = j["factors"][i];
     const std::string where = fmt::format("{}: factors[{}]", path, i);
+    SOILBIN_RETURN_IF_ERROR(CheckKeys(f, {"name", "unit", "low", "high"}, where));
     stats::Factor factor;
     SOILBIN_RETURN_IF_ERROR(Get(f, "name", where, &factor.name, true));
     SOILBIN_RETURN_IF_ERROR(Get(f, "unit", where, &factor.unit, false));
@@ -114,6 +134,11 @@ Result<Problem> ReadProblem(const std::string& path) {
   for (std::size_t i = 0; i < j["responses"].size(); ++i) {
     const json& r = j["responses"][i];
     const std::string where = fmt::format("{}: responses[{}]", path, i);
+    SOILBIN_RETURN_IF_ERROR(
+        CheckKeys(r,
+                  {"name", "data", "column", "model", "backward", "alpha_out", "goal", "lower",
+                   "upper", "target", "shape", "upper_shape", "importance"},
+                  where));
     ResponseSpec s;
     std::string data, model = "quadratic", goal;
     SOILBIN_RETURN_IF_ERROR(Get(r, "name", where, &s.name, true));
@@ -123,13 +148,13 @@ Result<Problem> ReadProblem(const std::string& path) {
     SOILBIN_RETURN_IF_ERROR(Get(r, "column", where, &s.column, false));
     SOILBIN_RETURN_IF_ERROR(Get(r, "model", where, &model, false));
     auto order = stats::ModelOrderFromString(model);
-    if (!order.ok()) return order.status().WithContext(where);
+    if (!order.ok()) return ParseError(fmt::format("{}: {}", where, order.status().message()));
     s.fit.order = *order;
     SOILBIN_RETURN_IF_ERROR(Get(r, "backward", where, &s.fit.backward_elimination, false));
     SOILBIN_RETURN_IF_ERROR(Get(r, "alpha_out", where, &s.fit.alpha_to_remove, false));
     SOILBIN_RETURN_IF_ERROR(Get(r, "goal", where, &goal, true));
     auto g = stats::GoalFromString(goal);
-    if (!g.ok()) return g.status().WithContext(where);
+    if (!g.ok()) return ParseError(fmt::format("{}: {}", where, g.status().message()));
     s.desirability.goal = *g;
     s.lower_given = r.contains("lower") && !r["lower"].is_null();
     s.upper_given = r.contains("upper") && !r["upper"].is_null();
@@ -147,6 +172,7 @@ Result<Problem> ReadProblem(const std::string& path) {
   if (j.contains("optimizer")) {
     const json& o = j["optimizer"];
     const std::string where = fmt::format("{}: optimizer", path);
+    SOILBIN_RETURN_IF_ERROR(CheckKeys(o, {"starts", "seed", "scan_points"}, where));
     SOILBIN_RETURN_IF_ERROR(Get(o, "starts", where, &p.options.starts, false));
     SOILBIN_RETURN_IF_ERROR(Get(o, "seed", where, &p.options.seed, false));
     SOILBIN_RETURN_IF_ERROR(Get(o, "scan_points", where, &p.options.grid_points, false));
@@ -154,6 +180,7 @@ Result<Problem> ReadProblem(const std::string& path) {
   if (j.contains("grid")) {
     const json& g = j["grid"];
     const std::string where = fmt::format("{}: grid", path);
+    SOILBIN_RETURN_IF_ERROR(CheckKeys(g, {"x", "y", "points"}, where));
     SOILBIN_RETURN_IF_ERROR(Get(g, "x", where, &p.grid_x, false));
     SOILBIN_RETURN_IF_ERROR(Get(g, "y", where, &p.grid_y, false));
     SOILBIN_RETURN_IF_ERROR(Get(g, "points", where, &p.grid_points, false));

@@ -181,8 +181,13 @@ TEST(OptimizeCliTest, ProblemFileErrorsNameTheKey) {
                     "goal": "smallest"}]})";
   EXPECT_EQ(
       RunCommand(Optimize() + " --problem " + bad.string() + " -o " + dir.path().string(), &out),
-      2);
+      1);
   EXPECT_NE(out.find("responses[0]: unknown goal 'smallest'"), std::string::npos) << out;
+  std::ofstream(bad) << R"({"factors": [{"name": "speed_mm_s", "weight": 2}], "responses": []})";
+  EXPECT_EQ(
+      RunCommand(Optimize() + " --problem " + bad.string() + " -o " + dir.path().string(), &out),
+      1);
+  EXPECT_NE(out.find("factors[0]: unknown key 'weight'"), std::string::npos) << out;
 }
 
 }  // namespace

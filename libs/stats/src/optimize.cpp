@@ -215,7 +215,6 @@ Result<OptimizeSummary> MaximizeDesirability(const std::vector<const ResponseSur
     p = NelderMead(surfaces, specs, p.coded, options, &summary.evaluations);
     found.push_back(p);
   }
-  found.push_back(scan.front());
   std::sort(found.begin(), found.end(), Better);
   for (const auto& p : found) {
     bool distinct = true;
