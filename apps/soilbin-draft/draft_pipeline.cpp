@@ -89,6 +89,12 @@ const char* ToString(RunStatus s) {
   return "error";
 }
 
+std::optional<RunStatus> RunStatusFromString(std::string_view s) {
+  for (auto v : {RunStatus::kOk, RunStatus::kFlagged, RunStatus::kError})
+    if (s == ToString(v)) return v;
+  return std::nullopt;
+}
+
 bool DraftOptions::IsValid(std::string* error) const {
   if (!channels[0] || channels[0]->name.empty()) {
     *error = "no draft channel: give --draft-channel or a config file with channels.draft.name";

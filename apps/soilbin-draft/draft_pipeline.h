@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "soilbin/core/status.h"
@@ -59,6 +60,7 @@ class Manifest {
 
 enum class RunStatus { kOk, kFlagged, kError };
 const char* ToString(RunStatus s);  // "ok", "flagged", "error".
+std::optional<RunStatus> RunStatusFromString(std::string_view s);
 
 struct ChannelResult {
   bool present = false;

@@ -202,6 +202,8 @@ TEST(DewesoftTimingTest, GapsDuplicatesAndBackwardsStepsArePositioned) {
   EXPECT_EQ(report->issues[1].where, "g.csv:8");
   EXPECT_EQ(report->issues[2].where, "g.csv:10");
   EXPECT_NE(report->Describe().find("1 gap at g.csv:6"), std::string::npos) << report->Describe();
+  for (const auto& issue : report->issues)
+    EXPECT_EQ(TimingIssueKindFromString(ToString(issue.kind)), issue.kind);
   TimingOptions at50;
   at50.expected_rate_hz = 50.0;
   ExpectMessage(CheckTiming(*log, at50).status(), "g.csv", "expected 50 Hz");

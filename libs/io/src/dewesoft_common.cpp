@@ -152,6 +152,12 @@ const char* ToString(TimingIssueKind k) {
   return "gap";
 }
 
+std::optional<TimingIssueKind> TimingIssueKindFromString(std::string_view s) {
+  for (auto k : {TimingIssueKind::kGap, TimingIssueKind::kDuplicate, TimingIssueKind::kBackwards})
+    if (s == ToString(k)) return k;
+  return std::nullopt;
+}
+
 const char* ToString(ChannelRole r) {
   switch (r) {
     case ChannelRole::kDraft:

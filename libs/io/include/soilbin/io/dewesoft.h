@@ -127,6 +127,7 @@ constexpr double kDatenumUnixEpoch = 719529.0;
 
 enum class TimingIssueKind { kGap, kDuplicate, kBackwards };
 const char* ToString(TimingIssueKind k);  // "gap", "duplicate", "backwards".
+std::optional<TimingIssueKind> TimingIssueKindFromString(std::string_view s);
 
 struct TimingIssue {
   TimingIssueKind kind = TimingIssueKind::kGap;
