@@ -287,6 +287,30 @@ TEST(DraftToolTest, RerunWithTheOutputInsideTheInputFolder) {
   EXPECT_EQ(ReadRuns(dir / "logs/results/runs.csv").size(), 2u);
 }
 
+TEST(DraftToolTest, SampleDataMatchesItsTruth) {
+  testing::ScratchDir dir;
+  std::string out;
+  const auto data = testing::SampleDataPath("draft");
+  ASSERT_EQ(RunCommand(Draft() + " -q --no-figures --config " + Q(data / "channels.json") +
+                           " --manifest " + Q(data / "manifest.csv") + " --out " + Q(dir / "out") +
+                           " " + Q(data),
+                       &out),
+            0)
+      << out;
+  const auto truth = nlohmann::json::parse(*ReadFileToString(data / "truth.json"));
+  const auto runs = ReadRuns(dir / "out/runs.csv");
+  ASSERT_EQ(runs.size(), truth.size());
+  for (const auto& t : truth) {
+    const auto& row = runs.at(t["file"].get<std::string>());
+    EXPECT_EQ(row.at("replicate"), std::to_string(t["replicate"].get<int>()));
+    testing::ExpectClose(Num(row.at("draft_N")), t["steady_mean_n"]["draft"], 0.0, 0.005,
+                         t["file"]);
+  }
+  const auto c = io::ReadCsvFile(dir / "out/conditions.csv");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->num_rows(), 2u);
+}
+
 TEST(DraftToolTest, UsageErrorsExitWithTwo) {
   std::string out;
   EXPECT_EQ(RunCommand(Draft() + " --help", &out), 0);
