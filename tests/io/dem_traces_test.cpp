@@ -130,6 +130,21 @@ TEST(DemTracesTest, LiggghtsStepsBecomeTime) {
   EXPECT_EQ(r->column_labels[1], "f_tool[1]");
 }
 
+TEST(DemTracesTest, LiggghtsSampleAutoDetected) {
+  DemTraceReadOptions o;
+  o.timestep_s = 2.0e-5;
+  o.step_origin = 30000;
+  const auto r = ReadDemTrace(testing::SampleDataPath("dem_traces/liggghts_force.txt"), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->format, DemTraceFormat::kLiggghtsAveTime);
+  ASSERT_EQ(r->size(), 200u);
+  ExpectClose(r->time_s.back(), 200 * 100 * 2.0e-5, 1e-15);  // 0.4 s of tool travel.
+  // The plate moves in +x at 0.45 m/s: the particles push it back (Fx < 0).
+  double late = 0;
+  for (std::size_t i = 100; i < r->size(); ++i) late += r->fx_n[i];
+  EXPECT_LT(late / 100.0, 0.0);
+}
+
 TEST(DemTracesTest, LiggghtsAutoDetectAndForceScaleAndColumns) {
   const std::string text =
       "# Time-averaged data for fix f\n# TimeStep c_a f_tool[3] f_tool[1]\n10 7 2 -3\n20 7 4 -5\n";

@@ -218,6 +218,37 @@ TEST(ManifestTest, MissingFilesAreRunErrorsRelativeToTheManifestFolder) {
   EXPECT_TRUE(m->Conditions().empty());
 }
 
+TEST(ManifestTest, ConditionalRequirementsAndSessionLevelFiles) {
+  std::string yaml = Manifest(RunYaml("r1", "350", 100, 1) + RunYaml("r2", "350", 100, 2));
+  const std::string acquisition = "  sample_rate_hz: 100\n";
+  const std::size_t at = yaml.find(acquisition) + acquisition.size();
+  // A manual scale needs mm_per_px.
+  std::string scale = yaml;
+  scale.insert(at, "  markers: {method: scale}\n");
+  EXPECT_NE(SchemaError(scale).find(
+                "session.yaml:10:12: acquisition.markers: missing required key 'mm_per_px'"),
+            std::string::npos)
+      << SchemaError(scale);
+  // A zero-file tare needs the file, and a missing one concerns the whole session.
+  std::string zero = yaml;
+  zero.insert(at, "  tare: {source: zero-file, zero_file: logs/zero.txt}\n");
+  testing::ScratchDir dir;
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "session.yaml", zero));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "logs/r1.txt", "x\n"));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "logs/r2.txt", "x\n"));
+  const auto m = LoadSessionManifest(dir / "session.yaml");
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  ASSERT_EQ(m->issues.size(), 1u);
+  EXPECT_EQ(m->issues[0].run_index, -1);
+  EXPECT_NE(m->issues[0].ToString().find(
+                ":10:40: error: acquisition.tare.zero_file: file 'logs/zero.txt' not found"),
+            std::string::npos)
+      << m->issues[0].ToString();
+  EXPECT_EQ(m->acquisition.tare.source, TareSource::kZeroFile);
+  EXPECT_EQ(m->acquisition.tare.zero_file, dir / "logs/zero.txt");
+  EXPECT_TRUE(m->RunUsable(0));
+}
+
 TEST(ManifestTest, SingleReplicateThresholdIsAnOption) {
   ManifestLoadOptions o = NoFiles();
   o.min_replicates = 3;
