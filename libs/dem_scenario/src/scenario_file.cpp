@@ -119,14 +119,6 @@ class Validator {
       }
     }
     if (v.is_object()) {
-      if (schema.contains("required")) {
-        for (const auto& r : schema["required"]) {
-          if (!v.contains(r.get<std::string>())) {
-            return InvalidArgumentError(
-                fmt::format("{}: missing required key '{}'", where, r.get<std::string>()));
-          }
-        }
-      }
       const json props = schema.value("properties", json::object());
       for (auto it = v.begin(); it != v.end(); ++it) {
         const std::string child = path.empty() ? it.key() : path + "." + it.key();
@@ -142,6 +134,14 @@ class Validator {
                 fmt::format("{}: unknown key '{}' (expected one of: {})", where, it.key(), known));
           }
           if (ap.is_object()) SOILBIN_RETURN_IF_ERROR(Check(it.value(), ap, child));
+        }
+      }
+      if (schema.contains("required")) {
+        for (const auto& r : schema["required"]) {
+          if (!v.contains(r.get<std::string>())) {
+            return InvalidArgumentError(
+                fmt::format("{}: missing required key '{}'", where, r.get<std::string>()));
+          }
         }
       }
     }

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The DEM core against LIGGGHTS 3.8 on the same workloads, side by side, in the same run.
+#
+#   benchmarks/dem/run_vs_liggghts.sh [BUILD_DIR] [WORKDIR]
+#   STEPS=1000 benchmarks/dem/run_vs_liggghts.sh        shorter timed runs
+#   WORKLOADS="W1:20k:0 W2:20k:0" benchmarks/dem/run_vs_liggghts.sh   a subset
+#
+# Workloads (../shared/bench/README.md): W1 = the settled bed (20k or 100k spheres), W2 = a 45 deg
+# plate pulled through the 20k bed at 0.45 m/s; roll 0 = Hertz-Mindlin, 1 = + EPSD rolling
+# (LIGGGHTS epsd2, soilbin rolling_epsd). Each workload runs LIGGGHTS (1 and 2 MPI ranks, via the
+# shared peer.sh, which installs the Debian package `liggghts` when missing and builds the beds
+# once, ~10 min) and then soilbin-dem (1 and 2 threads), interleaved, and prints
+# particle-steps per second = N x steps / loop time (setup excluded) for both and the ratio.
+# soilbin-dem runs with track_energy off, like LIGGGHTS (which computes no energy budget).
+set -euo pipefail
+HERE="$(cd "$(dirname "$0")" && pwd)"
+ROOT="$(cd "$HERE/../.." && pwd)"
+BUILD="${1:-$ROOT/build/default}"
+WORK="${2:-${TMPDIR:-/tmp}/soilbin-dem-bench}"
+PEER="$ROOT/../shared/bench/liggghts"
+DEM="$BUILD/bin/soilbin-dem"
+[ -x "$DEM" ] || { echo "no $DEM: build the soilbin-dem target first" >&2; exit 2; }
+command -v liggghts >/dev/null && command -v mpirun >/dev/null || {
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq liggghts openmpi-bin >/dev/null; }
+mkdir -p "$WORK/dem" "$WORK/liggghts"
+for b in 20k 100k; do
+  [ -f "$WORK/dem/bed_$b.txt" ] || gunzip -c "$PEER/bed_$b.particles.txt.gz" > "$WORK/dem/bed_$b.txt"
+done
+cp -f "$PEER/tool_plate.stl" "$WORK/dem/"
+
+box() { case $1 in 20k) echo "0.15 0.06";; 100k) echo "0.30 0.15";; esac; }
+
+scenario() {  # scenario WL BED ROLL STEPS > file
+  local wl=$1 bed=$2 roll=$3 steps=$4; set -- $(box "$bed"); local lx=$1 ly=$2
+  cat <<YAML
+name: ${wl}_${bed}_r${roll}
+steps: $steps
+time_step: 2.0e-5
+skin: 0.001
+track_energy: false
+domain: {min: [-0.01, -0.01, -0.01], max: [$(echo "$lx + 0.01" | bc), $(echo "$ly + 0.01" | bc), 0.2]}
+materials:
+  - {name: m, density: 2177, shear_modulus: 5.63e6, poisson_ratio: 0.32}
+pairs:
+  - materials: [m, m]
+    restitution: 0.1
+    friction: 0.21
+    rolling_friction: 0.41
+$( [ "$roll" = 1 ] && echo "    effects: [{name: rolling_epsd}]" )
+particles:
+  - liggghts_dump: {file: bed_$bed.txt, material: m}
+geometry:
+  - {name: bin, material: m, box: {min: [0, 0, 0], max: [$lx, $ly, 0.2], open_top: true}}
+$( [ "$wl" = W2 ] && cat <<TOOL
+  - name: tool
+    material: m
+    stl: {file: tool_plate.stl}
+    motion: {velocity: [0.45, 0, 0]}
+    reference_point: [0.06, 0.03, 0.028]
+    carve_distance: 0.0017
+TOOL
+)
+output: {vtk: false, force_interval: 100}
+YAML
+}
+
+ours() {  # ours WL BED ROLL THREADS STEPS -> "pss N bytes fx_mean"
+  local wl=$1 bed=$2 roll=$3 th=$4 steps=$5 tag="${1}_${2}_r${3}_t${4}"
+  scenario "$wl" "$bed" "$roll" "$steps" > "$WORK/dem/$tag.yaml"
+  (cd "$WORK/dem" && OMP_PROC_BIND=true "$DEM" run "$tag.yaml" -q --threads "$th" \
+     --output-dir "out_$tag" --summary-json "out_$tag.json")
+  python3 - "$WORK/dem/out_$tag.json" "$WORK/dem/out_$tag/geometry_forces.csv" "$wl" <<'PY'
+import json, sys, csv
+s = json.load(open(sys.argv[1]))
+fx = ""
+if sys.argv[3] == "W2":
+    rows = list(csv.DictReader(open(sys.argv[2])))
+    half = rows[len(rows) // 2:]
+    fx = "%.3f" % (sum(float(r["tool.fx_N"]) for r in half) / len(half))
+print("%.4e %d %.0f %s" % (s["particle_steps_per_second"], s["particles"], s["bytes_per_particle"], fx))
+PY
+}
+
+echo "# $(date -u +%FT%TZ) $(nproc) cores; $(liggghts -h 2>/dev/null | grep -m1 -o 'LIGGGHTS[^,]*' || echo LIGGGHTS)"
+printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %s\n" workload bed roll np N steps \
+  liggghts soilbin ratio B/part tool_fx_N
+for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
+  IFS=: read -r wl bed roll <<< "$w"
+  steps=${STEPS:-5000}; [ "$bed" = 100k ] && [ -z "${STEPS:-}" ] && steps=2000
+  lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | tail -n 2)
+  for np in 1 2; do
+    l=$(echo "$lig" | awk -v np=$np '$4 == np {print $8}')
+    read -r pss n bytes fx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps")"
+    ratio=$(python3 -c "print('%.2f' % ($pss / $l))" 2>/dev/null || echo "?")
+    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %s\n" "$wl" "$bed" "$roll" "$np" "$n" \
+      "$steps" "$l" "$pss" "$ratio" "$bytes" "$fx"
+  done
+done
