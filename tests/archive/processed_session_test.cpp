@@ -68,6 +68,34 @@ TEST(ProcessedSessionTest, FormatRoundTripsThroughLoad) {
   EXPECT_EQ(back->provenance.settings_json, s->provenance.settings_json);
 }
 
+TEST(ProcessedSessionTest, MakeProvenanceDigestsEveryExistingInput) {
+  const fs::path manifest_path = testing::TestDataPath("session/session.yaml");
+  const auto m = session::LoadSessionManifest(manifest_path);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  const auto p = MakeProvenance(*m, R"({"tare": {"duration_s": 0.5}})", "2025-06-12T19:30:00Z");
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  EXPECT_EQ(p->processed_at, "2025-06-12T19:30:00Z");
+  EXPECT_EQ(p->settings_json, R"({"tare":{"duration_s":0.5}})");
+  EXPECT_FALSE(p->soilbin_version.empty());
+  // The manifest, 4 logs, 2 frames and 1 video, sorted by path.
+  std::vector<std::string> paths;
+  for (const auto& f : p->inputs) paths.push_back(f.path);
+  EXPECT_EQ(paths, (std::vector<std::string>{"frames/r1.jpg", "frames/r2.jpg", "logs/r1.txt",
+                                             "logs/r2.txt", "logs/r3.txt", "logs/r4.txt",
+                                             "session.yaml", "video/r3.mp4"}));
+  std::string out;
+  ASSERT_EQ(testing::RunCommand("cd '" + manifest_path.parent_path().string() +
+                                    "' && sha256sum frames/r1.jpg logs/r3.txt session.yaml",
+                                &out),
+            0);
+  EXPECT_NE(out.find(p->inputs[0].sha256 + "  frames/r1.jpg"), std::string::npos) << out;
+  EXPECT_NE(out.find(p->inputs[4].sha256 + "  logs/r3.txt"), std::string::npos) << out;
+  EXPECT_NE(out.find(p->inputs[6].sha256 + "  session.yaml"), std::string::npos) << out;
+  const auto bad = MakeProvenance(*m, "[1, 2]");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("expected a JSON object"), std::string::npos);
+}
+
 TEST(ProcessedSessionTest, MissingFolderOrFile) {
   testing::ScratchDir dir;
   EXPECT_NE(LoadError(dir / "nowhere").find("not a folder, expected a processed-session folder"),

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -11,6 +13,7 @@
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/sha256.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/version.h"
 #include "soilbin/io/csv_table.h"
 #include "soilbin/io/table_schema.h"
 
@@ -380,6 +383,50 @@ Status WriteProcessedSession(const fs::path& folder, std::string_view manifest_y
   SOILBIN_RETURN_IF_ERROR(
       WriteFileAtomically(folder / kConditionsFile, FormatConditionsCsv(responses, conditions)));
   return WriteFileAtomically(folder / kProvenanceFile, FormatProvenanceJson(provenance));
+}
+
+Result<Provenance> MakeProvenance(const session::SessionManifest& manifest,
+                                  std::string_view settings_json, std::string processed_at) {
+  Provenance p;
+  p.soilbin_version = Version();
+  p.git_commit = GitCommit();
+  if (processed_at.empty()) {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+    processed_at = buf;
+  }
+  p.processed_at = std::move(processed_at);
+  try {
+    const json settings =
+        json::parse(settings_json.empty() ? std::string_view("{}") : settings_json);
+    if (!settings.is_object())
+      return InvalidArgumentError("provenance settings: expected a JSON object, found " +
+                                  settings.dump());
+    p.settings_json = settings.dump();
+  } catch (const json::parse_error& e) {
+    return InvalidArgumentError(std::string("provenance settings: JSON syntax error: ") + e.what());
+  }
+  std::vector<fs::path> files = {manifest.path};
+  if (!manifest.acquisition.tare.zero_file.empty())
+    files.push_back(manifest.acquisition.tare.zero_file);
+  for (const auto& run : manifest.runs) {
+    files.push_back(run.log);
+    files.insert(files.end(), run.frames.begin(), run.frames.end());
+    if (!run.video.empty()) files.push_back(run.video);
+  }
+  std::map<std::string, std::string> digests;
+  for (const auto& f : files) {
+    std::error_code ec;
+    if (!fs::is_regular_file(f, ec)) continue;
+    const std::string relative = f.lexically_relative(manifest.dir).generic_string();
+    if (digests.count(relative)) continue;
+    SOILBIN_ASSIGN_OR_RETURN(digests[relative], Sha256File(f));
+  }
+  for (auto& [path, digest] : digests) p.inputs.push_back({path, digest});
+  return p;
 }
 
 Result<ProcessedSession> LoadProcessedSession(const fs::path& folder) {

@@ -99,6 +99,14 @@ struct ProcessedSession {
   Provenance provenance;
 };
 
+// The provenance of processing `manifest`: this build's Version() and GitCommit(), `processed_at`
+// (ISO 8601 UTC; empty: now), `settings_json` (a JSON object; an error names the parse problem),
+// and the SHA-256 of the manifest file and of every file it names that exists (logs, frames,
+// videos, the tare zero file), with paths relative to the manifest's folder, sorted by path. Files
+// that do not exist are skipped: the manifest's issues already report them.
+Result<Provenance> MakeProvenance(const session::SessionManifest& manifest,
+                                  std::string_view settings_json, std::string processed_at = "");
+
 Result<ProcessedSession> LoadProcessedSession(const std::filesystem::path& folder);
 
 // The files as the archive reads them (LF line ends, numbers in round-trip form), for the session
