@@ -175,7 +175,7 @@ Result<Problem> ReadProblem(const std::string& path) {
     SOILBIN_RETURN_IF_ERROR(CheckKeys(o, {"starts", "seed", "scan_points"}, where));
     SOILBIN_RETURN_IF_ERROR(Get(o, "starts", where, &p.options.starts, false));
     SOILBIN_RETURN_IF_ERROR(Get(o, "seed", where, &p.options.seed, false));
-    SOILBIN_RETURN_IF_ERROR(Get(o, "scan_points", where, &p.options.grid_points, false));
+    SOILBIN_RETURN_IF_ERROR(Get(o, "scan_points", where, &p.options.scan_points, false));
   }
   if (j.contains("grid")) {
     const json& g = j["grid"];

@@ -142,7 +142,7 @@ bool OptimizeOptions::IsValid(std::string* error) const {
     return false;
   };
   if (starts < 1) return fail("starts must be ≥ 1");
-  if (grid_points < 2) return fail("grid_points must be ≥ 2");
+  if (scan_points < 2) return fail("scan_points must be ≥ 2");
   if (max_evaluations < 10) return fail("max_evaluations must be ≥ 10");
   if (!(tolerance >= 0.0)) return fail("tolerance must be ≥ 0");
   return true;
@@ -171,7 +171,7 @@ Result<OptimizeSummary> MaximizeDesirability(const std::vector<const ResponseSur
   OptimizeSummary summary;
 
   // Start scan over a grid (points per factor reduced until the grid holds ≤ 1e6 points).
-  int g = options.grid_points;
+  int g = options.scan_points;
   while (g > 2 && std::pow(static_cast<double>(g), k) > 1e6) --g;
   long total = 1;
   for (int j = 0; j < k; ++j) total *= g;

@@ -4,7 +4,7 @@
 // Every surface must be fitted on the same factors (names and ranges); the search box is each
 // factor's [low, high] (coded [−1, 1]). D(x) = (Π d_i(ŷ_i(x))^{w_i})^{1/Σw_i} is piecewise smooth
 // with flat regions (where some d_i is 0 or 1), so the search is multi-start: a full grid of
-// grid_points^k points (capped, see below) is evaluated, the best `starts`/2 distinct grid points
+// scan_points^k points (capped, see below) is evaluated, the best `starts`/2 distinct grid points
 // and `starts`/2 uniformly random points (seeded std::mt19937_64) start a box-constrained
 // Nelder–Mead simplex (coordinates clamped to the box) that is restarted once from its result.
 // Distinct local optima (coded distance > 1e-3) are returned best first. Ties in D (e.g. a
@@ -27,7 +27,7 @@ namespace soilbin::stats {
 struct OptimizeOptions {
   int starts = 20;             // Local searches (≥ 1).
   std::uint64_t seed = 1;      // For the random starts.
-  int grid_points = 41;        // Per factor for the start scan; the scan holds at most 1e6 points.
+  int scan_points = 41;        // Per factor for the start scan; the scan holds at most 1e6 points.
   int max_evaluations = 4000;  // Per local search.
   double tolerance = 1e-12;    // Simplex stops when the spread of D over its vertices is below.
 
