@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -71,7 +73,8 @@ std::vector<std::vector<double>> PlackettBurmanMatrix(int n) {
     // column dropped: 15 orthogonal ±1 columns (signs flipped so row 0 is all −1).
     for (int r = 0; r < 16; ++r) {
       std::vector<double> row;
-      for (int c = 1; c < 16; ++c) row.push_back((__builtin_popcount(r & c) % 2) ? 1.0 : -1.0);
+      for (int c = 1; c < 16; ++c)
+        row.push_back((std::popcount(static_cast<unsigned>(r & c)) % 2) ? 1.0 : -1.0);
       rows.push_back(row);
     }
     return rows;
@@ -375,7 +378,7 @@ Result<Design> GenerateDesign(const DesignOptions& options) {
       int res = std::numeric_limits<int>::max();
       for (auto [bits, sign] : DefiningWords(options.generators)) {
         d.defining_relation.push_back(WordString(bits, sign, k));
-        res = std::min(res, __builtin_popcount(bits));
+        res = std::min(res, std::popcount(bits));
       }
       d.resolution = res;
     }
