@@ -185,6 +185,13 @@ TEST(DewesoftBadInputTest, DxdSaysHowToExport) {
   EXPECT_NE(log.status().message().find("run.dxd"), std::string::npos);
 }
 
+TEST(DewesoftBadInputTest, MissingFileAndDirectory) {
+  testing::ScratchDir dir;
+  ExpectMessage(ReadDewesoftFile(dir / "none.csv").status(), "none.csv", "no such file");
+  ExpectMessage(ReadDewesoftFile(dir.path()).status(), dir.path().string(),
+                "expected an export file");
+}
+
 TEST(DewesoftTimingTest, GapsDuplicatesAndBackwardsStepsArePositioned) {
   std::string text = "Time (s),Draft (N)\n";
   const double times[] = {0.00, 0.01, 0.02, 0.03, 0.06, 0.07, 0.07, 0.08, 0.075, 0.09, 0.10};

@@ -366,6 +366,8 @@ Result<DewesoftLog> ReadDewesoftFile(const std::filesystem::path& path,
   if (!options.IsValid(&error)) return InvalidArgumentError("read options: " + error);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return NotFoundError(path.string() + ": no such file");
+  if (std::filesystem::is_directory(path, ec))
+    return InvalidArgumentError(path.string() + ": is a directory, expected an export file");
   std::string head(600, '\0');
   {
     std::ifstream in(path, std::ios::binary);
