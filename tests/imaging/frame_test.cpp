@@ -1,5 +1,5 @@
 // End-to-end accuracy of the photograph pipeline on synthetic frames with a known rupture, and
-// every bad-input case. Frames are 1600 x 1067 px (about 0.45 mm per pixel on the board).
+// every bad-input case. Frames are 1400 x 933 px (about 0.5 mm per pixel on the board at 1 m).
 #include "soilbin/imaging/frame.h"
 
 #include <gtest/gtest.h>
@@ -27,6 +27,8 @@ void PrintTo(const Condition& c, std::ostream* os) { *os << c.name; }
 
 SyntheticFrameOptions ToSynth(const Condition& c) {
   SyntheticFrameOptions so;
+  so.width_px = 1400;  // About 0.5 mm per pixel on the board at 1 m.
+  so.height_px = 933;
   so.yaw_deg = c.yaw;
   so.pitch_deg = c.pitch;
   so.roll_deg = c.roll;
