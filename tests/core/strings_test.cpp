@@ -33,6 +33,12 @@ TEST(StringsTest, SplitKeepsEmptyFields) {
   EXPECT_EQ(parts[3], "");
 }
 
+TEST(StringsTest, SplitListDropsBlanksAndTrims) {
+  EXPECT_EQ(SplitList(" speed_mm_s, depth_mm,,"),
+            (std::vector<std::string>{"speed_mm_s", "depth_mm"}));
+  EXPECT_TRUE(SplitList("").empty());
+}
+
 TEST(StringsTest, RoundTripFormatting) {
   for (double v : {0.1, 1.0 / 3.0, 845.3, -5.02480569563517e-15}) {
     EXPECT_EQ(*ParseDouble(FormatDoubleRoundTrip(v)), v);

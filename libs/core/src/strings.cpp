@@ -27,6 +27,15 @@ std::vector<std::string_view> Split(std::string_view s, char delimiter) {
   return out;
 }
 
+std::vector<std::string> SplitList(std::string_view s, char delimiter) {
+  std::vector<std::string> out;
+  for (std::string_view part : Split(s, delimiter)) {
+    part = Trim(part);
+    if (!part.empty()) out.emplace_back(part);
+  }
+  return out;
+}
+
 bool StartsWith(std::string_view s, std::string_view prefix) {
   return s.size() >= prefix.size() && s.substr(0, prefix.size()) == prefix;
 }

@@ -11,6 +11,8 @@ namespace soilbin {
 
 std::string_view Trim(std::string_view s);
 std::vector<std::string_view> Split(std::string_view s, char delimiter);
+// "a, b,,c" -> {"a", "b", "c"}: the trimmed, non-empty parts of a delimited list (flag values).
+std::vector<std::string> SplitList(std::string_view s, char delimiter = ',');
 bool StartsWith(std::string_view s, std::string_view prefix);
 bool EndsWith(std::string_view s, std::string_view suffix);
 std::string ToLower(std::string_view s);
