@@ -345,6 +345,23 @@ TEST(DraftToolTest, ConfigErrorsNameTheFileAndPlace) {
                 &out),
             2);
   EXPECT_NE(out.find("channels.draft.sign: expected +1 or -1, found 2"), std::string::npos) << out;
+  SOILBIN_ASSERT_OK(WriteFileAtomically(
+      dir / "key.json", R"({"channels": {"draft": {"name": "a"}}, "steady": {"tolerence": 0.1}})"));
+  EXPECT_EQ(
+      RunCommand(Draft() + " --config " + Q(dir / "key.json") + " --out " + Q(dir / "o") + " x.csv",
+                 &out),
+      2);
+  EXPECT_NE(out.find("steady: unknown key 'tolerence', expected one of"), std::string::npos) << out;
+  // A manifest with text where a speed belongs names its line and column.
+  SOILBIN_ASSERT_OK(
+      WriteFileAtomically(dir / "m.csv", "file,speed_mm_s,depth_mm\na.csv,fast,100\n"));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "a.csv", "Time (s),F (N)\n0,1\n0.01,2\n"));
+  EXPECT_EQ(RunCommand(Draft() + " --no-figures --draft-channel F --manifest " + Q(dir / "m.csv") +
+                           " --out " + Q(dir / "o") + " " + Q(dir / "a.csv"),
+                       &out),
+            1);
+  EXPECT_NE(out.find("m.csv:2:2 'speed_mm_s': expected a number, found 'fast'"), std::string::npos)
+      << out;
 }
 
 }  // namespace
