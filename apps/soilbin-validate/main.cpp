@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/cli/cli.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
@@ -18,22 +19,12 @@
 #include "soilbin/validation/validation_html.h"
 #include "soilbin/validation/validation_table.h"
 
-namespace po = boost::program_options;
 namespace fs = std::filesystem;
 
 namespace soilbin {
 namespace {
 
 constexpr char kTool[] = "soilbin-validate";
-
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  for (std::string_view part : Split(s, ',')) {
-    part = Trim(part);
-    if (!part.empty()) out.emplace_back(part);
-  }
-  return out;
-}
 
 struct Flags {
   std::string experiment;
@@ -139,7 +130,7 @@ Status Run(const Flags& flags) {
 }  // namespace soilbin
 
 int main(int argc, char** argv) {
-  using soilbin::kExitUsage;
+  namespace po = boost::program_options;
   soilbin::Flags flags;
   po::options_description desc(
       "Usage: soilbin-validate --experiment FILE --simulation FILE --factors A,B --responses R1,R2 "
@@ -147,8 +138,6 @@ int main(int argc, char** argv) {
       "(RE per condition; AARE, RMSE, R² per response).\n\nOptions");
   // clang-format off
   desc.add_options()
-      ("help,h", "print this help and exit")
-      ("version", "print the version and exit")
       ("experiment", po::value(&flags.experiment)->required(),
        "experiment table (CSV): factor columns and, per response R, R_mean [R_sd] [R_n]")
       ("simulation", po::value(&flags.simulation)->required(),
@@ -183,26 +172,8 @@ int main(int argc, char** argv) {
       ("report", po::bool_switch(&flags.report),
        "also write PREFIX.html: tables, parity plot and residuals against each factor "
        "(figures also as PNG/SVG in OUT_DIR/figures/; needs gnuplot)")
-      ("quiet,q", "only errors on stderr")
-      ("verbose,v", "more detail on stderr");
+      ;
   // clang-format on
-  po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return soilbin::kExitOk;
-    }
-    if (vm.count("version")) {
-      std::cout << soilbin::VersionString() << "\n";
-      return soilbin::kExitOk;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << soilbin::kTool << ": usage error: " << e.what() << "\n(see --help)\n";
-    return kExitUsage;
-  }
-  if (vm.count("quiet")) soilbin::SetVerbosity(soilbin::Verbosity::kQuiet);
-  if (vm.count("verbose")) soilbin::SetVerbosity(soilbin::Verbosity::kVerbose);
-  return soilbin::ReportAndExit(soilbin::kTool, soilbin::Run(flags));
+  return soilbin::cli::ParseAndRun(soilbin::kTool, argc, argv, desc, nullptr,
+                                   [&] { return soilbin::Run(flags); });
 }
