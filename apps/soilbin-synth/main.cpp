@@ -4,15 +4,11 @@
 //   soilbin-synth <subcommand> --help
 //
 // Subcommands live in their own files (subcommand.h); docs/soilbin-synth.md documents them.
-#include <fmt/format.h>
-
 #include <algorithm>
-#include <cstring>
-#include <map>
 #include <string>
+#include <vector>
 
-#include "soilbin/core/cli.h"
-#include "soilbin/core/version.h"
+#include "soilbin/cli/cli.h"
 #include "subcommand.h"
 
 namespace soilbin::synth_cli {
@@ -21,14 +17,6 @@ namespace {
 std::vector<Subcommand>& Registry() {
   static std::vector<Subcommand> registry;
   return registry;
-}
-
-void PrintUsage(std::FILE* out) {
-  fmt::print(out,
-             "Usage: soilbin-synth <subcommand> [options]\n"
-             "Synthetic inputs with a known truth (docs/soilbin-synth.md).\n\nSubcommands:\n");
-  for (const auto& s : Subcommands()) fmt::print(out, "  {:<10} {}\n", s.name, s.summary);
-  fmt::print(out, "\nRun 'soilbin-synth <subcommand> --help' for its options.\n");
 }
 
 }  // namespace
@@ -46,28 +34,10 @@ Registrar::Registrar(const char* name, const char* summary, RunFunction run) {
 
 }  // namespace soilbin::synth_cli
 
+// Dispatch, usage text, --help, --version and the exit codes are the project's (libs/cli).
 int main(int argc, char** argv) {
-  using namespace soilbin;
-  if (argc < 2) {
-    synth_cli::PrintUsage(stderr);
-    return kExitUsage;
-  }
-  const std::string name = argv[1];
-  if (name == "--help" || name == "-h" || name == "help") {
-    synth_cli::PrintUsage(stdout);
-    return kExitOk;
-  }
-  if (name == "--version") {
-    fmt::print("{}\n", VersionString());
-    return kExitOk;
-  }
-  for (const auto& s : synth_cli::Subcommands()) {
-    if (s.name != name) continue;
-    std::string program = "soilbin-synth " + name;
-    argv[1] = program.data();
-    return s.run(argc - 1, argv + 1);
-  }
-  fmt::print(stderr, "soilbin-synth: error: unknown subcommand '{}'\n", name);
-  synth_cli::PrintUsage(stderr);
-  return kExitUsage;
+  std::vector<soilbin::cli::Subcommand> subcommands;
+  for (const auto& s : soilbin::synth_cli::Subcommands())
+    subcommands.push_back({s.name, s.summary, s.run});
+  return soilbin::cli::RunSubcommands("soilbin-synth", argc, argv, subcommands);
 }
