@@ -264,6 +264,18 @@ TEST(ManifestTest, SingleReplicateThresholdIsAnOption) {
   EXPECT_NE(error.find("min_replicates"), std::string::npos);
 }
 
+// valijson keeps JSON's number kinds: -1.0 is not the integer -1 of the sign's enum.
+TEST(ManifestTest, FloatWhereAnIntegerIsExpected) {
+  std::string yaml = Manifest(RunYaml("r1", "350", 100, 1) + RunYaml("r2", "350", 100, 2));
+  yaml.replace(yaml.find("{role: draft, name: Draft Fx}"), 29,
+               "{role: draft, name: Draft Fx, sign: -1.0}");
+  const std::string m = SchemaError(yaml);
+  EXPECT_NE(m.find("session.yaml:11:43: acquisition.channels[0].sign: expected one of 1, -1, "
+                   "found -1.0"),
+            std::string::npos)
+      << m;
+}
+
 TEST(ManifestTest, EnumNamesRoundTrip) {
   for (auto r : {ChannelRole::kDraft, ChannelRole::kVertical, ChannelRole::kLateral})
     EXPECT_EQ(*ChannelRoleFromString(ToString(r)), r);

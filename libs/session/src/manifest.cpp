@@ -280,6 +280,9 @@ std::string DescribeFound(const json& v) {
   if (v.is_string()) return "\"" + v.get<std::string>() + "\"";
   if (v.is_null()) return "nothing";
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_float() && std::isfinite(v.get<double>()) &&
+      v.get<double>() == std::floor(v.get<double>()))
+    return FormatNumber(v) + ".0";  // YAML "-1.0" is a float, not the integer -1.
   if (v.is_number()) return FormatNumber(v);
   if (v.is_array()) return fmt::format("a list of {} item(s)", v.size());
   return "a mapping";
@@ -384,8 +387,10 @@ std::optional<double> OptNum(const json& o, const char* key) {
   if (o.contains(key) && o[key].is_number()) return o[key].get<double>();
   return std::nullopt;
 }
+// The schema has checked that the value is integral; YAML "-1.0" arrives as a double.
 int Int(const json& o, const char* key, int fallback) {
-  return o.contains(key) && o[key].is_number_integer() ? o[key].get<int>() : fallback;
+  if (!o.contains(key) || !o[key].is_number()) return fallback;
+  return static_cast<int>(std::llround(o[key].get<double>()));
 }
 
 template <typename E>
