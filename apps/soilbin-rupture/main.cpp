@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "settings.h"
+#include "soilbin/cli/cli.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
@@ -118,26 +119,7 @@ std::string CsvField(const std::string& s) {
 int ParseAndRun(int argc, char** argv, po::options_description& desc,
                 const po::positional_options_description* positional,
                 const std::function<Status()>& run) {
-  desc.add_options()("help,h", "print this help and exit")("quiet,q", "only errors on stderr")(
-      "verbose,v", "more detail on stderr");
-  po::variables_map vm;
-  try {
-    po::command_line_parser parser(argc, argv);
-    parser.options(desc);
-    if (positional) parser.positional(*positional);
-    po::store(parser.run(), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return kExitOk;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << kTool << ": usage error: " << e.what() << "\n(see --help)\n";
-    return kExitUsage;
-  }
-  if (vm.count("quiet")) SetVerbosity(Verbosity::kQuiet);
-  if (vm.count("verbose")) SetVerbosity(Verbosity::kVerbose);
-  return ReportAndExit(kTool, run());
+  return cli::ParseAndRun(kTool, argc, argv, desc, positional, run);
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -746,28 +728,12 @@ int SynthMain(int argc, char** argv) {
 }  // namespace soilbin
 
 int main(int argc, char** argv) {
-  const std::string usage =
-      "Usage: soilbin-rupture analyze|profile|synth [options]   (soilbin-rupture <command> "
-      "--help)\n"
-      "  analyze  rupture area, width and depth from photographs, videos or folders of frames\n"
-      "  profile  the same from manually digitised boundaries (CSV x_mm,z_mm or ImageJ XY)\n"
-      "  synth    synthetic frames with a known rupture area, for checking the tool\n";
-  if (argc < 2) {
-    std::cerr << usage;
-    return soilbin::kExitUsage;
-  }
-  const std::string command = argv[1];
-  if (command == "--help" || command == "-h") {
-    std::cout << usage;
-    return soilbin::kExitOk;
-  }
-  if (command == "--version") {
-    std::cout << soilbin::VersionString() << "\n";
-    return soilbin::kExitOk;
-  }
-  if (command == "analyze") return soilbin::AnalyzeMain(argc - 1, argv + 1);
-  if (command == "profile") return soilbin::ProfileMain(argc - 1, argv + 1);
-  if (command == "synth") return soilbin::SynthMain(argc - 1, argv + 1);
-  std::cerr << "soilbin-rupture: usage error: unknown command '" << command << "'\n" << usage;
-  return soilbin::kExitUsage;
+  return soilbin::cli::RunSubcommands(
+      soilbin::kTool, argc, argv,
+      {{"analyze", "rupture area, width and depth from photographs, videos or folders of frames",
+        soilbin::AnalyzeMain},
+       {"profile", "the same from manually digitised boundaries (CSV x_mm,z_mm or ImageJ XY)",
+        soilbin::ProfileMain},
+       {"synth", "synthetic frames with a known rupture area, for checking the tool",
+        soilbin::SynthMain}});
 }
