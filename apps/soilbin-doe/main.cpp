@@ -308,6 +308,7 @@ struct FitFlags {
   bool no_hierarchy = false;
   std::string out_dir;
   std::string prefix;
+  int grid = 0;
   bool print = false;
 };
 
@@ -369,6 +370,15 @@ Status RunFit(const FitFlags& flags) {
         WriteFileAtomically(dir / (stem + "_fitted.csv"), stats::FormatFittedCsv(fit, x)));
     SOILBIN_RETURN_IF_ERROR(
         WriteFileAtomically(dir / (stem + "_fit.json"), FitJson(fit).dump(2) + "\n"));
+    if (flags.grid > 0 && k >= 2) {
+      std::vector<double> centre;
+      for (const auto& f : factors) centre.push_back(f.centre());
+      SOILBIN_ASSIGN_OR_RETURN(
+          const stats::SurfaceGrid g,
+          stats::EvaluateSurfaceGrid(fit, 0, 1, flags.grid, flags.grid, centre));
+      SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(dir / (stem + "_surface_grid.csv"),
+                                                  stats::FormatSurfaceGridCsv(fit, g)));
+    }
     const std::string report = stats::FormatFitReport(fit);
     SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(dir / (stem + "_report.txt"), report));
     if (flags.print) std::cout << report << "\n";
@@ -463,9 +473,15 @@ int FitMain(int argc, char** argv) {
        "backward elimination: allow removing A while AB or A^2 stays")
       ("out-dir,o", po::value(&f.out_dir)->default_value("."), "output directory")
       ("prefix", po::value(&f.prefix), "output file name stem before the response name")
+      ("grid", po::value(&f.grid)->default_value(0),
+       "also write <response>_surface_grid.csv: the fit on an N x N grid over the first two "
+       "factors, the others at their centre (plot-ready)")
       ("print", po::bool_switch(&f.print), "also print the text report on stdout");
   // clang-format on
-  return ParseAndRun(argc, argv, desc, [&] { return RunFit(f); });
+  return ParseAndRun(argc, argv, desc, [&] {
+    if (f.grid == 1 || f.grid < 0) return InvalidArgumentError("--grid must be 0 or ≥ 2");
+    return RunFit(f);
+  });
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ TEST(DoeCliTest, FitWritesTablesThatMatchTheLibrary) {
   ASSERT_EQ(RunCommand(Doe() + " fit --data " +
                            testing::TestDataPath("rsm/ccd3_rotatable.data.csv").string() +
                            " --factor temp:C:10:20 --factor ratio:-:0.2:0.4 --factor "
-                           "speed:rpm:100:300 --response y --model quadratic -o " +
+                           "speed:rpm:100:300 --response y --model quadratic --grid 11 -o " +
                            dir.path().string(),
                        &out),
             0)
@@ -125,6 +125,12 @@ TEST(DoeCliTest, FitWritesTablesThatMatchTheLibrary) {
     }
   EXPECT_TRUE(lof);
   EXPECT_TRUE(std::filesystem::exists(dir / "y_report.txt"));
+  const auto grid = io::ReadCsvFile(dir / "y_surface_grid.csv");
+  ASSERT_TRUE(grid.ok());
+  EXPECT_EQ(grid->num_rows(), 121u);
+  EXPECT_EQ(grid->header()[0], "temp");
+  // At the centre the surface equals the intercept (R: 50.408005907830471).
+  ExpectClose(grid->Number(60, 2).value(), 50.408005907830471, 0, 1e-10);
   // A missing response column is a data error naming the columns present.
   EXPECT_EQ(
       RunCommand(Doe() + " fit --data " +

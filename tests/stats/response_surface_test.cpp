@@ -392,6 +392,36 @@ TEST(ResponseSurfaceTest, StationaryMaximumOfAConcaveSurface) {
   ExpectClose(sp.predicted, 10, 1e-2);
 }
 
+TEST(ResponseSurfaceTest, SurfaceGridFollowsTheTruePolynomial) {
+  // y = 3 + 2A − B + 0.5AB + C² on a 3³ grid (exact), then gridded over A × B at C = 0.5 natural.
+  const std::vector<Factor> f = {{"a", "", 0, 10}, {"b", "", -5, 5}, {"c", "", 0, 1}};
+  Eigen::MatrixXd x(27, 3);
+  Eigen::VectorXd y(27);
+  int i = 0;
+  for (double a : {-1.0, 0.0, 1.0})
+    for (double b : {-1.0, 0.0, 1.0})
+      for (double c : {-1.0, 0.0, 1.0}) {
+        x.row(i) << f[0].ToNatural(a), f[1].ToNatural(b), f[2].ToNatural(c);
+        y(i) = 3 + 2 * a - b + 0.5 * a * b + c * c + 1e-9 * (i % 3);
+        ++i;
+      }
+  const auto fit = FitResponseSurface(f, x, y);
+  ASSERT_TRUE(fit.ok());
+  const auto g = EvaluateSurfaceGrid(*fit, 0, 1, 5, 3, {0, 0, 0.75});
+  ASSERT_TRUE(g.ok()) << g.status().ToString();
+  ASSERT_EQ(g->predicted.size(), 15u);
+  EXPECT_EQ(g->x.front(), 0.0);
+  EXPECT_EQ(g->x.back(), 10.0);
+  EXPECT_EQ(g->y[1], 0.0);
+  for (std::size_t iy = 0; iy < 3; ++iy)
+    for (std::size_t ix = 0; ix < 5; ++ix) {
+      const double a = f[0].ToCoded(g->x[ix]), b = f[1].ToCoded(g->y[iy]), c = 0.5;
+      ExpectClose(g->predicted[iy * 5 + ix], 3 + 2 * a - b + 0.5 * a * b + c * c, 1e-7);
+      EXPECT_GE(g->std_error[iy * 5 + ix], 0.0);
+    }
+  EXPECT_FALSE(EvaluateSurfaceGrid(*fit, 0, 0, 5, 5, {0, 0, 0}).ok());
+}
+
 TEST(ResponseSurfaceTest, OptionsValidation) {
   FitOptions o;
   std::string error;

@@ -89,6 +89,17 @@ std::string FormatFittedCsv(const ResponseSurface& fit, const Eigen::MatrixXd& n
   return out;
 }
 
+std::string FormatSurfaceGridCsv(const ResponseSurface& fit, const SurfaceGrid& grid) {
+  std::string out = Line({Escape(fit.factors[grid.factor_x].name),
+                          Escape(fit.factors[grid.factor_y].name), "predicted", "std_error"});
+  const std::size_t nx = grid.x.size();
+  for (std::size_t iy = 0; iy < grid.y.size(); ++iy)
+    for (std::size_t ix = 0; ix < nx; ++ix)
+      out += Line({Num(grid.x[ix]), Num(grid.y[iy]), Num(grid.predicted[iy * nx + ix]),
+                   Num(grid.std_error[iy * nx + ix])});
+  return out;
+}
+
 std::string FormatFitReport(const ResponseSurface& fit) {
   std::string s = fmt::format("Response {}: {} model terms, {} runs ({} distinct settings)\n",
                               fit.response, fit.num_terms, fit.num_runs, fit.num_distinct_points);

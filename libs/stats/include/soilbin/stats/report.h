@@ -24,6 +24,8 @@ std::string FormatCoefficientsCsv(const ResponseSurface& fit);
 std::string FormatAnovaCsv(const ResponseSurface& fit, bool sequential);
 // run,<factor>...,observed,fitted,residual,leverage (observed = fitted + residual).
 std::string FormatFittedCsv(const ResponseSurface& fit, const Eigen::MatrixXd& natural);
+// <factor x>,<factor y>,predicted,std_error on the grid (row-major, x fastest).
+std::string FormatSurfaceGridCsv(const ResponseSurface& fit, const SurfaceGrid& grid);
 // A Design-Expert-like text report: ANOVA, fit statistics, coded equation, stationary point.
 std::string FormatFitReport(const ResponseSurface& fit);
 

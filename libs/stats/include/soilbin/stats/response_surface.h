@@ -169,6 +169,20 @@ Result<ResponseSurface> FitResponseSurface(const std::vector<Factor>& factors,
                                            const FitOptions& options = {},
                                            std::string response_name = "y");
 
+// ŷ and its standard error on a regular nx × ny grid over factors fx (columns) and fy (rows) in
+// natural units spanning each range, the other factors held at `fixed_natural` (size k; entries
+// fx, fy ignored): the data of a response-surface plot (the article's Figure 5).
+struct SurfaceGrid {
+  int factor_x = 0;
+  int factor_y = 1;
+  std::vector<double> x;          // nx natural values.
+  std::vector<double> y;          // ny natural values.
+  std::vector<double> predicted;  // Row-major: [iy * nx + ix].
+  std::vector<double> std_error;  // Of the fitted mean, same layout.
+};
+Result<SurfaceGrid> EvaluateSurfaceGrid(const ResponseSurface& fit, int factor_x, int factor_y,
+                                        int nx, int ny, const std::vector<double>& fixed_natural);
+
 // Checks, without fitting, whether the runs at `natural` support the model; the error names the
 // aliased terms. Useful before spending DEM time on a design.
 Status CheckModelSupported(const std::vector<Factor>& factors, const Eigen::MatrixXd& natural,
