@@ -72,6 +72,46 @@ TEST(DesignTest, ReproducesTheArticlesTable3AsASet) {
   EXPECT_EQ(c2.unmatched_a.size(), 16u);
 }
 
+// The first k columns of a golden data file written by tests/data/rsm/make_golden.R.
+Eigen::MatrixXd ReadGoldenDesign(const std::string& file, int k) {
+  std::ifstream in(testing::TestDataPath("rsm/" + file));
+  EXPECT_TRUE(in.good()) << file;
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    const auto f = Split(line, ',');
+    std::vector<double> r;
+    for (int j = 0; j < k; ++j) r.push_back(ParseDouble(f[j]).value());
+    rows.push_back(r);
+  }
+  Eigen::MatrixXd m(rows.size(), k);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (int j = 0; j < k; ++j) m(i, j) = rows[i][j];
+  return m;
+}
+
+TEST(DesignTest, MatchesTheDesignsBuiltInR) {
+  // make_golden.R builds a rotatable 3-factor CCD with 6 centre points and a 3-factor
+  // Box–Behnken design with 3 centre points by hand (expand.grid).
+  DesignOptions o;
+  o.kind = DesignKind::kCentralComposite;
+  o.axial = AxialDistance::kRotatable;
+  o.centre_points = 6;
+  o.factors = {{"temp", "", 10, 20}, {"ratio", "", 0.2, 0.4}, {"speed", "", 100, 300}};
+  const auto ccd = GenerateDesign(o);
+  ASSERT_TRUE(ccd.ok());
+  EXPECT_TRUE(
+      CompareRunSets(ccd->NaturalMatrix(), ReadGoldenDesign("ccd3_rotatable.data.csv", 3), 1e-12)
+          .equal);
+  o.kind = DesignKind::kBoxBehnken;
+  o.centre_points = 3;
+  o.factors = {{"x1", "", -1, 1}, {"x2", "", -1, 1}, {"x3", "", -1, 1}};
+  const auto bbd = GenerateDesign(o);
+  ASSERT_TRUE(bbd.ok());
+  EXPECT_TRUE(CompareRunSets(bbd->NaturalMatrix(), ReadGoldenDesign("bbd3.data.csv", 3)).equal);
+}
+
 TEST(DesignTest, FullFactorialIsInYatesOrder) {
   DesignOptions o;
   o.kind = DesignKind::kFullFactorial;
