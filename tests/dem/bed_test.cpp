@@ -85,17 +85,17 @@ void SettleAndMeasure(double mu, double phi_lo, double phi_hi, double ledger_tol
               phi, (e.Total() - e.work_geometry - e0.Total()) / released, released);
 }
 
-TEST(BedTest, FrictionalBedSettlesToPouredPacking) {
+TEST(DemBedTest, FrictionalBedSettlesToPouredPacking) {
   // Poured frictional (mu = 0.5) spheres: between random loose and poured packing.
   SettleAndMeasure(0.5, 0.56, 0.63, 0.10);
 }
 
-TEST(BedTest, FrictionlessBedSettlesToRandomClosePacking) {
+TEST(DemBedTest, FrictionlessBedSettlesToRandomClosePacking) {
   // Frictionless spheres settle to random close packing, about 0.64 (Scott & Kilgour 1969).
   SettleAndMeasure(0.0, 0.625, 0.66, 0.03);
 }
 
-TEST(BedTest, BitIdenticalOnOneAndTwoThreadsWithResorting) {
+TEST(DemBedTest, BitIdenticalOnOneAndTwoThreadsWithResorting) {
   auto a = Bed(300, 1, 0.3, 0.5, 50);
   auto b = Bed(300, 2, 0.3, 0.5, 50);
   ASSERT_TRUE(a->Step(800).ok());
@@ -107,7 +107,7 @@ TEST(BedTest, BitIdenticalOnOneAndTwoThreadsWithResorting) {
   EXPECT_EQ(a->Energy().dissipated_friction, b->Energy().dissipated_friction);
 }
 
-TEST(BedTest, CheckpointRestartIsBitIdentical) {
+TEST(DemBedTest, CheckpointRestartIsBitIdentical) {
   soilbin::testing::ScratchDir dir;
   auto a = Bed(300, 1, 0.3, 0.5, 50);
   ASSERT_TRUE(a->Step(400).ok());
@@ -130,7 +130,7 @@ TEST(BedTest, CheckpointRestartIsBitIdentical) {
   EXPECT_NE(s.message().find("scenario hash"), std::string::npos) << s.message();
 }
 
-TEST(BedTest, EffectOnAnAbsentPairLeavesResultsBitIdentical) {
+TEST(DemBedTest, EffectOnAnAbsentPairLeavesResultsBitIdentical) {
   // The same bed with EEPA and rolling resistance enabled only between soil and a material no
   // body uses: the soil-soil contacts must not change by a bit.
   auto build = [](bool with_effects) {

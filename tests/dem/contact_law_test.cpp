@@ -61,7 +61,7 @@ Impact HeadOn(MaterialTable t, double v, double dt_fraction = 0.02) {
   return r;
 }
 
-TEST(ContactLawTest, HertzOverlapForceAndDurationMatchTheory) {
+TEST(DemContactLawTest, HertzOverlapForceAndDurationMatchTheory) {
   const double v = 0.5;
   const Impact r = HeadOn(OneMaterial(kRho, kG, kNu, 1.0, 0.0), v, 0.005);
   const double E = 2 * kG * (1 + kNu);
@@ -80,7 +80,7 @@ TEST(ContactLawTest, HertzOverlapForceAndDurationMatchTheory) {
   ExpectClose(r.restitution, 1.0, 1e-4, 0, "elastic restitution");
 }
 
-TEST(ContactLawTest, ExactDampingReproducesTheSetRestitution) {
+TEST(DemContactLawTest, ExactDampingReproducesTheSetRestitution) {
   for (double e : {0.01, 0.1, 0.3, 0.5, 0.7, 0.9}) {
     const Impact r =
         HeadOn(OneMaterial(kRho, kG, kNu, e, 0.0, 0.0, {}, DampingCalibration::kExact), 0.3);
@@ -88,24 +88,24 @@ TEST(ContactLawTest, ExactDampingReproducesTheSetRestitution) {
   }
 }
 
-TEST(ContactLawTest, RestitutionDoesNotDependOnImpactSpeed) {
+TEST(DemContactLawTest, RestitutionDoesNotDependOnImpactSpeed) {
   const double e1 = HeadOn(OneMaterial(kRho, kG, kNu, 0.5, 0.0), 0.05).restitution;
   const double e2 = HeadOn(OneMaterial(kRho, kG, kNu, 0.5, 0.0), 2.0).restitution;
   ExpectClose(e1, e2, 2e-3, 0, "e(0.05 m/s) vs e(2 m/s)");
 }
 
-TEST(ContactLawTest, EdemDampingGivesTheRestitutionOfItsOde) {
-  // EDEM's coefficient is derived for a linear spring; with Hertz the real restitution is that
-  // of the damped Hertz ODE, which the DEM must reproduce. (e.g. 0.5 -> about 0.55.)
-  for (double e : {0.1, 0.5, 0.9}) {
+TEST(DemContactLawTest, EdemDampingReproducesTheRestitution) {
+  // EDEM's c = 2 sqrt(5/6) |beta| with the Hertz stiffness: the damped Hertz ODE returns e, and
+  // so does the DEM impact.
+  for (double e : {0.01, 0.1, 0.5, 0.9}) {
     const double predicted = RestitutionForDamping(EdemDampingCoefficient(e));
+    ExpectClose(predicted, e, 1e-3, 0, "ODE restitution of EDEM's damping, e=" + std::to_string(e));
     const Impact r = HeadOn(OneMaterial(kRho, kG, kNu, e, 0.0), 0.3);
-    ExpectClose(r.restitution, predicted, 2e-3, 0.01, "EDEM damping e=" + std::to_string(e));
-    EXPECT_GT(predicted, e) << "EDEM's formula under-damps a Hertz contact";
+    ExpectClose(r.restitution, e, 2e-3, 0.01, "EDEM damping e=" + std::to_string(e));
   }
 }
 
-TEST(ContactLawTest, ElasticFrictionlessObliqueImpactConservesEnergy) {
+TEST(DemContactLawTest, ElasticFrictionlessObliqueImpactConservesEnergy) {
   SimulationOptions o;
   o.gravity.setZero();
   o.rayleigh_fraction = 0.02;
@@ -128,7 +128,7 @@ TEST(ContactLawTest, ElasticFrictionlessObliqueImpactConservesEnergy) {
   EXPECT_EQ(e.kinetic_rotational, 0.0);  // Frictionless: no spin.
 }
 
-TEST(ContactLawTest, LinearAndAngularMomentumAreConservedInACloud) {
+TEST(DemContactLawTest, LinearAndAngularMomentumAreConservedInACloud) {
   SimulationOptions o;
   o.gravity.setZero();
   o.num_threads = 1;
@@ -181,7 +181,7 @@ TEST(ContactLawTest, LinearAndAngularMomentumAreConservedInACloud) {
   EXPECT_LT((L1 - L0).norm(), 1e-9 * lscale) << "angular momentum";
 }
 
-TEST(ContactLawTest, UnsafeTimeStepIsRefusedWithTheLimit) {
+TEST(DemContactLawTest, UnsafeTimeStepIsRefusedWithTheLimit) {
   SimulationOptions o;
   o.time_step = 1e-4;  // Rayleigh step for this sphere is 9.98e-5 s.
   Simulation sim(OneMaterial(kRho, kG, kNu, 0.5, 0.5), o);
@@ -194,7 +194,7 @@ TEST(ContactLawTest, UnsafeTimeStepIsRefusedWithTheLimit) {
   EXPECT_NE(s.message().find("4.988e-05"), std::string::npos) << s.message();
 }
 
-TEST(ContactLawTest, RayleighStepMatchesTheBenchmarkValue) {
+TEST(DemContactLawTest, RayleighStepMatchesTheBenchmarkValue) {
   Material m;
   m.density = kRho;
   m.shear_modulus = kG;
@@ -202,7 +202,7 @@ TEST(ContactLawTest, RayleighStepMatchesTheBenchmarkValue) {
   ExpectClose(RayleighTimeStep(kR, m), 9.98e-5, 0, 1e-3, "Rayleigh step (bench README)");
 }
 
-TEST(ContactLawTest, RunawayIsReportedWithStepParticleAndCause) {
+TEST(DemContactLawTest, RunawayIsReportedWithStepParticleAndCause) {
   SimulationOptions o;
   o.gravity.setZero();
   o.health_interval = 1;
@@ -226,7 +226,7 @@ TEST(ContactLawTest, RunawayIsReportedWithStepParticleAndCause) {
 namespace soilbin::dem {
 namespace {
 
-TEST(ContactLawTest, DampingDissipationClosesTheEnergyLedger) {
+TEST(DemContactLawTest, DampingDissipationClosesTheEnergyLedger) {
   for (double mu : {0.0, 0.5}) {
     SimulationOptions o;
     o.gravity.setZero();

@@ -14,7 +14,7 @@ namespace {
 
 using soilbin::testing::ExpectClose;
 
-TEST(EffectsTest, CatalogueListsTheBuiltInsWithParameters) {
+TEST(DemEffectsTest, CatalogueListsTheBuiltInsWithParameters) {
   const EffectCatalogue& c = EffectCatalogue::Get();
   for (const char* name : {"rolling_constant_torque", "rolling_epsd", "eepa", "linear_cohesion"}) {
     const ContactEffect* e = c.Find(name);
@@ -29,7 +29,7 @@ TEST(EffectsTest, CatalogueListsTheBuiltInsWithParameters) {
   EXPECT_EQ(c.Find("no_such_effect"), nullptr);
 }
 
-TEST(EffectsTest, ParametersAreCheckedByNameAndRange) {
+TEST(DemEffectsTest, ParametersAreCheckedByNameAndRange) {
   const ContactEffect& e = *EffectCatalogue::Get().Find("eepa");
   double out[kMaxEffectParams];
   Status s = ResolveEffectParameters(e, {{"surface_energy", -1.0}}, out);
@@ -44,7 +44,7 @@ TEST(EffectsTest, ParametersAreCheckedByNameAndRange) {
 }
 
 // The article's EEPA parameters (Table 1) on a 3 mm soil sphere pair.
-TEST(EffectsTest, EepaLoadingUnloadingPullOffFollowsThePublishedModel) {
+TEST(DemEffectsTest, EepaLoadingUnloadingPullOffFollowsThePublishedModel) {
   const ContactEffect& e = *EffectCatalogue::Get().Find("eepa");
   double p[kMaxEffectParams];
   SOILBIN_ASSERT_OK(ResolveEffectParameters(e,
@@ -101,7 +101,7 @@ TEST(EffectsTest, EepaLoadingUnloadingPullOffFollowsThePublishedModel) {
   ExpectClose(fmin, f0 - f_adh, 1e-12, 2e-3, "minimum force");
 }
 
-TEST(EffectsTest, EepaSpheresStickAfterASlowImpact) {
+TEST(DemEffectsTest, EepaSpheresStickAfterASlowImpact) {
   SimulationOptions o;
   o.gravity.setZero();
   o.time_step = 2e-6;
@@ -137,7 +137,7 @@ TEST(EffectsTest, EepaSpheresStickAfterASlowImpact) {
   EXPECT_GT(en.effect_dissipated[0], 0.0);
 }
 
-TEST(EffectsTest, LinearCohesionShiftsTheStaticOverlapOnAWall) {
+TEST(DemEffectsTest, LinearCohesionShiftsTheStaticOverlapOnAWall) {
   // A sphere resting on a plane: 4/3 E* sqrt(R) d^1.5 - k pi R d = m g at equilibrium.
   const double k = 2e6, r = 1.5e-3, rho = 2177, G = 5.63e6, nu = 0.32;
   SimulationOptions o;

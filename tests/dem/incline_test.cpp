@@ -54,7 +54,7 @@ Slope RunSlope(MaterialTable t, double theta_deg, double duration) {
 
 constexpr double kT = 0.1;
 
-TEST(InclineTest, RollsWithoutSlipAtFiveSevenths) {
+TEST(DemInclineTest, RollsWithoutSlipAtFiveSevenths) {
   const double th = 20 * std::numbers::pi / 180;
   const Slope s = RunSlope(OneMaterial(kRho, kG, kNu, 0.5, 0.5), 20, kT);
   const double a = 5.0 / 7.0 * kGrav * std::sin(th);
@@ -63,7 +63,7 @@ TEST(InclineTest, RollsWithoutSlipAtFiveSevenths) {
   ExpectClose(s.spin, 1.0, 0.01, 0, "omega R / v");
 }
 
-TEST(InclineTest, SlidesWithCoulombFriction) {
+TEST(DemInclineTest, SlidesWithCoulombFriction) {
   const double th = 20 * std::numbers::pi / 180, mu = 0.05;  // tan(20) > 7/2 mu: slides.
   const Slope s = RunSlope(OneMaterial(kRho, kG, kNu, 0.5, mu), 20, kT);
   const double a = kGrav * (std::sin(th) - mu * std::cos(th));
@@ -71,7 +71,7 @@ TEST(InclineTest, SlidesWithCoulombFriction) {
   EXPECT_LT(s.spin, 0.9) << "a sliding sphere spins slower than rolling";
 }
 
-TEST(InclineTest, ConstantTorqueRollingResistanceSlowsRolling) {
+TEST(DemInclineTest, ConstantTorqueRollingResistanceSlowsRolling) {
   const double th = 20 * std::numbers::pi / 180, mu_r = 0.1;
   const Slope s = RunSlope(
       OneMaterial(kRho, kG, kNu, 0.5, 0.5, mu_r, {{"rolling_constant_torque", {}}}), 20, kT);
@@ -80,7 +80,7 @@ TEST(InclineTest, ConstantTorqueRollingResistanceSlowsRolling) {
   ExpectClose(s.speed, a * kT, 0, 0.015, "speed with type-A rolling resistance");
 }
 
-TEST(InclineTest, EpsdHoldsTheSphereBelowTheRollingAngle) {
+TEST(DemInclineTest, EpsdHoldsTheSphereBelowTheRollingAngle) {
   // tan(20 deg) = 0.36 < mu_r = 0.5: EPSD reaches static equilibrium (type A would creep).
   const Slope s =
       RunSlope(OneMaterial(kRho, kG, kNu, 0.5, 0.5, 0.5, {{"rolling_epsd", {}}}), 20, 0.05);
@@ -88,7 +88,7 @@ TEST(InclineTest, EpsdHoldsTheSphereBelowTheRollingAngle) {
   EXPECT_LT(std::fabs(s.distance), 0.01 * kR);
 }
 
-TEST(InclineTest, EpsdRollsAtTheMobilisedTorqueAboveTheRollingAngle) {
+TEST(DemInclineTest, EpsdRollsAtTheMobilisedTorqueAboveTheRollingAngle) {
   const double th = 20 * std::numbers::pi / 180, mu_r = 0.15;
   const Slope s =
       RunSlope(OneMaterial(kRho, kG, kNu, 0.5, 0.5, mu_r, {{"rolling_epsd", {}}}), 20, kT);

@@ -71,14 +71,14 @@ double Hertz(double delta) {
 
 constexpr double kDelta = 2e-5;
 
-TEST(MeshTest, FaceContactMatchesHertz) {
+TEST(DemMeshTest, FaceContactMatchesHertz) {
   const Probe p = Touch(Square(0.01, 2), {0.003, -0.002, kR - kDelta});
   EXPECT_EQ(p.contacts, 1);
   ExpectClose(p.force.z(), Hertz(kDelta), 0, 1e-9, "face contact");
   EXPECT_LT(p.force.head<2>().norm(), 1e-12);
 }
 
-TEST(MeshTest, SeamBetweenCoplanarTrianglesCountsOnce) {
+TEST(DemMeshTest, SeamBetweenCoplanarTrianglesCountsOnce) {
   for (const Eigen::Vector3d& xy : {Eigen::Vector3d(0.001, 0.001, 0), Eigen::Vector3d(0, 0, 0)}) {
     const Probe two = Touch(Square(0.01, 2), xy + Eigen::Vector3d(0, 0, kR - kDelta));
     EXPECT_EQ(two.contacts, 1) << "diagonal seam";
@@ -94,7 +94,7 @@ TEST(MeshTest, SeamBetweenCoplanarTrianglesCountsOnce) {
   ExpectClose(near.force.z(), Hertz(kDelta), 0, 1e-9, "near the fan centre");
 }
 
-TEST(MeshTest, SlidingAcrossTheSeamKeepsTheForceConstant) {
+TEST(DemMeshTest, SlidingAcrossTheSeamKeepsTheForceConstant) {
   for (double x = -0.5e-3; x <= 0.5e-3; x += 0.05e-3) {
     const Probe p = Touch(Square(0.01, 2), {x, 0.0, kR - kDelta});
     EXPECT_EQ(p.contacts, 1) << x;
@@ -102,7 +102,7 @@ TEST(MeshTest, SlidingAcrossTheSeamKeepsTheForceConstant) {
   }
 }
 
-TEST(MeshTest, ConvexEdgeAndVertexContactsPointAwayFromTheFeature) {
+TEST(DemMeshTest, ConvexEdgeAndVertexContactsPointAwayFromTheFeature) {
   const double s = 0.01;
   // Edge of the cube at x = s, z = s (along y), approached at 45 degrees.
   const Eigen::Vector3d e_dir = Eigen::Vector3d(1, 0, 1).normalized();
@@ -125,7 +125,7 @@ TEST(MeshTest, ConvexEdgeAndVertexContactsPointAwayFromTheFeature) {
   EXPECT_EQ(d.contacts, 1);
 }
 
-TEST(MeshTest, MovingPlateRecordsForceAndTorque) {
+TEST(DemMeshTest, MovingPlateRecordsForceAndTorque) {
   // A sphere resting on a plate that moves sideways: friction drags it, the plate feels the
   // reaction, and the torque is about the moving reference point.
   SimulationOptions o;
@@ -152,7 +152,7 @@ TEST(MeshTest, MovingPlateRecordsForceAndTorque) {
   EXPECT_GT(sim.Energy().work_geometry, 0.0);
 }
 
-TEST(MeshTest, ReadsAsciiAndBinaryStl) {
+TEST(DemMeshTest, ReadsAsciiAndBinaryStl) {
   soilbin::testing::ScratchDir dir;
   const auto tris = Square(0.01, 4);
   SOILBIN_ASSERT_OK(WriteStlAscii(dir / "a.stl", tris, "square"));
@@ -185,7 +185,7 @@ TEST(MeshTest, ReadsAsciiAndBinaryStl) {
   }
 }
 
-TEST(MeshTest, StlErrorsNameLineAndFacet) {
+TEST(DemMeshTest, StlErrorsNameLineAndFacet) {
   const auto bad = ParseStl(
       "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n"
       "   vertex 1 0 zero\n",
@@ -200,7 +200,7 @@ TEST(MeshTest, StlErrorsNameLineAndFacet) {
   EXPECT_NE(degenerate.status().message().find("facet 1: degenerate"), std::string::npos);
 }
 
-TEST(MeshTest, ShankGeneratorBuildsTheArticlesBar) {
+TEST(DemMeshTest, ShankGeneratorBuildsTheArticlesBar) {
   ShankParameters p;  // 45 deg rake, 25 mm thick, 110 mm fore-aft, 533 mm long.
   p.tip = Eigen::Vector3d(0.1, 0.3, -0.15);
   const auto tris = GenerateShank(p);

@@ -48,7 +48,7 @@ geometry:
 output: {energy_interval: 50, force_interval: 50, vtk_interval: 150}
 )";
 
-TEST(ScenarioFileTest, SampleScenariosAreValid) {
+TEST(DemScenarioFileTest, SampleScenariosAreValid) {
   for (const char* f :
        {"dem/settle_small.yaml", "dem/shank_small.yaml", "dem/soil_bin_full.yaml"}) {
     auto s = LoadScenarioFile(SampleDataPath(f));
@@ -56,7 +56,7 @@ TEST(ScenarioFileTest, SampleScenariosAreValid) {
   }
 }
 
-TEST(ScenarioFileTest, SchemaErrorsNameLineColumnAndPath) {
+TEST(DemScenarioFileTest, SchemaErrorsNameLineColumnAndPath) {
   std::string bad = kTiny;
   bad.replace(bad.find("restitution: 0.3"), 16, "restitution: 1.5");
   auto s = ParseScenarioYaml(bad, "bad.yaml");
@@ -78,7 +78,7 @@ TEST(ScenarioFileTest, SchemaErrorsNameLineColumnAndPath) {
   EXPECT_NE(s.status().message().find("is not one of"), std::string::npos);
 }
 
-TEST(ScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
+TEST(DemScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
   auto text =
       ReadFileToString(soilbin::testing::SourcePath("data_schema/dem_scenario.schema.json"));
   ASSERT_TRUE(text.ok());
@@ -92,7 +92,7 @@ TEST(ScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
           .ok());
 }
 
-TEST(ScenarioFileTest, HashCoversDynamicsNotOutputs) {
+TEST(DemScenarioFileTest, HashCoversDynamicsNotOutputs) {
   const Scenario a = ParseScenarioYaml(kTiny, "a.yaml").value();
   Scenario b = a;
   b.output.directory = "elsewhere";
@@ -102,7 +102,7 @@ TEST(ScenarioFileTest, HashCoversDynamicsNotOutputs) {
   EXPECT_NE(a.Hash(), b.Hash());
 }
 
-TEST(ScenarioFileTest, CommonRandomNumbersGiveTheSameBedWithAnotherEffect) {
+TEST(DemScenarioFileTest, CommonRandomNumbersGiveTheSameBedWithAnotherEffect) {
   const Scenario a = ParseScenarioYaml(kTiny, "a.yaml").value();
   Scenario b = a;
   b.pairs[0].properties.effects = {{"linear_cohesion", {{"energy_density", 1e5}}}};

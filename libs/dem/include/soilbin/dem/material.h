@@ -9,9 +9,10 @@
 //   1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b,   1/G* = (2 - nu_a)/G_a + (2 - nu_b)/G_b.
 // Damping: F_d = -c sqrt(S m*) v, with S the current contact stiffness; EDEM's choice
 //   c = 2 sqrt(5/6) |beta|,  beta = ln e / sqrt(ln^2 e + pi^2)        (DampingCalibration::kEdem)
-// comes from a linear-spring analogy and, with the Hertz spring, gives a restitution that differs
-// from e (it is velocity independent, but e.g. 0.5 -> about 0.55). kExact keeps the same form and
-// solves for the c whose dimensionless Hertz impact returns exactly e (RestitutionForDamping).
+// is velocity independent with the Hertz spring; integrating the dimensionless damped Hertz
+// impact (RestitutionForDamping) shows it returns e to about 1e-4 over e = 0.01 ... 0.9.
+// kExact keeps the same force law and solves for the c whose dimensionless impact returns exactly
+// e (DampingForRestitution); it agrees with kEdem to four digits and is kept as the check.
 #ifndef SOILBIN_DEM_MATERIAL_H_
 #define SOILBIN_DEM_MATERIAL_H_
 
