@@ -1,3 +1,2 @@
-soilbin_app(NAME soilbin-draft SOURCES main.cpp draft_pipeline.cpp draft_output.cpp
-            DEPS soilbin::signal soilbin::io soilbin::figure soilbin::core Boost::program_options
-                 nlohmann_json::nlohmann_json)
+soilbin_app(NAME soilbin-draft SOURCES main.cpp
+            DEPS soilbin::draft soilbin::core Boost::program_options)

@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "draft_output.h"
-#include "draft_pipeline.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
 #include "soilbin/core/progress.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/core/version.h"
+#include "soilbin/draft/output.h"
+#include "soilbin/draft/pipeline.h"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;

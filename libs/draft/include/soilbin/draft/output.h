@@ -1,14 +1,14 @@
 // soilbin-draft's outputs: per-run and per-condition tables (CSV, JSON) and per-run figures.
 // Column meanings: data_schema/draft_runs.schema.json and draft_conditions.schema.json.
-#ifndef SOILBIN_APPS_DRAFT_DRAFT_OUTPUT_H_
-#define SOILBIN_APPS_DRAFT_DRAFT_OUTPUT_H_
+#ifndef SOILBIN_DRAFT_OUTPUT_H_
+#define SOILBIN_DRAFT_OUTPUT_H_
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "draft_pipeline.h"
 #include "soilbin/core/status.h"
+#include "soilbin/draft/pipeline.h"
 #include "soilbin/figure/figure.h"
 
 namespace soilbin::draft {
@@ -27,4 +27,4 @@ std::string OutputStem(const std::filesystem::path& run, const std::filesystem::
 
 }  // namespace soilbin::draft
 
-#endif  // SOILBIN_APPS_DRAFT_DRAFT_OUTPUT_H_
+#endif  // SOILBIN_DRAFT_OUTPUT_H_

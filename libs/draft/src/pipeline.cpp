@@ -1,4 +1,4 @@
-#include "draft_pipeline.h"
+#include "soilbin/draft/pipeline.h"
 
 #include <fmt/format.h>
 

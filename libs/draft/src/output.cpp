@@ -1,4 +1,4 @@
-#include "draft_output.h"
+#include "soilbin/draft/output.h"
 
 #include <fmt/format.h>
 

@@ -1,8 +1,8 @@
-// soilbin-draft's pipeline: one Dewesoft export in, one steady-state record out; replicates of a
-// condition aggregated. The numerics live in libs/signal; this file wires io, signal and the
-// channel configuration together (docs/soilbin-draft.md).
-#ifndef SOILBIN_APPS_DRAFT_DRAFT_PIPELINE_H_
-#define SOILBIN_APPS_DRAFT_DRAFT_PIPELINE_H_
+// The draft pipeline (soilbin-draft, soilbin-session): one Dewesoft export in, one steady-state
+// record out; replicates of a condition aggregated. The numerics live in libs/signal; this file
+// wires io, signal and the channel configuration together (docs/soilbin-draft.md).
+#ifndef SOILBIN_DRAFT_PIPELINE_H_
+#define SOILBIN_DRAFT_PIPELINE_H_
 
 #include <array>
 #include <filesystem>
@@ -111,4 +111,4 @@ Result<std::vector<ConditionRecord>> AggregateConditions(std::vector<RunRecord>*
 
 }  // namespace soilbin::draft
 
-#endif  // SOILBIN_APPS_DRAFT_DRAFT_PIPELINE_H_
+#endif  // SOILBIN_DRAFT_PIPELINE_H_
