@@ -15,7 +15,7 @@
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$HERE/../.." && pwd)"
-BUILD="${1:-$ROOT/build/default}"
+BUILD="$(cd "${1:-$ROOT/build/default}" && pwd)"
 WORK="${2:-${TMPDIR:-/tmp}/soilbin-dem-bench}"
 PEER="$ROOT/../shared/bench/liggghts"
 DEM="$BUILD/bin/soilbin-dem"
@@ -38,7 +38,7 @@ steps: $steps
 time_step: 2.0e-5
 skin: 0.001
 track_energy: false
-domain: {min: [-0.01, -0.01, -0.01], max: [$(echo "$lx + 0.01" | bc), $(echo "$ly + 0.01" | bc), 0.2]}
+domain: {min: [-0.01, -0.01, -0.01], max: [$(python3 -c "print($lx + 0.01)"), $(python3 -c "print($ly + 0.01)"), 0.2]}
 materials:
   - {name: m, density: 2177, shear_modulus: 5.63e6, poisson_ratio: 0.32}
 pairs:
@@ -87,7 +87,7 @@ printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %s\n" workload bed roll 
 for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
   IFS=: read -r wl bed roll <<< "$w"
   steps=${STEPS:-5000}; [ "$bed" = 100k ] && [ -z "${STEPS:-}" ] && steps=2000
-  lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | tail -n 2)
+  lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | grep "^$wl $bed $roll ")
   for np in 1 2; do
     l=$(echo "$lig" | awk -v np=$np '$4 == np {print $8}')
     read -r pss n bytes fx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps")"
