@@ -83,15 +83,6 @@ struct Flags {
   std::string responses;
 };
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  for (std::string_view part : Split(s, ',')) {
-    part = Trim(part);
-    if (!part.empty()) out.emplace_back(part);
-  }
-  return out;
-}
-
 Result<archive::SessionFilter> BuildFilter(const Flags& f) {
   archive::SessionFilter filter;
   for (const auto& s : f.sessions)
