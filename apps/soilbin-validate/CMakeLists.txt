@@ -1,2 +1,2 @@
 soilbin_app(NAME soilbin-validate SOURCES main.cpp
-            DEPS soilbin::validation soilbin::io soilbin::cli soilbin::core)
+            DEPS soilbin::validation soilbin::archive soilbin::io soilbin::cli soilbin::core)

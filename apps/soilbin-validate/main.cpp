@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/archive/archive.h"
 #include "soilbin/cli/cli.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
@@ -28,6 +29,12 @@ constexpr char kTool[] = "soilbin-validate";
 
 struct Flags {
   std::string experiment;
+  std::string experiment_archive;
+  std::string archive_sessions;
+  std::string archive_soil;
+  std::string archive_tool;
+  std::string archive_from;
+  std::string archive_to;
   std::string simulation;
   std::string experiment_schema;
   std::string simulation_schema;
@@ -58,6 +65,28 @@ Result<io::CsvTable> LoadTable(const std::string& path, const std::string& schem
   return table;
 }
 
+// The experiment side from the lab archive: the conditions of the selected sessions, pooled
+// where several sessions share a condition (archive/archive.h), in the experiment layout.
+Result<io::CsvTable> LoadFromArchive(const Flags& flags,
+                                     const std::vector<std::string>& responses) {
+  SOILBIN_ASSIGN_OR_RETURN(
+      archive::Archive db,
+      archive::Archive::Open(flags.experiment_archive, archive::Archive::Mode::kReadOnly));
+  archive::ExportOptions options;
+  options.filter.session_ids = SplitList(flags.archive_sessions);
+  options.filter.soil = flags.archive_soil;
+  options.filter.tool = flags.archive_tool;
+  options.filter.date_from = flags.archive_from;
+  options.filter.date_to = flags.archive_to;
+  options.responses = responses;
+  std::string error;
+  if (!options.IsValid(&error)) return InvalidArgumentError(error);
+  SOILBIN_ASSIGN_OR_RETURN(archive::ConditionTable table, db.ExportConditions(options));
+  const std::string csv = archive::FormatConditionTableCsv(table, "");
+  LogInfo("experiment side: {} condition(s) from {}", table.rows.size(), flags.experiment_archive);
+  return io::ParseCsv(csv, flags.experiment_archive + " (archive export)");
+}
+
 Status Run(const Flags& flags) {
   validation::ValidationSpec spec;
   spec.factors = SplitList(flags.factors);
@@ -78,9 +107,20 @@ Status Run(const Flags& flags) {
     return InvalidArgumentError("--decimals must be between 0 and 10");
 
   std::optional<io::TableSchema> experiment_schema;
-  SOILBIN_ASSIGN_OR_RETURN(
-      io::CsvTable experiment,
-      LoadTable(flags.experiment, flags.experiment_schema, &experiment_schema));
+  io::CsvTable experiment;
+  if (flags.experiment.empty() == flags.experiment_archive.empty())
+    return InvalidArgumentError("give exactly one of --experiment and --experiment-archive");
+  if (!flags.experiment.empty()) {
+    SOILBIN_ASSIGN_OR_RETURN(
+        experiment, LoadTable(flags.experiment, flags.experiment_schema, &experiment_schema));
+  } else {
+    SOILBIN_ASSIGN_OR_RETURN(experiment, LoadFromArchive(flags, spec.responses));
+    if (!flags.experiment_schema.empty()) {
+      SOILBIN_ASSIGN_OR_RETURN(io::TableSchema s, io::ReadTableSchema(flags.experiment_schema));
+      SOILBIN_RETURN_IF_ERROR(io::ValidateTable(experiment, s));
+      experiment_schema = std::move(s);
+    }
+  }
   SOILBIN_ASSIGN_OR_RETURN(io::CsvTable simulation,
                            LoadTable(flags.simulation, flags.simulation_schema, nullptr));
   SOILBIN_ASSIGN_OR_RETURN(
@@ -133,13 +173,25 @@ int main(int argc, char** argv) {
   namespace po = boost::program_options;
   soilbin::Flags flags;
   po::options_description desc(
-      "Usage: soilbin-validate --experiment FILE --simulation FILE --factors A,B --responses R1,R2 "
+      "Usage: soilbin-validate --experiment FILE|--experiment-archive DB --simulation FILE "
+      "--factors A,B --responses R1,R2 "
       "[options]\n\nCompares simulated with measured conditions and writes the validation table "
       "(RE per condition; AARE, RMSE, R² per response).\n\nOptions");
   // clang-format off
   desc.add_options()
-      ("experiment", po::value(&flags.experiment)->required(),
+      ("experiment", po::value(&flags.experiment),
        "experiment table (CSV): factor columns and, per response R, R_mean [R_sd] [R_n]")
+      ("experiment-archive", po::value(&flags.experiment_archive),
+       "take the experiment side from this soilbin-archive database instead (conditions of the "
+       "selected sessions, pooled over sessions)")
+      ("archive-session", po::value(&flags.archive_sessions),
+       "with --experiment-archive: comma-separated session ids (default: all)")
+      ("archive-soil", po::value(&flags.archive_soil), "with --experiment-archive: soil name")
+      ("archive-tool", po::value(&flags.archive_tool), "with --experiment-archive: tool id")
+      ("archive-from", po::value(&flags.archive_from),
+       "with --experiment-archive: sessions on or after this date (YYYY-MM-DD)")
+      ("archive-to", po::value(&flags.archive_to),
+       "with --experiment-archive: sessions on or before this date (YYYY-MM-DD)")
       ("simulation", po::value(&flags.simulation)->required(),
        "simulation table (CSV): factor columns and, per response R, R or R_mean [R_sd] [R_n]")
       ("factors", po::value(&flags.factors)->required(),

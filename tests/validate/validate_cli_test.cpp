@@ -109,3 +109,36 @@ TEST(ValidateCliTest, UnmatchedConditionsWarnAndCanFail) {
 
 }  // namespace
 }  // namespace soilbin
+
+namespace soilbin {
+namespace {
+
+TEST(ValidateCliTest, ExperimentSideFromTheArchive) {
+  ScratchDir dir;
+  const std::string db = (dir / "archive.sqlite").string();
+  std::string out;
+  ASSERT_EQ(RunCommand(BinaryPath("soilbin-archive").string() + " add " +
+                           SampleDataPath("archive_example").string() + " --archive " + db + " -q",
+                       &out),
+            0)
+      << out;
+  const std::string base =
+      Tool() + " --simulation " + SampleDataPath("article/dem_results.csv").string() +
+      " --factors speed_mm_s,depth_mm --responses draft_N,rupture_mm2 -o " + dir.path().string();
+  ASSERT_EQ(RunCommand(base + " --experiment-archive " + db, &out), 0) << out;
+  // The example session has 200 mm rows that the article's DEM table lacks: listed, not dropped.
+  EXPECT_NE(out.find("unmatched condition (experiment only)"), std::string::npos) << out;
+  EXPECT_NE(out.find("experiment side: 15 condition(s)"), std::string::npos) << out;
+  const auto summary = io::ReadCsvFile(dir / "validation_summary.csv");
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(summary->cell(0, *summary->ColumnIndex("n")), "12");
+  // Exactly one experiment source.
+  EXPECT_EQ(RunCommand(base, &out), 2);
+  EXPECT_EQ(RunCommand(base + " --experiment-archive " + db + " --experiment x.csv", &out), 2);
+  // A session that is not there matches nothing.
+  EXPECT_EQ(RunCommand(base + " --experiment-archive " + db + " --archive-session nope", &out), 1)
+      << out;
+}
+
+}  // namespace
+}  // namespace soilbin
