@@ -246,7 +246,15 @@ Status RunAnalyze(const AnalyzeFlags& f) {
     }
     cal.method = *m;
   }
-  if (f.mm_per_px != 0.0) cal.scale.mm_per_px = f.mm_per_px;
+  if (f.mm_per_px != 0.0) {
+    cal.scale.mm_per_px = f.mm_per_px;
+    settings.scale_given = true;
+  }
+  if (cal.method == imaging::CalibrationMethod::kManualScale && !settings.scale_given) {
+    return InvalidArgumentError(
+        "--calibration scale needs a scale: give --mm-per-px or calibration.scale.mm_per_px in "
+        "the settings file");
+  }
   if (f.px_per_mm != 0.0) settings.frame.px_per_mm = f.px_per_mm;
   if (f.video_frames != 0) settings.video.num_frames = f.video_frames;
   std::string error;

@@ -160,6 +160,7 @@ Result<Settings> ParseSettings(const json& doc, const std::string& source) {
   }
   std::string error;
   // The scale method needs mm_per_px only when it is the method in use.
+  s.scale_given = cal.scale.mm_per_px > 0;
   if (cal.method != imaging::CalibrationMethod::kManualScale && cal.scale.mm_per_px == 0) {
     cal.scale.mm_per_px = 1.0;  // Unused placeholder that keeps IsValid meaningful.
   }

@@ -18,6 +18,9 @@ struct Settings {
   imaging::FrameOptions frame;
   imaging::FrameSelectionOptions video;
   bool roi_given = false;  // Otherwise the ROI follows the ArUco layout.
+  // False when the file gave no scale (mm_per_px then holds a placeholder that --calibration
+  // scale must not use).
+  bool scale_given = false;
 };
 
 // Parses the settings document; `source` names it in errors ("settings.json: roi.x_min_mm:

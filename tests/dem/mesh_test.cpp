@@ -175,14 +175,12 @@ TEST(DemMeshTest, ReadsAsciiAndBinaryStl) {
   ASSERT_EQ(b->size(), 4u);
   for (int t = 0; t < 4; ++t)
     for (int k = 0; k < 3; ++k) EXPECT_LT(((*a)[t].v[k] - (*b)[t].v[k]).norm(), 1e-9);
-  // The bundled benchmark plate reads and welds into one mesh.
-  const auto plate =
-      ReadStl(soilbin::testing::SourcePath("../shared/bench/liggghts/tool_plate.stl"));
-  if (plate.ok()) {
-    auto mesh = TriangleMesh::FromTriangles(*plate);
-    ASSERT_TRUE(mesh.ok());
-    EXPECT_EQ(mesh->num_vertices(), 4);
-  }
+  // The LIGGGHTS benchmark's tool plate (a copy in tests/data/dem) reads and welds into one mesh.
+  const auto plate = ReadStl(soilbin::testing::TestDataPath("dem/tool_plate.stl"));
+  ASSERT_TRUE(plate.ok()) << plate.status().ToString();
+  auto mesh = TriangleMesh::FromTriangles(*plate);
+  ASSERT_TRUE(mesh.ok());
+  EXPECT_EQ(mesh->num_vertices(), 4);
 }
 
 TEST(DemMeshTest, StlErrorsNameLineAndFacet) {

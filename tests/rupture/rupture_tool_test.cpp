@@ -178,6 +178,13 @@ TEST(RuptureToolTest, BadSettingsAreUsageOrParseErrors) {
                        &log),
             2);
   EXPECT_NE(log.find("marker_side_mm must be > 0"), std::string::npos) << log;
+  // An ArUco settings file has no scale: --calibration scale must not measure at a made-up one.
+  EXPECT_EQ(RunCommand(Tool() + " analyze -s " +
+                           soilbin::testing::SampleDataPath("rupture/settings.json").string() +
+                           " --calibration scale -o " + (dir / "o").string() + " x.jpg",
+                       &log),
+            2);
+  EXPECT_NE(log.find("--calibration scale needs a scale"), std::string::npos) << log;
 }
 
 // The archive path: an ImageJ XY export and the equivalent CSV give the same area.
