@@ -34,13 +34,18 @@ function(soilbin_app)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 endfunction()
 
-# soilbin_test(NAME <name> SOURCES ... DEPS ...): one GoogleTest binary, each test a CTest case.
+# soilbin_test(NAME <name> SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, each test
+# a CTest case. LABELS tags every case; the label `long` marks tests that run physics for more
+# than a few seconds in an optimised build: the sanitizer preset (a Debug build, 10-30x slower)
+# skips them, so CI stays inside its time budget while the optimised pass runs them all.
 function(soilbin_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
                         GTest::gtest_main soilbin_build_flags)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  set(_labels unit ${ARG_LABELS})
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+                       PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
+                                  LABELS "${_labels}")
 endfunction()
