@@ -1,0 +1,1 @@
+soilbin_test(NAME sweep_runner_test SOURCES sweep_test.cpp DEPS soilbin::sweep soilbin::core)
