@@ -46,6 +46,23 @@ Eigen::MatrixXd ReadTable3() {
   return m;
 }
 
+TEST(DesignTest, FactorGridSpansTheCodedSquareAndHoldsTheOthersFixed) {
+  const std::vector<Factor> f = {
+      {"speed", "mm/s", 350, 450}, {"depth", "mm", 100, 250}, {"g", "Pa", 1e6, 3e6}};
+  auto grid = MakeFactorGrid(f, 0, 2, 3, 2, {400, 175, 2e6});
+  ASSERT_TRUE(grid.ok()) << grid.status().message();
+  EXPECT_EQ(grid->x, (std::vector<double>{350, 400, 450}));
+  EXPECT_EQ(grid->y, (std::vector<double>{1e6, 3e6}));
+  ASSERT_EQ(grid->coded.size(), 6u);
+  // Node (ix = 2, iy = 1) is coded[1 * 3 + 2]: speed at +1, g at +1, depth at its coded 0.
+  EXPECT_EQ(grid->coded[5], (std::vector<double>{1.0, 0.0, 1.0}));
+  EXPECT_EQ(grid->coded[0], (std::vector<double>{-1.0, 0.0, -1.0}));
+  EXPECT_FALSE(MakeFactorGrid(f, 1, 1, 3, 3, {400, 175, 2e6}).ok());
+  EXPECT_FALSE(MakeFactorGrid(f, 0, 3, 3, 3, {400, 175, 2e6}).ok());
+  EXPECT_FALSE(MakeFactorGrid(f, 0, 1, 1, 3, {400, 175, 2e6}).ok());
+  EXPECT_FALSE(MakeFactorGrid(f, 0, 1, 3, 3, {400, 175}).ok());
+}
+
 TEST(DesignTest, ReproducesTheArticlesTable3AsASet) {
   DesignOptions o;
   o.kind = DesignKind::kCentralComposite;

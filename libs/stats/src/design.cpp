@@ -120,6 +120,34 @@ std::string WordString(unsigned bits, int sign, int k) {
 
 }  // namespace
 
+Result<FactorGrid> MakeFactorGrid(const std::vector<Factor>& factors, int factor_x, int factor_y,
+                                  int nx, int ny, const std::vector<double>& fixed_natural) {
+  const int k = static_cast<int>(factors.size());
+  if (factor_x < 0 || factor_x >= k || factor_y < 0 || factor_y >= k || factor_x == factor_y)
+    return InvalidArgumentError(fmt::format(
+        "grid factors {} and {} must be two different factors of {}", factor_x, factor_y, k));
+  if (nx < 2 || ny < 2) return InvalidArgumentError("a grid needs at least 2 × 2 points");
+  if (static_cast<int>(fixed_natural.size()) != k)
+    return InvalidArgumentError(fmt::format("the fixed point needs {} values", k));
+  FactorGrid grid;
+  grid.factor_x = factor_x;
+  grid.factor_y = factor_y;
+  const auto coded_x = [nx](int ix) { return -1.0 + 2.0 * ix / (nx - 1); };
+  const auto coded_y = [ny](int iy) { return -1.0 + 2.0 * iy / (ny - 1); };
+  for (int ix = 0; ix < nx; ++ix) grid.x.push_back(factors[factor_x].ToNatural(coded_x(ix)));
+  for (int iy = 0; iy < ny; ++iy) grid.y.push_back(factors[factor_y].ToNatural(coded_y(iy)));
+  std::vector<double> coded(k);
+  for (int j = 0; j < k; ++j) coded[j] = factors[j].ToCoded(fixed_natural[j]);
+  grid.coded.reserve(static_cast<std::size_t>(nx) * ny);
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      coded[factor_x] = coded_x(ix);
+      coded[factor_y] = coded_y(iy);
+      grid.coded.push_back(coded);
+    }
+  return grid;
+}
+
 Status ValidateFactors(const std::vector<Factor>& factors) {
   if (factors.empty()) return InvalidArgumentError("a design needs at least one factor");
   std::set<std::string> names;

@@ -233,29 +233,15 @@ Result<DesirabilityGrid> EvaluateDesirabilityGrid(
     const std::vector<const ResponseSurface*>& surfaces, const std::vector<DesirabilitySpec>& specs,
     int factor_x, int factor_y, int nx, int ny, const std::vector<double>& fixed_natural) {
   SOILBIN_RETURN_IF_ERROR(CheckProblem(surfaces, specs));
-  const auto& factors = surfaces[0]->factors;
-  const int k = static_cast<int>(factors.size());
-  if (factor_x < 0 || factor_x >= k || factor_y < 0 || factor_y >= k || factor_x == factor_y)
-    return InvalidArgumentError(fmt::format(
-        "grid factors {} and {} must be two different factors of {}", factor_x, factor_y, k));
-  if (nx < 2 || ny < 2) return InvalidArgumentError("a grid needs at least 2 × 2 points");
-  if (static_cast<int>(fixed_natural.size()) != k)
-    return InvalidArgumentError(fmt::format("the fixed point needs {} values", k));
+  SOILBIN_ASSIGN_OR_RETURN(FactorGrid layout, MakeFactorGrid(surfaces[0]->factors, factor_x,
+                                                             factor_y, nx, ny, fixed_natural));
   DesirabilityGrid grid;
   grid.factor_x = factor_x;
   grid.factor_y = factor_y;
-  std::vector<double> coded(k);
-  for (int j = 0; j < k; ++j) coded[j] = factors[j].ToCoded(fixed_natural[j]);
-  for (int ix = 0; ix < nx; ++ix)
-    grid.x.push_back(factors[factor_x].ToNatural(-1.0 + 2.0 * ix / (nx - 1)));
-  for (int iy = 0; iy < ny; ++iy)
-    grid.y.push_back(factors[factor_y].ToNatural(-1.0 + 2.0 * iy / (ny - 1)));
-  for (int iy = 0; iy < ny; ++iy)
-    for (int ix = 0; ix < nx; ++ix) {
-      coded[factor_x] = -1.0 + 2.0 * ix / (nx - 1);
-      coded[factor_y] = -1.0 + 2.0 * iy / (ny - 1);
-      grid.points.push_back(EvaluateCoded(surfaces, specs, coded));
-    }
+  grid.x = std::move(layout.x);
+  grid.y = std::move(layout.y);
+  for (const std::vector<double>& coded : layout.coded)
+    grid.points.push_back(EvaluateCoded(surfaces, specs, coded));
   return grid;
 }
 

@@ -459,29 +459,17 @@ std::string ResponseSurface::EquationCoded(int digits) const {
 
 Result<SurfaceGrid> EvaluateSurfaceGrid(const ResponseSurface& fit, int factor_x, int factor_y,
                                         int nx, int ny, const std::vector<double>& fixed_natural) {
-  const int k = static_cast<int>(fit.factors.size());
-  if (factor_x < 0 || factor_x >= k || factor_y < 0 || factor_y >= k || factor_x == factor_y)
-    return InvalidArgumentError(fmt::format(
-        "grid factors {} and {} must be two different factors of {}", factor_x, factor_y, k));
-  if (nx < 2 || ny < 2) return InvalidArgumentError("a grid needs at least 2 × 2 points");
-  if (static_cast<int>(fixed_natural.size()) != k)
-    return InvalidArgumentError(fmt::format("the fixed point needs {} values", k));
+  SOILBIN_ASSIGN_OR_RETURN(FactorGrid layout,
+                           MakeFactorGrid(fit.factors, factor_x, factor_y, nx, ny, fixed_natural));
   SurfaceGrid g;
   g.factor_x = factor_x;
   g.factor_y = factor_y;
-  std::vector<double> coded(k);
-  for (int j = 0; j < k; ++j) coded[j] = fit.factors[j].ToCoded(fixed_natural[j]);
-  for (int ix = 0; ix < nx; ++ix)
-    g.x.push_back(fit.factors[factor_x].ToNatural(-1.0 + 2.0 * ix / (nx - 1)));
-  for (int iy = 0; iy < ny; ++iy)
-    g.y.push_back(fit.factors[factor_y].ToNatural(-1.0 + 2.0 * iy / (ny - 1)));
-  for (int iy = 0; iy < ny; ++iy)
-    for (int ix = 0; ix < nx; ++ix) {
-      coded[factor_x] = -1.0 + 2.0 * ix / (nx - 1);
-      coded[factor_y] = -1.0 + 2.0 * iy / (ny - 1);
-      g.predicted.push_back(fit.PredictCoded(coded));
-      g.std_error.push_back(fit.PredictionStdError(coded));
-    }
+  g.x = std::move(layout.x);
+  g.y = std::move(layout.y);
+  for (const std::vector<double>& coded : layout.coded) {
+    g.predicted.push_back(fit.PredictCoded(coded));
+    g.std_error.push_back(fit.PredictionStdError(coded));
+  }
   return g;
 }
 

@@ -73,6 +73,21 @@ Status ValidateFactors(const std::vector<Factor>& factors);
 // "A", "B", …, "H", "J", … for index 0, 1, …; the index must be < 25.
 std::string FactorLetter(int index);
 
+// A regular nx × ny map over two factors of a design space, each spanning its coded range −1..+1,
+// with every other factor held at a fixed point: the layout shared by response-surface and
+// desirability maps. `x`/`y` are the axes in natural units; `coded` holds one coded point per
+// grid node, row-major with y outer (node (ix, iy) is coded[iy * nx + ix]).
+struct FactorGrid {
+  int factor_x = 0, factor_y = 1;
+  std::vector<double> x, y;
+  std::vector<std::vector<double>> coded;
+};
+
+// Fails (naming the problem) unless factor_x and factor_y are two different factors, nx, ny >= 2
+// and `fixed_natural` has one value per factor.
+Result<FactorGrid> MakeFactorGrid(const std::vector<Factor>& factors, int factor_x, int factor_y,
+                                  int nx, int ny, const std::vector<double>& fixed_natural);
+
 enum class DesignKind {
   kFullFactorial,        // `levels` equally spaced coded levels per factor (2 gives 2^k).
   kFractionalFactorial,  // 2^(k−p) with p generators.
