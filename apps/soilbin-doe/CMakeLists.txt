@@ -1,3 +1,3 @@
 soilbin_app(NAME soilbin-doe SOURCES main.cpp
-            DEPS soilbin::stats soilbin::io soilbin::core Boost::program_options
+            DEPS soilbin::cli soilbin::stats soilbin::io soilbin::core Boost::program_options
                  nlohmann_json::nlohmann_json)

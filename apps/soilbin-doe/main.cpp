@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/cli/cli.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
@@ -34,15 +35,6 @@ namespace soilbin {
 namespace {
 
 constexpr char kTool[] = "soilbin-doe";
-
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  for (std::string_view part : Split(s, ',')) {
-    part = Trim(part);
-    if (!part.empty()) out.emplace_back(part);
-  }
-  return out;
-}
 
 // A factors table: name (or parameter), unit (optional), low (or minimum), high (or maximum).
 Result<std::vector<stats::Factor>> ReadFactors(const std::string& path) {
@@ -390,27 +382,6 @@ Status RunFit(const FitFlags& flags) {
   return Status::Ok();
 }
 
-int ParseAndRun(int argc, char** argv, po::options_description& desc,
-                const std::function<Status()>& run) {
-  desc.add_options()("help,h", "print this help and exit")("quiet,q", "only errors on stderr")(
-      "verbose,v", "more detail on stderr");
-  po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return kExitOk;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << kTool << ": usage error: " << e.what() << "\n(see --help)\n";
-    return kExitUsage;
-  }
-  if (vm.count("quiet")) SetVerbosity(Verbosity::kQuiet);
-  if (vm.count("verbose")) SetVerbosity(Verbosity::kVerbose);
-  return ReportAndExit(kTool, run());
-}
-
 int DesignMain(int argc, char** argv) {
   DesignFlags f;
   po::options_description desc(
@@ -447,7 +418,7 @@ int DesignMain(int argc, char** argv) {
       ("check-model", po::value(&f.check_model),
        "fail unless the design supports this model: linear, 2fi or quadratic");
   // clang-format on
-  return ParseAndRun(argc, argv, desc, [&] { return RunDesign(f); });
+  return cli::ParseAndRun(kTool, argc, argv, desc, nullptr, [&] { return RunDesign(f); });
 }
 
 int FitMain(int argc, char** argv) {
@@ -478,7 +449,7 @@ int FitMain(int argc, char** argv) {
        "factors, the others at their centre (plot-ready)")
       ("print", po::bool_switch(&f.print), "also print the text report on stdout");
   // clang-format on
-  return ParseAndRun(argc, argv, desc, [&] {
+  return cli::ParseAndRun(kTool, argc, argv, desc, nullptr, [&] {
     if (f.grid == 1 || f.grid < 0) return InvalidArgumentError("--grid must be 0 or ≥ 2");
     return RunFit(f);
   });
@@ -488,27 +459,12 @@ int FitMain(int argc, char** argv) {
 }  // namespace soilbin
 
 int main(int argc, char** argv) {
-  const std::string usage =
-      "Usage: soilbin-doe design|fit [options]   (soilbin-doe design --help, soilbin-doe fit "
-      "--help)\n"
-      "  design  write a design of experiments (CCD, factorial, fractional, Box-Behnken,\n"
-      "          Plackett-Burman, Latin hypercube) in natural and coded units\n"
-      "  fit     fit a response surface with coefficient table, ANOVA, lack of fit, R², PRESS\n";
-  if (argc < 2) {
-    std::cerr << usage;
-    return soilbin::kExitUsage;
-  }
-  const std::string command = argv[1];
-  if (command == "--help" || command == "-h") {
-    std::cout << usage;
-    return soilbin::kExitOk;
-  }
-  if (command == "--version") {
-    std::cout << soilbin::VersionString() << "\n";
-    return soilbin::kExitOk;
-  }
-  if (command == "design") return soilbin::DesignMain(argc - 1, argv + 1);
-  if (command == "fit") return soilbin::FitMain(argc - 1, argv + 1);
-  std::cerr << "soilbin-doe: usage error: unknown command '" << command << "'\n" << usage;
-  return soilbin::kExitUsage;
+  return soilbin::cli::RunSubcommands(
+      soilbin::kTool, argc, argv,
+      {{"design",
+        "write a design of experiments (CCD, factorial, fractional, Box-Behnken, "
+        "Plackett-Burman, Latin hypercube) in natural and coded units",
+        soilbin::DesignMain},
+       {"fit", "fit a response surface with coefficient table, ANOVA, lack of fit, R², PRESS",
+        soilbin::FitMain}});
 }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/cli/cli.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
@@ -492,51 +493,32 @@ Status Run(const Flags& flags) {
 }  // namespace soilbin
 
 int main(int argc, char** argv) {
-  using soilbin::kExitUsage;
   soilbin::Flags flags;
-  int starts = 0, grid = 0, seed = 0;
   po::options_description desc(
       "Usage: soilbin-optimize --problem FILE.json [options]\n\nFits a response surface per "
       "response and maximises the Derringer-Suich overall desirability over the factor "
       "box.\n\nOptions");
+  // Optional overrides of the problem file: set only when given.
+  const auto set_starts = [&](int v) { flags.starts = v; };
+  const auto set_grid = [&](int v) { flags.grid = v; };
+  const auto set_seed = [&](int v) { flags.seed_int = v; };
   // clang-format off
   desc.add_options()
-      ("help,h", "print this help and exit")
-      ("version", "print the version and exit")
       ("problem", po::value(&flags.problem)->required(),
        "optimisation problem (JSON): factors, responses with data, goals and limits")
       ("out-dir,o", po::value(&flags.out_dir)->default_value(flags.out_dir), "output directory")
-      ("starts", po::value(&starts), "local searches (overrides the problem file)")
-      ("seed", po::value(&seed), "seed of the random starts (overrides the problem file)")
-      ("grid", po::value(&grid), "points per axis of the desirability grid (default 101)")
+      ("starts", po::value<int>()->notifier(set_starts),
+       "local searches (overrides the problem file)")
+      ("seed", po::value<int>()->notifier(set_seed),
+       "seed of the random starts (overrides the problem file)")
+      ("grid", po::value<int>()->notifier(set_grid),
+       "points per axis of the desirability grid (default 101)")
       ("evaluate", po::value(&flags.evaluate)->composing(),
        "also report D at this factor setting, e.g. 450,150 (repeatable)")
       ("evaluate-responses", po::value(&flags.evaluate_responses)->composing(),
        "also report D for these response values, e.g. draft_N=36.2,rupture_mm2=8550 (repeatable)")
-      ("print", po::bool_switch(&flags.print), "print each fit's text report on stdout")
-      ("quiet,q", "only errors on stderr")
-      ("verbose,v", "more detail on stderr");
+      ("print", po::bool_switch(&flags.print), "print each fit's text report on stdout");
   // clang-format on
-  po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return soilbin::kExitOk;
-    }
-    if (vm.count("version")) {
-      std::cout << soilbin::VersionString() << "\n";
-      return soilbin::kExitOk;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << soilbin::kTool << ": usage error: " << e.what() << "\n(see --help)\n";
-    return kExitUsage;
-  }
-  if (vm.count("starts")) flags.starts = starts;
-  if (vm.count("grid")) flags.grid = grid;
-  if (vm.count("seed")) flags.seed_int = seed;
-  if (vm.count("quiet")) soilbin::SetVerbosity(soilbin::Verbosity::kQuiet);
-  if (vm.count("verbose")) soilbin::SetVerbosity(soilbin::Verbosity::kVerbose);
-  return soilbin::ReportAndExit(soilbin::kTool, soilbin::Run(flags));
+  return soilbin::cli::ParseAndRun(soilbin::kTool, argc, argv, desc, nullptr,
+                                   [&] { return soilbin::Run(flags); });
 }
