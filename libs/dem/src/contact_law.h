@@ -116,6 +116,7 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
   EffectEnergy eff_energy[kMaxEffectsPerPair];
   if (pm.num_effects > 0) {
     frame.vn = vn_full;
+    frame.vn_step = vn;
     frame.omega_rel = in.w_i - in.w_j;
     if (pm.has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.

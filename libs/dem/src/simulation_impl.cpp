@@ -61,6 +61,28 @@ Status Simulation::Impl::Setup(Simulation* s) {
     r_min = std::min(r_min, s->p_.radius[i]);
   }
   skin = s->options_.skin > 0 ? s->options_.skin : (n > 0 ? 0.6 * r_min : 1e-3);
+  range_pad = 0;
+  {
+    // Effects acting before touching: the largest range at the largest radius, particle-particle
+    // and particle-geometry.
+    ContactFrame pp, pg;
+    pp.n = pg.n = Eigen::Vector3d::UnitZ();
+    pp.omega_rel = pg.omega_rel = Eigen::Vector3d::Zero();
+    pp.r_i = pp.r_j = pg.r_i = r_max;
+    pp.r_eff = 0.5 * r_max;
+    pg.r_eff = r_max;
+    const MaterialTable& mt = s->materials_;
+    for (int a = 0; a < mt.num_materials(); ++a) {
+      for (int b = 0; b < mt.num_materials(); ++b) {
+        const PairModel& pm = mt.model(a, b);
+        for (int k = 0; k < pm.num_effects; ++k) {
+          const EffectBinding& e = pm.effects[k];
+          range_pad = std::max({range_pad, e.effect->InteractionRange(e.params.data(), pp),
+                                e.effect->InteractionRange(e.params.data(), pg)});
+        }
+      }
+    }
+  }
   const EffectCatalogue& cat = EffectCatalogue::Get();
   eff_slot.assign(cat.effects().size(), -1);
   num_active = 0;
@@ -126,7 +148,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   }
   if (n == 0) lo = hi = Eigen::Vector3d::Zero();
   // Cells at least as large as the largest interaction distance; coarser if the box is sparse.
-  cell = 2.0 * r_max + skin;
+  cell = 2.0 * r_max + skin + range_pad;
   cell_min = lo - Eigen::Vector3d::Constant(1e-9);
   const Eigen::Vector3d ext = hi - cell_min + Eigen::Vector3d::Constant(1e-9);
   auto dims = [&](double h) {
@@ -201,7 +223,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
             const std::uint32_t j = cell_list[k];
             if (p.id[j] <= idi) continue;
             const double ddx = xi - p.x[j], ddy = yi - p.y[j], ddz = zi - p.z[j];
-            const double cut = ri + p.radius[j] + skin;
+            const double cut = ri + p.radius[j] + skin + range_pad;
             if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) emit(j);
           }
         }
@@ -264,7 +286,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
       for (int g : mesh_ids) {
         const TriangleMesh& mesh = *s->geometries_[g].mesh;
         const Eigen::Vector3d x = Eigen::Vector3d(p.x[i], p.y[i], p.z[i]) - mesh_disp_build[g];
-        const double reach = p.radius[i] + skin;
+        const double reach = p.radius[i] + skin + range_pad;
         if ((x.array() < mesh.min_corner().array() - reach).any() ||
             (x.array() > mesh.max_corner().array() + reach).any()) {
           continue;
@@ -473,7 +495,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       for (int g : plane_ids) {
         const Geometry& geo = s->geometries_[g];
         const double dist = (x - geo.point - disp[g]).dot(geo.normal);
-        if (dist < r && na < kMaxWallContacts) {
+        if (dist < r + range_pad && na < kMaxWallContacts) {
           acc[na++] = {g, WallKey(g, MeshFeature::kFace, 0), x - dist * geo.normal};
         }
       }
@@ -490,7 +512,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         const Eigen::Vector3d c = ClosestPointOnTriangle(xl, mesh.vertex(v[0]), mesh.vertex(v[1]),
                                                          mesh.vertex(v[2]), &f, &idx);
         const double d2 = (xl - c).squaredNorm();
-        if (d2 >= r * r || nc >= kMaxMeshCandidates) continue;
+        if (d2 >= (r + range_pad) * (r + range_pad) || nc >= kMaxMeshCandidates) continue;
         int id = tri;
         if (f == MeshFeature::kEdge) id = mesh.triangle_edges(tri)[idx];
         if (f == MeshFeature::kVertex) id = v[idx];
@@ -594,7 +616,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         ContactEnergyOut eo;
         if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, &o, &eo)) continue;
         ++nn;
-        ++touching;
+        if (in.dist < r) ++touching;
         f_sum += o.force_i;
         t_sum += o.torque_i;
         double* l = &loads[acc[a].g * 8];

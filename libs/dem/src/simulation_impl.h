@@ -50,6 +50,9 @@ struct Simulation::Impl {
   int nx = 1, ny = 1, nz = 1;
   std::vector<std::uint32_t> cell_start, cell_list, cell_of;
   double skin = 0, r_max = 0;
+  // Largest InteractionRange of the enabled effects at r_max (m): widens the neighbour list and
+  // the geometry search so contacts acting before touching are found and kept; 0 without them.
+  double range_pad = 0;
   std::int64_t last_sort_step = -1;
   std::vector<double> chunk_loads;  // chunks x geometries x 8 (force, torque, count, work).
   std::vector<std::uint32_t> perm;

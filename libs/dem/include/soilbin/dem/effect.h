@@ -13,7 +13,10 @@
 //               (at most one per pair; EEPA is one);
 //   kForce      adds a normal force and/or a torque after the base law has run (cohesion,
 //               rolling resistance, liquid bridges ...).
-// Effects may act before touching (InteractionRange > 0), e.g. a capillary bridge.
+// Effects may act before touching (InteractionRange > 0), e.g. a capillary bridge. The engine
+// widens the neighbour list and the geometry contact search by the largest range of the enabled
+// effects, evaluated at the largest particle radius (so a range must not shrink as the radii
+// grow); a contact whose separation exceeds every effect's range is dropped and its state cleared.
 //
 // Energy: every effect reports power_in, the rate (W) at which the particles do work on it, and
 // stored, the energy (J) it holds now. What it has dissipated is the integral of power_in minus
@@ -69,7 +72,12 @@ struct ContactFrame {
   double m_eff = 0;           // m* (kg).
   double e_star = 0;          // Effective Young's modulus E* (Pa).
   double g_star = 0;          // Effective shear modulus G* (Pa).
-  double vn = 0;              // Normal relative velocity (v_i - v_j).n at the contact (m/s).
+  double vn = 0;              // Normal relative velocity (v_i - v_j).n at the contact (m/s),
+                              // predicted at the full step when the energy budget is tracked:
+                              // use it for power_in.
+  double vn_step = 0;         // The same at the half step, as the base law's forces see it: a
+                              // velocity-dependent force must use this one, so that results do
+                              // not depend on whether the energy budget is tracked.
   Eigen::Vector3d omega_rel;  // omega_i - omega_j (rad/s).
   double dt = 0;              // Time step (s).
 };
