@@ -1,3 +1,4 @@
-# synth: synthetic DEWESoft exports with a known truth (every export variant, bad inputs).
+# imaging is private: only session.cpp renders the profile-board photographs.
 soilbin_library(NAME synth PUBLIC_DEPS soilbin::core
-                PRIVATE_DEPS soilbin::io PkgConfig::MATIO nlohmann_json::nlohmann_json)
+                PRIVATE_DEPS soilbin::io soilbin::imaging PkgConfig::MATIO
+                nlohmann_json::nlohmann_json)

@@ -313,6 +313,8 @@ RunRecord AnalyzeRun(const std::filesystem::path& path, const DraftOptions& opti
       force[static_cast<std::size_t>(r)] =
           signal::ApplyTare(force[static_cast<std::size_t>(r)], *tare);
     }
+  } else if (!options.apply_tare) {
+    rec.tare_source = signal::TareSource::kNone;
   } else {
     rec.tare_source = signal::TareSource::kSegment;
     for (int r = 0; r < kRoles; ++r) {

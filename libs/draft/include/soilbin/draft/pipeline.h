@@ -29,6 +29,7 @@ struct DraftOptions {
   io::TimingOptions timing;
   signal::TareOptions tare;
   std::filesystem::path zero_file;  // When set, the tare comes from this recording.
+  bool apply_tare = true;           // false: no tare at all (the forces are taken as recorded).
   signal::SteadyStateOptions steady;
   signal::ReplicateOptions replicates;
 
