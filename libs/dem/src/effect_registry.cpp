@@ -16,9 +16,18 @@ EffectCatalogue::EffectCatalogue() {
   effects_.push_back(internal::MakeRollingEpsdEffect());
   effects_.push_back(internal::MakeEepaEffect());
   effects_.push_back(internal::MakeLinearCohesionEffect());
+  effects_.push_back(internal::MakeLiquidBridgeEffect());
+  effects_.push_back(internal::MakeToolAdhesionEffect());
+  effects_.push_back(internal::MakeHystereticSpringEffect());
+  effects_.push_back(internal::MakeRateDampingEffect());
   for (const auto& e : effects_) {
     SOILBIN_CHECK_LE(e->info().state_size, kMaxEffectState) << e->info().name;
     SOILBIN_CHECK_LE(static_cast<int>(e->info().parameters.size()), kMaxEffectParams);
+    if (!e->info().strength_parameter.empty()) {
+      bool found = false;
+      for (const auto& p : e->info().parameters) found |= p.name == e->info().strength_parameter;
+      SOILBIN_CHECK(found) << e->info().name << ": strength parameter not among the parameters";
+    }
   }
 }
 

@@ -13,6 +13,10 @@ std::unique_ptr<ContactEffect> MakeEepaEffect();
 std::unique_ptr<ContactEffect> MakeLinearCohesionEffect();
 std::unique_ptr<ContactEffect> MakeRollingConstantTorqueEffect();
 std::unique_ptr<ContactEffect> MakeRollingEpsdEffect();
+std::unique_ptr<ContactEffect> MakeLiquidBridgeEffect();
+std::unique_ptr<ContactEffect> MakeToolAdhesionEffect();
+std::unique_ptr<ContactEffect> MakeHystereticSpringEffect();
+std::unique_ptr<ContactEffect> MakeRateDampingEffect();
 
 }  // namespace soilbin::dem::internal
 

@@ -59,6 +59,9 @@ struct EffectInfo {
   std::string reference;  // Literature reference the implementation follows.
   EffectStage stage = EffectStage::kForce;
   int state_size = 0;  // Doubles of per-contact state (<= kMaxEffectState).
+  // The parameter that scales the effect from zero (off: no force, no range) up, for sweeps and
+  // the diagnosis of a missing effect (soilbin-diagnose); empty when there is none.
+  std::string strength_parameter;
   std::vector<EffectParameterInfo> parameters;
 };
 

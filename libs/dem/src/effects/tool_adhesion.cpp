@@ -1,0 +1,72 @@
+// Soil-tool adhesion: an attractive normal force proportional to the largest contact area the
+// contact has reached, on particle-geometry contacts (the soil-steel pair), after the soil-metal
+// adhesion of Fountaine (1954) and its DEM form in Ucgul, Fielke & Saunders (2015).
+//
+// With sigma_a the adhesive stress, a^2 = R* delta the Hertz contact radius and delta_max the
+// largest overlap of this contact (state[0]):
+//   F_a = -sigma_a pi R* delta_max          while the surfaces overlap (attractive),
+// so soil pressed onto the tool keeps the patch it was pressed to: a particle resting on a plate
+// at overlap delta_0 needs an extra pull of sigma_a pi R* delta_0 to come off (the Hertz force
+// vanishes as delta -> 0). On the virgin loading branch (delta = delta_max) this is the linear
+// cohesion force -sigma_a pi R* delta.
+// With geometry_only = 1 the effect is inert on particle-particle contacts (r_j > 0), so it may
+// be enabled on a pair whose two materials are also used in the bulk.
+// Energy: dU/d delta = -sigma_a pi R* delta_max gives
+//   stored U = sigma_a pi R* delta_max (delta_max / 2 - delta),   power_in = -F_a v_n,
+// continuous with the loading potential -sigma_a pi R* delta^2 / 2; what is left at separation,
+// sigma_a pi R* delta_max^2 / 2, is the work lost to pulling the patch off (dissipated).
+#include <algorithm>
+#include <numbers>
+
+#include "effects/builtin_effects.h"
+
+namespace soilbin::dem::internal {
+namespace {
+
+class ToolAdhesion final : public ContactEffect {
+ public:
+  ToolAdhesion() {
+    info_.name = "tool_adhesion";
+    info_.title = "Soil-tool adhesion (pull-off proportional to the largest contact area)";
+    info_.description =
+        "Attractive -sigma_a pi R* delta_max while touching, on particle-geometry contacts "
+        "(geometry_only = 1). Strength: adhesion_stress.";
+    info_.reference =
+        "Fountaine (1954) Investigations into the mechanism of soil adhesion, J. Soil Sci. "
+        "5:251-263; Ucgul, Fielke, Saunders (2015) Three-dimensional discrete element modelling "
+        "of tillage: accounting for soil cohesion and adhesion, Biosystems Eng. 129:298-306";
+    info_.stage = EffectStage::kForce;
+    info_.state_size = 1;
+    info_.strength_parameter = "adhesion_stress";
+    info_.parameters = {
+        {"adhesion_stress", "Pa", 0.0, 1e8, 0.0, "sigma_a, adhesive force per contact area"},
+        {"geometry_only", "-", 0.0, 1.0, 1.0,
+         "1: particle-geometry contacts only; 0: particle-particle contacts as well"},
+    };
+  }
+  const EffectInfo& info() const override { return info_; }
+
+  void Apply(const ContactFrame& f, const double* p, double* state, ContactTerms* terms,
+             EffectEnergy* energy) const override {
+    if (f.overlap <= 0.0) {
+      state[0] = 0.0;
+      return;
+    }
+    if (p[1] != 0.0 && f.r_j > 0.0) return;
+    double& delta_max = state[0];
+    delta_max = std::max(delta_max, f.overlap);
+    const double c = p[0] * std::numbers::pi * f.r_eff * delta_max;
+    terms->fn_extra -= c;
+    energy->power_in = c * f.vn;
+    energy->stored = c * (0.5 * delta_max - f.overlap);
+  }
+
+ private:
+  EffectInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<ContactEffect> MakeToolAdhesionEffect() { return std::make_unique<ToolAdhesion>(); }
+
+}  // namespace soilbin::dem::internal
