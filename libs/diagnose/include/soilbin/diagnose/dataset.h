@@ -1,0 +1,138 @@
+// The tables a diagnosis works on, aligned condition by condition, and the uncertainty of every
+// residual.
+//
+// Inputs (all CSV tables keyed by the same factor columns, e.g. speed_mm_s, depth_mm):
+//  - the experiment: per output R the columns R_mean, R_sd (n − 1) and R_n (the layout of
+//    sample_data/article/experiment_conditions.csv, of soilbin-session's conditions.csv and of
+//    soilbin-archive export);
+//  - the baseline simulation (R or R_mean per output, as soilbin-dem sweep writes it);
+//  - optional extra baseline runs with other seeds or packings (the DEM's run-to-run scatter);
+//  - per candidate effect a fingerprint table: the baseline scenario with that effect switched
+//    on at a stated reference strength, same bed and same seed (common random numbers), so that
+//    the difference to the baseline is the effect and not the packing;
+//  - optionally the confirmation run: the baseline plus the chosen effect at the estimated
+//    strength.
+// Every table is joined to the experiment with validation::BuildValidationReport, so the
+// matching rules (numeric factor levels, duplicates, unmatched rows) are those of
+// soilbin-validate. The conditions of a diagnosis are those the experiment and the baseline
+// share; a fingerprint table may cover only some of them (screening), the rest are NaN.
+//
+// Uncertainty of a residual (per output o and condition c):
+//   CV_pool,o² = Σ_c (n_c − 1)·(s_c/ȳ_c)² / Σ_c (n_c − 1)       (replicate CV pooled over
+//                                                                 conditions, weighted by dof)
+//   SE_meas,c  = CV_pool,o·|ȳ_c| / √n_c                          (SE of the measured mean)
+//   CV_DEM,o²  = Σ_c (m_c − 1)·(s_DEM,c/ŷ̄_c)² / Σ_c (m_c − 1)     (run-to-run CV over the
+//                                                                 baseline and its seed runs)
+//   s_DEM,c    = CV_DEM,o·|ŷ_c|                                  (scatter of ONE DEM run)
+//   SE_c²      = SE_meas,c² + s_DEM,c²
+// Pooling assumes the scatter is proportional to the mean (constant CV), which is what three
+// replicates cannot contradict; UncertaintyOptions::pool_cv = false uses each condition's own SD.
+#ifndef SOILBIN_DIAGNOSE_DATASET_H_
+#define SOILBIN_DIAGNOSE_DATASET_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "soilbin/core/status.h"
+#include "soilbin/io/csv_table.h"
+
+namespace soilbin::diagnose {
+
+// A matrix [output][condition]; NaN where a table has no value.
+using Grid = std::vector<std::vector<double>>;
+
+struct Condition {
+  std::vector<std::string> factor_values;  // As written in the experiment table.
+  std::vector<double> factor_numbers;      // NaN where a level is not numeric.
+  int experiment_line = 0;
+  std::string label;  // "speed_mm_s=350 depth_mm=100".
+};
+
+// A candidate effect: what was switched on, at which strength, and what the DEM gave.
+// The strength is parameterised relative to the reference run:
+//   value(θ) = baseline_value + θ·(reference_value − baseline_value),
+// so θ = 0 is the baseline and θ = 1 the fingerprint run. θ ≥ 0: an effect is added, not removed.
+struct Candidate {
+  std::string name;       // Unique id, e.g. "liquid_bridge".
+  std::string effect;     // DEM catalogue name of the effect (dem-effects.md).
+  std::string pair;       // Contact pair it acts on, e.g. "particle-particle", "particle-tool".
+  std::string parameter;  // The parameter the strength is, e.g. "moisture_content".
+  std::string unit;       // Unit of the parameter value.
+  double baseline_value = 0.0;
+  double reference_value = 1.0;
+  std::string source;  // The fingerprint table's file.
+  Grid simulated;      // [output][condition], NaN where not run (screening).
+  std::string description;
+
+  double StrengthToValue(double theta) const {
+    return baseline_value + theta * (reference_value - baseline_value);
+  }
+  double ValuePerTheta() const { return reference_value - baseline_value; }
+};
+
+struct Confirmation {
+  std::string candidate;  // Name of the candidate that was rerun.
+  double value = 0.0;     // The parameter value of the rerun (physical units).
+  std::string source;
+  Grid simulated;
+};
+
+struct Dataset {
+  std::vector<std::string> factors;
+  std::vector<std::string> outputs;
+  std::vector<std::string> output_titles;  // Defaults to the output names.
+  std::vector<Condition> conditions;
+  std::string experiment_source;
+  std::string baseline_source;
+  Grid measured_mean, measured_sd;
+  std::vector<std::vector<int>> measured_n;
+  Grid baseline;
+  std::vector<Grid> baseline_seeds;  // Extra baseline runs, NaN where a seed lacks a condition.
+  std::vector<std::string> seed_sources;
+  std::vector<Candidate> candidates;
+  std::optional<Confirmation> confirmation;
+  std::vector<std::string> notes;  // Unmatched rows and other warnings, for the report.
+
+  int num_outputs() const { return static_cast<int>(outputs.size()); }
+  int num_conditions() const { return static_cast<int>(conditions.size()); }
+  int CandidateIndex(const std::string& name) const;  // −1 when absent.
+  // Internal consistency: sizes, finite measurements, SD ≥ 0, n ≥ 1, unique candidate names.
+  Status Validate() const;
+};
+
+// Builds the condition list and the measured and baseline grids from the experiment and the
+// baseline tables (joined as soilbin-validate joins them).
+Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable& baseline,
+                             const std::vector<std::string>& factors,
+                             const std::vector<std::string>& outputs);
+
+// Aligns any further simulation table (seed, fingerprint, confirmation) to the dataset's
+// conditions. Conditions the table lacks are NaN; rows the experiment lacks are noted and ignored.
+Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experiment,
+                             const io::CsvTable& simulation, std::vector<std::string>* notes);
+
+struct UncertaintyOptions {
+  bool pool_cv = true;              // Pool the replicate CV over conditions (recommended, n = 3).
+  bool include_dem_scatter = true;  // Add s_DEM² from the seed runs where there are any.
+  bool IsValid(std::string* error) const;
+};
+
+struct OutputUncertainty {
+  double cv_pooled = 0.0;           // Replicate CV pooled over conditions.
+  int cv_dof = 0;                   // Σ (n − 1).
+  double dem_cv = 0.0;              // DEM run-to-run CV (0 when no seed runs).
+  int dem_dof = 0;                  // Σ (m − 1) over conditions with ≥ 2 runs.
+  std::vector<double> se_measured;  // Per condition.
+  std::vector<double> s_dem;
+  std::vector<double> se;  // Combined.
+};
+
+// Fails when an output has no replicate scatter at all (every n = 1) or a zero mean where the
+// CV is needed, naming the output and condition.
+Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& dataset,
+                                                          const UncertaintyOptions& options = {});
+
+}  // namespace soilbin::diagnose
+
+#endif  // SOILBIN_DIAGNOSE_DATASET_H_

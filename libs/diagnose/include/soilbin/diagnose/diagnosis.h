@@ -1,0 +1,186 @@
+// The diagnosis: where the model fails, which candidate effect explains the misfit, how strong it
+// must be, and how far adding it cuts the error. Pure arithmetic on a Dataset (dataset.h).
+//
+// Notation. The cells i run over (output, condition) pairs. SE_i is the combined uncertainty of
+// dataset.h. The standardised residual is reported as in stats/metrics.h,
+//   z_i = (ŷ_i − y_i) / SE_i        (positive: the baseline over-predicts),
+// and the fit works with r_i = −z_i = (y_i − ŷ_i)/SE_i, the part of the measurement the baseline
+// misses. The fingerprint of candidate k (its change per unit relative strength θ, θ = 1 being
+// the reference run) in the same units is
+//   f_k,i = (ŷ_k,i − ŷ_i) / SE_i.
+// Linear response: r ≈ θ_k·f_k with θ_k ≥ 0. Then, with F_k = f_k·f_k and b_k = f_k·r,
+//   θ̃_k = b_k / F_k,  SE(θ_k) = 1/√F_k,  θ̂_k = max(0, θ̃_k)       (weighted least squares)
+//   χ²_0 = r·r,  Δχ²_k = F_k·θ̂_k² = χ²_0 − χ²_k,  share_k = Δχ²_k / χ²_0
+//   p_k  = ½·P(χ²_1 > Δχ²_k) for Δχ²_k > 0, else 1        (chi-bar-square: θ = 0 is on the
+//                                                            boundary of θ ≥ 0)
+//   AICc_k = χ²_k + 2p + 2p(p + 1)/(N − p − 1), p = 1 (p = 0 for "none")
+//   BF_k0 = ∫ L(θ) π(θ) dθ / L(0); the Gaussian likelihood L(θ) ∝ exp(−F_k(θ − θ̃_k)²/2) is exact
+//           for the linear model, so the integral is analytic (docs/diagnose.md):
+//     half-normal π(θ) = 2/(τ√2π)·exp(−θ²/2τ²):
+//       BF = 2σ/√(σ²+τ²) · Φ(θ̃τ/(σ√(σ²+τ²))) · exp(θ̃²τ²/(2σ²(σ²+τ²))),  σ = SE(θ)
+//     uniform π(θ) = 1/T on [0, T]:
+//       BF = σ√2π/T · [Φ((T − θ̃)/σ) − Φ(−θ̃/σ)] · exp(θ̃²/2σ²)
+//   posterior: P(none) ∝ ½, P(k) ∝ ½/K · BF_k0, normalised over none and the K candidates.
+// Identifiability: cos_jk = f_j·f_k/(|f_j||f_k|); candidates linked by cos > threshold (single
+// linkage) form one group, and the verdict names the group with the largest summed posterior.
+// The gate: P(χ²_N ≥ χ²_0) > alpha means the baseline agrees within the uncertainties and the
+// verdict is "no effect needed", whatever the scores say.
+#ifndef SOILBIN_DIAGNOSE_DIAGNOSIS_H_
+#define SOILBIN_DIAGNOSE_DIAGNOSIS_H_
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "soilbin/core/status.h"
+#include "soilbin/diagnose/dataset.h"
+
+namespace soilbin::diagnose {
+
+enum class ThetaPrior { kHalfNormal, kUniform };
+const char* ToString(ThetaPrior p);  // "half-normal", "uniform"
+Result<ThetaPrior> ThetaPriorFromString(std::string_view s);
+
+enum class Verdict {
+  kAgrees,        // Gate: the baseline agrees within the uncertainties; no effect needed.
+  kNoneExplains,  // Misfit, but "none" is at least as probable as any candidate group.
+  kEffect,        // One candidate (a group of one) is the most probable explanation.
+  kGroup,         // A group of look-alike candidates; the data cannot tell them apart.
+};
+const char* ToString(Verdict v);  // "agrees", "none-explains", "effect", "group"
+
+struct DiagnosisOptions {
+  double gate_alpha = 0.05;  // "Agrees" when P(χ²_N ≥ χ²_0) > gate_alpha.
+  ThetaPrior prior = ThetaPrior::kHalfNormal;
+  // Half-normal: τ (θ's prior scale, in units of the reference strength); uniform: the upper end
+  // T of [0, T]. The default says "strengths up to about the reference are plausible".
+  double prior_scale = 1.0;
+  double similarity_threshold = 0.9;  // cos above this: one group.
+  UncertaintyOptions uncertainty;
+  // Confirmation: the rerun agrees with the prediction when
+  // |χ²_actual − χ²_predicted| ≤ max(confirm_tolerance_abs, confirm_tolerance_rel·χ²_predicted).
+  double confirm_tolerance_rel = 0.25;
+  double confirm_tolerance_abs = 2.0;
+  double profile_delta = 3.841458820694124;  // χ²_1 95 % quantile: the profile interval.
+  bool leave_one_out = true;
+  bool IsValid(std::string* error) const;
+};
+
+// One cell of the residual map.
+struct ResidualCell {
+  int output = 0;
+  int condition = 0;
+  double measured = 0.0;
+  double baseline = 0.0;
+  double se_measured = 0.0;
+  double s_dem = 0.0;
+  double se = 0.0;
+  double z = 0.0;  // (baseline − measured)/SE.
+};
+
+struct CandidateScore {
+  std::string name;
+  int group = 0;  // Index into Diagnosis::groups.
+  int num_cells = 0;
+  double fingerprint_norm = 0.0;  // |f_k| = √F_k: the effect's size in standard errors.
+  double theta_unclipped = 0.0;   // θ̃.
+  double theta = 0.0;             // θ̂ = max(0, θ̃).
+  double theta_se = 0.0;
+  double theta_ci_low = 0.0, theta_ci_high = 0.0;  // From the linear misfit profile (Δχ² = 3.84).
+  double value = 0.0, value_se = 0.0, value_ci_low = 0.0, value_ci_high = 0.0;  // Physical.
+  double chi2 = 0.0;        // χ²_k after adding the effect at θ̂.
+  double chi2_p = 0.0;      // P(χ²_{N−1} ≥ χ²_k): misfit left.
+  double delta_chi2 = 0.0;  // Misfit removed.
+  double share_explained = 0.0;
+  double p_boundary = 1.0;
+  double aicc = 0.0;
+  double log_bayes_factor = 0.0;  // ln BF_k0.
+  double posterior = 0.0;
+  double loo_rms = 0.0;  // Leave-one-condition-out RMS prediction error (SE units).
+  int loo_wins = 0;      // Leave-one-out folds in which this candidate's group wins.
+  std::string verdict;   // One word per row: "chosen", "in chosen group", "weaker", ...
+};
+
+struct CandidateGroup {
+  std::vector<int> members;  // Candidate indices.
+  std::string name;          // "a" or "a | b".
+  double posterior = 0.0;
+};
+
+struct LooCondition {
+  int condition = 0;
+  std::string winner;  // Group name, or "none", with this condition left out.
+  bool changes_winner = false;
+  std::vector<double> theta;  // θ̂ of each candidate without this condition.
+  double none_error = 0.0;    // Σ r² at the left-out cells (what "none" predicts: 0).
+};
+
+// The rerun at the estimated strength, and one secant correction.
+struct ConfirmationCheck {
+  std::string candidate;
+  double theta_run = 0.0;  // (value − baseline_value)/(reference − baseline).
+  double chi2_predicted = 0.0;
+  double chi2_actual = 0.0;
+  bool agrees = false;
+  // Secant: the chord fingerprint g = (ŷ_conf − ŷ)/(θ_run·SE) through the two runs replaces f;
+  // θ' = max(0, g·r/g·g) and its profile interval.
+  double theta_corrected = 0.0;
+  double theta_corrected_se = 0.0;
+  double theta_corrected_ci_low = 0.0, theta_corrected_ci_high = 0.0;
+  double value_corrected = 0.0;
+  double chi2_corrected_predicted = 0.0;
+  bool rerun_recommended = false;
+};
+
+struct Diagnosis {
+  DiagnosisOptions options;
+  std::vector<OutputUncertainty> uncertainty;
+  std::vector<ResidualCell> cells;  // Every (output, condition) of the dataset.
+  int num_cells = 0;                // Cells used for scoring (all candidates present).
+  std::vector<int> scoring_cells;   // Indices into `cells`.
+  bool screening = false;           // Some candidate lacks some conditions.
+  double chi2_baseline = 0.0;       // Over all cells.
+  double chi2_baseline_p = 1.0;
+  double chi2_scoring = 0.0;  // Over the scoring cells.
+  double aicc_none = 0.0;
+  double posterior_none = 0.0;
+  double loo_rms_none = 0.0;
+  bool gate_passed = false;  // The baseline agrees within the uncertainties.
+  std::vector<CandidateScore> candidates;
+  std::vector<CandidateGroup> groups;
+  std::vector<std::vector<double>> similarity;  // Cosine matrix over candidates.
+  std::vector<LooCondition> loo;
+  std::vector<int> influential_conditions;  // Omission changes the winner.
+  Verdict verdict = Verdict::kAgrees;
+  int chosen = -1;        // Candidate index (best member of the winning group), −1 for none.
+  int chosen_group = -1;  // Group index.
+  std::string summary;    // The verdict in a sentence or three.
+  std::optional<ConfirmationCheck> confirmation;
+  // Candidates worth completing after a screening pass (cumulative posterior ≥ 95 %, plus
+  // their group members), and those that can be dropped.
+  std::vector<int> leading;
+};
+
+// The whole diagnosis. Fails on an inconsistent dataset or invalid options.
+Result<Diagnosis> Diagnose(const Dataset& dataset, const DiagnosisOptions& options = {});
+
+// Primitives, exposed for tests and for the docs' equations.
+double LogNormalCdf(double x);             // ln Φ(x), accurate far into the lower tail.
+double BoundaryPValue(double delta_chi2);  // ½·P(χ²_1 > Δχ²), 1 at Δχ² ≤ 0.
+double LogBayesFactor(double theta_unclipped, double theta_se, ThetaPrior prior,
+                      double prior_scale);  // ln BF_k0 as above.
+double Aicc(double chi2, int num_params, int num_cells);
+double CosineSimilarity(const std::vector<double>& a, const std::vector<double>& b);
+
+// χ²(θ) = Σ (r_i − θ f_i)² of candidate k over the scoring cells (the linear misfit profile).
+std::vector<double> FingerprintVector(const Dataset& dataset, const Diagnosis& diagnosis, int k);
+std::vector<double> ResidualVector(const Diagnosis& diagnosis);  // r over the scoring cells.
+
+// The simulation predicted at strength θ of candidate k: ŷ + θ(ŷ_k − ŷ), [output][condition]
+// (NaN where the fingerprint is missing).
+Grid PredictedSimulation(const Dataset& dataset, int k, double theta);
+
+}  // namespace soilbin::diagnose
+
+#endif  // SOILBIN_DIAGNOSE_DIAGNOSIS_H_

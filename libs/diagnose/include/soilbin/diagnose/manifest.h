@@ -1,0 +1,69 @@
+// The diagnosis manifest: one JSON file naming every table of a diagnosis (schema:
+// data_schema/diagnose_manifest.schema.json). Relative paths are relative to the manifest.
+//
+//   {
+//     "factors": ["speed_mm_s", "depth_mm"],
+//     "outputs": ["draft_N", "rupture_mm2"],
+//     "experiment": "experiment.csv",            // or give --experiment-archive on the CLI
+//     "baseline": "baseline.csv",
+//     "baseline_scenario": "../dem/bin.yaml",    // recorded in the override, never written
+//     "baseline_seeds": ["baseline_seed2.csv"],
+//     "candidates": [
+//       {"name": "liquid_bridge", "effect": "liquid_bridge", "pair": "particle-particle",
+//        "parameter": "moisture_content", "unit": "kg/kg", "baseline_value": 0.0,
+//        "reference_value": 0.04, "table": "fp_liquid_bridge.csv"}],
+//     "confirmation": {"candidate": "liquid_bridge", "value": 0.021, "table": "confirm.csv"},
+//     "command_template": "soilbin-dem sweep ... --out {table}"
+//   }
+// A candidate without "table" is planned but not yet run (soilbin-diagnose plan).
+#ifndef SOILBIN_DIAGNOSE_MANIFEST_H_
+#define SOILBIN_DIAGNOSE_MANIFEST_H_
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "soilbin/core/status.h"
+#include "soilbin/diagnose/dataset.h"
+#include "soilbin/io/csv_table.h"
+
+namespace soilbin::diagnose {
+
+struct CandidateSpec {
+  Candidate candidate;          // Without the simulated grid.
+  std::filesystem::path table;  // Empty: not run yet.
+};
+
+struct ConfirmationSpec {
+  std::string candidate;
+  double value = 0.0;
+  std::filesystem::path table;
+};
+
+struct Manifest {
+  std::filesystem::path path;
+  std::vector<std::string> factors;
+  std::vector<std::string> outputs;
+  std::filesystem::path experiment;  // May be empty (archive given on the CLI).
+  std::filesystem::path baseline;
+  std::string baseline_scenario;
+  std::vector<std::filesystem::path> baseline_seeds;
+  std::vector<CandidateSpec> candidates;
+  std::optional<ConfirmationSpec> confirmation;
+  std::string command_template;
+};
+
+// Errors name the manifest and the JSON path of the offending key.
+Result<Manifest> ParseManifest(std::string_view json, const std::filesystem::path& path);
+Result<Manifest> ReadManifest(const std::filesystem::path& path);
+
+// Reads the baseline, seed, fingerprint and confirmation tables the manifest names, aligned to
+// `experiment`. Candidates without a table are skipped with a note; `only` (if not empty)
+// restricts the candidates to those names.
+Result<Dataset> LoadDataset(const Manifest& manifest, const io::CsvTable& experiment,
+                            const std::vector<std::string>& only = {});
+
+}  // namespace soilbin::diagnose
+
+#endif  // SOILBIN_DIAGNOSE_MANIFEST_H_

@@ -1,0 +1,60 @@
+// How many DEM runs a diagnosis costs, which conditions a screening pass runs, and the command
+// lines that produce the tables (a script over `soilbin-dem sweep`).
+//
+// Budget with N conditions, S extra seeds, K candidates:
+//   baseline N + seeds S·N + fingerprints K·N + confirmation N (+ N for one correction rerun);
+// with screening on M < N conditions and L leading candidates completed:
+//   fingerprints K·M + L·(N − M).
+#ifndef SOILBIN_DIAGNOSE_PLAN_H_
+#define SOILBIN_DIAGNOSE_PLAN_H_
+
+#include <string>
+#include <vector>
+
+#include "soilbin/diagnose/dataset.h"
+
+namespace soilbin::diagnose {
+
+struct RunBudget {
+  int conditions = 0;
+  int seeds = 0;
+  int candidates = 0;
+  int screening_conditions = 0;  // 0: no screening.
+  int leading = 0;               // Candidates completed after screening.
+  int baseline_runs = 0;
+  int seed_runs = 0;
+  int fingerprint_runs = 0;
+  int confirmation_runs = 0;
+  int correction_runs = 0;  // One secant rerun, if the confirmation disagrees.
+  int total = 0;            // Without the correction rerun.
+  std::string ToText() const;
+};
+
+// leading < 0: assume every candidate is completed (the worst case).
+RunBudget ComputeRunBudget(int conditions, int seeds, int candidates, int screening_conditions = 0,
+                           int leading = -1);
+
+// The corners of the numeric factor box and its centre (the condition nearest to the middle of
+// every factor's range), as indices into `conditions`; all of them when a factor is not numeric.
+std::vector<int> ScreeningConditions(const std::vector<Condition>& conditions);
+
+// A command template with placeholders, e.g.
+//   "soilbin-dem sweep --scenario base.yaml --conditions {conditions} --seed {seed}
+//    --effect-override {override} --out {table}"
+// {table}: the simulation table to write; {conditions}: a CSV of the factor columns;
+// {seed}: the seed; {override}: an effect-override JSON (empty for the baseline);
+// {name}: the run's name.
+struct PlannedRun {
+  std::string name;        // "baseline", "seed_2", "fp_liquid_bridge", "confirm_liquid_bridge".
+  std::string table;       // Output table path.
+  std::string conditions;  // Conditions file.
+  std::string override_file;
+  int seed = 1;
+  int num_conditions = 0;
+  std::string command;
+};
+std::string ExpandTemplate(const std::string& command_template, const PlannedRun& run);
+
+}  // namespace soilbin::diagnose
+
+#endif  // SOILBIN_DIAGNOSE_PLAN_H_

@@ -1,0 +1,235 @@
+#include "soilbin/diagnose/dataset.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "soilbin/core/strings.h"
+#include "soilbin/validation/validation_table.h"
+
+namespace soilbin::diagnose {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+std::string Key(const std::vector<std::string>& values) {
+  std::string key;
+  for (const auto& v : values) {
+    key += std::string(Trim(v));
+    key += '\x1f';
+  }
+  return key;
+}
+
+Result<validation::ValidationReport> Join(const io::CsvTable& experiment,
+                                          const io::CsvTable& simulation,
+                                          const std::vector<std::string>& factors,
+                                          const std::vector<std::string>& outputs) {
+  validation::ValidationSpec spec;
+  spec.factors = factors;
+  spec.responses = outputs;
+  std::string error;
+  if (!spec.IsValid(&error)) return InvalidArgumentError(error);
+  return validation::BuildValidationReport(experiment, simulation, spec);
+}
+
+void NoteUnmatched(const validation::ValidationReport& report, bool experiment_side_too,
+                   std::vector<std::string>* notes) {
+  if (!notes) return;
+  for (const auto& u : report.unmatched) {
+    if (u.side == validation::UnmatchedCondition::Side::kExperimentOnly && !experiment_side_too)
+      continue;
+    notes->push_back(fmt::format("{} condition at {}:{} ({}) is not used",
+                                 validation::ToString(u.side), u.source, u.line,
+                                 fmt::join(u.factor_values, ", ")));
+  }
+}
+
+}  // namespace
+
+int Dataset::CandidateIndex(const std::string& name) const {
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    if (candidates[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+Status Dataset::Validate() const {
+  const std::size_t no = outputs.size(), nc = conditions.size();
+  if (no == 0) return InvalidArgumentError("the dataset has no outputs");
+  if (nc == 0) return InvalidArgumentError("the dataset has no conditions");
+  auto grid_ok = [&](const Grid& g, const std::string& what) -> Status {
+    if (g.size() != no) return InternalError(what + ": wrong number of outputs");
+    for (const auto& row : g)
+      if (row.size() != nc) return InternalError(what + ": wrong number of conditions");
+    return Status::Ok();
+  };
+  SOILBIN_RETURN_IF_ERROR(grid_ok(measured_mean, "measured means"));
+  SOILBIN_RETURN_IF_ERROR(grid_ok(measured_sd, "measured SDs"));
+  SOILBIN_RETURN_IF_ERROR(grid_ok(baseline, "baseline"));
+  for (const auto& g : baseline_seeds) SOILBIN_RETURN_IF_ERROR(grid_ok(g, "seed run"));
+  std::set<std::string> names;
+  for (const auto& c : candidates) {
+    SOILBIN_RETURN_IF_ERROR(grid_ok(c.simulated, "candidate " + c.name));
+    if (c.name.empty()) return InvalidArgumentError("a candidate has no name");
+    if (!names.insert(c.name).second)
+      return InvalidArgumentError("candidate '" + c.name + "' is given twice");
+    if (!(std::isfinite(c.ValuePerTheta()) && c.ValuePerTheta() != 0.0))
+      return InvalidArgumentError(
+          fmt::format("candidate '{}': reference_value ({}) must differ from baseline_value ({})",
+                      c.name, c.reference_value, c.baseline_value));
+  }
+  if (confirmation) {
+    SOILBIN_RETURN_IF_ERROR(grid_ok(confirmation->simulated, "confirmation"));
+    if (CandidateIndex(confirmation->candidate) < 0)
+      return InvalidArgumentError("the confirmation run names candidate '" +
+                                  confirmation->candidate + "', which is not a candidate");
+  }
+  if (measured_n.size() != no) return InternalError("replicate counts: wrong size");
+  for (std::size_t o = 0; o < no; ++o)
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::string where = fmt::format("{} at {}", outputs[o], conditions[c].label);
+      if (!std::isfinite(measured_mean[o][c]) || !std::isfinite(baseline[o][c]))
+        return DataError(where + ": measured mean and baseline must be finite");
+      if (!(measured_sd[o][c] >= 0.0) && !std::isnan(measured_sd[o][c]))
+        return DataError(where + ": negative SD");
+      if (measured_n[o][c] < 1) return DataError(where + ": replicate count below 1");
+    }
+  return Status::Ok();
+}
+
+Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable& baseline,
+                             const std::vector<std::string>& factors,
+                             const std::vector<std::string>& outputs) {
+  SOILBIN_ASSIGN_OR_RETURN(validation::ValidationReport report,
+                           Join(experiment, baseline, factors, outputs));
+  Dataset d;
+  d.factors = factors;
+  d.outputs = outputs;
+  d.experiment_source = experiment.source();
+  d.baseline_source = baseline.source();
+  NoteUnmatched(report, /*experiment_side_too=*/true, &d.notes);
+  if (report.responses.empty() || report.responses[0].conditions.empty())
+    return DataError(fmt::format("{} and {} share no condition (factors {})", experiment.source(),
+                                 baseline.source(), fmt::join(factors, ", ")));
+  for (const auto& mc : report.responses[0].conditions) {
+    Condition c;
+    c.factor_values = mc.factor_values;
+    c.experiment_line = mc.experiment_line;
+    for (std::size_t f = 0; f < factors.size(); ++f) {
+      c.factor_numbers.push_back(ParseDouble(Trim(mc.factor_values[f])).value_or(kNan));
+      c.label += fmt::format("{}{}={}", f ? " " : "", factors[f], mc.factor_values[f]);
+    }
+    d.conditions.push_back(std::move(c));
+  }
+  const std::size_t nc = d.conditions.size();
+  d.measured_mean.assign(outputs.size(), std::vector<double>(nc, kNan));
+  d.measured_sd = d.measured_mean;
+  d.baseline = d.measured_mean;
+  d.measured_n.assign(outputs.size(), std::vector<int>(nc, 1));
+  for (std::size_t o = 0; o < report.responses.size(); ++o) {
+    const auto& rv = report.responses[o];
+    d.output_titles.push_back(rv.title.empty() ? rv.response : rv.title);
+    if (rv.conditions.size() != nc)
+      return InternalError("the join gave different condition sets per output");
+    for (std::size_t c = 0; c < nc; ++c) {
+      const auto& p = rv.conditions[c].pair;
+      d.measured_mean[o][c] = p.measured;
+      d.measured_sd[o][c] = p.measured_sd.value_or(kNan);
+      d.measured_n[o][c] = p.measured_n.value_or(1);
+      d.baseline[o][c] = p.simulated;
+    }
+  }
+  SOILBIN_RETURN_IF_ERROR(d.Validate());
+  return d;
+}
+
+Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experiment,
+                             const io::CsvTable& simulation, std::vector<std::string>* notes) {
+  SOILBIN_ASSIGN_OR_RETURN(validation::ValidationReport report,
+                           Join(experiment, simulation, dataset.factors, dataset.outputs));
+  NoteUnmatched(report, /*experiment_side_too=*/false, notes);
+  std::map<std::string, int> index;
+  for (int c = 0; c < dataset.num_conditions(); ++c)
+    index[Key(dataset.conditions[c].factor_values)] = c;
+  Grid g(dataset.outputs.size(), std::vector<double>(dataset.conditions.size(), kNan));
+  for (std::size_t o = 0; o < report.responses.size(); ++o)
+    for (const auto& mc : report.responses[o].conditions) {
+      const auto it = index.find(Key(mc.factor_values));
+      if (it != index.end()) g[o][it->second] = mc.pair.simulated;
+    }
+  return g;
+}
+
+bool UncertaintyOptions::IsValid(std::string* /*error*/) const { return true; }
+
+Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
+                                                          const UncertaintyOptions& options) {
+  SOILBIN_RETURN_IF_ERROR(d.Validate());
+  std::vector<OutputUncertainty> out(d.outputs.size());
+  const int nc = d.num_conditions();
+  for (int o = 0; o < d.num_outputs(); ++o) {
+    OutputUncertainty& u = out[o];
+    // Replicate CV pooled with the degrees of freedom as weights.
+    double sum = 0.0;
+    for (int c = 0; c < nc; ++c) {
+      const int dof = d.measured_n[o][c] - 1;
+      const double sd = d.measured_sd[o][c];
+      if (dof < 1 || !std::isfinite(sd)) continue;
+      const double mean = d.measured_mean[o][c];
+      if (mean == 0.0)
+        return DataError(fmt::format("{} at {}: the measured mean is 0, so its CV is undefined",
+                                     d.outputs[o], d.conditions[c].label));
+      sum += dof * (sd / mean) * (sd / mean);
+      u.cv_dof += dof;
+    }
+    if (u.cv_dof == 0)
+      return DataError(fmt::format(
+          "{}: no condition has a replicate SD with n ≥ 2, so the measurement uncertainty is "
+          "unknown (give {}_sd and {}_n)",
+          d.outputs[o], d.outputs[o], d.outputs[o]));
+    u.cv_pooled = std::sqrt(sum / u.cv_dof);
+    // DEM run-to-run CV over the baseline and its seed runs.
+    double dem_sum = 0.0;
+    if (options.include_dem_scatter) {
+      for (int c = 0; c < nc; ++c) {
+        std::vector<double> runs{d.baseline[o][c]};
+        for (const auto& g : d.baseline_seeds)
+          if (std::isfinite(g[o][c])) runs.push_back(g[o][c]);
+        if (runs.size() < 2) continue;
+        double mean = 0.0;
+        for (double v : runs) mean += v;
+        mean /= runs.size();
+        double var = 0.0;
+        for (double v : runs) var += (v - mean) * (v - mean);
+        var /= runs.size() - 1;
+        if (mean == 0.0) continue;
+        dem_sum += var / (mean * mean) * (runs.size() - 1);
+        u.dem_dof += static_cast<int>(runs.size()) - 1;
+      }
+      if (u.dem_dof > 0) u.dem_cv = std::sqrt(dem_sum / u.dem_dof);
+    }
+    for (int c = 0; c < nc; ++c) {
+      const int n = d.measured_n[o][c];
+      double se_m;
+      if (options.pool_cv || !std::isfinite(d.measured_sd[o][c]) || n < 2) {
+        se_m = u.cv_pooled * std::abs(d.measured_mean[o][c]) / std::sqrt(static_cast<double>(n));
+      } else {
+        se_m = d.measured_sd[o][c] / std::sqrt(static_cast<double>(n));
+      }
+      const double s_dem = u.dem_cv * std::abs(d.baseline[o][c]);
+      u.se_measured.push_back(se_m);
+      u.s_dem.push_back(s_dem);
+      const double se = std::sqrt(se_m * se_m + s_dem * s_dem);
+      if (!(se > 0.0))
+        return DataError(
+            fmt::format("{} at {}: the standard error is 0", d.outputs[o], d.conditions[c].label));
+      u.se.push_back(se);
+    }
+  }
+  return out;
+}
+
+}  // namespace soilbin::diagnose

@@ -1,0 +1,987 @@
+#include "soilbin/diagnose/outputs.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/core/strings.h"
+#include "soilbin/figure/figure.h"
+#include "soilbin/report/html_report.h"
+#include "soilbin/stats/metrics.h"
+#include "soilbin/validation/report_format.h"
+#include "soilbin/validation/validation_table.h"
+#include "svg_chart.h"
+
+namespace soilbin::diagnose {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+std::string Num(double v) { return std::isfinite(v) ? FormatDoubleRoundTrip(v) : ""; }
+std::string Fix(double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : "–"; }
+std::string Sig(double v, int d = 3) {
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, d) : "–";
+}
+ordered_json JNum(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+// The chosen candidate's strength the outputs act on: the corrected one after a disagreeing
+// confirmation, else θ̂.
+double FinalTheta(const Diagnosis& d) {
+  if (d.chosen < 0) return 0.0;
+  if (d.confirmation && d.confirmation->candidate == d.candidates[d.chosen].name &&
+      !d.confirmation->agrees)
+    return d.confirmation->theta_corrected;
+  return d.candidates[d.chosen].theta;
+}
+
+std::vector<std::string> FactorHeader(const Dataset& ds) { return ds.factors; }
+
+// Levels of factor f in first-seen order, sorted numerically where possible.
+std::vector<std::string> Levels(const Dataset& ds, std::size_t f) {
+  std::vector<std::pair<double, std::string>> levels;
+  std::set<std::string> seen;
+  for (const auto& c : ds.conditions)
+    if (seen.insert(c.factor_values[f]).second)
+      levels.push_back({c.factor_numbers[f], c.factor_values[f]});
+  std::stable_sort(levels.begin(), levels.end(), [](const auto& a, const auto& b) {
+    return std::isfinite(a.first) && std::isfinite(b.first) ? a.first < b.first : false;
+  });
+  std::vector<std::string> out;
+  for (auto& l : levels) out.push_back(l.second);
+  return out;
+}
+
+// z over the conditions of output o for a simulated grid, NaN where the grid has none.
+std::vector<double> ZOf(const Dataset& ds, const Diagnosis& d, const Grid& sim, int o) {
+  std::vector<double> z(ds.num_conditions(), kNan);
+  for (const auto& cell : d.cells)
+    if (cell.output == o && std::isfinite(sim[o][cell.condition]))
+      z[cell.condition] = (sim[o][cell.condition] - cell.measured) / cell.se;
+  return z;
+}
+
+// The residual map of one output: rows = levels of factor 1 (depth), columns = factor 0 (speed).
+internal::HeatMap MapOf(const Dataset& ds, const std::vector<double>& z, const std::string& title) {
+  internal::HeatMap m;
+  m.title = title;
+  m.mark_sigma = true;
+  const std::size_t fx = 0, fy = ds.factors.size() > 1 ? 1 : 0;
+  m.column_labels = Levels(ds, fx);
+  m.row_labels = ds.factors.size() > 1 ? Levels(ds, fy) : std::vector<std::string>{""};
+  m.x_label = ds.factors[fx];
+  m.y_label = ds.factors.size() > 1 ? ds.factors[fy] : "";
+  m.values.assign(m.row_labels.size(), std::vector<double>(m.column_labels.size(), kNan));
+  for (int c = 0; c < ds.num_conditions(); ++c) {
+    const auto& fv = ds.conditions[c].factor_values;
+    const auto col =
+        std::find(m.column_labels.begin(), m.column_labels.end(), fv[fx]) - m.column_labels.begin();
+    const auto row =
+        ds.factors.size() > 1
+            ? std::find(m.row_labels.begin(), m.row_labels.end(), fv[fy]) - m.row_labels.begin()
+            : 0;
+    m.values[row][col] = z[c];
+  }
+  return m;
+}
+
+Status WriteFile(const fs::path& path, const std::string& text, WriteSummary* summary) {
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(path, text));
+  summary->files.push_back(path);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::vector<StageMetrics>> ComputeStages(const Dataset& ds, const Diagnosis& d) {
+  std::vector<std::pair<std::string, Grid>> grids{{"baseline", ds.baseline}};
+  if (d.chosen >= 0)
+    grids.push_back({"predicted", PredictedSimulation(ds, d.chosen, d.candidates[d.chosen].theta)});
+  if (ds.confirmation) grids.push_back({"confirmed", ds.confirmation->simulated});
+  std::vector<StageMetrics> out;
+  for (auto& [name, grid] : grids) {
+    StageMetrics s;
+    s.stage = name;
+    s.simulated = grid;
+    for (int o = 0; o < ds.num_outputs(); ++o) {
+      std::vector<stats::PairedValue> pairs;
+      double chi2 = 0.0;
+      int beyond = 0;
+      for (const auto& cell : d.cells) {
+        if (cell.output != o || !std::isfinite(grid[o][cell.condition])) continue;
+        stats::PairedValue p;
+        p.label = ds.conditions[cell.condition].label;
+        p.measured = cell.measured;
+        p.simulated = grid[o][cell.condition];
+        pairs.push_back(p);
+        const double z = (p.simulated - p.measured) / cell.se;
+        chi2 += z * z;
+        if (std::abs(z) > 2.0) ++beyond;
+      }
+      if (pairs.empty()) {
+        s.aare_pct.push_back(kNan);
+        s.rmse.push_back(kNan);
+        s.r_squared.push_back(kNan);
+      } else {
+        SOILBIN_ASSIGN_OR_RETURN(stats::ValidationMetrics m, stats::ComputeMetrics(pairs));
+        s.aare_pct.push_back(m.aare_pct);
+        s.rmse.push_back(m.rmse);
+        s.r_squared.push_back(m.r_squared.value_or(kNan));
+      }
+      s.chi2.push_back(chi2);
+      s.beyond_2se.push_back(beyond);
+      s.chi2_total += chi2;
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::string FormatResidualsCsv(const Dataset& ds, const Diagnosis& d,
+                               const std::vector<StageMetrics>& stages) {
+  std::vector<std::string> header = FactorHeader(ds);
+  for (const char* h : {"output", "measured_mean", "measured_sd", "measured_n", "baseline",
+                        "se_measured", "s_dem", "se", "z_baseline", "flag"})
+    header.push_back(h);
+  for (std::size_t s = 1; s < stages.size(); ++s) {
+    header.push_back(stages[s].stage);
+    header.push_back("z_" + stages[s].stage);
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& cell : d.cells) {
+    std::vector<std::string> row = ds.conditions[cell.condition].factor_values;
+    const double az = std::abs(cell.z);
+    row.insert(row.end(),
+               {ds.outputs[cell.output], Num(cell.measured),
+                Num(ds.measured_sd[cell.output][cell.condition]),
+                std::to_string(ds.measured_n[cell.output][cell.condition]), Num(cell.baseline),
+                Num(cell.se_measured), Num(cell.s_dem), Num(cell.se), Num(cell.z),
+                az > 3.0   ? "beyond 3 SE"
+                : az > 2.0 ? "beyond 2 SE"
+                           : ""});
+    for (std::size_t s = 1; s < stages.size(); ++s) {
+      const double v = stages[s].simulated[cell.output][cell.condition];
+      row.push_back(Num(v));
+      row.push_back(std::isfinite(v) ? Num((v - cell.measured) / cell.se) : "");
+    }
+    rows.push_back(std::move(row));
+  }
+  return io::FormatCsv(header, rows);
+}
+
+std::string FormatCandidatesCsv(const Dataset& ds, const Diagnosis& d) {
+  const std::vector<std::string> header{"candidate",
+                                        "group",
+                                        "effect",
+                                        "pair",
+                                        "parameter",
+                                        "unit",
+                                        "theta",
+                                        "theta_se",
+                                        "theta_ci_low",
+                                        "theta_ci_high",
+                                        "value",
+                                        "value_se",
+                                        "value_ci_low",
+                                        "value_ci_high",
+                                        "fingerprint_norm",
+                                        "chi2",
+                                        "delta_chi2",
+                                        "share_explained",
+                                        "p_boundary",
+                                        "aicc",
+                                        "log_bayes_factor",
+                                        "posterior",
+                                        "group_posterior",
+                                        "loo_rms",
+                                        "loo_wins",
+                                        "verdict"};
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t k = 0; k < d.candidates.size(); ++k) {
+    const CandidateScore& s = d.candidates[k];
+    const Candidate& c = ds.candidates[k];
+    rows.push_back({s.name,
+                    d.groups[s.group].name,
+                    c.effect,
+                    c.pair,
+                    c.parameter,
+                    c.unit,
+                    Num(s.theta),
+                    Num(s.theta_se),
+                    Num(s.theta_ci_low),
+                    Num(s.theta_ci_high),
+                    Num(s.value),
+                    Num(s.value_se),
+                    Num(s.value_ci_low),
+                    Num(s.value_ci_high),
+                    Num(s.fingerprint_norm),
+                    Num(s.chi2),
+                    Num(s.delta_chi2),
+                    Num(s.share_explained),
+                    Num(s.p_boundary),
+                    Num(s.aicc),
+                    Num(s.log_bayes_factor),
+                    Num(s.posterior),
+                    Num(d.groups[s.group].posterior),
+                    Num(s.loo_rms),
+                    std::to_string(s.loo_wins),
+                    s.verdict});
+  }
+  std::vector<std::string> none(header.size(), "");
+  none[0] = "none";
+  none[1] = "none";
+  none[6] = "0";
+  none[15] = Num(d.chi2_scoring);
+  none[16] = "0";
+  none[17] = "0";
+  none[18] = "1";
+  none[19] = Num(d.aicc_none);
+  none[20] = "0";
+  none[21] = Num(d.posterior_none);
+  none[22] = Num(d.posterior_none);
+  none[23] = Num(d.loo_rms_none);
+  none[25] = d.chosen < 0 ? "chosen" : "";
+  rows.push_back(none);
+  return io::FormatCsv(header, rows);
+}
+
+std::string FormatLooCsv(const Dataset& ds, const Diagnosis& d) {
+  std::vector<std::string> header = FactorHeader(ds);
+  header.push_back("winner_without");
+  header.push_back("changes_winner");
+  header.push_back("none_error");
+  for (const auto& c : ds.candidates) header.push_back("theta_" + c.name);
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& l : d.loo) {
+    std::vector<std::string> row = ds.conditions[l.condition].factor_values;
+    row.push_back(l.winner);
+    row.push_back(l.changes_winner ? "true" : "false");
+    row.push_back(Num(l.none_error));
+    for (double t : l.theta) row.push_back(Num(t));
+    rows.push_back(std::move(row));
+  }
+  return io::FormatCsv(header, rows);
+}
+
+std::string FormatStagesCsv(const Dataset& ds, const std::vector<StageMetrics>& stages) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& s : stages)
+    for (int o = 0; o < ds.num_outputs(); ++o)
+      rows.push_back({s.stage, ds.outputs[o], Num(s.aare_pct[o]), Num(s.rmse[o]),
+                      Num(s.r_squared[o]), Num(s.chi2[o]), std::to_string(s.beyond_2se[o])});
+  return io::FormatCsv({"stage", "output", "aare_pct", "rmse", "r_squared", "chi2", "beyond_2se"},
+                       rows);
+}
+
+std::string FormatSimulationCsv(const Dataset& ds, const Grid& grid, const std::string& comment) {
+  std::vector<std::string> header = FactorHeader(ds);
+  for (const auto& o : ds.outputs) header.push_back(o);
+  std::vector<std::vector<std::string>> rows;
+  for (int c = 0; c < ds.num_conditions(); ++c) {
+    bool any = false;
+    std::vector<std::string> row = ds.conditions[c].factor_values;
+    for (int o = 0; o < ds.num_outputs(); ++o) {
+      row.push_back(Num(grid[o][c]));
+      any = any || std::isfinite(grid[o][c]);
+    }
+    if (any) rows.push_back(std::move(row));
+  }
+  std::string text;
+  for (const auto& line : SplitList(comment, '\n')) text += "# " + line + "\n";
+  return text + io::FormatCsv(header, rows);
+}
+
+std::string FormatEffectOverrideJson(const Dataset& ds, const Diagnosis& d,
+                                     const std::string& baseline_scenario,
+                                     const std::string& generator) {
+  if (d.chosen < 0 || d.verdict == Verdict::kAgrees || d.verdict == Verdict::kNoneExplains)
+    return "";
+  const Candidate& c = ds.candidates[d.chosen];
+  const CandidateScore& s = d.candidates[d.chosen];
+  const double theta = FinalTheta(d);
+  std::string status = "predicted";
+  double lo = s.value_ci_low, hi = s.value_ci_high;
+  if (d.confirmation && d.confirmation->candidate == c.name) {
+    const auto& cc = *d.confirmation;
+    status = cc.agrees ? "confirmed" : (cc.rerun_recommended ? "rerun-recommended" : "corrected");
+    if (!cc.agrees) {
+      const double a = c.StrengthToValue(cc.theta_corrected_ci_low),
+                   b = c.StrengthToValue(cc.theta_corrected_ci_high);
+      lo = std::min(a, b);
+      hi = std::max(a, b);
+    }
+  }
+  ordered_json j;
+  j["format"] = "soilbin-effect-override/1";
+  j["generator"] = generator;
+  j["baseline_scenario"] = baseline_scenario;
+  j["note"] =
+      "Apply on top of the baseline scenario; the baseline file itself is unchanged. Written by "
+      "soilbin-diagnose.";
+  j["status"] = status;
+  ordered_json e;
+  e["name"] = c.name;
+  e["effect"] = c.effect;
+  e["pair"] = c.pair;
+  e["parameter"] = c.parameter;
+  e["unit"] = c.unit;
+  e["value"] = c.StrengthToValue(theta);
+  e["value_ci95"] = {JNum(lo), JNum(hi)};
+  e["baseline_value"] = c.baseline_value;
+  e["reference_value"] = c.reference_value;
+  e["theta"] = theta;
+  e["posterior"] = s.posterior;
+  ordered_json alternatives = ordered_json::array();
+  if (d.chosen_group >= 0)
+    for (int m : d.groups[d.chosen_group].members) {
+      if (m == d.chosen) continue;
+      const Candidate& a = ds.candidates[m];
+      alternatives.push_back({{"name", a.name},
+                              {"effect", a.effect},
+                              {"pair", a.pair},
+                              {"parameter", a.parameter},
+                              {"value", a.StrengthToValue(d.candidates[m].theta)},
+                              {"posterior", d.candidates[m].posterior}});
+    }
+  j["effects"] = ordered_json::array({e});
+  j["indistinguishable_alternatives"] = alternatives;
+  return j.dump(2) + "\n";
+}
+
+std::string FormatNextRunsCsv(const Dataset& ds, const Diagnosis& d) {
+  std::vector<std::vector<std::string>> rows;
+  if (d.screening) {
+    for (int k : d.leading) {
+      const Candidate& c = ds.candidates[k];
+      for (int cond = 0; cond < ds.num_conditions(); ++cond) {
+        bool missing = false;
+        for (int o = 0; o < ds.num_outputs(); ++o)
+          missing = missing || !std::isfinite(c.simulated[o][cond]);
+        if (!missing) continue;
+        std::vector<std::string> row{"complete-fingerprint", c.name, c.parameter,
+                                     Num(c.reference_value)};
+        for (const auto& v : ds.conditions[cond].factor_values) row.push_back(v);
+        rows.push_back(std::move(row));
+      }
+    }
+  } else if (d.chosen >= 0 && d.verdict != Verdict::kAgrees) {
+    const Candidate& c = ds.candidates[d.chosen];
+    const bool need = !d.confirmation || d.confirmation->rerun_recommended;
+    if (need) {
+      const double value = c.StrengthToValue(FinalTheta(d));
+      for (int cond = 0; cond < ds.num_conditions(); ++cond) {
+        std::vector<std::string> row{d.confirmation ? "correction-rerun" : "confirmation", c.name,
+                                     c.parameter, Num(value)};
+        for (const auto& v : ds.conditions[cond].factor_values) row.push_back(v);
+        rows.push_back(std::move(row));
+      }
+    }
+  }
+  std::vector<std::string> header{"action", "candidate", "parameter", "value"};
+  for (const auto& f : ds.factors) header.push_back(f);
+  return io::FormatCsv(header, rows);
+}
+
+std::string FormatDiagnosisJson(const Dataset& ds, const Diagnosis& d,
+                                const std::vector<StageMetrics>& stages, const RunBudget& budget,
+                                const std::string& generator) {
+  ordered_json j;
+  j["format"] = "soilbin-diagnosis/1";
+  j["generator"] = generator;
+  j["verdict"] = ToString(d.verdict);
+  j["summary"] = d.summary;
+  j["inputs"] = {{"experiment", ds.experiment_source},
+                 {"baseline", ds.baseline_source},
+                 {"seeds", ds.seed_sources}};
+  ordered_json cands = ordered_json::array();
+  for (const auto& c : ds.candidates) cands.push_back({{"name", c.name}, {"table", c.source}});
+  j["inputs"]["candidates"] = cands;
+  if (ds.confirmation)
+    j["inputs"]["confirmation"] = {{"candidate", ds.confirmation->candidate},
+                                   {"value", ds.confirmation->value},
+                                   {"table", ds.confirmation->source}};
+  j["factors"] = ds.factors;
+  j["outputs"] = ds.outputs;
+  j["options"] = {{"gate_alpha", d.options.gate_alpha},
+                  {"prior", ToString(d.options.prior)},
+                  {"prior_scale", d.options.prior_scale},
+                  {"prior_mass_none", 0.5},
+                  {"similarity_threshold", d.options.similarity_threshold},
+                  {"pool_cv", d.options.uncertainty.pool_cv},
+                  {"include_dem_scatter", d.options.uncertainty.include_dem_scatter},
+                  {"confirm_tolerance_rel", d.options.confirm_tolerance_rel},
+                  {"confirm_tolerance_abs", d.options.confirm_tolerance_abs},
+                  {"profile_delta_chi2", d.options.profile_delta}};
+  ordered_json unc = ordered_json::array();
+  for (int o = 0; o < ds.num_outputs(); ++o)
+    unc.push_back({{"output", ds.outputs[o]},
+                   {"cv_pooled", d.uncertainty[o].cv_pooled},
+                   {"cv_dof", d.uncertainty[o].cv_dof},
+                   {"dem_cv", d.uncertainty[o].dem_cv},
+                   {"dem_dof", d.uncertainty[o].dem_dof}});
+  j["uncertainty"] = unc;
+  j["misfit"] = {{"chi2", d.chi2_baseline},      {"cells", static_cast<int>(d.cells.size())},
+                 {"p", d.chi2_baseline_p},       {"gate_passed", d.gate_passed},
+                 {"scoring_cells", d.num_cells}, {"chi2_scoring", d.chi2_scoring},
+                 {"screening", d.screening}};
+  ordered_json cs = ordered_json::array();
+  for (std::size_t k = 0; k < d.candidates.size(); ++k) {
+    const auto& s = d.candidates[k];
+    cs.push_back({{"name", s.name},
+                  {"group", d.groups[s.group].name},
+                  {"theta", s.theta},
+                  {"theta_unclipped", s.theta_unclipped},
+                  {"theta_se", JNum(s.theta_se)},
+                  {"theta_ci95", {JNum(s.theta_ci_low), JNum(s.theta_ci_high)}},
+                  {"value", s.value},
+                  {"value_ci95", {JNum(s.value_ci_low), JNum(s.value_ci_high)}},
+                  {"unit", ds.candidates[k].unit},
+                  {"fingerprint_norm", s.fingerprint_norm},
+                  {"chi2", s.chi2},
+                  {"chi2_p", s.chi2_p},
+                  {"delta_chi2", s.delta_chi2},
+                  {"share_explained", s.share_explained},
+                  {"p_boundary", s.p_boundary},
+                  {"aicc", s.aicc},
+                  {"log_bayes_factor", s.log_bayes_factor},
+                  {"posterior", s.posterior},
+                  {"loo_rms", s.loo_rms},
+                  {"loo_wins", s.loo_wins},
+                  {"verdict", s.verdict}});
+  }
+  cs.push_back({{"name", "none"},
+                {"chi2", d.chi2_scoring},
+                {"aicc", d.aicc_none},
+                {"log_bayes_factor", 0.0},
+                {"posterior", d.posterior_none},
+                {"loo_rms", d.loo_rms_none}});
+  j["candidates"] = cs;
+  ordered_json groups = ordered_json::array();
+  for (const auto& g : d.groups) groups.push_back({{"name", g.name}, {"posterior", g.posterior}});
+  j["groups"] = groups;
+  j["similarity"] = d.similarity;
+  j["chosen"] = d.chosen >= 0 ? ordered_json(d.candidates[d.chosen].name) : ordered_json(nullptr);
+  j["chosen_group"] =
+      d.chosen_group >= 0 ? ordered_json(d.groups[d.chosen_group].name) : ordered_json(nullptr);
+  ordered_json infl = ordered_json::array();
+  for (int c : d.influential_conditions) infl.push_back(ds.conditions[c].label);
+  j["influential_conditions"] = infl;
+  ordered_json lead = ordered_json::array();
+  for (int k : d.leading) lead.push_back(ds.candidates[k].name);
+  j["leading_candidates"] = lead;
+  if (d.confirmation) {
+    const auto& cc = *d.confirmation;
+    j["confirmation"] = {{"candidate", cc.candidate},
+                         {"theta_run", cc.theta_run},
+                         {"chi2_predicted", cc.chi2_predicted},
+                         {"chi2_actual", cc.chi2_actual},
+                         {"agrees", cc.agrees},
+                         {"theta_corrected", cc.theta_corrected},
+                         {"theta_corrected_ci95",
+                          {JNum(cc.theta_corrected_ci_low), JNum(cc.theta_corrected_ci_high)}},
+                         {"value_corrected", cc.value_corrected},
+                         {"chi2_corrected_predicted", cc.chi2_corrected_predicted},
+                         {"rerun_recommended", cc.rerun_recommended}};
+  }
+  ordered_json st = ordered_json::array();
+  for (const auto& s : stages)
+    for (int o = 0; o < ds.num_outputs(); ++o)
+      st.push_back({{"stage", s.stage},
+                    {"output", ds.outputs[o]},
+                    {"aare_pct", JNum(s.aare_pct[o])},
+                    {"rmse", JNum(s.rmse[o])},
+                    {"r_squared", JNum(s.r_squared[o])},
+                    {"chi2", s.chi2[o]},
+                    {"beyond_2se", s.beyond_2se[o]}});
+  j["stages"] = st;
+  j["run_budget"] = {{"conditions", budget.conditions},
+                     {"seeds", budget.seeds},
+                     {"candidates", budget.candidates},
+                     {"screening_conditions", budget.screening_conditions},
+                     {"baseline_runs", budget.baseline_runs},
+                     {"seed_runs", budget.seed_runs},
+                     {"fingerprint_runs", budget.fingerprint_runs},
+                     {"confirmation_runs", budget.confirmation_runs},
+                     {"correction_runs", budget.correction_runs},
+                     {"total", budget.total}};
+  j["notes"] = ds.notes;
+  return j.dump(2) + "\n";
+}
+
+namespace {
+
+// ---- figures ----------------------------------------------------------------------------------
+
+Result<std::string> RenderFigure(const figure::Figure& fig, const fs::path& stem,
+                                 WriteSummary* summary) {
+  SOILBIN_ASSIGN_OR_RETURN(figure::RenderSummary r, figure::Render(fig, stem));
+  for (const auto& f : r.files) summary->files.push_back(f);
+  return ReadFileToString(fs::path(stem.string() + ".svg"));
+}
+
+figure::Figure TrendsFigure(const Dataset& ds, const Diagnosis& d) {
+  figure::Figure fig;
+  fig.title = "Standardised residuals z = (DEM − measured)/SE against each factor";
+  fig.panel_height_px = 300;
+  static const char* kColors[] = {"#1f4e9a", "#c0392b", "#2e8b57", "#8e44ad"};
+  for (std::size_t f = 0; f < ds.factors.size(); ++f) {
+    figure::Panel p;
+    p.x_label = ds.factors[f];
+    p.y_label = "z (SE)";
+    p.y_bands.push_back({-2.0, 2.0, "±2 SE", "#999999", 0.15});
+    p.y_lines.push_back({0.0, "", "#000000", false});
+    for (int o = 0; o < ds.num_outputs(); ++o) {
+      figure::Series pts{ds.outputs[o],  {},  {}, figure::SeriesStyle::kPoints,
+                         kColors[o % 4], 1.5, 1.3};
+      std::map<double, std::pair<double, int>> mean;
+      for (const auto& cell : d.cells) {
+        if (cell.output != o) continue;
+        const double x = ds.conditions[cell.condition].factor_numbers[f];
+        if (!std::isfinite(x)) continue;
+        // A small offset per output so that the points do not hide each other.
+        pts.x.push_back(x);
+        pts.y.push_back(cell.z);
+        mean[x].first += cell.z;
+        ++mean[x].second;
+      }
+      figure::Series line{
+          ds.outputs[o] + " (mean)", {}, {}, figure::SeriesStyle::kLine, kColors[o % 4], 1.2};
+      line.dashed = true;
+      for (const auto& [x, m] : mean) {
+        line.x.push_back(x);
+        line.y.push_back(m.first / m.second);
+      }
+      if (!pts.x.empty()) {
+        p.series.push_back(pts);
+        p.series.push_back(line);
+      }
+    }
+    if (!p.series.empty()) fig.panels.push_back(p);
+  }
+  return fig;
+}
+
+figure::Figure ProfileFigure(const Dataset& ds, const Diagnosis& d) {
+  const CandidateScore& s = d.candidates[d.chosen];
+  const std::vector<double> r = ResidualVector(d);
+  const std::vector<double> f = FingerprintVector(ds, d, d.chosen);
+  double hi = std::max({2.0 * s.theta + 3.0 * s.theta_se, s.theta_ci_high * 1.3, 0.5});
+  if (d.confirmation)
+    hi = std::max(hi, 1.3 * std::max(d.confirmation->theta_run, d.confirmation->theta_corrected));
+  figure::Panel p;
+  p.title = "Misfit profile of " + s.name;
+  p.x_label = "θ (strength relative to the reference run)";
+  p.y_label = "χ²";
+  figure::Series lin{"linear model χ²(θ) = Σ(r − θf)²", {},        {},
+                     figure::SeriesStyle::kLine,        "#1f4e9a", 2.0};
+  for (int i = 0; i <= 200; ++i) {
+    const double th = hi * i / 200.0;
+    double chi2 = 0.0;
+    for (std::size_t c = 0; c < r.size(); ++c) chi2 += (r[c] - th * f[c]) * (r[c] - th * f[c]);
+    lin.x.push_back(th);
+    lin.y.push_back(chi2);
+  }
+  p.series.push_back(lin);
+  p.x_intervals.push_back(
+      {s.theta_ci_low, std::min(s.theta_ci_high, hi), "95 % interval", "#1f4e9a", 0.12});
+  p.y_lines.push_back({s.chi2 + d.options.profile_delta, "minimum + 3.84", "#555555", true});
+  figure::Series runs{"DEM runs (baseline, reference)",
+                      {0.0},
+                      {d.chi2_scoring},
+                      figure::SeriesStyle::kPoints,
+                      "#000000",
+                      1.5,
+                      1.6};
+  if (d.confirmation && d.confirmation->candidate == s.name) {
+    const auto& cc = *d.confirmation;
+    figure::Series conf{"confirmation rerun",
+                        {cc.theta_run},
+                        {cc.chi2_actual},
+                        figure::SeriesStyle::kPoints,
+                        "#c0392b",
+                        1.5,
+                        2.0};
+    p.series.push_back(conf);
+    // The secant (chord) model through the baseline and the rerun.
+    figure::Series chord{"secant model through the runs", {},        {},
+                         figure::SeriesStyle::kLine,      "#c0392b", 1.5};
+    chord.dashed = true;
+    const double a = d.chi2_scoring;
+    // χ²(θ) on the chord is quadratic: a − 2bθ + Gθ², fitted through θ = 0, the rerun, and the
+    // corrected minimum.
+    const double t1 = cc.theta_run, y1 = cc.chi2_actual;
+    const double tm = cc.theta_corrected, ym = cc.chi2_corrected_predicted;
+    // G from the minimum: ym = a − G tm² (vertex of a − 2bθ + Gθ², b = G tm).
+    const double G = tm > 0 ? (a - ym) / (tm * tm) : (y1 - a) / (t1 * t1);
+    for (int i = 0; i <= 200; ++i) {
+      const double th = hi * i / 200.0;
+      chord.x.push_back(th);
+      chord.y.push_back(a - 2.0 * G * tm * th + G * th * th);
+    }
+    p.series.push_back(chord);
+  }
+  p.series.push_back(runs);
+  p.x_range = std::make_pair(0.0, hi);
+  figure::Figure fig;
+  fig.panels.push_back(p);
+  fig.panel_height_px = 360;
+  return fig;
+}
+
+figure::Figure ParityFigure(const Dataset& ds, const Diagnosis& d,
+                            const std::vector<StageMetrics>& stages) {
+  figure::Figure fig;
+  fig.title = "Parity: DEM against measured, before and after adding the effect";
+  static const char* kColors[] = {"#888888", "#1f4e9a", "#c0392b"};
+  for (int o = 0; o < ds.num_outputs(); ++o) {
+    figure::Panel p;
+    p.title = ds.output_titles[o];
+    p.x_label = "measured";
+    p.y_label = "DEM";
+    p.legend_position = "top left";
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t s = 0; s < stages.size(); ++s) {
+      figure::Series pts{stages[s].stage, {},  {}, figure::SeriesStyle::kPoints,
+                         kColors[s % 3],  1.5, 1.2};
+      for (const auto& cell : d.cells) {
+        if (cell.output != o) continue;
+        const double v = stages[s].simulated[o][cell.condition];
+        if (!std::isfinite(v)) continue;
+        pts.x.push_back(cell.measured);
+        pts.y.push_back(v);
+        lo = std::min({lo, cell.measured, v});
+        hi = std::max({hi, cell.measured, v});
+      }
+      p.series.push_back(pts);
+    }
+    if (!(hi > lo)) continue;
+    const double pad = 0.05 * (hi - lo);
+    p.series.push_back({"1:1",
+                        {lo - pad, hi + pad},
+                        {lo - pad, hi + pad},
+                        figure::SeriesStyle::kLine,
+                        "#000000",
+                        1.0});
+    fig.panels.push_back(p);
+  }
+  return fig;
+}
+
+}  // namespace
+
+Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const RunBudget& budget,
+                                    const WriteOptions& opt) {
+  WriteSummary summary;
+  const fs::path dir = opt.out_dir;
+  // Inputs are never outputs.
+  auto check = [&](const fs::path& out) -> Status {
+    std::error_code ec;
+    for (const auto& in : opt.inputs)
+      if (fs::exists(in, ec) && fs::exists(out, ec) && fs::equivalent(in, out, ec))
+        return InvalidArgumentError("refusing to overwrite the input " + in.string() + " with " +
+                                    out.string());
+    return Status::Ok();
+  };
+  auto write = [&](const std::string& name, const std::string& text) -> Status {
+    const fs::path p = dir / name;
+    SOILBIN_RETURN_IF_ERROR(check(p));
+    return WriteFile(p, text, &summary);
+  };
+  SOILBIN_ASSIGN_OR_RETURN(std::vector<StageMetrics> stages, ComputeStages(ds, d));
+  SOILBIN_RETURN_IF_ERROR(write("residuals.csv", FormatResidualsCsv(ds, d, stages)));
+  SOILBIN_RETURN_IF_ERROR(write("candidates.csv", FormatCandidatesCsv(ds, d)));
+  SOILBIN_RETURN_IF_ERROR(write("loo.csv", FormatLooCsv(ds, d)));
+  SOILBIN_RETURN_IF_ERROR(write("stages.csv", FormatStagesCsv(ds, stages)));
+  SOILBIN_RETURN_IF_ERROR(
+      write("diagnosis.json", FormatDiagnosisJson(ds, d, stages, budget, opt.generator)));
+  SOILBIN_RETURN_IF_ERROR(write("next_runs.csv", FormatNextRunsCsv(ds, d)));
+  const std::string override_json =
+      FormatEffectOverrideJson(ds, d, opt.baseline_scenario, opt.generator);
+  if (!override_json.empty()) {
+    SOILBIN_RETURN_IF_ERROR(write("effect_override.json", override_json));
+    const Candidate& c = ds.candidates[d.chosen];
+    SOILBIN_RETURN_IF_ERROR(write(
+        "predicted_simulation.csv",
+        FormatSimulationCsv(ds, PredictedSimulation(ds, d.chosen, d.candidates[d.chosen].theta),
+                            fmt::format("Predicted by soilbin-diagnose (linear response, NOT a "
+                                        "DEM run): baseline + θ·(fingerprint − baseline)\n"
+                                        "{} = {:.6g} {} (θ = {:.4g})",
+                                        c.parameter, d.candidates[d.chosen].value, c.unit,
+                                        d.candidates[d.chosen].theta))));
+  }
+  // The article-layout validation tables before and after.
+  if (opt.experiment) {
+    validation::ValidationSpec spec;
+    spec.factors = ds.factors;
+    spec.responses = ds.outputs;
+    for (const auto& s : stages) {
+      SOILBIN_ASSIGN_OR_RETURN(
+          io::CsvTable sim,
+          io::ParseCsv(FormatSimulationCsv(ds, s.simulated, s.stage), "diagnose " + s.stage));
+      SOILBIN_ASSIGN_OR_RETURN(validation::ValidationReport rep,
+                               validation::BuildValidationReport(*opt.experiment, sim, spec));
+      validation::FormatOptions fo;
+      fo.generator = opt.generator;
+      const std::string stem =
+          s.stage == "baseline" ? "validation_before" : "validation_" + s.stage;
+      SOILBIN_RETURN_IF_ERROR(write(stem + ".md", validation::FormatMarkdown(rep, fo)));
+      SOILBIN_RETURN_IF_ERROR(write(stem + ".csv", validation::FormatSummaryCsv(rep)));
+    }
+  }
+  if (!opt.html) return summary;
+
+  // ---- the report -----------------------------------------------------------------------------
+  const fs::path figs = dir / "figures";
+  report::HtmlReport html("soilbin-diagnose: where the model fails and what is missing");
+  html.AddHeading(2, "Verdict");
+  html.AddParagraph(d.summary);
+  if (d.verdict == Verdict::kAgrees)
+    html.AddNotice("No effect is proposed: the gate found the baseline within the uncertainties.");
+  if (!d.influential_conditions.empty()) {
+    std::vector<std::string> labels;
+    for (int c : d.influential_conditions) labels.push_back(ds.conditions[c].label);
+    html.AddNotice(
+        fmt::format("Leaving out {} changes the winner: one condition drives the "
+                    "choice. Check those measurements before trusting the verdict.",
+                    fmt::join(labels, "; ")));
+  }
+  for (const auto& n : ds.notes) html.AddNotice(n);
+  html.AddDefinitionList(
+      {{"experiment", ds.experiment_source},
+       {"baseline", ds.baseline_source},
+       {"extra seed runs", std::to_string(ds.baseline_seeds.size())},
+       {"candidates", std::to_string(ds.candidates.size())},
+       {"conditions", std::to_string(ds.num_conditions())},
+       {"prior on θ", fmt::format("{} (scale {:g}); P(none) = ½", ToString(d.options.prior),
+                                  d.options.prior_scale)},
+       {"gate", fmt::format("agrees when p > {:g}", d.options.gate_alpha)},
+       {"generator", opt.generator}});
+  html.AddRawHtml("<pre>" + report::HtmlEscape(budget.ToText()) + "</pre>");
+
+  html.AddHeading(2, "Where the model fails");
+  {
+    std::vector<std::vector<report::Cell>> rows;
+    for (int o = 0; o < ds.num_outputs(); ++o) {
+      const auto& u = d.uncertainty[o];
+      double chi2 = 0.0;
+      int n = 0, b2 = 0, b3 = 0;
+      for (const auto& c : d.cells)
+        if (c.output == o) {
+          chi2 += c.z * c.z;
+          ++n;
+          b2 += std::abs(c.z) > 2.0;
+          b3 += std::abs(c.z) > 3.0;
+        }
+      rows.push_back({ds.outputs[o], Fix(100.0 * u.cv_pooled, 2) + " %", std::to_string(u.cv_dof),
+                      Fix(100.0 * u.dem_cv, 2) + " %", std::to_string(u.dem_dof), Fix(chi2, 1),
+                      std::to_string(n), Sig(stats::ChiSquareUpperTail(chi2, n)),
+                      std::to_string(b2), std::to_string(b3)});
+    }
+    rows.push_back({"all", "", "", "", "", Fix(d.chi2_baseline, 1), std::to_string(d.cells.size()),
+                    Sig(d.chi2_baseline_p), "", ""});
+    html.AddTable(
+        {"output", "pooled CV", "dof", "DEM CV", "dof", "χ²", "cells", "p", "> 2 SE", "> 3 SE"},
+        rows,
+        "Uncertainty and misfit per output. SE² = (CV_pool·ȳ)²/n + s_DEM², "
+        "s_DEM = CV_DEM·ŷ.");
+  }
+  {
+    std::vector<internal::HeatMap> maps;
+    for (int o = 0; o < ds.num_outputs(); ++o)
+      maps.push_back(MapOf(ds, ZOf(ds, d, ds.baseline, o), ds.outputs[o] + " (baseline)"));
+    const std::string svg = internal::HeatMapsSvg(
+        "Residual map z = (DEM − measured)/SE", maps,
+        "red: DEM over-predicts, blue: under-predicts; bold beyond 2 SE, framed beyond 3 SE");
+    SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_residual_map.svg", svg, &summary));
+    html.AddSvg(svg, "Standardised residuals of the baseline over speed × depth.");
+  }
+  {
+    std::vector<std::vector<report::Cell>> rows;
+    for (const auto& c : d.cells)
+      if (std::abs(c.z) > 2.0)
+        rows.push_back({ds.conditions[c.condition].label, ds.outputs[c.output], Sig(c.measured, 5),
+                        Sig(c.baseline, 5), Sig(c.se, 3),
+                        report::Cell(Fix(c.z, 2), std::abs(c.z) > 3.0 ? "bad" : "warn")});
+    if (!rows.empty())
+      html.AddTable({"condition", "output", "measured", "baseline", "SE", "z"}, rows,
+                    "Conditions beyond 2 SE (beyond 3 SE marked).");
+  }
+  const figure::Figure trends = TrendsFigure(ds, d);
+  if (!trends.panels.empty()) {
+    SOILBIN_ASSIGN_OR_RETURN(std::string svg,
+                             RenderFigure(trends, figs / "diagnose_trends", &summary));
+    html.AddSvg(svg,
+                "Residuals against each factor, with the mean per level (dashed): a trend "
+                "is a missing effect, scatter is noise.");
+  }
+
+  html.AddHeading(2, "Which effect is missing");
+  if (!d.candidates.empty()) {
+    std::vector<std::vector<report::Cell>> rows;
+    for (std::size_t k = 0; k < d.candidates.size(); ++k) {
+      const auto& s = d.candidates[k];
+      const auto& c = ds.candidates[k];
+      const std::string cls = static_cast<int>(k) == d.chosen ? "good" : "";
+      rows.push_back({report::Cell(s.name, cls), d.groups[s.group].name,
+                      fmt::format("{} ± {}", Sig(s.theta), Sig(s.theta_se, 2)),
+                      fmt::format("{}–{}", Sig(s.theta_ci_low), Sig(s.theta_ci_high)),
+                      fmt::format("{} {} ({}–{})", Sig(s.value, 4), c.unit, Sig(s.value_ci_low, 4),
+                                  Sig(s.value_ci_high, 4)),
+                      Fix(s.delta_chi2, 1), Fix(100.0 * s.share_explained, 1) + " %",
+                      Sig(s.p_boundary), Fix(s.aicc, 1), Sig(std::exp(s.log_bayes_factor)),
+                      Fix(100.0 * s.posterior, 1) + " %", Fix(s.loo_rms, 2),
+                      report::Cell(s.verdict, cls)});
+    }
+    rows.push_back({report::Cell("none", d.chosen < 0 ? "good" : ""), "none", "0", "", "", "0",
+                    "0 %", "1", Fix(d.aicc_none, 1), "1", Fix(100.0 * d.posterior_none, 1) + " %",
+                    Fix(d.loo_rms_none, 2), d.chosen < 0 ? "chosen" : ""});
+    html.AddTable({"candidate", "group", "θ ± SE", "θ 95 %", "value (95 %)", "Δχ²", "explained",
+                   "p (boundary)", "AICc", "BF vs none", "posterior", "LOO error", "verdict"},
+                  rows,
+                  "θ is the strength relative to the reference run; Δχ² the misfit removed; p "
+                  "the chi-bar-square p-value; BF the Bayes factor against no effect; LOO error "
+                  "the RMS leave-one-condition-out prediction error in SE.");
+    internal::BarChart bars;
+    bars.title = "Posterior probability (none has half the prior mass)";
+    bars.y_label = "posterior";
+    bars.series = {"posterior"};
+    bars.colors = {"#1f4e9a"};
+    bars.percent = true;
+    bars.decimals = 1;
+    for (const auto& s : d.candidates) bars.groups.push_back({s.name, {100.0 * s.posterior}});
+    bars.groups.push_back({"none", {100.0 * d.posterior_none}});
+    const std::string bsvg = internal::BarChartSvg(bars);
+    SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_posterior.svg", bsvg, &summary));
+    html.AddSvg(bsvg, "Posterior over the candidates and 'none'.");
+    internal::HeatMap sim;
+    sim.title = "cos(f_j, f_k)";
+    sim.diverging = true;
+    sim.limit = 1.0;
+    sim.decimals = 2;
+    for (const auto& s : d.candidates) {
+      sim.column_labels.push_back(s.name);
+      sim.row_labels.push_back(s.name);
+    }
+    sim.values = d.similarity;
+    const std::string ssvg = internal::HeatMapsSvg(
+        "Fingerprint similarity", {sim},
+        fmt::format("above {:g}: one group (the outputs cannot tell the effects apart)",
+                    d.options.similarity_threshold));
+    SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_similarity.svg", ssvg, &summary));
+    html.AddSvg(ssvg, "Cosine similarity of the fingerprints in standardised units.");
+    if (!d.loo.empty()) {
+      std::vector<std::vector<report::Cell>> lrows;
+      for (const auto& l : d.loo)
+        lrows.push_back({ds.conditions[l.condition].label,
+                         report::Cell(l.winner, l.changes_winner ? "bad" : ""),
+                         Fix(l.none_error, 1)});
+      html.AddTable({"left out", "winner without it", "Σ r² there"}, lrows,
+                    "Leave-one-condition-out: the winner refitted without each condition.");
+    }
+    if (d.screening) {
+      std::vector<std::string> lead;
+      for (int k : d.leading) lead.push_back(ds.candidates[k].name);
+      html.AddNotice(fmt::format(
+          "Screening pass ({} of {} cells). Complete the fingerprints of: {}; the others can be "
+          "dropped (next_runs.csv lists the runs).",
+          d.num_cells, d.cells.size(), fmt::join(lead, ", ")));
+    }
+  } else {
+    html.AddParagraph("No candidate fingerprints were given.");
+  }
+
+  if (d.chosen >= 0 && d.verdict != Verdict::kAgrees && d.verdict != Verdict::kNoneExplains) {
+    html.AddHeading(2, "Add it and watch the error fall");
+    SOILBIN_ASSIGN_OR_RETURN(
+        std::string psvg, RenderFigure(ProfileFigure(ds, d), figs / "diagnose_profile", &summary));
+    html.AddSvg(psvg,
+                "Misfit profile of the chosen effect: the linear model, the 95 % interval "
+                "(Δχ² = 3.84), and the DEM runs.");
+    if (d.confirmation) {
+      const auto& cc = *d.confirmation;
+      html.AddDefinitionList(
+          {{"rerun at θ", Sig(cc.theta_run, 4)},
+           {"χ² predicted", Fix(cc.chi2_predicted, 1)},
+           {"χ² of the rerun", Fix(cc.chi2_actual, 1)},
+           {"agrees", cc.agrees ? "yes" : "no"},
+           {"secant θ'",
+            fmt::format("{} ({}–{})", Sig(cc.theta_corrected, 4), Sig(cc.theta_corrected_ci_low, 3),
+                        Sig(cc.theta_corrected_ci_high, 3))},
+           {"value at θ'", Sig(cc.value_corrected, 5) + " " + ds.candidates[d.chosen].unit},
+           {"rerun recommended", cc.rerun_recommended ? "yes (next_runs.csv)" : "no"}});
+    }
+  }
+  {
+    std::vector<std::vector<report::Cell>> rows;
+    for (const auto& s : stages)
+      for (int o = 0; o < ds.num_outputs(); ++o)
+        rows.push_back({s.stage, ds.outputs[o], Fix(s.aare_pct[o], 2), Sig(s.rmse[o], 4),
+                        Fix(s.r_squared[o], 3), Fix(s.chi2[o], 1),
+                        std::to_string(s.beyond_2se[o])});
+    html.AddTable({"stage", "output", "AARE %", "RMSE", "R²", "χ²", "> 2 SE"}, rows,
+                  "Validation metrics before and after (predicted: linear response at θ̂; "
+                  "confirmed: the DEM rerun).");
+    if (stages.size() > 1) {
+      internal::BarChart bars;
+      bars.title = "The error falls: AARE per output";
+      bars.y_label = "AARE";
+      bars.percent = true;
+      bars.decimals = 2;
+      static const char* kColors[] = {"#888888", "#1f4e9a", "#c0392b"};
+      for (std::size_t s = 0; s < stages.size(); ++s) {
+        bars.series.push_back(stages[s].stage);
+        bars.colors.push_back(kColors[s % 3]);
+      }
+      for (int o = 0; o < ds.num_outputs(); ++o) {
+        internal::BarGroup g{ds.outputs[o], {}};
+        for (const auto& s : stages) g.values.push_back(s.aare_pct[o]);
+        bars.groups.push_back(g);
+      }
+      // The noise level: the AARE a perfect model would show, ≈ √(2/π)·CV/√n.
+      for (int o = 0; o < ds.num_outputs(); ++o) {
+        double mean_n = 0.0;
+        for (int n : ds.measured_n[o]) mean_n += n;
+        mean_n /= ds.num_conditions();
+        bars.reference_lines.push_back(100.0 * std::sqrt(2.0 / M_PI) * d.uncertainty[o].cv_pooled /
+                                       std::sqrt(mean_n));
+        bars.reference_labels.push_back("noise " + ds.outputs[o]);
+      }
+      const std::string esvg = internal::BarChartSvg(bars);
+      SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_error_falls.svg", esvg, &summary));
+      html.AddSvg(esvg,
+                  "AARE before (baseline), predicted with the effect, and confirmed by the "
+                  "rerun; dashed: the AARE expected from measurement noise alone.");
+      std::vector<internal::HeatMap> maps;
+      for (std::size_t s = 1; s < stages.size(); ++s)
+        for (int o = 0; o < ds.num_outputs(); ++o)
+          maps.push_back(MapOf(ds, ZOf(ds, d, stages[s].simulated, o),
+                               ds.outputs[o] + " (" + stages[s].stage + ")"));
+      const std::string msvg = internal::HeatMapsSvg("Residual map after adding the effect", maps,
+                                                     "same scale as the baseline map");
+      SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_residual_map_after.svg", msvg, &summary));
+      html.AddSvg(msvg, "Standardised residuals with the effect added.");
+      SOILBIN_ASSIGN_OR_RETURN(
+          std::string parity,
+          RenderFigure(ParityFigure(ds, d, stages), figs / "diagnose_parity", &summary));
+      html.AddSvg(parity, "Parity before and after.");
+    }
+  }
+  html.AddHeading(2, "Files");
+  std::string list;
+  for (const auto& f : summary.files) list += fs::relative(f, dir).string() + "\n";
+  html.AddRawHtml("<pre>" + report::HtmlEscape(list) + "</pre>");
+  summary.html = dir / "diagnosis.html";
+  SOILBIN_RETURN_IF_ERROR(check(summary.html));
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(summary.html, html.Render()));
+  summary.files.push_back(summary.html);
+  return summary;
+}
+
+}  // namespace soilbin::diagnose

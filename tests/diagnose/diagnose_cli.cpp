@@ -1,0 +1,83 @@
+// soilbin-diagnose end to end on the sample walkthrough (tables only; no DEM): usage errors,
+// the plan with its budget, and analyze writing every machine-readable output.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "soilbin/io/csv_table.h"
+#include "test_util.h"
+
+namespace soilbin {
+namespace {
+
+using testing::BinaryPath;
+using testing::RunCommand;
+using testing::SampleDataPath;
+
+std::string Tool() { return BinaryPath("soilbin-diagnose").string(); }
+std::string Read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(DiagnoseCli, HelpAndUsage) {
+  std::string out;
+  EXPECT_EQ(RunCommand(Tool() + " --help", &out), 0);
+  EXPECT_NE(out.find("analyze"), std::string::npos);
+  EXPECT_EQ(RunCommand(Tool() + " analyze --help", &out), 0);
+  EXPECT_NE(out.find("--prior"), std::string::npos);
+  EXPECT_EQ(RunCommand(Tool() + " analyze", &out), 2) << out;  // --manifest is required.
+  EXPECT_EQ(RunCommand(Tool() + " frobnicate", &out), 2) << out;
+  EXPECT_EQ(RunCommand(Tool() + " analyze --manifest /nonexistent.json", &out), 1) << out;
+}
+
+TEST(DiagnoseCli, PlanPrintsTheBudgetAndWritesTheRuns) {
+  testing::ScratchDir dir;
+  std::string out;
+  const std::string cmd = Tool() + " plan --manifest " +
+                          SampleDataPath("diagnose/manifest.json").string() +
+                          " --screening --out-dir " + dir.path().string();
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  // 12 conditions, 2 seeds, 4 candidates screened on 5 conditions, 2 completed on 7.
+  EXPECT_NE(out.find("baseline               12 runs"), std::string::npos) << out;
+  EXPECT_NE(out.find("fingerprints           34 runs"), std::string::npos) << out;
+  auto runs = io::ReadCsvFile(dir / "runs.csv");
+  ASSERT_TRUE(runs.ok()) << runs.status().ToString();
+  EXPECT_EQ(runs.value().num_rows(), 1u + 2u + 4u);
+  const std::string script = Read(dir / "run_plan.sh");
+  EXPECT_NE(script.find("soilbin-dem sweep"), std::string::npos);
+  EXPECT_NE(script.find("override_tool_adhesion.json"), std::string::npos);
+  EXPECT_NE(Read(dir / "override_tool_adhesion.json").find("\"adhesion_stress\""),
+            std::string::npos);
+}
+
+TEST(DiagnoseCli, AnalyzeWritesTheOutputsAndNeverTheInputs) {
+  testing::ScratchDir dir;
+  const auto manifest = SampleDataPath("diagnose/manifest.json");
+  const std::string before = Read(SampleDataPath("article/dem_results.csv"));
+  std::string out;
+  const std::string cmd = Tool() + " analyze --no-report --manifest " + manifest.string() +
+                          " --out-dir " + dir.path().string();
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("verdict:"), std::string::npos) << out;
+  for (const char* f : {"residuals.csv", "candidates.csv", "loo.csv", "stages.csv",
+                        "diagnosis.json", "next_runs.csv", "validation_before.md"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  auto cands = io::ReadCsvFile(dir / "candidates.csv");
+  ASSERT_TRUE(cands.ok());
+  EXPECT_EQ(cands.value().num_rows(), 5u);  // Four candidates and "none".
+  EXPECT_EQ(cands.value().cell(4, 0), "none");
+  auto res = io::ReadCsvFile(dir / "residuals.csv");
+  ASSERT_TRUE(res.ok());
+  EXPECT_EQ(res.value().num_rows(), 24u);  // 12 conditions × 2 outputs.
+  EXPECT_EQ(Read(SampleDataPath("article/dem_results.csv")), before);
+  // Restricting to an unknown candidate is a usage error naming it.
+  EXPECT_EQ(RunCommand(cmd + " --candidates nonsense", &out), 2) << out;
+  EXPECT_NE(out.find("nonsense"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace soilbin

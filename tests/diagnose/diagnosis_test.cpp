@@ -1,0 +1,335 @@
+// The diagnosis on synthetic tables with a known truth: a hidden effect is named, its strength
+// recovered, the error falls to the measurement noise; a null dataset needs no effect; look-alike
+// fingerprints form a group; one dominating condition is caught by leave-one-out; the boundary
+// p-value and the Bayes factor agree with Monte Carlo and quadrature.
+#include "soilbin/diagnose/diagnosis.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "soilbin/stats/metrics.h"
+#include "synthetic.h"
+#include "test_util.h"
+
+namespace soilbin::diagnose {
+namespace {
+
+using testing::MakeSynthetic;
+using testing::SyntheticSpec;
+
+// AARE (%) of `sim` against the measured means of output o.
+double Aare(const Dataset& d, const Grid& sim, int o) {
+  std::vector<stats::PairedValue> pairs;
+  for (int c = 0; c < d.num_conditions(); ++c) {
+    stats::PairedValue p;
+    p.measured = d.measured_mean[o][c];
+    p.simulated = sim[o][c];
+    pairs.push_back(p);
+  }
+  auto m = stats::ComputeMetrics(pairs);
+  EXPECT_TRUE(m.ok());
+  return m.ok() ? m.value().aare_pct : 1e9;
+}
+
+int IndexOf(const Dataset& d, const std::string& name) { return d.CandidateIndex(name); }
+
+struct Tally {
+  int named = 0, covered = 0, aare_ok = 0, trials = 0;
+  double posterior_sum = 0.0, theta_sum = 0.0, aare_before = 0.0, aare_after = 0.0,
+         aare_noise = 0.0;
+};
+
+Tally RunHidden(const std::string& hidden, double theta, int trials, unsigned first_seed) {
+  Tally t;
+  for (int s = 0; s < trials; ++s) {
+    SyntheticSpec spec;
+    spec.hidden = hidden;
+    spec.hidden_theta = theta;
+    spec.seed = first_seed + s;
+    const auto syn = MakeSynthetic(spec);
+    auto d = Diagnose(syn.dataset);
+    EXPECT_TRUE(d.ok()) << d.status().ToString();
+    if (!d.ok()) continue;
+    const int k = IndexOf(syn.dataset, hidden);
+    const Diagnosis& dx = d.value();
+    ++t.trials;
+    // Named: the chosen group contains the hidden effect, and it has the highest posterior.
+    if (dx.chosen_group >= 0 && dx.chosen_group == dx.candidates[k].group &&
+        dx.verdict != Verdict::kAgrees)
+      ++t.named;
+    const CandidateScore& sc = dx.candidates[k];
+    t.posterior_sum += sc.posterior;
+    t.theta_sum += sc.theta;
+    if (theta >= sc.theta_ci_low && theta <= sc.theta_ci_high) ++t.covered;
+    const double before = Aare(syn.dataset, syn.dataset.baseline, 0);
+    const double after = Aare(syn.dataset, PredictedSimulation(syn.dataset, k, sc.theta), 0);
+    const double noise = Aare(syn.dataset, syn.truth, 0);  // The truth against its measurement.
+    t.aare_before += before;
+    t.aare_after += after;
+    t.aare_noise += noise;
+    if (after <= 1.25 * noise + 0.25) ++t.aare_ok;
+  }
+  return t;
+}
+
+void Print(const std::string& what, const Tally& t) {
+  std::printf(
+      "%s: named %d/%d, mean posterior %.3f, mean theta %.3f, 95%% interval covers %d/%d, "
+      "draft AARE before %.2f %% after %.2f %% noise %.2f %%, after within noise %d/%d\n",
+      what.c_str(), t.named, t.trials, t.posterior_sum / t.trials, t.theta_sum / t.trials,
+      t.covered, t.trials, t.aare_before / t.trials, t.aare_after / t.trials,
+      t.aare_noise / t.trials, t.aare_ok, t.trials);
+}
+
+TEST(DiagnoseHiddenEffect, NamesRateDampingRecoversStrengthAndCutsTheError) {
+  const Tally t = RunHidden("rate_damping", 0.5, 40, 100);
+  Print("rate_damping theta=0.5", t);
+  EXPECT_GE(t.named, 39);
+  EXPECT_GT(t.posterior_sum / t.trials, 0.9);
+  // A 95 % interval covers the truth in about 95 % of datasets (binomial: ≥ 34 of 40 at 1 %).
+  EXPECT_GE(t.covered, 34);
+  EXPECT_NEAR(t.theta_sum / t.trials, 0.5, 0.05);
+  EXPECT_GE(t.aare_ok, 38);
+  EXPECT_GT(t.aare_before / t.trials, 2.0 * t.aare_noise / t.trials);
+}
+
+TEST(DiagnoseHiddenEffect, NamesToolAdhesion) {
+  const Tally t = RunHidden("tool_adhesion", 1.0, 40, 200);
+  Print("tool_adhesion theta=1", t);
+  EXPECT_GE(t.named, 38);
+  EXPECT_GE(t.covered, 34);
+  EXPECT_NEAR(t.theta_sum / t.trials, 1.0, 0.1);
+  EXPECT_GE(t.aare_ok, 38);
+}
+
+TEST(DiagnoseHiddenEffect, CollinearFingerprintsAreReportedAsOneGroup) {
+  SyntheticSpec spec;
+  spec.hidden = "liquid_bridge";
+  spec.hidden_theta = 0.4;
+  spec.seed = 7;
+  const auto syn = MakeSynthetic(spec);
+  auto d = Diagnose(syn.dataset);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  const Diagnosis& dx = d.value();
+  const int lb = IndexOf(syn.dataset, "liquid_bridge"),
+            hs = IndexOf(syn.dataset, "hysteretic_spring");
+  EXPECT_GT(dx.similarity[lb][hs], 0.9);
+  EXPECT_EQ(dx.candidates[lb].group, dx.candidates[hs].group);
+  EXPECT_EQ(dx.verdict, Verdict::kGroup);
+  EXPECT_EQ(dx.chosen_group, dx.candidates[lb].group);
+  EXPECT_GT(dx.groups[dx.chosen_group].posterior, 0.95);
+  // Neither member is confidently the winner on its own.
+  EXPECT_LT(dx.candidates[lb].posterior, 0.9);
+  EXPECT_LT(dx.candidates[hs].posterior, 0.9);
+  EXPECT_NE(dx.summary.find("cannot tell apart"), std::string::npos) << dx.summary;
+  std::printf("group posterior %.3f (liquid_bridge %.3f, hysteretic_spring %.3f), cos %.4f\n",
+              dx.groups[dx.chosen_group].posterior, dx.candidates[lb].posterior,
+              dx.candidates[hs].posterior, dx.similarity[lb][hs]);
+}
+
+TEST(DiagnoseNull, NoHiddenEffectEndsInNoEffectNeeded) {
+  int no_effect = 0, gate = 0;
+  double none_post = 0.0;
+  const int trials = 40;
+  for (int s = 0; s < trials; ++s) {
+    SyntheticSpec spec;
+    spec.seed = 500 + s;
+    const auto syn = MakeSynthetic(spec);
+    auto d = Diagnose(syn.dataset);
+    ASSERT_TRUE(d.ok()) << d.status().ToString();
+    const Diagnosis& dx = d.value();
+    if (dx.verdict == Verdict::kAgrees || dx.verdict == Verdict::kNoneExplains) ++no_effect;
+    if (dx.gate_passed) ++gate;
+    none_post += dx.posterior_none;
+    if (dx.verdict == Verdict::kAgrees) {
+      EXPECT_EQ(dx.chosen, -1);
+      EXPECT_NE(dx.summary.find("no effect is needed"), std::string::npos);
+    }
+  }
+  std::printf("null: no effect %d/%d (gate passed %d/%d), mean posterior of none %.3f\n", no_effect,
+              trials, gate, trials, none_post / trials);
+  // The gate alone errs in about alpha = 5 % of datasets; "none" catches most of those.
+  EXPECT_GE(no_effect, 38);
+  EXPECT_GE(gate, 33);
+}
+
+TEST(DiagnoseLeaveOneOut, FlagsASingleDominatingCondition) {
+  // A null dataset, except that one condition is off by 10 SE in draft, and a candidate whose
+  // fingerprint sits almost entirely on that condition.
+  SyntheticSpec spec;
+  spec.seed = 11;
+  spec.candidates = {"rate_damping", "tool_adhesion"};
+  auto syn = MakeSynthetic(spec);
+  Dataset& ds = syn.dataset;
+  const int bad = 4;  // 350 mm/s, 250 mm.
+  auto u = ComputeUncertainty(ds);
+  ASSERT_TRUE(u.ok());
+  ds.measured_mean[0][bad] += 10.0 * u.value()[0].se[bad];
+  Candidate spike;
+  spike.name = "spike";
+  spike.parameter = "strength";
+  spike.simulated = ds.baseline;
+  spike.simulated[0][bad] += 10.0 * u.value()[0].se[bad];
+  for (int c = 0; c < ds.num_conditions(); ++c) spike.simulated[1][c] += 0.02 * u.value()[1].se[c];
+  ds.candidates.push_back(spike);
+  auto d = Diagnose(ds);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  const Diagnosis& dx = d.value();
+  ASSERT_EQ(dx.chosen, ds.CandidateIndex("spike"));
+  ASSERT_EQ(dx.influential_conditions.size(), 1u);
+  EXPECT_EQ(dx.influential_conditions[0], bad);
+  for (const auto& l : dx.loo) {
+    if (l.condition == bad) {
+      EXPECT_EQ(l.winner, "none");
+    }
+  }
+  EXPECT_NE(dx.summary.find("changes the winner"), std::string::npos);
+  // The spike predicts the left-out condition no better than "none".
+  EXPECT_GE(dx.candidates[dx.chosen].loo_rms, 0.9 * dx.loo_rms_none);
+}
+
+TEST(DiagnoseConfirmation, SecantCorrectsANonlinearResponse) {
+  // The true response to the effect is θ^1.5 times the fingerprint, so the linear model
+  // over-estimates the gain of a rerun at θ̂ < 1, and the secant through the rerun corrects it.
+  SyntheticSpec spec;
+  spec.seed = 3;
+  spec.candidates = {"rate_damping", "tool_adhesion"};
+  auto syn = MakeSynthetic(spec);  // A null dataset: measured = baseline + noise.
+  Dataset& ds = syn.dataset;
+  const int k = ds.CandidateIndex("rate_damping");
+  // The reference run at twice the synthetic fingerprint, so that the nonlinearity stands out
+  // from the noise.
+  for (int o = 0; o < 2; ++o)
+    for (int c = 0; c < ds.num_conditions(); ++c)
+      ds.candidates[k].simulated[o][c] =
+          ds.baseline[o][c] + 2.0 * (ds.candidates[k].simulated[o][c] - ds.baseline[o][c]);
+  const double theta_true = 0.5;
+  const double gain = std::pow(theta_true, 1.5);  // The truth is baseline + gain·Δ.
+  for (int o = 0; o < 2; ++o)
+    for (int c = 0; c < ds.num_conditions(); ++c)
+      ds.measured_mean[o][c] += gain * (ds.candidates[k].simulated[o][c] - ds.baseline[o][c]);
+  auto d0 = Diagnose(ds);
+  ASSERT_TRUE(d0.ok());
+  const double theta_hat = d0.value().candidates[k].theta;  // ≈ gain = 0.354.
+  EXPECT_NEAR(theta_hat, gain, 0.05);
+  Confirmation conf;
+  conf.candidate = "rate_damping";
+  conf.value = theta_hat;
+  conf.simulated = ds.baseline;
+  const double response = std::pow(theta_hat, 1.5);
+  for (int o = 0; o < 2; ++o)
+    for (int c = 0; c < ds.num_conditions(); ++c)
+      conf.simulated[o][c] += response * (ds.candidates[k].simulated[o][c] - ds.baseline[o][c]);
+  ds.confirmation = conf;
+  auto d = Diagnose(ds);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  const ConfirmationCheck& cc = *d.value().confirmation;
+  EXPECT_FALSE(cc.agrees);
+  EXPECT_GT(cc.chi2_actual, cc.chi2_predicted);
+  EXPECT_TRUE(cc.rerun_recommended);
+  // The secant's θ' makes the chord response θ'·(θ̂^1.5/θ̂) equal to the needed gain.
+  EXPECT_NEAR(cc.theta_corrected * std::sqrt(theta_hat), gain, 0.03);
+  EXPECT_GT(cc.theta_corrected, theta_hat);
+  EXPECT_LT(std::abs(cc.theta_corrected - theta_true), std::abs(theta_hat - theta_true));
+  std::printf("confirmation: chi2 predicted %.1f actual %.1f; theta %.3f -> %.3f (truth %.3f)\n",
+              cc.chi2_predicted, cc.chi2_actual, theta_hat, cc.theta_corrected, theta_true);
+}
+
+TEST(DiagnosePrimitives, BoundaryPValueMatchesMonteCarlo) {
+  // Under θ = 0, Δχ² of the clipped fit is a 50:50 mixture of 0 and χ²_1.
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 12, trials = 40000;
+  std::vector<double> f(n);
+  for (int i = 0; i < n; ++i) f[i] = 0.5 + 0.3 * i;
+  double F = 0.0;
+  for (double v : f) F += v * v;
+  int below_05 = 0, below_01 = 0, zero = 0;
+  for (int t = 0; t < trials; ++t) {
+    double b = 0.0;
+    for (int i = 0; i < n; ++i) b += f[i] * normal(rng);
+    const double theta = std::max(0.0, b / F);
+    const double dchi2 = F * theta * theta;
+    const double p = BoundaryPValue(dchi2);
+    if (dchi2 == 0.0) ++zero;
+    if (p < 0.05) ++below_05;
+    if (p < 0.01) ++below_01;
+  }
+  // Binomial SDs: 0.0025 (50 %), 0.0011 (5 %), 0.0005 (1 %); tolerances of 4 SD.
+  EXPECT_NEAR(zero / double(trials), 0.5, 0.01);
+  EXPECT_NEAR(below_05 / double(trials), 0.05, 0.0045);
+  EXPECT_NEAR(below_01 / double(trials), 0.01, 0.002);
+  // The naive χ²_1 p-value would reject only half as often.
+  EXPECT_NEAR(stats::ChiSquareUpperTail(2.705543, 1), 0.10, 1e-4);
+  EXPECT_NEAR(BoundaryPValue(2.705543), 0.05, 1e-4);
+}
+
+// ln BF by brute-force quadrature of ∫ π(θ) L(θ)/L(0) dθ.
+double QuadratureLogBf(double a, double s, ThetaPrior prior, double scale) {
+  const double hi = prior == ThetaPrior::kUniform ? scale : 12.0 * scale;
+  const int n = 200000;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double th = (i + 0.5) * hi / n;
+    const double pi =
+        prior == ThetaPrior::kUniform
+            ? 1.0 / scale
+            : 2.0 / (scale * std::sqrt(2.0 * M_PI)) * std::exp(-th * th / (2.0 * scale * scale));
+    sum += pi * std::exp((a * a - (th - a) * (th - a)) / (2.0 * s * s)) * hi / n;
+  }
+  return std::log(sum);
+}
+
+TEST(DiagnosePrimitives, BayesFactorMatchesQuadrature) {
+  for (auto prior : {ThetaPrior::kHalfNormal, ThetaPrior::kUniform})
+    for (double a : {-0.4, 0.0, 0.2, 0.8, 1.5})
+      for (double s : {0.1, 0.3, 1.0}) {
+        const double exact = LogBayesFactor(a, s, prior, 1.0);
+        const double quad = QuadratureLogBf(a, s, prior, 1.0);
+        EXPECT_NEAR(exact, quad, 1e-4) << ToString(prior) << " a=" << a << " s=" << s;
+      }
+  // Far in the tail: ln Φ(−40) ≈ −804.608 (the asymptotic branch), no underflow to −∞.
+  EXPECT_NEAR(LogNormalCdf(-40.0), -804.6084420137538, 1e-6);
+  EXPECT_NEAR(LogNormalCdf(-19.9), std::log(0.5 * std::erfc(19.9 / std::sqrt(2.0))), 1e-9);
+  // An effect with a strongly negative estimate is evidence for "none": BF < 1.
+  EXPECT_LT(LogBayesFactor(-3.0, 0.2, ThetaPrior::kHalfNormal, 1.0), std::log(0.05));
+  EXPECT_EQ(Aicc(10.0, 0, 20), 10.0);
+  EXPECT_NEAR(Aicc(10.0, 1, 20), 10.0 + 2.0 + 4.0 / 18.0, 1e-12);
+}
+
+TEST(DiagnoseUncertainty, PooledCvAndDemScatter) {
+  Dataset d;
+  d.factors = {"x"};
+  d.outputs = {"y"};
+  for (int c = 0; c < 3; ++c) {
+    Condition cond;
+    cond.factor_values = {std::to_string(c)};
+    cond.label = "x=" + std::to_string(c);
+    d.conditions.push_back(cond);
+  }
+  d.measured_mean = {{100.0, 200.0, 50.0}};
+  d.measured_sd = {{2.0, 8.0, 1.0}};  // CVs 2 %, 4 %, 2 %.
+  d.measured_n = {{3, 3, 5}};         // dof 2, 2, 4.
+  d.baseline = {{100.0, 200.0, 50.0}};
+  d.baseline_seeds = {{{102.0, 196.0, 50.0}}};  // CVs of the pairs: √2 %, 2√2 %, 0.
+  auto u = ComputeUncertainty(d);
+  ASSERT_TRUE(u.ok()) << u.status().ToString();
+  const double cv = std::sqrt((2 * 0.0004 + 2 * 0.0016 + 4 * 0.0004) / 8.0);
+  EXPECT_NEAR(u.value()[0].cv_pooled, cv, 1e-12);
+  EXPECT_EQ(u.value()[0].cv_dof, 8);
+  // Pairs (100, 102), (200, 196), (50, 50): var/mean² = 2/101², 8/198², 0.
+  const double dem = std::sqrt((2.0 / (101.0 * 101.0) + 8.0 / (198.0 * 198.0)) / 3.0);
+  EXPECT_NEAR(u.value()[0].dem_cv, dem, 1e-12);
+  const double se1 = std::hypot(cv * 200.0 / std::sqrt(3.0), dem * 200.0);
+  EXPECT_NEAR(u.value()[0].se[1], se1, 1e-12);
+  // Without replicates there is no uncertainty, and the error says which output.
+  d.measured_n = {{1, 1, 1}};
+  auto bad = ComputeUncertainty(d);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("y: no condition"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace soilbin::diagnose
