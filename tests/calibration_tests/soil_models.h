@@ -14,6 +14,7 @@ struct SoilKnobs {
   double rolling_friction = 0.41;  // Soil-soil rolling, Table 4.
   double pull_off_force = -0.005;  // EEPA f0 (Table 1; Table 4 quotes its magnitude).
   double surface_energy = 0.43;
+  double plasticity = 0.926;  // EEPA contact_plasticity_ratio (Table 1); lower = larger step.
   bool eepa = true;
   double restitution = 0.01;
 };
@@ -31,7 +32,7 @@ inline dem::Scenario SoilModel(const SoilKnobs& k = {}) {
     ss.effects.push_back({"eepa",
                           {{"constant_pull_off_force", k.pull_off_force},
                            {"surface_energy", k.surface_energy},
-                           {"contact_plasticity_ratio", 0.926},
+                           {"contact_plasticity_ratio", k.plasticity},
                            {"slope_exponent", 1.5},
                            {"tensile_exponent", 1.5},
                            {"tangential_stiffness_multiplier", 0.66667}}});
