@@ -628,7 +628,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         l[3] += tg.x();
         l[4] += tg.y();
         l[5] += tg.z();
-        l[6] += 1.0;
+        l[6] += in.dist < r ? 1.0 : 0.0;  // Touching only (effects may act before).
         if constexpr (kEnergy) {
           e_norm += eo.stored_normal;
           e_tang += eo.stored_tangential;
