@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 
@@ -105,6 +106,46 @@ TEST(DemEffectGeometryTest, StrengthZeroIsBitIdenticalToOff) {
     ASSERT_EQ(on.size(), off.size());
     EXPECT_EQ(std::memcmp(on.data(), off.data(), on.size() * sizeof(double)), 0) << e.name;
   }
+}
+
+// A moist bed (bridges between particles and to the walls, adhesion to the walls) settles
+// bit-identically on 1 and 2 threads, and its energy budget closes.
+TEST(DemEffectGeometryTest, MoistBedIsDeterministicAcrossThreadsAndItsBudgetCloses) {
+  auto run = [](int threads, int steps, double g, double* balance, double* scale) {
+    SimulationOptions o;
+    o.time_step = 2e-5;
+    o.num_threads = threads;
+    o.min_particles_per_thread = 1;
+    o.gravity = Eigen::Vector3d(0, 0, -g);
+    auto sim = std::make_unique<Simulation>(
+        testing::OneMaterial(
+            2177, 5.63e6, 0.32, 0.3, 0.5, 0.0,
+            {{"liquid_bridge", Bridge()}, {"tool_adhesion", {{"adhesion_stress", 2e4}}}}),
+        o);
+    testing::AddOpenBox(sim.get(), 0.03, 0.03);
+    testing::FillLattice(sim.get(), 0.03, 0.03, 60, 2.7e-3, 3.3e-3, 7);
+    EXPECT_TRUE(sim->Initialize().ok());
+    EXPECT_TRUE(sim->Step(steps).ok());
+    const EnergyBudget e = sim->Energy();
+    int contacts = 0;
+    for (int c : sim->particles().contacts) contacts += c;
+    EXPECT_GT(contacts, 10) << "the bed must be in contact (bridges formed)";
+    *balance = e.Total() - sim->initial_energy() - e.work_geometry;
+    double dissipated = e.dissipated_damping + e.dissipated_friction;
+    for (double x : e.effect_dissipated) dissipated += x;
+    *scale = dissipated;
+    return testing::State(*sim);
+  };
+  double b1 = 0, s1 = 0, b2 = 0, s2 = 0;
+  // Threads: a short run under strong gravity (2 threads on 60 particles is all barrier, so keep
+  // it short); the budget: a longer one on 1 thread.
+  const auto one = run(1, 400, 100.0, &b1, &s1), two = run(2, 400, 100.0, &b2, &s2);
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0);
+  run(1, 3000, 9.81, &b1, &s1);
+  std::printf("moist bed: balance error %.3g J of %.3g J dissipated (%.2g %%)\n", b1, s1,
+              100 * std::fabs(b1) / s1);
+  EXPECT_LT(std::fabs(b1), 0.02 * s1) << "energy budget closes to 2 % of what was dissipated";
 }
 
 }  // namespace
