@@ -1,0 +1,112 @@
+#include "soilbin/calibration_tests/repose.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "soil_models.h"
+#include "test_util.h"
+
+namespace soilbin::calibration_tests {
+namespace {
+
+using testing::SoilKnobs;
+using testing::SoilModel;
+
+// 4 mm spheres, a 40 mm x 40 mm tube (about 900 particles) lifted at 0.1 m/s.
+ReposeOptions TestOptions() {
+  ReposeOptions o = ReposeOptions::Reduced();
+  o.bed.particle_diameter = 0.004;
+  o.bed.container_diameter = 0.04;
+  o.bed.bed_height = 0.04;
+  o.lift_speed = 0.1;
+  o.max_time = 1.0;
+  return o;
+}
+
+// Without EEPA and with G = 1 MPa the stable step is 2.6x that of the Table 4 soil; the pile's
+// angle is set by sliding and rolling friction, which the tests vary.
+SoilKnobs TestSoil() {
+  SoilKnobs k;
+  k.shear_modulus = 1e6;
+  k.eepa = false;
+  return k;
+}
+
+// A synthetic cone of spheres of slope 30 degrees: the fit returns it.
+TEST(ReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
+  const double d = 0.004, slope_deg = 30, r_pile = 0.08;
+  std::vector<dem::ParticleSpec> pile;
+  for (double x = -r_pile; x <= r_pile; x += d / 2) {
+    for (double y = -r_pile; y <= r_pile; y += d / 2) {
+      const double r = std::hypot(x, y);
+      const double top = (r_pile - r) * std::tan(slope_deg * std::numbers::pi / 180);
+      if (top <= 0) continue;
+      dem::ParticleSpec p;
+      p.radius = d / 2;
+      p.position = {x, y, top - d / 2};
+      pile.push_back(p);
+    }
+  }
+  ReposeOptions o;
+  o.toe_height = 1.0;
+  const ReposeSummary s = FitPileSurface(pile, d, o);
+  EXPECT_EQ(s.method, "sector_fit");
+  EXPECT_NEAR(s.repose_deg, slope_deg, 1.0);
+  EXPECT_NEAR(s.pooled_deg, slope_deg, 1.0);
+  EXPECT_LT(s.repose_se_deg, 1.0);
+  EXPECT_EQ(s.sector_deg.size(), 8u);
+}
+
+TEST(ReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalBounds) {
+  SoilKnobs slick = TestSoil();
+  slick.friction = 0;
+  slick.rolling_friction = 0;
+  slick.eepa = false;
+  auto flat = RunAngleOfRepose(SoilModel(slick), TestOptions());
+  ASSERT_TRUE(flat.ok()) << flat.status().ToString();
+  std::printf("frictionless: %s\n", flat->ToString().c_str());
+  EXPECT_LT(flat->repose_deg, 8.0);
+  SoilKnobs rough = TestSoil();
+  rough.friction = 0.5;
+  rough.rolling_friction = 0.4;
+  auto pile = RunAngleOfRepose(SoilModel(rough), TestOptions());
+  ASSERT_TRUE(pile.ok()) << pile.status().ToString();
+  std::printf("frictional: %s\n", pile->ToString().c_str());
+  EXPECT_EQ(pile->method, "sector_fit");
+  EXPECT_GT(pile->repose_deg, 15.0);
+  EXPECT_LT(pile->repose_deg, 60.0);
+}
+
+TEST(ReposeTest, AngleIncreasesWithRollingFriction) {
+  SoilKnobs low = TestSoil(), high = TestSoil();
+  low.rolling_friction = 0.02;
+  high.rolling_friction = 0.5;
+  auto a = RunAngleOfRepose(SoilModel(low), TestOptions());
+  auto b = RunAngleOfRepose(SoilModel(high), TestOptions());
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  std::printf("mu_r 0.02: %.2f, 0.5: %.2f\n", a->repose_deg, b->repose_deg);
+  EXPECT_GT(b->repose_deg, a->repose_deg + 2 * std::hypot(a->repose_se_deg, b->repose_se_deg));
+}
+
+TEST(ReposeTest, AngleIncreasesWithSlidingFrictionAndIsDeterministic) {
+  SoilKnobs low = TestSoil(), high = TestSoil();
+  low.friction = 0.1;
+  high.friction = 0.6;
+  auto a = RunAngleOfRepose(SoilModel(low), TestOptions());
+  auto b = RunAngleOfRepose(SoilModel(high), TestOptions());
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  std::printf("mu 0.1: %.2f, 0.6: %.2f\n", a->repose_deg, b->repose_deg);
+  EXPECT_GT(b->repose_deg, a->repose_deg + 2 * std::hypot(a->repose_se_deg, b->repose_se_deg));
+  auto again = RunAngleOfRepose(SoilModel(low), TestOptions());
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->repose_deg, a->repose_deg);
+  EXPECT_EQ(again->mean_height, a->mean_height);
+}
+
+}  // namespace
+}  // namespace soilbin::calibration_tests
