@@ -3,6 +3,7 @@
 //
 //   soilbin-draft --config channels.json --manifest manifest.csv --out results runs/
 //   soilbin-draft --draft-channel "AI 1/Draft Fx" --speed-mm-s 400 --depth-mm 150 --out r run.csv
+//   soilbin-draft dem-traces --list traces.csv --out simulation.csv
 //
 // Every flag is documented in docs/soilbin-draft.md; the steady-state definition in
 // docs/steady-state.md.
@@ -16,12 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/cli/cli.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
 #include "soilbin/core/progress.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/core/version.h"
+#include "soilbin/draft/dem_traces.h"
 #include "soilbin/draft/output.h"
 #include "soilbin/draft/pipeline.h"
 
@@ -156,6 +159,8 @@ int Main(int argc, char** argv) {
   }
   if (vm.count("help")) {
     std::cout << "Usage: soilbin-draft [options] FILE_OR_FOLDER...\n"
+                 "       soilbin-draft dem-traces --list TRACES.csv --out SIMULATION.csv "
+                 "(see dem-traces --help)\n"
                  "Steady-state draft, vertical and lateral force of soil-bin runs from DEWESoft\n"
                  "text/CSV or MATLAB exports (docs/soilbin-draft.md).\n\n"
               << visible << "\nExit codes: 0 all runs read, 1 some runs failed, 2 usage error.\n";
@@ -322,4 +327,69 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace soilbin::draft
 
-int main(int argc, char** argv) { return soilbin::draft::Main(argc, argv); }
+namespace soilbin::draft {
+namespace {
+
+// soilbin-draft dem-traces: DEM tool-force traces -> the simulation table of soilbin-validate.
+int DemTracesMain(int argc, char** argv) {
+  std::string list_file, out_file, runs_file, factors = "speed_mm_s,depth_mm";
+  DraftOptions options;
+  po::options_description desc(
+      "soilbin-draft dem-traces --list TRACES.csv --out SIMULATION.csv [options]\n"
+      "Steady draft of every DEM tool-force trace in the list (EDEM, LIGGGHTS, plain CSV or the\n"
+      "bundled core's geometry_forces.csv), found with the routine used for the lab logs, and\n"
+      "per condition the mean, SD and n over the traces (docs/dem-result-formats.md).\nOptions");
+  // clang-format off
+  desc.add_options()
+      ("list", po::value(&list_file)->required(),
+       "trace list (CSV: factor columns, file, format, [timestep_s, step_origin, draft_column, "
+       "draft_sign, geometry])")
+      ("out", po::value(&out_file)->required(), "simulation table to write (CSV)")
+      ("runs-out", po::value(&runs_file), "also write one row per trace (CSV)")
+      ("factors", po::value(&factors)->default_value(factors), "factor columns of the list")
+      ("rate-hz", po::value(&options.steady.rate_hz)->default_value(options.steady.rate_hz),
+       "analysis rate of the steady-state routine (Hz)")
+      ("tolerance", po::value(&options.steady.tolerance)->default_value(options.steady.tolerance),
+       "steady band half-width, fraction of the running average")
+      ("running-window-s",
+       po::value(&options.steady.running_window_s)->default_value(options.steady.running_window_s),
+       "running-average window (s)")
+      ("min-duration-s",
+       po::value(&options.steady.min_duration_s)->default_value(options.steady.min_duration_s),
+       "shortest acceptable steady window (s); DEM runs are often shorter than lab runs")
+      ("spike-threshold",
+       po::value(&options.steady.spike_threshold)->default_value(options.steady.spike_threshold),
+       "spike rejection in robust SDs (0 = off)");
+  // clang-format on
+  return cli::ParseAndRun("soilbin-draft dem-traces", argc, argv, desc, nullptr, [&]() -> Status {
+    std::string error;
+    if (!options.steady.IsValid(&error)) return InvalidArgumentError("steady state: " + error);
+    SOILBIN_ASSIGN_OR_RETURN(const TraceList list, ReadTraceList(list_file, SplitList(factors)));
+    std::vector<TraceRecord> records;
+    ProgressBar bar(static_cast<std::int64_t>(list.entries.size()), "traces");
+    int failed = 0;
+    for (const auto& e : list.entries) {
+      records.push_back(AnalyzeTrace(e, options));
+      if (!records.back().status.ok()) {
+        ++failed;
+        LogError("{}: {}", e.where, records.back().status.message());
+      }
+      bar.Advance();
+    }
+    SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_file, SimulationTableCsv(list, records)));
+    if (!runs_file.empty())
+      SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(runs_file, TraceRunsCsv(list, records)));
+    LogInfo("{} trace(s), {} failed; wrote {}", records.size(), failed, out_file);
+    if (failed > 0) return DataError(fmt::format("{} trace(s) failed", failed));
+    return Status::Ok();
+  });
+}
+
+}  // namespace
+}  // namespace soilbin::draft
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "dem-traces")
+    return soilbin::draft::DemTracesMain(argc - 1, argv + 1);
+  return soilbin::draft::Main(argc, argv);
+}

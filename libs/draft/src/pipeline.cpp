@@ -256,6 +256,12 @@ std::optional<Condition> Manifest::Find(const std::filesystem::path& run) const 
   return std::nullopt;
 }
 
+Result<signal::SteadyStateSummary> FindSteadyDraft(std::span<const double> time_s,
+                                                   std::span<const double> draft_n,
+                                                   const DraftOptions& options) {
+  return signal::FindSteadyState(time_s, draft_n, options.steady);
+}
+
 RunRecord AnalyzeRun(const std::filesystem::path& path, const DraftOptions& options) {
   RunRecord rec;
   rec.path = path;
@@ -328,7 +334,7 @@ RunRecord AnalyzeRun(const std::filesystem::path& path, const DraftOptions& opti
     }
   }
   // Steady state of the draft, then the other roles over the same window.
-  auto steady = signal::FindSteadyState(log->time_s, force[0], options.steady);
+  auto steady = FindSteadyDraft(log->time_s, force[0], options);
   if (!steady.ok()) return fail(steady.status().WithContext(log->source));
   rec.steady = std::move(*steady);
   rec.time_s = log->time_s;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -92,6 +93,13 @@ struct RunRecord {
   double outlier_score = 0.0;
   std::vector<std::string> notes;
 };
+
+// The steady draft of a tared, signed draft trace: the one routine behind every steady number of
+// soilbin (lab logs here, DEM traces in dem_traces.h), signal::FindSteadyState with
+// options.steady (docs/steady-state.md).
+Result<signal::SteadyStateSummary> FindSteadyDraft(std::span<const double> time_s,
+                                                   std::span<const double> draft_n,
+                                                   const DraftOptions& options);
 
 // Analyses one file. Never fails as a whole: a bad file gives status kError with the reason.
 RunRecord AnalyzeRun(const std::filesystem::path& path, const DraftOptions& options);
