@@ -3,6 +3,7 @@
 //   plan     prints the DEM run budget and writes the runs (a script over soilbin-dem sweep)
 //   analyze  residual maps, candidate scores, posterior, leave-one-out, confirmation, report
 #include <boost/program_options.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
+#include "soilbin/core/progress.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/core/version.h"
 #include "soilbin/diagnose/diagnosis.h"
@@ -84,6 +86,7 @@ struct PlanFlags {
   std::string command_template;
   int seeds = 2;
   bool screening = false;
+  bool execute = false;
 };
 
 Status RunPlan(const PlanFlags& flags) {
@@ -178,6 +181,26 @@ Status RunPlan(const PlanFlags& flags) {
           {"name", "table", "conditions", "override", "seed", "num_conditions", "command"}, rows)));
   if (!tmpl.empty()) SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(dir / "run_plan.sh", script));
   LogInfo("wrote {} (runs.csv{})", dir.string(), tmpl.empty() ? "" : ", run_plan.sh");
+  if (!flags.execute) return Status::Ok();
+  if (tmpl.empty()) return InvalidArgumentError("--execute needs a command template");
+  // Run the commands one by one; a table that exists already is not rerun (resumable), and one
+  // failed run does not stop the others.
+  ProgressBar progress(static_cast<std::int64_t>(runs.size()), "DEM runs");
+  int failed = 0;
+  for (const auto& r : runs) {
+    if (fs::exists(r.table)) {
+      LogInfo("{}: {} exists, not rerun", r.name, r.table);
+    } else {
+      LogDebug("{}: {}", r.name, r.command);
+      const int rc = std::system(r.command.c_str());
+      if (rc != 0 || !fs::exists(r.table)) {
+        LogError("{}: the command failed (status {}) or wrote no {}", r.name, rc, r.table);
+        ++failed;
+      }
+    }
+    progress.Advance();
+  }
+  if (failed > 0) return DataError(fmt::format("{} of {} DEM runs failed", failed, runs.size()));
   return Status::Ok();
 }
 
@@ -264,7 +287,9 @@ int PlanMain(int argc, char** argv) {
        "run the fingerprints at the corner and centre conditions first")
       ("command-template", po::value(&flags.command_template),
        "command per run with {table} {conditions} {seed} {override} {name}; overrides the "
-       "manifest's");
+       "manifest's")
+      ("execute", po::bool_switch(&flags.execute),
+       "also run the commands (one at a time; existing tables are kept, so a rerun resumes)");
   // clang-format on
   return cli::ParseAndRun(std::string(kTool) + " plan", argc, argv, desc, nullptr,
                           [&] { return RunPlan(flags); });

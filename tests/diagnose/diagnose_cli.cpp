@@ -54,6 +54,32 @@ TEST(DiagnoseCli, PlanPrintsTheBudgetAndWritesTheRuns) {
             std::string::npos);
 }
 
+TEST(DiagnoseCli, PlanExecuteRunsTheCommandsAndResumes) {
+  testing::ScratchDir dir;
+  std::string out;
+  // A stand-in for soilbin-dem sweep: copies the condition list to the table.
+  const std::string cmd = Tool() + " plan --manifest " +
+                          SampleDataPath("diagnose/manifest.json").string() +
+                          " --seeds 1 --execute --command-template 'cp {conditions} {table}'" +
+                          " --out-dir " + dir.path().string();
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  for (const char* t : {"baseline.csv", "baseline_seed2.csv", "fp_liquid_bridge.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir / t)) << t;
+  std::filesystem::remove(dir / "fp_liquid_bridge.csv");
+  ASSERT_EQ(RunCommand(cmd + " -v", &out), 0) << out;
+  EXPECT_NE(out.find("baseline.csv exists, not rerun"), std::string::npos) << out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "fp_liquid_bridge.csv"));
+  // A failing command fails the plan (exit 1) after trying every run.
+  EXPECT_EQ(
+      RunCommand(Tool() + " plan --manifest " + SampleDataPath("diagnose/manifest.json").string() +
+                     " --seeds 0 --execute --command-template false --out-dir " +
+                     (dir / "f").string(),
+                 &out),
+      1)
+      << out;
+  EXPECT_NE(out.find("5 of 5 DEM runs failed"), std::string::npos) << out;
+}
+
 TEST(DiagnoseCli, AnalyzeWritesTheOutputsAndNeverTheInputs) {
   testing::ScratchDir dir;
   const auto manifest = SampleDataPath("diagnose/manifest.json");

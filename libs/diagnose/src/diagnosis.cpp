@@ -466,7 +466,7 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
       d.summary = fmt::format(
           "The baseline misses the measurements (χ² = {:.1f} over {} cells, p = {:.3g}). {} "
           "(posterior {}, none {}): strength θ = {:.3g} ± {:.2g} of the reference, i.e. {} = "
-          "{:.4g} {} (95 % interval {:.4g}–{:.4g}); it removes {} of the misfit.",
+          "{:.4g}{} (95 % interval {:.4g}–{:.4g}); it removes {} of the misfit.",
           d.chi2_baseline, n_all, d.chi2_baseline_p,
           d.verdict == Verdict::kGroup
               ? fmt::format("The missing effect is one of the group [{}], which these outputs "
@@ -474,8 +474,9 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
                             d.groups[d.chosen_group].name, s.name)
               : fmt::format("The missing effect is most probably {}", s.name),
           pct(d.verdict == Verdict::kGroup ? d.groups[d.chosen_group].posterior : s.posterior),
-          pct(d.posterior_none), s.theta, s.theta_se, cand.parameter, s.value, cand.unit,
-          s.value_ci_low, s.value_ci_high, pct(s.share_explained));
+          pct(d.posterior_none), s.theta, s.theta_se, cand.parameter, s.value,
+          cand.unit.empty() || cand.unit == "-" ? "" : " " + cand.unit, s.value_ci_low, s.value_ci_high,
+          pct(s.share_explained));
       if (s.chi2_p < options.gate_alpha)
         d.summary += fmt::format(
             " The misfit left (χ² = {:.1f}, p = {:.3g}) is still beyond the uncertainties: a "

@@ -592,9 +592,12 @@ figure::Figure ProfileFigure(const Dataset& ds, const Diagnosis& d) {
   p.x_intervals.push_back(
       {s.theta_ci_low, std::min(s.theta_ci_high, hi), "95 % interval", "#1f4e9a", 0.12});
   p.y_lines.push_back({s.chi2 + d.options.profile_delta, "minimum + 3.84", "#555555", true});
-  figure::Series runs{"DEM runs (baseline, reference)",
-                      {0.0},
-                      {d.chi2_scoring},
+  // The two DEM runs behind the linear model: the baseline (θ = 0) and the reference (θ = 1).
+  double chi2_ref = 0.0;
+  for (std::size_t c = 0; c < r.size(); ++c) chi2_ref += (r[c] - f[c]) * (r[c] - f[c]);
+  figure::Series runs{"DEM runs: baseline (θ = 0), reference (θ = 1)",
+                      {0.0, 1.0},
+                      {d.chi2_scoring, chi2_ref},
                       figure::SeriesStyle::kPoints,
                       "#000000",
                       1.5,
@@ -870,6 +873,9 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
       sim.row_labels.push_back(s.name);
     }
     sim.values = d.similarity;
+    std::size_t longest = 4;
+    for (const auto& s : d.candidates) longest = std::max(longest, s.name.size());
+    sim.cell_width = 12 + 7 * static_cast<int>(longest);
     const std::string ssvg = internal::HeatMapsSvg(
         "Fingerprint similarity", {sim},
         fmt::format("above {:g}: one group (the outputs cannot tell the effects apart)",

@@ -32,11 +32,17 @@ std::string Color(double t, bool diverging) {
 
 std::string HeatMapsSvg(const std::string& title, const std::vector<HeatMap>& maps,
                         const std::string& legend) {
-  const int cell_w = 64, cell_h = 30, left = 70, top = 56, gap = 50;
+  const int cell_h = 30, top = 56, gap = 50;
   int width = 20;
   int max_rows = 0;
+  // The left margin fits the longest row label (about 7 px per character).
+  auto left_of = [](const HeatMap& m) {
+    std::size_t longest = 4;
+    for (const auto& l : m.row_labels) longest = std::max(longest, l.size());
+    return 30 + 7 * static_cast<int>(longest);
+  };
   for (const auto& m : maps) {
-    width += left + cell_w * static_cast<int>(m.column_labels.size()) + gap;
+    width += left_of(m) + m.cell_width * static_cast<int>(m.column_labels.size()) + gap;
     max_rows = std::max(max_rows, static_cast<int>(m.row_labels.size()));
   }
   const int height = top + cell_h * max_rows + 70;
@@ -47,6 +53,7 @@ std::string HeatMapsSvg(const std::string& title, const std::vector<HeatMap>& ma
       width, height, width, height, Esc(title));
   int x0 = 10;
   for (const auto& m : maps) {
+    const int left = left_of(m), cell_w = m.cell_width;
     const int ox = x0 + left;
     s += fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{}</text>\n", ox, top - 22,
                      Esc(m.title));
@@ -96,8 +103,11 @@ std::string HeatMapsSvg(const std::string& title, const std::vector<HeatMap>& ma
 std::string BarChartSvg(const BarChart& chart) {
   const int left = 70, right = 20, top = 50, plot_h = 240, bottom = 70;
   const int ns = std::max<int>(1, static_cast<int>(chart.series.size()));
-  const int bar_w = 26, group_gap = 34;
-  const int group_w = ns * bar_w + group_gap;
+  const int bar_w = 26;
+  std::size_t longest = 0;
+  for (const auto& g : chart.groups) longest = std::max(longest, g.label.size());
+  const int group_w = std::max(ns * bar_w + 34, 7 * static_cast<int>(longest) + 12);
+  const int group_gap = group_w - ns * bar_w;
   const int plot_w = std::max(260, group_w * static_cast<int>(chart.groups.size()));
   const int width = left + plot_w + right + 150, height = top + plot_h + bottom;
   double vmax = 0.0;

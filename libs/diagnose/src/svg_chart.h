@@ -19,6 +19,7 @@ struct HeatMap {
   int decimals = 1;
   bool mark_sigma = false;  // Bold text beyond 2, a black frame beyond 3.
   std::string x_label, y_label;
+  int cell_width = 64;  // px; wider for long column labels.
 };
 
 // Several heat maps side by side in one SVG.
