@@ -1,0 +1,255 @@
+#include "dem_model.h"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <set>
+#include <type_traits>
+
+#include "soilbin/calib/problem.h"
+#include "soilbin/core/sha256.h"
+#include "soilbin/dem_scenario/scenario_file.h"
+
+#if SOILBIN_CALIBRATE_WITH_DEM
+#include "soilbin/calibration_tests/compression.h"
+#include "soilbin/calibration_tests/cone.h"
+#include "soilbin/sweep/sweep.h"
+#if __has_include("soilbin/calibration_tests/repose.h")
+#include "soilbin/calibration_tests/repose.h"
+#define SOILBIN_CALIBRATE_WITH_REPOSE 1
+#endif
+#endif
+
+namespace soilbin::calibrate_app {
+
+#if SOILBIN_CALIBRATE_WITH_DEM
+namespace {
+
+namespace ct = calibration_tests;
+
+// Options common to the column tests, by name (the calibration file's tests[].options).
+template <typename Options>
+Status ApplyColumnOptions(const std::vector<std::pair<std::string, double>>& given,
+                          const std::string& test, Options* o) {
+  for (const auto& [key, v] : given) {
+    if (key == "particle_diameter")
+      o->bed.particle_diameter = v;
+    else if (key == "container_diameter")
+      o->bed.container_diameter = v;
+    else if (key == "bed_height")
+      o->bed.bed_height = v;
+    else if (key == "fill_friction_scale")
+      o->bed.fill_friction_scale = v;
+    else if (key == "seed")
+      o->bed.seed = static_cast<std::uint64_t>(v);
+    else if (key == "speed_up")
+      o->speed_up = v;
+    else if (key == "rayleigh_fraction")
+      o->numerics.rayleigh_fraction = v;
+    else if (key == "threads")
+      o->numerics.num_threads = static_cast<int>(v);
+    else if (key == "full_size")
+      continue;
+    else if constexpr (std::is_same_v<Options, ct::ConeOptions>) {
+      if (key == "max_depth")
+        o->max_depth = v;
+      else
+        return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
+    } else {
+      if (key == "travel")
+        o->travel = v;
+      else
+        return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
+    }
+  }
+  return Status::Ok();
+}
+
+bool FullSize(const std::vector<std::pair<std::string, double>>& given) {
+  for (const auto& [k, v] : given)
+    if (k == "full_size") return v != 0.0;
+  return false;
+}
+
+class SweepDemModel : public calib::ResponseModel {
+ public:
+  SweepDemModel(calib::CalibrationFile file, dem::Scenario soil, DemModelOptions options)
+      : file_(std::move(file)), soil_(std::move(soil)), options_(std::move(options)) {}
+
+  std::string Describe() const override { return "DEM virtual tests (libs/calibration_tests)"; }
+
+  Status Check() const {
+    for (const auto& t : file_.problem.targets) {
+      if (t.test == "compression" || t.test == "cone") continue;
+#ifdef SOILBIN_CALIBRATE_WITH_REPOSE
+      if (t.test == "repose") continue;
+#endif
+      return FailedPreconditionError(fmt::format(
+          "target '{}': virtual test '{}' is not available in this build (available: {})", t.name,
+          t.test, AvailableDemTests()));
+    }
+    return Status::Ok();
+  }
+
+  Result<std::vector<std::vector<double>>> EvaluateBatch(
+      const std::vector<std::vector<double>>& points) override {
+    std::vector<sweep::Unit> units;
+    for (const auto& p : points) {
+      sweep::Unit u;
+      std::string key;
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        u.values.emplace_back(file_.problem.parameters[j].name, p[j]);
+        key += fmt::format("{}={:.17g};", file_.problem.parameters[j].name, p[j]);
+      }
+      u.id = "p" + Sha256Hex(key).substr(0, 16);
+      units.push_back(u);
+    }
+    sweep::SweepOptions so;
+    so.state_directory = options_.state_directory;
+    so.max_parallel = options_.max_parallel;
+    so.progress = options_.progress;
+    so.fingerprint = Fingerprint();
+    const int threads = sweep::RecommendedThreadsPerUnit(
+        sweep::EffectiveParallelism(so, static_cast<int>(units.size())));
+    auto fn = [this, threads](const sweep::Unit& unit,
+                              const std::filesystem::path& dir) -> Result<sweep::UnitResult> {
+      return RunUnit(unit, dir, threads);
+    };
+    SOILBIN_ASSIGN_OR_RETURN(const sweep::SweepSummary summary, sweep::RunSweep(units, fn, so));
+    if (!summary.failures.empty())
+      return DataError(fmt::format("{} of {} DEM runs failed; first: {}: {}",
+                                   summary.failures.size(), units.size(), summary.failures[0].first,
+                                   summary.failures[0].second));
+    std::map<std::string, const sweep::UnitResult*> by_id;
+    for (const auto& r : summary.results) by_id[r.id] = &r;
+    std::vector<std::vector<double>> out;
+    for (const auto& u : units) {
+      auto it = by_id.find(u.id);
+      if (it == by_id.end()) return InternalError("sweep lost unit " + u.id);
+      std::vector<double> y;
+      for (const auto& t : file_.problem.targets)
+        y.push_back(sweep::Get(it->second->outputs, t.name));
+      out.push_back(y);
+    }
+    return out;
+  }
+
+ private:
+  const std::vector<std::pair<std::string, double>>& TestOptions(const std::string& test) const {
+    static const std::vector<std::pair<std::string, double>> kNone;
+    for (const auto& t : file_.tests)
+      if (t.name == test) return t.options;
+    return kNone;
+  }
+
+  std::string Fingerprint() const {
+    std::string f = soil_.CanonicalText();
+    for (const auto& t : file_.tests) {
+      f += t.name;
+      for (const auto& [k, v] : t.options) f += fmt::format("{}={:.17g}", k, v);
+    }
+    for (const auto& t : file_.problem.targets) f += t.name + t.test;
+    for (const auto& p : file_.problem.parameters)
+      f +=
+          fmt::format("{}:{}:{}:{}:{}:{}", p.name, calib::ToString(p.mapping.kind),
+                      p.mapping.material, p.mapping.effect, p.mapping.effect_name, p.mapping.scale);
+    return Sha256Hex(f);
+  }
+
+  Result<sweep::UnitResult> RunUnit(const sweep::Unit& unit, const std::filesystem::path& dir,
+                                    int threads) const {
+    dem::Scenario s = soil_;
+    std::vector<double> values;
+    for (const auto& p : file_.problem.parameters)
+      values.push_back(sweep::Get(unit.values, p.name));
+    SOILBIN_RETURN_IF_ERROR(calib::ApplyParameters(file_.problem.parameters, values, &s));
+    sweep::UnitResult r;
+    r.id = unit.id;
+    r.values = unit.values;
+    std::set<std::string> tests;
+    for (const auto& t : file_.problem.targets) tests.insert(t.test);
+    for (const std::string& test : tests) {
+      const auto& given = TestOptions(test);
+      if (test == "compression") {
+        ct::CompressionOptions o =
+            FullSize(given) ? ct::CompressionOptions() : ct::CompressionOptions::Reduced();
+        SOILBIN_RETURN_IF_ERROR(ApplyColumnOptions(given, test, &o));
+        if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+        o.output_directory = dir / "compression";
+        o.write_figure = false;
+        SOILBIN_ASSIGN_OR_RETURN(const ct::CompressionSummary c, ct::RunConfinedCompression(s, o));
+        r.outputs.emplace_back("compaction_energy_J", c.compaction_energy_j);
+        r.outputs.emplace_back("max_stress_kPa", c.max_stress_kpa);
+        r.outputs.emplace_back("compression_particles", static_cast<double>(c.particles));
+      } else if (test == "cone") {
+        ct::ConeOptions o = FullSize(given) ? ct::ConeOptions() : ct::ConeOptions::Reduced();
+        SOILBIN_RETURN_IF_ERROR(ApplyColumnOptions(given, test, &o));
+        if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+        o.output_directory = dir / "cone";
+        o.write_figure = false;
+        SOILBIN_ASSIGN_OR_RETURN(const ct::ConeSummary c, ct::RunConePenetrometer(s, o));
+        r.outputs.emplace_back("max_cone_index_kPa", c.max_cone_index_kpa);
+        r.outputs.emplace_back("cone_particles", static_cast<double>(c.particles));
+      }
+    }
+    // Targets read their value by name; a target named after an output of its test gets it,
+    // otherwise the test's main output.
+    for (const auto& t : file_.problem.targets) {
+      bool have = false;
+      for (const auto& [k, v] : r.outputs) have = have || k == t.name;
+      if (have) continue;
+      const char* main = t.test == "compression" ? "compaction_energy_J"
+                         : t.test == "cone"      ? "max_cone_index_kPa"
+                                                 : "repose_deg";
+      r.outputs.emplace_back(t.name, sweep::Get(r.outputs, main));
+    }
+    return r;
+  }
+
+  calib::CalibrationFile file_;
+  dem::Scenario soil_;
+  DemModelOptions options_;
+};
+
+}  // namespace
+#endif
+
+std::string AvailableDemTests() {
+#if SOILBIN_CALIBRATE_WITH_DEM
+#ifdef SOILBIN_CALIBRATE_WITH_REPOSE
+  return "repose, compression, cone";
+#else
+  return "compression, cone";
+#endif
+#else
+  return "none";
+#endif
+}
+
+Result<std::unique_ptr<calib::ResponseModel>> MakeDemModel(const calib::CalibrationFile& file,
+                                                           const DemModelOptions& options) {
+#if SOILBIN_CALIBRATE_WITH_DEM
+  if (file.soil_model.empty())
+    return InvalidArgumentError(
+        fmt::format("{}: the DEM model needs 'soil_model'", file.source.string()));
+  SOILBIN_ASSIGN_OR_RETURN(dem::Scenario soil, dem::LoadScenarioFile(file.soil_model));
+  {
+    dem::Scenario probe = soil;
+    std::vector<double> centre;
+    for (const auto& p : file.problem.parameters)
+      centre.push_back(p.fixed ? p.fixed_value : p.AsFactor().centre());
+    SOILBIN_RETURN_IF_ERROR(calib::ApplyParameters(file.problem.parameters, centre, &probe));
+  }
+  auto m = std::make_unique<SweepDemModel>(file, std::move(soil), options);
+  SOILBIN_RETURN_IF_ERROR(m->Check());
+  return std::unique_ptr<calib::ResponseModel>(std::move(m));
+#else
+  (void)options;
+  return FailedPreconditionError(fmt::format(
+      "{}: this build of soilbin-calibrate has no DEM virtual tests (libs/calibration_tests and "
+      "libs/sweep); use --model synthetic",
+      file.source.string()));
+#endif
+}
+
+}  // namespace soilbin::calibrate_app

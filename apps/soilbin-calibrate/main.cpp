@@ -1,0 +1,502 @@
+// soilbin-calibrate: DEM calibration against the lab tests (the article's Tables 2-5 and beyond).
+//
+//   soilbin-calibrate design     --calibration FILE [--out-dir DIR]   article: CCD -> RSM -> target
+//   D soilbin-calibrate sequential --calibration FILE [--out-dir DIR]   Ceres on a refined
+//   surrogate soilbin-calibrate identify   --calibration FILE [--fix NAME=V]... what the targets
+//   pin down soilbin-calibrate compare    --calibration FILE [--out-dir DIR]   all three, side by
+//   side
+// `--model dem` (default) runs the virtual tests through the sweep runner (parallel, resumable:
+// rerunning a command reuses every DEM run already in --state-dir); `--model synthetic` uses the
+// analytic model of known truth (synthetic_model.h). Flags, outputs and the method are documented
+// in docs/soilbin-calibrate.md and docs/identifiability.md. Exit codes: 0 ok, 1 failure, 2 usage.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dem_model.h"
+#include "soilbin/calib/calibration_file.h"
+#include "soilbin/calib/design_calibration.h"
+#include "soilbin/calib/identifiability.h"
+#include "soilbin/calib/sequential.h"
+#include "soilbin/calib/surrogate.h"
+#include "soilbin/calib/synthetic_model.h"
+#include "soilbin/cli/cli.h"
+#include "soilbin/core/file_util.h"
+#include "soilbin/core/logging.h"
+#include "soilbin/figure/figure.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace soilbin {
+namespace {
+
+constexpr char kTool[] = "soilbin-calibrate";
+
+struct Flags {
+  std::string calibration;
+  std::string out_dir = "calibration_out";
+  std::string model = "dem";
+  std::string state_dir;  // Default: <out-dir>/dem_runs.
+  int max_parallel = -1;
+  std::vector<std::string> fix;
+  bool figures = true;
+  int samples = 200000;
+  double tolerance = 0.0;  // > 0 overrides the file.
+  int max_runs = 0;        // > 0 overrides the file.
+};
+
+void AddCommon(po::options_description& d, Flags* f) {
+  d.add_options()("calibration,c", po::value(&f->calibration)->required(),
+                  "calibration file (YAML, data_schema/calibration.schema.json)")(
+      "out-dir,o", po::value(&f->out_dir)->default_value(f->out_dir), "output directory")(
+      "model", po::value(&f->model)->default_value(f->model),
+      "dem (the virtual tests through the sweep runner) or synthetic (analytic, known truth)")(
+      "state-dir", po::value(&f->state_dir),
+      "sweep state directory: finished DEM runs here are reused (default OUT/dem_runs)")(
+      "max-parallel", po::value(&f->max_parallel),
+      "DEM runs at once (default: the file's max_parallel, else the cores)")(
+      "fix", po::value(&f->fix)->composing(),
+      "NAME=VALUE: fix a parameter (repeatable); it leaves the search")(
+      "tolerance", po::value(&f->tolerance), "relative target tolerance (overrides the file)")(
+      "max-runs", po::value(&f->max_runs), "sequential: model runs at most (overrides the file)")(
+      "samples", po::value(&f->samples)->default_value(f->samples),
+      "identify: surrogate samples for the set that fits equally well")(
+      "no-figures", po::bool_switch()->notifier([f](bool b) { f->figures = !b; }),
+      "skip the PNG/SVG figures");
+}
+
+struct Context {
+  calib::CalibrationFile file;
+  std::unique_ptr<calib::ResponseModel> model;
+  fs::path out;
+};
+
+Result<Context> Prepare(const Flags& f) {
+  Context c;
+  SOILBIN_ASSIGN_OR_RETURN(c.file, calib::LoadCalibrationFile(f.calibration));
+  if (f.tolerance > 0) c.file.problem.tolerance = f.tolerance;
+  if (f.max_runs > 0) c.file.sequential.max_runs = f.max_runs;
+  for (const std::string& fx : f.fix) {
+    const auto eq = fx.find('=');
+    if (eq == std::string::npos)
+      return InvalidArgumentError(fmt::format("--fix '{}': expected NAME=VALUE", fx));
+    const std::string name = fx.substr(0, eq);
+    const int i = c.file.problem.IndexOfParameter(name);
+    if (i < 0) return InvalidArgumentError(fmt::format("--fix: no parameter '{}'", name));
+    char* end = nullptr;
+    const double v = std::strtod(fx.c_str() + eq + 1, &end);
+    if (!end || *end != '\0' || !std::isfinite(v))
+      return InvalidArgumentError(fmt::format("--fix '{}': the value is not a number", fx));
+    c.file.problem.parameters[i].fixed = true;
+    c.file.problem.parameters[i].fixed_value = v;
+  }
+  SOILBIN_RETURN_IF_ERROR(c.file.problem.Validate());
+  // The file's design was built for its free parameters; rebuild it when --fix changed them.
+  if (!f.fix.empty()) c.file.design.design.reset();
+  c.out = f.out_dir;
+  if (f.model == "synthetic") {
+    const int n = static_cast<int>(c.file.problem.parameters.size());
+    const int m = static_cast<int>(c.file.problem.targets.size());
+    if (n != 5 || (m != 3 && m != 4))
+      return InvalidArgumentError(
+          "--model synthetic needs the 5 article parameters and 3 (or 4) targets");
+    c.model = std::make_unique<calib::SyntheticModel>(c.file.problem, m == 4);
+  } else if (f.model == "dem") {
+    calibrate_app::DemModelOptions o;
+    o.state_directory = f.state_dir.empty() ? c.out / "dem_runs" : fs::path(f.state_dir);
+    o.max_parallel = f.max_parallel >= 0 ? f.max_parallel : c.file.max_parallel;
+    o.progress = GetVerbosity() != Verbosity::kQuiet;
+    SOILBIN_ASSIGN_OR_RETURN(c.model, calibrate_app::MakeDemModel(c.file, o));
+  } else {
+    return InvalidArgumentError(fmt::format("--model '{}': expected dem or synthetic", f.model));
+  }
+  std::error_code ec;
+  fs::create_directories(c.out, ec);
+  if (ec) return IoError(fmt::format("{}: cannot create: {}", c.out.string(), ec.message()));
+  return c;
+}
+
+std::string Csv(double v) { return fmt::format("{:.10g}", v); }
+
+// Table 5: measurement, unit, experiment, model, RE (Eq. 2).
+Status WriteVerification(const fs::path& path, const calib::CalibrationProblem& p,
+                         const std::vector<double>& y, const std::string& column) {
+  std::string t = fmt::format("measurement,unit,experiment,{},re_pct\n", column);
+  const auto re = p.RelativeErrorsPct(y);
+  for (std::size_t i = 0; i < y.size(); ++i)
+    t += fmt::format("{},{},{},{},{:.3f}\n", p.targets[i].name, p.targets[i].unit,
+                     Csv(p.targets[i].measured), Csv(y[i]), re[i]);
+  return WriteFileAtomically(path, t);
+}
+
+Status WriteRuns(const fs::path& path, const calib::CalibrationProblem& p,
+                 const std::vector<std::vector<double>>& points, const Eigen::MatrixXd& y) {
+  std::string t = "run";
+  for (const auto& q : p.parameters) t += "," + q.name;
+  for (const auto& q : p.targets) t += "," + q.name;
+  t += ",max_abs_re_pct\n";
+  for (std::size_t r = 0; r < points.size(); ++r) {
+    t += std::to_string(r + 1);
+    for (double v : points[r]) t += "," + Csv(v);
+    std::vector<double> row;
+    for (int i = 0; i < y.cols(); ++i) {
+      t += "," + Csv(y(static_cast<Eigen::Index>(r), i));
+      row.push_back(y(static_cast<Eigen::Index>(r), i));
+    }
+    t += fmt::format(",{:.4f}\n", p.MaxAbsRelativeErrorPct(row));
+  }
+  return WriteFileAtomically(path, t);
+}
+
+Status WriteParameterFile(const Context& c, const std::vector<double>& values,
+                          const std::string& method) {
+  json j;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    j["parameters"][c.file.problem.parameters[i].name] = values[i];
+  j["method"] = method;
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / (method + "_parameters.json"), j.dump(2)));
+  if (c.file.soil_model.empty()) return Status::Ok();
+  std::string header =
+      fmt::format("Soil model calibrated by soilbin-calibrate {} from {}\nbase: {}\n", method,
+                  c.file.source.string(), c.file.soil_model.string());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    header += fmt::format("{} = {:.6g} {}\n", c.file.problem.parameters[i].name, values[i],
+                          c.file.problem.parameters[i].unit);
+  SOILBIN_ASSIGN_OR_RETURN(const std::string yaml,
+                           calib::WriteParametersIntoScenarioYaml(
+                               c.file.soil_model, c.file.problem.parameters, values, header));
+  return WriteFileAtomically(c.out / (method + "_soil_model.yaml"), yaml);
+}
+
+// The article's Figure 5: each target over its two most influential parameters (five slices of
+// the second), the other parameters at the chosen point.
+Status DesignFigures(const Context& c, const calib::DesignCalibrationSummary& s) {
+  const auto factors = c.file.problem.FreeFactors();
+  const std::vector<double> fixed = [&] {
+    std::vector<double> v;
+    for (int j : c.file.problem.FreeIndices()) v.push_back(s.chosen[j]);
+    return v;
+  }();
+  for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
+    const auto& inf = s.influence[i];
+    auto grid = stats::EvaluateSurfaceGrid(s.surfaces[i], inf.first, inf.second, 41, 5, fixed);
+    if (!grid.ok()) return grid.status();
+    figure::Figure fig;
+    fig.title = fmt::format("{}: response surface over its two most influential parameters",
+                            c.file.problem.targets[i].name);
+    figure::Panel panel;
+    panel.x_label = fmt::format("{} ({})", factors[inf.first].name, factors[inf.first].unit);
+    panel.y_label =
+        fmt::format("{} ({})", c.file.problem.targets[i].name, c.file.problem.targets[i].unit);
+    std::string csv = fmt::format("{},{},predicted,std_error\n", factors[inf.first].name,
+                                  factors[inf.second].name);
+    for (std::size_t iy = 0; iy < grid->y.size(); ++iy) {
+      figure::Series ser;
+      ser.label = fmt::format("{} = {:.3g}", factors[inf.second].name, grid->y[iy]);
+      for (std::size_t ix = 0; ix < grid->x.size(); ++ix) {
+        ser.x.push_back(grid->x[ix]);
+        ser.y.push_back(grid->predicted[iy * grid->x.size() + ix]);
+        csv += fmt::format("{},{},{},{}\n", Csv(grid->x[ix]), Csv(grid->y[iy]),
+                           Csv(grid->predicted[iy * grid->x.size() + ix]),
+                           Csv(grid->std_error[iy * grid->x.size() + ix]));
+      }
+      panel.series.push_back(ser);
+    }
+    panel.y_lines.push_back({c.file.problem.targets[i].measured, "measured", "#000000", true});
+    fig.panels.push_back(panel);
+    const fs::path stem = c.out / fmt::format("calib_surface_{}", c.file.problem.targets[i].name);
+    SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(stem.string() + ".csv", csv));
+    auto r = figure::Render(fig, stem);
+    if (!r.ok()) LogWarning("figure {}: {}", stem.string(), r.status().message());
+  }
+  return Status::Ok();
+}
+
+json DesignJson(const Context& c, const calib::DesignCalibrationSummary& s) {
+  json j;
+  j["method"] = "design";
+  j["design_runs"] = s.design.num_runs();
+  j["model_runs"] = s.model_runs;
+  j["model_wall_seconds"] = s.model_wall_seconds;
+  j["wall_seconds"] = s.wall_seconds;
+  j["overall_desirability"] = s.optimum.best.overall;
+  for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
+    json t;
+    const auto& f = s.surfaces[i];
+    t["r_squared"] = f.r_squared;
+    t["adj_r_squared"] = f.adj_r_squared;
+    if (f.pred_r_squared) t["pred_r_squared"] = *f.pred_r_squared;
+    t["equation_coded"] = f.EquationCoded(4);
+    t["most_influential"] = {c.file.problem.FreeFactors()[s.influence[i].first].name,
+                             c.file.problem.FreeFactors()[s.influence[i].second].name};
+    t["desirability_limits"] = {s.desirability[i].lower, s.desirability[i].upper};
+    t["predicted"] = s.predicted[i];
+    if (!s.verified.empty()) t["verified"] = s.verified[i];
+    t["re_pct"] = s.relative_error_pct[i];
+    for (const auto& row : f.anova_partial) {
+      json a = {{"source", row.source}, {"df", row.df}, {"sum_sq", row.sum_sq}};
+      if (row.f_value) a["f"] = *row.f_value;
+      if (row.p_value) a["p"] = *row.p_value;
+      t["anova"].push_back(a);
+    }
+    j["targets"][c.file.problem.targets[i].name] = t;
+  }
+  for (std::size_t i = 0; i < s.chosen.size(); ++i)
+    j["chosen"][c.file.problem.parameters[i].name] = s.chosen[i];
+  return j;
+}
+
+void EstimateAndAnnounce(const Context& c, int runs, const std::string& what) {
+  LogInfo("{}: {} model runs ({}); {}", kTool, runs, c.model->Describe(), what);
+}
+
+Result<calib::DesignCalibrationSummary> DoDesign(const Context& c, const Flags& f) {
+  calib::DesignCalibrationOptions o = c.file.design;
+  const auto factors = c.file.problem.FreeFactors();
+  stats::DesignOptions d = o.design ? *o.design : calib::DefaultCalibrationDesign(factors);
+  d.factors = factors;
+  SOILBIN_ASSIGN_OR_RETURN(const stats::Design preview, stats::GenerateDesign(d));
+  EstimateAndAnnounce(c, preview.num_runs() + 1,
+                      "the design, then one verification run; with the DEM about one reduced "
+                      "virtual-test set per run (docs/soilbin-calibrate.md has the measured time)");
+  o.design = d;
+  SOILBIN_ASSIGN_OR_RETURN(auto s, calib::RunDesignCalibration(c.file.problem, c.model.get(), o));
+  SOILBIN_RETURN_IF_ERROR(
+      WriteRuns(c.out / "design_runs.csv", c.file.problem, s.points, s.responses));
+  if (!s.verified.empty())
+    SOILBIN_RETURN_IF_ERROR(
+        WriteVerification(c.out / "design_verification.csv", c.file.problem, s.verified, "model"));
+  SOILBIN_RETURN_IF_ERROR(WriteParameterFile(c, s.chosen, "design"));
+  SOILBIN_RETURN_IF_ERROR(
+      WriteFileAtomically(c.out / "design_summary.json", DesignJson(c, s).dump(2)));
+  if (f.figures) SOILBIN_RETURN_IF_ERROR(DesignFigures(c, s));
+  std::cout << fmt::format(
+      "design: {} model runs, {:.1f} s; D = {:.3f}; max |RE| {:.2f} %\n", s.model_runs,
+      s.wall_seconds, s.optimum.best.overall,
+      c.file.problem.MaxAbsRelativeErrorPct(s.verified.empty() ? s.predicted : s.verified));
+  return s;
+}
+
+Result<calib::SequentialSummary> DoSequential(const Context& c) {
+  calib::SequentialOptions o = c.file.sequential;
+  o.progress = GetVerbosity() != Verbosity::kQuiet;
+  EstimateAndAnnounce(
+      c, o.max_runs,
+      fmt::format("at most; stops when every |RE| <= {:.3g} %", 100 * c.file.problem.tolerance));
+  SOILBIN_ASSIGN_OR_RETURN(auto s,
+                           calib::RunSequentialCalibration(c.file.problem, c.model.get(), o));
+  SOILBIN_RETURN_IF_ERROR(
+      WriteRuns(c.out / "sequential_runs.csv", c.file.problem, s.points, s.responses));
+  SOILBIN_RETURN_IF_ERROR(WriteVerification(c.out / "sequential_verification.csv", c.file.problem,
+                                            s.responses_at_chosen, "model"));
+  SOILBIN_RETURN_IF_ERROR(WriteParameterFile(c, s.chosen, "sequential"));
+  json j;
+  j["method"] = "sequential";
+  j["converged"] = s.converged;
+  j["termination"] = s.termination;
+  j["model_runs"] = s.model_runs;
+  j["best_run"] = s.best_run + 1;
+  j["model_wall_seconds"] = s.model_wall_seconds;
+  j["wall_seconds"] = s.wall_seconds;
+  for (std::size_t i = 0; i < s.chosen.size(); ++i)
+    j["chosen"][c.file.problem.parameters[i].name] = s.chosen[i];
+  for (std::size_t i = 0; i < s.relative_error_pct.size(); ++i)
+    j["re_pct"][c.file.problem.targets[i].name] = s.relative_error_pct[i];
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "sequential_summary.json", j.dump(2)));
+  std::cout << fmt::format("sequential: {} model runs, {:.1f} s; {}; max |RE| {:.2f} %\n",
+                           s.model_runs, s.wall_seconds, s.termination,
+                           c.file.problem.MaxAbsRelativeErrorPct(s.responses_at_chosen));
+  return s;
+}
+
+Status DoIdentify(const Context& c, const Flags& f, const calib::SequentialSummary& seq) {
+  // The surrogate on every model run so far (the cheap model that the sampling needs).
+  const calib::CalibrationProblem& p = c.file.problem;
+  const int k = p.num_free();
+  Eigen::MatrixXd x(seq.model_runs, k);
+  for (int r = 0; r < seq.model_runs; ++r) {
+    const auto cr = p.FreeCodedFromFull(seq.points[r]);
+    for (int j = 0; j < k; ++j) x(r, j) = cr[j];
+  }
+  SOILBIN_ASSIGN_OR_RETURN(const calib::MultiSurrogate sur,
+                           calib::MultiSurrogate::Fit(x, seq.responses));
+  calib::CodedModel cm = [&sur](const Eigen::VectorXd& xc) { return sur.Predict(xc); };
+  calib::IdentifiabilityOptions o;
+  o.samples = f.samples;
+  SOILBIN_ASSIGN_OR_RETURN(const auto id, calib::AnalyseIdentifiability(p, cm, seq.chosen, o));
+  json j;
+  j["parameters"] = id.parameters;
+  j["targets"] = id.targets;
+  for (int i = 0; i < id.scaled_sensitivity.rows(); ++i) {
+    std::vector<double> srow, nrow;
+    for (int q = 0; q < k; ++q) {
+      srow.push_back(id.scaled_sensitivity(i, q));
+      nrow.push_back(id.normalised_sensitivity(i, q));
+    }
+    j["scaled_sensitivity"].push_back(srow);
+    j["normalised_sensitivity"].push_back(nrow);
+  }
+  for (int a = 0; a < k; ++a) {
+    std::vector<double> row;
+    for (int b = 0; b < k; ++b) row.push_back(id.correlation(a, b));
+    j["correlation"].push_back(row);
+  }
+  for (int q = 0; q < k; ++q) {
+    j["singular_values"].push_back(id.singular_values(q));
+    j["directions"].push_back(id.DirectionText(q));
+  }
+  j["free_directions"] = id.free_directions;
+  j["samples"] = id.samples;
+  j["accepted"] = id.accepted;
+  std::string csv =
+      "parameter,unit,value,identifiable,posterior_ratio,sd,accepted_min,accepted_q05,"
+      "accepted_q95,accepted_max,fraction_of_range\n";
+  const auto free = p.FreeIndices();
+  for (std::size_t q = 0; q < id.verdicts.size(); ++q) {
+    const auto& v = id.verdicts[q];
+    csv +=
+        fmt::format("{},{},{},{},{:.3f},{},{},{},{},{},{:.3f}\n", v.name,
+                    p.parameters[free[q]].unit, Csv(v.value), v.identifiable ? "yes" : "no",
+                    v.posterior_ratio, Csv(v.sd_natural), Csv(v.accepted_min), Csv(v.accepted_q05),
+                    Csv(v.accepted_q95), Csv(v.accepted_max), v.accepted_fraction_of_range);
+    j["verdicts"].push_back({{"name", v.name},
+                             {"identifiable", v.identifiable},
+                             {"posterior_ratio", v.posterior_ratio},
+                             {"sd", v.sd_natural},
+                             {"accepted_q05", v.accepted_q05},
+                             {"accepted_q95", v.accepted_q95}});
+  }
+  std::string sens = "target";
+  for (const auto& n : id.parameters) sens += "," + n;
+  sens += "\n";
+  for (int i = 0; i < id.normalised_sensitivity.rows(); ++i) {
+    sens += id.targets[i];
+    for (int q = 0; q < k; ++q) sens += fmt::format(",{:.4f}", id.normalised_sensitivity(i, q));
+    sens += "\n";
+  }
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "identifiability.csv", csv));
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "sensitivity.csv", sens));
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "identifiability.json", j.dump(2)));
+  std::cout << fmt::format("identifiability: pinned: {}; free: {}\n",
+                           fmt::join(id.IdentifiableNames(), ", "),
+                           fmt::join(id.FreeNames(), ", "));
+  for (int q : id.free_directions)
+    std::cout << fmt::format("  unseen direction (sigma {:.3g}): {}\n", id.singular_values(q),
+                             id.DirectionText(q));
+  return Status::Ok();
+}
+
+Status Compare(const Context& c, const calib::DesignCalibrationSummary& d,
+               const calib::SequentialSummary& s, bool figures) {
+  const auto& p = c.file.problem;
+  const double ccd_err = p.MaxAbsRelativeErrorPct(d.verified.empty() ? d.predicted : d.verified);
+  const int seq_to_ccd = calib::RunsToReach(p, s.responses, ccd_err);
+  std::string t = "method,model_runs,wall_seconds,max_abs_re_pct";
+  for (const auto& q : p.targets) t += ",re_" + q.name;
+  t += ",runs_to_reach_ccd_error\n";
+  t += fmt::format("design_ccd,{},{:.2f},{:.3f}", d.model_runs, d.wall_seconds, ccd_err);
+  for (double re : d.relative_error_pct) t += fmt::format(",{:.3f}", re);
+  t += fmt::format(",{}\n", d.model_runs);
+  t += fmt::format("sequential_ceres,{},{:.2f},{:.3f}", s.model_runs, s.wall_seconds,
+                   p.MaxAbsRelativeErrorPct(s.responses_at_chosen));
+  for (double re : s.relative_error_pct) t += fmt::format(",{:.3f}", re);
+  t += fmt::format(",{}\n", seq_to_ccd);
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "comparison.csv", t));
+  std::cout << fmt::format(
+      "compare: CCD {} runs -> max |RE| {:.2f} %; sequential reached that after {} runs and "
+      "{:.2f} % after {}\n",
+      d.model_runs, ccd_err, seq_to_ccd, p.MaxAbsRelativeErrorPct(s.responses_at_chosen),
+      s.model_runs);
+  if (!figures) return Status::Ok();
+  figure::Figure fig;
+  fig.title = "Target error against model runs";
+  figure::Panel panel;
+  panel.x_label = "model (DEM) runs";
+  panel.y_label = "best max |RE| so far (%)";
+  figure::Series ser;
+  ser.label = "sequential (Ceres on RBF surrogate)";
+  ser.style = figure::SeriesStyle::kLinePoints;
+  double best = INFINITY;
+  for (int r = 0; r < s.responses.rows(); ++r) {
+    std::vector<double> y(s.responses.cols());
+    for (int i = 0; i < s.responses.cols(); ++i) y[i] = s.responses(r, i);
+    best = std::min(best, p.MaxAbsRelativeErrorPct(y));
+    ser.x.push_back(r + 1);
+    ser.y.push_back(best);
+  }
+  panel.series.push_back(ser);
+  figure::Series ccd;
+  ccd.label = "CCD + response surface (verification run)";
+  ccd.style = figure::SeriesStyle::kPoints;
+  ccd.point_size = 2.0;
+  ccd.x = {static_cast<double>(d.model_runs)};
+  ccd.y = {ccd_err};
+  panel.series.push_back(ccd);
+  panel.y_lines.push_back({100 * p.tolerance, "tolerance", "#888888", true});
+  fig.panels.push_back(panel);
+  auto r = figure::Render(fig, c.out / "calib_convergence");
+  if (!r.ok()) LogWarning("figure: {}", r.status().message());
+  return Status::Ok();
+}
+
+int SubMain(const std::string& name, int argc, char** argv,
+            const std::function<Status(const Flags&)>& body) {
+  Flags f;
+  po::options_description desc(fmt::format("{} {} options", kTool, name));
+  AddCommon(desc, &f);
+  return cli::ParseAndRun(std::string(kTool) + " " + name, argc, argv, desc, nullptr,
+                          [&] { return body(f); });
+}
+
+}  // namespace
+}  // namespace soilbin
+
+int main(int argc, char** argv) {
+  using namespace soilbin;
+  std::vector<cli::Subcommand> subs = {
+      {"design",
+       "the article's workflow: CCD, response surfaces, target desirability, verification",
+       [](int ac, char** av) {
+         return SubMain("design", ac, av, [](const Flags& f) -> Status {
+           SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
+           return DoDesign(c, f).status();
+         });
+       }},
+      {"sequential", "Ceres bounded least squares on a surrogate refined by new model runs",
+       [](int ac, char** av) {
+         return SubMain("sequential", ac, av, [](const Flags& f) -> Status {
+           SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
+           return DoSequential(c).status();
+         });
+       }},
+      {"identify", "sensitivities, SVD and the parameter set that fits equally well",
+       [](int ac, char** av) {
+         return SubMain("identify", ac, av, [](const Flags& f) -> Status {
+           SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
+           SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c));
+           return DoIdentify(c, f, s);
+         });
+       }},
+      {"compare", "design and sequential side by side (runs, wall time, errors), then identify",
+       [](int ac, char** av) {
+         return SubMain("compare", ac, av, [](const Flags& f) -> Status {
+           SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
+           SOILBIN_ASSIGN_OR_RETURN(const auto d, DoDesign(c, f));
+           SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c));
+           SOILBIN_RETURN_IF_ERROR(Compare(c, d, s, f.figures));
+           return DoIdentify(c, f, s);
+         });
+       }},
+  };
+  return cli::RunSubcommands(kTool, argc, argv, subs);
+}

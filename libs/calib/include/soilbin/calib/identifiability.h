@@ -1,0 +1,92 @@
+// What the targets pin down, and what they leave free.
+//
+// Scaled sensitivities at a solution x* (coded free units; central differences of step h):
+//   S_ij = ∂r_i/∂x_j = (∂y_i/∂x_j) / s_i
+// i.e. the change of target i, in units of its uncertainty s_i (problem.h), when parameter j moves
+// by half its range. Also reported as the normalised sensitivity J_ij = (∂y_i/∂x_j) / |T_i|
+// (relative target change per half range) and the correlations of the columns of S,
+// corr(j, l) = S_jᵀS_l / (‖S_j‖ ‖S_l‖): two parameters whose columns are parallel act on the
+// targets only as one combination.
+//
+// SVD. S = U Σ Vᵀ with singular values σ_1 ≥ … ≥ σ_k (σ_q = 0 for q > m targets). A direction v_q
+// with σ_q < 1 moves the targets by less than one uncertainty over half the range: the targets do
+// not see it (a null-space direction, printed as the combination of parameters it changes).
+//
+// Linearised posterior. With a uniform prior on the box replaced by a Gaussian of sd 1 (a half
+// range) in coded units, the posterior covariance is C = (SᵀS + I)⁻¹ and the posterior sd of
+// parameter j, relative to its prior, is √C_jj ∈ (0, 1]. A parameter is identifiable when the
+// targets shrink that ratio below `identifiable_ratio` (default 0.5); its 1σ uncertainty in
+// natural units is then √C_jj · half range.
+//
+// The set that fits equally well (nonlinear, no Gaussian assumption): `samples` points uniform in
+// the box are evaluated with a cheap model (the surrogate or an analytic model) and kept when
+// every |y_i − T_i| ≤ k·s_i (k = `acceptance_sigma`, default 2); per-parameter minimum, maximum and
+// 5 %–95 % quantiles of the kept points are reported. A parameter whose kept range covers most of
+// its box is not pinned down, whatever the point estimate says.
+#ifndef SOILBIN_CALIB_IDENTIFIABILITY_H_
+#define SOILBIN_CALIB_IDENTIFIABILITY_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "soilbin/calib/problem.h"
+#include "soilbin/core/status.h"
+
+namespace soilbin::calib {
+
+// A cheap model in coded free units: x (k) -> responses (m targets).
+using CodedModel = std::function<std::vector<double>(const Eigen::VectorXd& coded)>;
+
+struct IdentifiabilityOptions {
+  double step = 0.02;  // Central-difference step (coded).
+  double identifiable_ratio = 0.5;
+  double acceptance_sigma = 2.0;
+  int samples = 200000;
+  std::uint64_t seed = 7;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct ParameterVerdict {
+  std::string name;
+  double value = 0.0;            // Natural units at x*.
+  double posterior_ratio = 1.0;  // √C_jj.
+  double sd_natural = 0.0;       // √C_jj · half range.
+  bool identifiable = false;
+  // Acceptance set (natural units); NaN when no sample was accepted.
+  double accepted_min = 0.0, accepted_max = 0.0, accepted_q05 = 0.0, accepted_q95 = 0.0;
+  double accepted_fraction_of_range = 0.0;  // (q95 − q05) / (high − low).
+};
+
+struct IdentifiabilitySummary {
+  std::vector<std::string> parameters;  // Free parameter names.
+  std::vector<std::string> targets;
+  Eigen::MatrixXd scaled_sensitivity;      // S, m × k.
+  Eigen::MatrixXd normalised_sensitivity;  // J, m × k.
+  Eigen::MatrixXd correlation;             // k × k.
+  Eigen::VectorXd singular_values;         // k (zero-padded beyond m).
+  Eigen::MatrixXd directions;              // V, k × k, columns match singular_values.
+  std::vector<int> free_directions;        // Indices q with σ_q < 1.
+  std::vector<ParameterVerdict> verdicts;
+  int samples = 0;
+  int accepted = 0;
+  std::vector<std::vector<double>> accepted_points;  // Natural free values, at most 2000 kept.
+
+  // "0.71·static_friction − 0.70·rolling_friction" for direction q (terms below 0.1 omitted).
+  std::string DirectionText(int q) const;
+  std::vector<std::string> IdentifiableNames() const;
+  std::vector<std::string> FreeNames() const;
+};
+
+// `solution_full`: the full natural parameter vector of the solution.
+Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& problem,
+                                                      const CodedModel& model,
+                                                      const std::vector<double>& solution_full,
+                                                      const IdentifiabilityOptions& options = {});
+
+}  // namespace soilbin::calib
+
+#endif  // SOILBIN_CALIB_IDENTIFIABILITY_H_
