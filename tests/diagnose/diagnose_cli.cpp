@@ -100,6 +100,10 @@ TEST(DiagnoseCli, AnalyzeWritesTheOutputsAndNeverTheInputs) {
   ASSERT_TRUE(res.ok());
   EXPECT_EQ(res.value().num_rows(), 24u);  // 12 conditions × 2 outputs.
   EXPECT_EQ(Read(SampleDataPath("article/dem_results.csv")), before);
+  // The sample's confirmation rerun agrees, so the override is confirmed.
+  const std::string override_json = Read(dir / "effect_override.json");
+  EXPECT_NE(override_json.find("\"status\": \"confirmed\""), std::string::npos) << override_json;
+  EXPECT_NE(override_json.find("\"parameter\": \"plasticity_ratio\""), std::string::npos);
   // Restricting to an unknown candidate is a usage error naming it.
   EXPECT_EQ(RunCommand(cmd + " --candidates nonsense", &out), 2) << out;
   EXPECT_NE(out.find("nonsense"), std::string::npos);

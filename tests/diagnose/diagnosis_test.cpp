@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "soilbin/diagnose/outputs.h"
+#include "soilbin/diagnose/plan.h"
 #include "soilbin/stats/metrics.h"
 #include "synthetic.h"
 #include "test_util.h"
@@ -153,6 +156,37 @@ TEST(DiagnoseNull, NoHiddenEffectEndsInNoEffectNeeded) {
   // The gate alone errs in about alpha = 5 % of datasets; "none" catches most of those.
   EXPECT_GE(no_effect, 38);
   EXPECT_GE(gate, 33);
+}
+
+TEST(DiagnoseScreening, CornersAndCentreFindTheLeadersAndListTheRunsToComplete) {
+  SyntheticSpec spec;
+  spec.hidden = "rate_damping";
+  spec.hidden_theta = 0.6;
+  spec.seed = 21;
+  auto syn = MakeSynthetic(spec);
+  Dataset& ds = syn.dataset;
+  const std::vector<int> screen = ScreeningConditions(ds.conditions);
+  ASSERT_EQ(screen.size(), 5u);
+  for (auto& c : ds.candidates)
+    for (int cond = 0; cond < ds.num_conditions(); ++cond)
+      if (std::find(screen.begin(), screen.end(), cond) == screen.end())
+        for (int o = 0; o < 2; ++o) c.simulated[o][cond] = std::nan("");
+  auto d = Diagnose(ds);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  const Diagnosis& dx = d.value();
+  EXPECT_TRUE(dx.screening);
+  EXPECT_EQ(dx.num_cells, 10);  // 5 conditions × 2 outputs.
+  const int k = ds.CandidateIndex("rate_damping");
+  EXPECT_EQ(dx.chosen, k);
+  ASSERT_FALSE(dx.leading.empty());
+  EXPECT_NE(std::find(dx.leading.begin(), dx.leading.end(), k), dx.leading.end());
+  EXPECT_LT(dx.leading.size(), ds.candidates.size());  // Some candidates can be dropped.
+  // The runs to complete: the 10 missing conditions of each leading candidate.
+  auto runs = io::ParseCsv(FormatNextRunsCsv(ds, dx), "next_runs.csv");
+  ASSERT_TRUE(runs.ok());
+  EXPECT_EQ(runs.value().num_rows(), 10u * dx.leading.size());
+  EXPECT_EQ(runs.value().cell(0, 0), "complete-fingerprint");
+  EXPECT_EQ(FormatEffectOverrideJson(ds, dx, "", ""), "");  // Not before the completion.
 }
 
 TEST(DiagnoseLeaveOneOut, FlagsASingleDominatingCondition) {

@@ -301,7 +301,9 @@ std::string FormatSimulationCsv(const Dataset& ds, const Grid& grid, const std::
 std::string FormatEffectOverrideJson(const Dataset& ds, const Diagnosis& d,
                                      const std::string& baseline_scenario,
                                      const std::string& generator) {
-  if (d.chosen < 0 || d.verdict == Verdict::kAgrees || d.verdict == Verdict::kNoneExplains)
+  // No override from a screening pass: the leading fingerprints are completed first.
+  if (d.chosen < 0 || d.screening || d.verdict == Verdict::kAgrees ||
+      d.verdict == Verdict::kNoneExplains)
     return "";
   const Candidate& c = ds.candidates[d.chosen];
   const CandidateScore& s = d.candidates[d.chosen];

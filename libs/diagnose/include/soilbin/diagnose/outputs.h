@@ -46,7 +46,7 @@ std::string FormatDiagnosisJson(const Dataset& dataset, const Diagnosis& diagnos
                                 const std::vector<StageMetrics>& stages, const RunBudget& budget,
                                 const std::string& generator);
 // The effect override for the chosen candidate (the corrected strength after a disagreeing
-// confirmation); empty when the verdict names no effect.
+// confirmation); empty when the verdict names no effect or after a screening pass.
 std::string FormatEffectOverrideJson(const Dataset& dataset, const Diagnosis& diagnosis,
                                      const std::string& baseline_scenario,
                                      const std::string& generator);
