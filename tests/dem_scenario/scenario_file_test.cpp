@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "soilbin/core/file_util.h"
+#include "soilbin/dem/effect.h"
 #include "test_util.h"
 
 namespace soilbin::dem {
@@ -90,6 +91,21 @@ TEST(DemScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
       ValidateJson(R"({"a": [1, 2, 3]})",
                    R"({"type": "object", "properties": {"a": {"type": "array", "maxItems": 2}}})")
           .ok());
+}
+
+TEST(DemScenarioFileTest, EveryCatalogueEffectCanBeEnabledFromAScenarioFile) {
+  // The schema's list of effect names must follow the catalogue: an effect that is registered but
+  // missing from the schema could not be switched on from a scenario file.
+  const std::string tiny = kTiny;
+  const std::string key = "{name: rolling_epsd}";
+  const std::size_t at = tiny.find(key);
+  ASSERT_NE(at, std::string::npos);
+  for (const auto& effect : EffectCatalogue::Get().effects()) {
+    std::string text = tiny;
+    text.replace(at, key.size(), "{name: " + effect->info().name + "}");
+    auto s = ParseScenarioYaml(text, "effect.yaml");
+    EXPECT_TRUE(s.ok()) << effect->info().name << ": " << s.status().ToString();
+  }
 }
 
 TEST(DemScenarioFileTest, HashCoversDynamicsNotOutputs) {

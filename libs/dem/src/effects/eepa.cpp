@@ -42,6 +42,7 @@ class Eepa final : public ContactEffect {
         "materials using the discrete element method with an adhesive elasto-plastic contact "
         "model, Granular Matter 16:383-400; Morrissey (2013) PhD thesis, Univ. of Edinburgh";
     info_.stage = EffectStage::kNormalLaw;
+    info_.strength_parameter = "surface_energy";
     info_.state_size = 1;
     info_.parameters = {
         {"constant_pull_off_force", "N", -10.0, 0.0, 0.0, "f0, the constant adhesive force"},

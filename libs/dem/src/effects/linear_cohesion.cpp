@@ -22,6 +22,7 @@ class LinearCohesion final : public ContactEffect {
         "EDEM Creator theory reference, 'Linear Cohesion' (DEM Solutions, 2011); Hertz contact "
         "area a^2 = R* delta (Johnson, Contact Mechanics, 1985)";
     info_.stage = EffectStage::kForce;
+    info_.strength_parameter = "energy_density";
     info_.state_size = 0;
     info_.parameters = {
         {"energy_density", "J/m3", 0.0, 1e9, 0.0, "cohesion energy density k"},

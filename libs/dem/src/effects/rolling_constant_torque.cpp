@@ -23,6 +23,7 @@ class RollingConstantTorque final : public ContactEffect {
         "Ai, Chen, Rotter, Ooi (2011) Assessment of rolling resistance models in discrete element "
         "simulations, Powder Technology 206:269-282 (model A); EDEM 'RVD/CDT rolling friction'";
     info_.stage = EffectStage::kForce;
+    info_.strength_parameter = "coefficient";
     info_.state_size = 0;
     info_.parameters = {
         {"coefficient", "-", 0.0, 1.0, 0.0,

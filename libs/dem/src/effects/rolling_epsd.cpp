@@ -26,6 +26,7 @@ class RollingEpsd final : public ContactEffect {
         "Ai, Chen, Rotter, Ooi (2011) Powder Technology 206:269-282 (model C); Iwashita & Oda "
         "(1998); LIGGGHTS rolling_friction epsd2";
     info_.stage = EffectStage::kForce;
+    info_.strength_parameter = "coefficient";
     info_.state_size = 3;
     info_.parameters = {
         {"coefficient", "-", 0.0, 1.0, 0.0,
