@@ -475,8 +475,8 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
               : fmt::format("The missing effect is most probably {}", s.name),
           pct(d.verdict == Verdict::kGroup ? d.groups[d.chosen_group].posterior : s.posterior),
           pct(d.posterior_none), s.theta, s.theta_se, cand.parameter, s.value,
-          cand.unit.empty() || cand.unit == "-" ? "" : " " + cand.unit, s.value_ci_low, s.value_ci_high,
-          pct(s.share_explained));
+          cand.unit.empty() || cand.unit == "-" ? "" : " " + cand.unit, s.value_ci_low,
+          s.value_ci_high, pct(s.share_explained));
       if (s.chi2_p < options.gate_alpha)
         d.summary += fmt::format(
             " The misfit left (χ² = {:.1f}, p = {:.3g}) is still beyond the uncertainties: a "
