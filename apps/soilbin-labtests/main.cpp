@@ -36,7 +36,8 @@ struct CommonFlags {
   std::string soil = "soil", tool = "steel", container;
   std::string bed_cache;
   double particle_diameter = -1, container_diameter = -1, bed_height = -1;
-  double fill_friction_scale = -1, speed_up = -1, rayleigh_fraction = -1;
+  double fill_friction_scale = -1, speed_up = -1, rayleigh_fraction = -1, settle_max_time = -1,
+         settle_min_time = -1;
   long long seed = -1;
   int threads = 0;
   bool no_figure = false;
@@ -60,6 +61,8 @@ void AddCommon(po::options_description* d, CommonFlags* f) {
       "rayleigh-fraction", po::value(&f->rayleigh_fraction),
       "time step as a fraction of the Rayleigh step (before the EEPA factor)")(
       "seed", po::value(&f->seed), "seed of the bed")(
+      "settle-max-time", po::value(&f->settle_max_time), "longest settling of the bed (s)")(
+      "settle-min-time", po::value(&f->settle_min_time), "shortest settling of the bed (s)")(
       "threads", po::value(&f->threads)->default_value(0), "OpenMP threads (0: all)")(
       "bed-cache", po::value(&f->bed_cache), "directory caching settled beds (bed_<hash>.ckpt)")(
       "no-figure", po::bool_switch(&f->no_figure), "skip the PNG/SVG figure");
@@ -82,6 +85,8 @@ void ApplyCommon(const CommonFlags& f, Options* o) {
   if (f.bed_height > 0) o->bed.bed_height = f.bed_height;
   if (f.fill_friction_scale >= 0) o->bed.fill_friction_scale = f.fill_friction_scale;
   if (f.rayleigh_fraction > 0) o->numerics.rayleigh_fraction = f.rayleigh_fraction;
+  if (f.settle_max_time > 0) o->bed.settle_max_time = f.settle_max_time;
+  if (f.settle_min_time >= 0) o->bed.settle_min_time = f.settle_min_time;
   if (f.seed >= 0) o->bed.seed = static_cast<std::uint64_t>(f.seed);
   if (!f.bed_cache.empty()) o->bed.cache_directory = f.bed_cache;
   o->numerics.num_threads = f.threads;

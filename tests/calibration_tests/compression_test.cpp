@@ -41,7 +41,7 @@ double MeanOver(const std::vector<double>& x, const std::vector<double>& y, doub
   return n ? s / n : NAN;
 }
 
-TEST(CompressionTest, ForceRisesWithDisplacementAndEnergyIsTheIntegralOfTheWrittenCurve) {
+TEST(LabCompressionTest, ForceRisesWithDisplacementAndEnergyIsTheIntegralOfTheWrittenCurve) {
   SoilKnobs k;
   k.shear_modulus = 2e6;
   CompressionOptions o = TestOptions();
@@ -96,7 +96,7 @@ TEST(CompressionTest, ForceRisesWithDisplacementAndEnergyIsTheIntegralOfTheWritt
   std::printf("%s\n", s.ToString().c_str());
 }
 
-TEST(CompressionTest, StifferShearModulusGivesHigherMaximumStress) {
+TEST(LabCompressionTest, StifferShearModulusGivesHigherMaximumStress) {
   SoilKnobs soft, stiff;
   soft.shear_modulus = 1e6;
   stiff.shear_modulus = 8e6;
@@ -108,7 +108,7 @@ TEST(CompressionTest, StifferShearModulusGivesHigherMaximumStress) {
   EXPECT_GT(b->compaction_energy_j, a->compaction_energy_j);
 }
 
-TEST(CompressionTest, SameInputsGiveIdenticalNumbersAndACachedBedReproducesThem) {
+TEST(LabCompressionTest, SameInputsGiveIdenticalNumbersAndACachedBedReproducesThem) {
   CompressionOptions o = TestOptions();
   const auto cache = std::filesystem::path(::testing::TempDir()) / "compression_bed_cache";
   std::filesystem::remove_all(cache);
@@ -131,7 +131,7 @@ TEST(CompressionTest, SameInputsGiveIdenticalNumbersAndACachedBedReproducesThem)
   EXPECT_FALSE(other->bed_from_cache);
 }
 
-TEST(CompressionTest, InvalidOptionsAreRefusedWithTheReason) {
+TEST(LabCompressionTest, InvalidOptionsAreRefusedWithTheReason) {
   CompressionOptions o = TestOptions();
   o.plunger_diameter = 0.1;
   auto r = RunConfinedCompression(SoilModel(), o);

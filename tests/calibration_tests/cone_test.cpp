@@ -52,7 +52,7 @@ double MeanOver(const std::vector<double>& x, const std::vector<double>& y, doub
   return n ? s / n : NAN;
 }
 
-TEST(ConeTest, ConeIndexRisesWithDepthInASettledBed) {
+TEST(LabConeTest, ConeIndexRisesWithDepthInASettledBed) {
   auto r = RunConePenetrometer(SoilModel(TestSoil()), TestOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const ConeSummary& s = *r;
@@ -76,7 +76,7 @@ TEST(ConeTest, ConeIndexRisesWithDepthInASettledBed) {
     ASSERT_NEAR(s.cone_index_kpa[i], s.force[i] / 323e-6 / 1000.0, 1e-9);
 }
 
-TEST(ConeTest, ConeIndexRisesWithShearModulusAndRunsAreDeterministic) {
+TEST(LabConeTest, ConeIndexRisesWithShearModulusAndRunsAreDeterministic) {
   SoilKnobs soft = TestSoil(), stiff = TestSoil();
   soft.shear_modulus = 1e6;
   stiff.shear_modulus = 8e6;
@@ -91,7 +91,7 @@ TEST(ConeTest, ConeIndexRisesWithShearModulusAndRunsAreDeterministic) {
   EXPECT_EQ(again->cone_index_kpa, a->cone_index_kpa);
 }
 
-TEST(ConeTest, ATipBelowTheBedIsRefused) {
+TEST(LabConeTest, ATipBelowTheBedIsRefused) {
   ConeOptions o = TestOptions();
   o.max_depth = 0.04;
   auto r = RunConePenetrometer(SoilModel(), o);

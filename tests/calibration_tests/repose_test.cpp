@@ -36,7 +36,7 @@ SoilKnobs TestSoil() {
 }
 
 // A synthetic cone of spheres of slope 30 degrees: the fit returns it.
-TEST(ReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
+TEST(LabReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
   const double d = 0.004, slope_deg = 30, r_pile = 0.08;
   std::vector<dem::ParticleSpec> pile;
   for (double x = -r_pile; x <= r_pile; x += d / 2) {
@@ -60,7 +60,7 @@ TEST(ReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
   EXPECT_EQ(s.sector_deg.size(), 8u);
 }
 
-TEST(ReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalBounds) {
+TEST(LabReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalBounds) {
   SoilKnobs slick = TestSoil();
   slick.friction = 0;
   slick.rolling_friction = 0;
@@ -80,7 +80,7 @@ TEST(ReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalBoun
   EXPECT_LT(pile->repose_deg, 60.0);
 }
 
-TEST(ReposeTest, AngleIncreasesWithRollingFriction) {
+TEST(LabReposeTest, AngleIncreasesWithRollingFriction) {
   SoilKnobs low = TestSoil(), high = TestSoil();
   low.rolling_friction = 0.02;
   high.rolling_friction = 0.5;
@@ -92,7 +92,7 @@ TEST(ReposeTest, AngleIncreasesWithRollingFriction) {
   EXPECT_GT(b->repose_deg, a->repose_deg + 2 * std::hypot(a->repose_se_deg, b->repose_se_deg));
 }
 
-TEST(ReposeTest, AngleIncreasesWithSlidingFrictionAndIsDeterministic) {
+TEST(LabReposeTest, AngleIncreasesWithSlidingFrictionAndIsDeterministic) {
   SoilKnobs low = TestSoil(), high = TestSoil();
   low.friction = 0.1;
   high.friction = 0.6;

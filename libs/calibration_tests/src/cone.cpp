@@ -38,9 +38,9 @@ double ConeOptions::BaseDiameter() const { return std::sqrt(4 * base_area / kPi)
 ConeOptions ConeOptions::Reduced() {
   ConeOptions o;
   o.bed.particle_diameter = 0.005;
-  o.bed.container_diameter = 0.06;
+  o.bed.container_diameter = 0.05;
   o.bed.bed_height = 0.07;
-  o.max_depth = 0.025;
+  o.max_depth = 0.015;
   o.shaft_length = 0.04;
   o.speed_up = 25;
   o.sample_spacing = 5e-4;
@@ -67,10 +67,13 @@ bool ConeOptions::IsValid(std::string* error) const {
   if (!(shaft_length > 0)) return fail("shaft_length must be > 0");
   if (!(speed > 0) || !(speed_up >= 1)) return fail("speed must be > 0 and speed_up >= 1");
   if (!(max_depth > 0)) return fail("max_depth must be > 0");
-  if (max_depth + ConeHeight(*this) >= bed.bed_height)
+  // The tip stays two particle diameters above the floor (closer, the floor stiffens the
+  // response: a steep rise of CI over the last 2 d).
+  if (max_depth + ConeHeight(*this) > bed.bed_height - 2 * bed.particle_diameter)
     return fail(
-        fmt::format("the cone tip would reach {:.4g} m below the surface, beyond the "
-                    "bed_height {} m: lower max_depth or raise bed_height",
+        fmt::format("the cone tip would reach {:.4g} m below the surface, closer than 2 "
+                    "particle diameters to the floor of a bed_height {} m bed: lower "
+                    "max_depth or raise bed_height",
                     max_depth + ConeHeight(*this), bed.bed_height));
   if (!(start_gap >= 0)) return fail("start_gap must be >= 0");
   if (!(sample_spacing > 0 && sample_spacing <= max_depth / 5))
