@@ -81,6 +81,80 @@ TEST(FigureTest, ScriptHoldsTheDataAndNaNBreaks) {
   EXPECT_NE(s.find("set terminal svg"), std::string::npos);
 }
 
+Figure MapFigure() {
+  Figure f;
+  Panel heat;
+  heat.title = "standardised residuals";
+  heat.heat_map = HeatMap{{"350", "400", "450"},
+                          {"100", "150"},
+                          {0.5, -2.4, 3.2, std::nan(""), 1.0, -0.1},
+                          1,
+                          {2.0, 3.0}};
+  heat.color_scale = ColorScale::kDiverging;
+  heat.color_label = "z";
+  Panel bars;
+  bars.bars = Bars{{"none", "liquid_bridge", "rate_damping"},
+                   {{"prior", {0.5, 0.25, 0.25}, {}, ""},
+                    {"posterior", {0.1, 0.85, 0.05}, {0.02, 0.05, 0.01}, "#d62728"}}};
+  Panel particles;
+  particles.equal_axes = true;
+  particles.color_label = "speed (m/s)";
+  particles.color_points = {
+      {"particles", {0.0, 0.1, 0.2}, {0.0, 0.05, 0.0}, {0.0, 0.2, 0.45}, 0.6}};
+  f.panels = {heat, bars, particles};
+  return f;
+}
+
+TEST(FigureTest, HeatMapBarsAndColourPointsScript) {
+  const std::string s = GnuplotScript(MapFigure(), ImageFormat::kSvg, "out.svg");
+  // Cells: column, row, value, label with a star per mark reached; NaN cells are blank.
+  EXPECT_NE(s.find("1 0 -2.4 \"-2.4*\""), std::string::npos) << s;
+  EXPECT_NE(s.find("2 0 3.2 \"3.2**\""), std::string::npos);
+  EXPECT_NE(s.find("0 1 NaN \"\""), std::string::npos);
+  EXPECT_NE(s.find("set xtics (\"350\" 0, \"400\" 1, \"450\" 2)"), std::string::npos);
+  // Diverging scale symmetric about zero from the data (max |z| = 3.2).
+  EXPECT_NE(s.find("set cbrange [-3.2:3.2]"), std::string::npos);
+  EXPECT_NE(s.find("with image"), std::string::npos);
+  // Two groups of bars side by side: width 0.4, offsets -0.2 and +0.2; error bars on the second.
+  EXPECT_NE(s.find("set boxwidth 0.4 absolute"), std::string::npos);
+  EXPECT_NE(s.find("1.2 0.85 0.05"), std::string::npos);
+  EXPECT_NE(s.find("-0.2 0.5 0"), std::string::npos);
+  EXPECT_NE(s.find("with yerrorbars"), std::string::npos);
+  // Colour-mapped points with a sequential range from the data and equal axes.
+  EXPECT_NE(s.find("0.1 0.05 0.2"), std::string::npos);
+  EXPECT_NE(s.find("lc palette"), std::string::npos);
+  EXPECT_NE(s.find("set cbrange [0:0.45]"), std::string::npos);
+  EXPECT_NE(s.find("set size ratio -1"), std::string::npos);
+}
+
+TEST(FigureTest, RendersHeatMapBarsAndColourPoints) {
+  testing::ScratchDir dir;
+  const auto r = Render(MapFigure(), dir / "map");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const auto svg = ReadFileToString(dir / "map.svg");
+  ASSERT_TRUE(svg.ok());
+  EXPECT_NE(svg->find("liquid_bridge"), std::string::npos);
+  EXPECT_NE(svg->find("3.2**"), std::string::npos);
+  EXPECT_NE(svg->find("<image"), std::string::npos);  // The cells are one embedded image.
+}
+
+TEST(FigureTest, InconsistentMapsAndBarsAreRejected) {
+  std::string error;
+  Figure f = MapFigure();
+  f.panels[0].heat_map->values.pop_back();
+  EXPECT_FALSE(f.IsValid(&error));
+  EXPECT_NE(error.find("heat map of 3 x 2 cells has 5 values"), std::string::npos) << error;
+  f = MapFigure();
+  f.panels[1].bars->groups[1].errors.pop_back();
+  EXPECT_FALSE(f.IsValid(&error));
+  f = MapFigure();
+  f.panels[2].color_points[0].z.pop_back();
+  EXPECT_FALSE(f.IsValid(&error));
+  f = MapFigure();
+  f.panels[0].color_range = std::make_pair(1.0, 1.0);
+  EXPECT_FALSE(f.IsValid(&error));
+}
+
 TEST(FigureTest, MissingGnuplotIsAClearError) {
   testing::ScratchDir dir;
   RenderOptions options;
@@ -108,6 +182,8 @@ TEST(FigureTest, InvalidFigureIsRejectedBeforeDrawing) {
 }
 
 TEST(FigureTest, EnumsRoundTrip) {
+  for (auto c : {ColorScale::kDiverging, ColorScale::kSequential})
+    EXPECT_EQ(ColorScaleFromString(ToString(c)), c);
   for (auto s :
        {SeriesStyle::kLine, SeriesStyle::kStep, SeriesStyle::kPoints, SeriesStyle::kLinePoints})
     EXPECT_EQ(SeriesStyleFromString(ToString(s)), s);

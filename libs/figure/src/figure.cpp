@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -121,6 +122,59 @@ Result<std::string> PngTerminal(const std::filesystem::path& gnuplot,
   return terminal;
 }
 
+// A gnuplot double-quoted string (for string columns in data blocks and tic labels).
+std::string DoubleQuote(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+// "set xtics (\"a\" 0, \"b\" 1, ...)": categorical tics at 0, 1, ...
+std::string CategoryTics(std::string_view axis, const std::vector<std::string>& labels) {
+  std::string t = fmt::format("set {}tics (", axis);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    t += fmt::format("{}{} {}", i ? ", " : "", DoubleQuote(labels[i]), i);
+  return t + ")";
+}
+
+// The colour range of a panel: given, or the data's (symmetric about 0 when diverging).
+std::pair<double, double> ColorRange(const Panel& panel) {
+  if (panel.color_range) return *panel.color_range;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto take = [&](double v) {
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  };
+  if (panel.heat_map)
+    for (double v : panel.heat_map->values) take(v);
+  for (const ColorPoints& cp : panel.color_points)
+    for (double v : cp.z) take(v);
+  if (!(lo <= hi)) return {0.0, 1.0};
+  if (panel.color_scale == ColorScale::kDiverging) {
+    const double m = std::max({std::fabs(lo), std::fabs(hi), 1e-12});
+    return {-m, m};
+  }
+  if (lo == hi) return {lo - 0.5, hi + 0.5};
+  return {lo, hi};
+}
+
+bool UsesColor(const Panel& panel) {
+  return panel.heat_map.has_value() || !panel.color_points.empty();
+}
+
+std::string HeatLabel(double v, const HeatMap& h) {
+  if (!std::isfinite(v) || h.decimals < 0) return "";
+  std::string label = fmt::format("{:.{}f}", v, h.decimals);
+  for (double m : h.marks)
+    if (std::fabs(v) >= m) label += '*';
+  return label;
+}
+
 }  // namespace
 
 const char* ToString(SeriesStyle s) {
@@ -146,6 +200,16 @@ std::optional<SeriesStyle> SeriesStyleFromString(std::string_view s) {
 
 const char* ToString(ImageFormat f) { return f == ImageFormat::kPng ? "png" : "svg"; }
 
+const char* ToString(ColorScale c) {
+  return c == ColorScale::kDiverging ? "diverging" : "sequential";
+}
+
+std::optional<ColorScale> ColorScaleFromString(std::string_view s) {
+  if (s == "diverging") return ColorScale::kDiverging;
+  if (s == "sequential") return ColorScale::kSequential;
+  return std::nullopt;
+}
+
 std::optional<ImageFormat> ImageFormatFromString(std::string_view s) {
   if (s == "png") return ImageFormat::kPng;
   if (s == "svg") return ImageFormat::kSvg;
@@ -169,6 +233,33 @@ bool Figure::IsValid(std::string* error) const {
         return fail(fmt::format("panel {} series {} '{}': {} x values but {} y values", p + 1,
                                 s + 1, panel.series[s].label, panel.series[s].x.size(),
                                 panel.series[s].y.size()));
+    for (std::size_t c = 0; c < panel.color_points.size(); ++c) {
+      const ColorPoints& cp = panel.color_points[c];
+      if (cp.x.size() != cp.y.size() || cp.x.size() != cp.z.size())
+        return fail(fmt::format("panel {} colour points {} '{}': x, y and z differ in length",
+                                p + 1, c + 1, cp.label));
+    }
+    if (const auto& h = panel.heat_map) {
+      if (h->x_labels.empty() || h->y_labels.empty())
+        return fail(fmt::format("panel {}: a heat map needs row and column labels", p + 1));
+      if (h->values.size() != h->x_labels.size() * h->y_labels.size())
+        return fail(fmt::format("panel {}: heat map of {} x {} cells has {} values", p + 1,
+                                h->x_labels.size(), h->y_labels.size(), h->values.size()));
+    }
+    if (const auto& b = panel.bars) {
+      if (b->categories.empty() || b->groups.empty())
+        return fail(fmt::format("panel {}: bars need categories and at least one group", p + 1));
+      for (const BarGroup& g : b->groups)
+        if (g.values.size() != b->categories.size() ||
+            (!g.errors.empty() && g.errors.size() != b->categories.size()))
+          return fail(fmt::format("panel {} bar group '{}': {} values/{} errors for {} categories",
+                                  p + 1, g.label, g.values.size(), g.errors.size(),
+                                  b->categories.size()));
+    }
+    if (panel.color_range &&
+        (!std::isfinite(panel.color_range->first) || !std::isfinite(panel.color_range->second) ||
+         !(panel.color_range->first < panel.color_range->second)))
+      return fail(fmt::format("panel {}: the colour range must be finite and increasing", p + 1));
     for (std::size_t b = 0; b < panel.bands.size(); ++b) {
       const Band& band = panel.bands[b];
       if (band.x.size() != band.y_low.size() || band.x.size() != band.y_high.size())
@@ -239,12 +330,45 @@ std::string GnuplotScript(const Figure& f, ImageFormat format, const std::filesy
       for (std::size_t k = 0; k < ser.x.size(); ++k) line(Num(ser.x[k]) + " " + Num(ser.y[k]));
       line("EOD");
     }
+    for (std::size_t i = 0; i < panel.color_points.size(); ++i) {
+      line(fmt::format("$p{}c{} << EOD", p, i));
+      const ColorPoints& cp = panel.color_points[i];
+      for (std::size_t k = 0; k < cp.x.size(); ++k)
+        line(Num(cp.x[k]) + " " + Num(cp.y[k]) + " " + Num(cp.z[k]));
+      line("EOD");
+    }
     for (std::size_t i = 0; i < panel.bands.size(); ++i) {
       line(fmt::format("$p{}b{} << EOD", p, i));
       const Band& b = panel.bands[i];
       for (std::size_t k = 0; k < b.x.size(); ++k)
         line(Num(b.x[k]) + " " + Num(b.y_low[k]) + " " + Num(b.y_high[k]));
       line("EOD");
+    }
+    if (const auto& h = panel.heat_map) {
+      // Column, row, value, label: one line per cell, a blank line after each row (a grid).
+      line(fmt::format("$p{}h << EOD", p));
+      const std::size_t nc = h->x_labels.size();
+      for (std::size_t r = 0; r < h->y_labels.size(); ++r) {
+        for (std::size_t c = 0; c < nc; ++c) {
+          const double v = h->values[r * nc + c];
+          line(fmt::format("{} {} {} {}", c, r, Num(v), DoubleQuote(HeatLabel(v, *h))));
+        }
+        line("");
+      }
+      line("EOD");
+    }
+    if (const auto& b = panel.bars) {
+      const std::size_t ng = b->groups.size();
+      for (std::size_t g = 0; g < ng; ++g) {
+        line(fmt::format("$p{}g{} << EOD", p, g));
+        const double width = 0.8 / static_cast<double>(ng);
+        const double offset = (static_cast<double>(g) - 0.5 * static_cast<double>(ng - 1)) * width;
+        const BarGroup& group = b->groups[g];
+        for (std::size_t c = 0; c < b->categories.size(); ++c)
+          line(fmt::format("{} {} {}", Num(static_cast<double>(c) + offset), Num(group.values[c]),
+                           Num(group.errors.empty() ? 0.0 : group.errors[c])));
+        line("EOD");
+      }
     }
   }
   const bool multi = f.panels.size() > 1;
@@ -266,12 +390,41 @@ std::string GnuplotScript(const Figure& f, ImageFormat format, const std::filesy
     line(panel.grid ? "set grid back lc rgb '#dddddd'" : "unset grid");
     line(panel.legend ? "set key " + panel.legend_position + " opaque box lc rgb '#cccccc'"
                       : "unset key");
+    // Axes: categorical for heat maps (both) and bars (x); numeric otherwise.
+    std::string x_auto = "[*:*]", y_auto = "[*:*]";
+    line("set xtics autofreq");
+    line("set ytics autofreq");
+    if (const auto& h = panel.heat_map) {
+      line(CategoryTics("x", h->x_labels));
+      line(CategoryTics("y", h->y_labels));
+      x_auto = fmt::format("[-0.5:{}]", Num(static_cast<double>(h->x_labels.size()) - 0.5));
+      y_auto = fmt::format("[-0.5:{}]", Num(static_cast<double>(h->y_labels.size()) - 0.5));
+      line("unset grid");
+      if (panel.series.empty() && panel.color_points.empty()) line("unset key");
+    } else if (const auto& b = panel.bars) {
+      line(CategoryTics("x", b->categories));
+      x_auto = fmt::format("[-0.6:{}]", Num(static_cast<double>(b->categories.size()) - 0.4));
+      line(fmt::format("set boxwidth {} absolute", Num(0.8 / b->groups.size())));
+      line("set style fill solid 0.85 border lc rgb '#333333'");
+    }
     line(panel.x_range ? fmt::format("set xrange [{}:{}]", Num(panel.x_range->first),
                                      Num(panel.x_range->second))
-                       : "set xrange [*:*]");
+                       : "set xrange " + x_auto);
     line(panel.y_range ? fmt::format("set yrange [{}:{}]", Num(panel.y_range->first),
                                      Num(panel.y_range->second))
-                       : "set yrange [*:*]");
+                       : "set yrange " + y_auto);
+    line(panel.equal_axes ? "set size ratio -1" : "set size noratio");
+    if (UsesColor(panel)) {
+      const auto [lo, hi] = ColorRange(panel);
+      line(fmt::format("set cbrange [{}:{}]", Num(lo), Num(hi)));
+      line(panel.color_scale == ColorScale::kDiverging
+               ? "set palette defined (0 '#2166ac', 0.5 '#f7f7f7', 1 '#b2182b')"
+               : "set palette defined (0 '#fff7bc', 0.4 '#fe9929', 0.75 '#cc4c02', 1 '#662506')");
+      line("set cblabel " + Quote(panel.color_label));
+      line("set colorbox");
+    } else {
+      line("unset colorbox");
+    }
     int object = 1;
     for (const auto& xi : panel.x_intervals)
       line(
@@ -293,6 +446,21 @@ std::string GnuplotScript(const Figure& f, ImageFormat format, const std::filesy
     auto title = [](const std::string& label) {
       return label.empty() ? std::string("notitle") : "title " + Quote(label);
     };
+    if (panel.heat_map) {
+      plots.push_back(fmt::format("$p{}h using 1:2:3 with image notitle", p));
+      if (panel.heat_map->decimals >= 0)
+        plots.push_back(fmt::format("$p{}h using 1:2:4 with labels notitle", p));
+    }
+    if (const auto& b = panel.bars) {
+      for (std::size_t g = 0; g < b->groups.size(); ++g) {
+        const BarGroup& group = b->groups[g];
+        plots.push_back(fmt::format("$p{}g{} using 1:2 with boxes lc rgb {} {}", p, g,
+                                    Quote(next_color(group.color)), title(group.label)));
+        if (!group.errors.empty())
+          plots.push_back(fmt::format(
+              "$p{}g{} using 1:2:3 with yerrorbars lc rgb '#000000' pt 7 ps 0 notitle", p, g));
+      }
+    }
     for (std::size_t i = 0; i < panel.bands.size(); ++i) {
       const Band& b = panel.bands[i];
       plots.push_back(fmt::format("$p{}b{} using 1:2:3 with filledcurves fc rgb {} {} {}", p, i,
@@ -328,6 +496,10 @@ std::string GnuplotScript(const Figure& f, ImageFormat format, const std::filesy
       plots.push_back(fmt::format("$p{}s{} using 1:2 with {} lc rgb {}{} {}", p, i, with,
                                   Quote(color), ser.dashed ? " dt 2" : "", title(ser.label)));
     }
+    for (std::size_t i = 0; i < panel.color_points.size(); ++i)
+      plots.push_back(fmt::format("$p{}c{} using 1:2:3 with points pt 7 ps {:.2f} lc palette {}", p,
+                                  i, panel.color_points[i].point_size,
+                                  title(panel.color_points[i].label)));
     for (const auto& hl : panel.y_lines)
       plots.push_back(fmt::format("{} with lines lw 1.2 lc rgb {}{} {}", Num(hl.y), Quote(hl.color),
                                   hl.dashed ? " dt 2" : "", title(hl.label)));

@@ -4,10 +4,14 @@
 // A Figure is a column of Panels sharing the width; each Panel holds data Series (lines, steps,
 // points), Bands (a filled area between two curves, e.g. +/-5 % around a running average),
 // XIntervals (shaded spans of x, e.g. a steady window or a tare segment), HorizontalBands and
-// HorizontalLines. Render() writes a self-contained gnuplot script (data in inline datablocks),
-// runs gnuplot once per image format, and writes <stem>.png and/or <stem>.svg atomically; with
-// keep_script the script is kept as <stem>.gp so that a figure can be restyled by hand.
-// A missing gnuplot is an error (kFailedPrecondition) that says which package to install.
+// HorizontalLines. A Panel may instead (or also) hold a HeatMap (a labelled grid of values, e.g.
+// standardised residuals over speed x depth) or Bars (grouped categorical bars with optional
+// error bars, e.g. posterior probabilities); ColorPoints colour each point by its value through
+// the panel's colour scale (e.g. particles coloured by speed). Render() writes a
+// self-contained gnuplot script (data in inline datablocks), runs gnuplot once per image format,
+// and writes <stem>.png and/or <stem>.svg atomically; with keep_script the script is kept as
+// <stem>.gp so that a figure can be restyled by hand. A missing gnuplot is an error
+// (kFailedPrecondition) that says which package to install.
 #ifndef SOILBIN_FIGURE_FIGURE_H_
 #define SOILBIN_FIGURE_FIGURE_H_
 
@@ -28,6 +32,13 @@ std::optional<SeriesStyle> SeriesStyleFromString(std::string_view s);
 
 enum class ImageFormat { kPng, kSvg };
 const char* ToString(ImageFormat f);  // "png", "svg".
+// Colour scales for heat maps and colour-mapped points.
+enum class ColorScale {
+  kDiverging,  // Blue - white - red, centred on 0 (signed quantities such as residuals).
+  kSequential  // White/yellow to dark red (magnitudes such as speed or probability).
+};
+const char* ToString(ColorScale c);  // "diverging", "sequential".
+std::optional<ColorScale> ColorScaleFromString(std::string_view s);
 std::optional<ImageFormat> ImageFormatFromString(std::string_view s);
 
 // Colours are "#rrggbb" or gnuplot colour names; "" picks the next colour of the palette.
@@ -39,6 +50,13 @@ struct Series {
   double line_width = 1.5;
   double point_size = 0.5;
   bool dashed = false;
+};
+
+// Points coloured by a value through the panel's colour scale (e.g. particles by speed).
+struct ColorPoints {
+  std::string label;
+  std::vector<double> x, y, z;  // Equal lengths; z is the colour value.
+  double point_size = 0.5;
 };
 
 struct Band {
@@ -69,6 +87,29 @@ struct HorizontalLine {
   bool dashed = true;
 };
 
+// A grid of values drawn as coloured cells with their values written in them. Rows are
+// y_labels from the bottom up, columns x_labels from the left.
+struct HeatMap {
+  std::vector<std::string> x_labels, y_labels;
+  std::vector<double> values;  // Row-major: values[row * x_labels.size() + column]; NaN: blank.
+  int decimals = 1;            // Digits of the cell labels; < 0 draws no labels.
+  // Cells whose |value| reaches these get a "*" (first) or "**" (second) after the label, e.g.
+  // 2 and 3 standard errors; empty for none.
+  std::vector<double> marks;
+};
+
+// Grouped bars over categories: group g's bar at category c is values[c] of groups[g].
+struct BarGroup {
+  std::string label;
+  std::vector<double> values;  // One per category; NaN: no bar.
+  std::vector<double> errors;  // Empty, or one half-width per category (error bars).
+  std::string color;
+};
+struct Bars {
+  std::vector<std::string> categories;
+  std::vector<BarGroup> groups;
+};
+
 struct Panel {
   std::string title;
   std::string x_label;
@@ -83,6 +124,15 @@ struct Panel {
   bool legend = true;
   std::string legend_position = "top right";  // gnuplot "set key" position words.
   bool grid = true;
+  std::optional<HeatMap> heat_map;  // Drawn first, under any series.
+  std::optional<Bars> bars;         // Categories become the x axis (0, 1, ...).
+  std::vector<ColorPoints> color_points;
+  // The colour scale of the heat map and the colour points; the range defaults to the data's
+  // (symmetric about 0 for kDiverging).
+  ColorScale color_scale = ColorScale::kSequential;
+  std::optional<std::pair<double, double>> color_range;
+  std::string color_label;
+  bool equal_axes = false;  // One unit of x as long as one unit of y (maps, particle views).
 };
 
 struct Figure {
