@@ -1,3 +1,7 @@
-file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
-soilbin_test(NAME calibration_tests_test SOURCES ${_tests} DEPS soilbin::calibration_tests
-             soilbin::dem LABELS long)
+# The virtual tests run DEM physics for seconds each: label long (the sanitizer pass skips them).
+soilbin_test(NAME calibration_tests_test
+             SOURCES compression_test.cpp cone_test.cpp repose_test.cpp
+             DEPS soilbin::calibration_tests soilbin::dem LABELS long)
+# The tool's usage, errors and table: no physics.
+soilbin_test(NAME labtests_cli_test SOURCES labtests_cli_test.cpp DEPS soilbin::core)
+add_dependencies(labtests_cli_test soilbin-labtests)
