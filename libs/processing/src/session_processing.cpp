@@ -399,6 +399,10 @@ Result<SessionSummary> ProcessSession(const fs::path& session, const fs::path& o
       // Keep the trace for the report only at a modest size.
       rec.resampled = {};
       r.draft = std::move(rec);
+      if (!entry.video.empty())
+        problems.push_back({ProblemSeverity::kWarning, Relative(entry.video, m.dir), r.id,
+                            "videos are not digitised by soilbin-session: pick the sharp frames "
+                            "with soilbin-rupture analyze and list them under frames"});
       // Frames.
       std::vector<double> areas;
       for (std::size_t f = 0; f < entry.frames.size(); ++f) {
