@@ -45,8 +45,9 @@ struct CompressionOptions {
   std::filesystem::path output_directory;
   bool write_figure = true;
 
-  // A configuration that runs in seconds on 2 cores: 5 mm spheres in a 50 mm x 40 mm column, the
-  // plunger at 20x the lab speed (inertial number ~1e-3, see the docs).
+  // A reduced configuration: 5 mm spheres in a 50 mm x 40 mm column (~700 particles, ~10 s of
+  // CPU), the plunger at 20x the lab speed (inertial number 0.012 for the sample soil; see
+  // docs/confined-compression.md).
   static CompressionOptions Reduced();
   bool IsValid(std::string* error) const;
 };
