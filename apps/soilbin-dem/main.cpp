@@ -7,6 +7,10 @@
 //   soilbin-dem shank --output FILE.stl [--rake-deg 45 --thickness 0.025 --fore-aft-width 0.11
 //                     --length 0.533 --tip X,Y,Z]
 //   soilbin-dem hash SCENARIO.yaml         the scenario hash that checkpoints carry
+//   soilbin-dem bin BIN.yaml --speed MM_S --depth MM [--output-dir DIR] [--bed-cache DIR]
+//                            [--threads N]  one virtual soil-bin condition (docs/soil-bin.md)
+//   soilbin-dem sweep SWEEP.yaml [--output-dir DIR] [--max-parallel N] [--threads N]
+//                            the soil bin over speed x depth (x variants), parallel, resumable
 //
 // Flags and outputs are documented in docs/soilbin-dem.md; the scenario format in
 // docs/dem-scenario.md. Exit codes: 0 ok, 1 failure, 2 usage.
@@ -27,6 +31,9 @@
 #include "soilbin/dem/geometry.h"
 #include "soilbin/dem/scenario.h"
 #include "soilbin/dem_scenario/scenario_file.h"
+#include "soilbin/soil_bin/soil_bin.h"
+#include "soilbin/soil_bin/sweep_file.h"
+#include "soilbin/sweep/sweep.h"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -46,9 +53,130 @@ constexpr char kUsage[] =
     "  effects            list the contact-effect catalogue\n"
     "  shank              write the article's injector shank as STL\n"
     "  hash SCENARIO      print the scenario hash carried by checkpoints\n"
+    "  bin BIN            one virtual soil-bin condition (--speed, --depth): forces, steady "
+    "draft,\n"
+    "                     rupture, figures\n"
+    "  sweep SWEEP        the soil bin over a speed x depth grid (and model variants), parallel\n"
+    "                     and resumable; writes the simulation table soilbin-validate reads\n"
     "common options: -h/--help, -q/--quiet, -v/--verbose, --version\n";
 
 Status Usage(const std::string& m) { return InvalidArgumentError(m + "\n" + kUsage); }
+
+// Per-variant simulation table (speed_mm_s, depth_mm, outputs) for soilbin-validate.
+sweep::SweepSummary VariantTable(const sweep::SweepSummary& all, std::size_t variant) {
+  sweep::SweepSummary t;
+  for (const auto& r : all.results) {
+    if (sweep::Get(r.values, "variant_index") != static_cast<double>(variant)) continue;
+    sweep::UnitResult row = r;
+    std::erase_if(row.values, [](const auto& v) { return v.first == "variant_index"; });
+    std::erase_if(row.outputs, [](const auto& v) { return v.first == "wall_seconds"; });
+    t.results.push_back(row);
+  }
+  return t;
+}
+
+int RunSoilBin(const std::string& cmd, const po::variables_map& vm) {
+  if (!vm.count("scenario")) {
+    return ReportAndExit(kTool, Usage(cmd + ": missing " + (cmd == "bin" ? "BIN" : "SWEEP")));
+  }
+  const fs::path file = vm["scenario"].as<std::string>();
+  const bool progress = GetVerbosity() != Verbosity::kQuiet;
+  if (cmd == "bin") {
+    if (!vm.count("speed") || !vm.count("depth")) {
+      return ReportAndExit(kTool, Usage("bin: --speed MM_S and --depth MM are required"));
+    }
+    auto s = soil_bin::LoadBinFile(file);
+    if (!s.ok()) return ReportAndExit(kTool, s.status());
+    const fs::path out = vm.count("output-dir") ? fs::path(vm["output-dir"].as<std::string>())
+                                                : fs::path(s->name + "_out");
+    const fs::path cache =
+        vm.count("bed-cache") ? fs::path(vm["bed-cache"].as<std::string>()) : out / "beds";
+    if (vm.count("threads")) s->num_threads = vm["threads"].as<int>();
+    auto bed = soil_bin::PrepareBed(*s, cache, progress);
+    if (!bed.ok()) return ReportAndExit(kTool, bed.status());
+    soil_bin::RunBinOptions o;
+    o.progress = progress;
+    auto r =
+        soil_bin::RunBin(*s, *bed, {vm["speed"].as<double>(), vm["depth"].as<double>()}, out, o);
+    if (!r.ok()) return ReportAndExit(kTool, r.status());
+    LogInfo("{}", r->ToString());
+    for (const auto& w : r->warnings) LogWarning("{}", w);
+    return kExitOk;
+  }
+  auto f = soil_bin::LoadSweepFile(file);
+  if (!f.ok()) return ReportAndExit(kTool, f.status());
+  auto s = soil_bin::LoadBinFile(f->bin_file);
+  if (!s.ok()) return ReportAndExit(kTool, s.status());
+  const fs::path out = vm.count("output-dir") ? fs::path(vm["output-dir"].as<std::string>())
+                                              : fs::path(f->name + "_out");
+  const fs::path cache =
+      vm.count("bed-cache") ? fs::path(vm["bed-cache"].as<std::string>()) : out / "beds";
+  auto bed = soil_bin::PrepareBed(*s, cache, progress);
+  if (!bed.ok()) return ReportAndExit(kTool, bed.status());
+  LogInfo("{}", bed->ToString());
+  const auto units = soil_bin::SweepUnits(*f);
+  sweep::SweepOptions so;
+  so.max_parallel = vm.count("max-parallel") ? vm["max-parallel"].as<int>() : f->max_parallel;
+  if (so.max_parallel < 0) return ReportAndExit(kTool, Usage("--max-parallel must be >= 0"));
+  so.progress = progress;
+  int threads = vm.count("threads") ? vm["threads"].as<int>() : f->threads_per_run;
+  if (threads <= 0) {
+    threads = sweep::RecommendedThreadsPerUnit(
+        sweep::EffectiveParallelism(so, static_cast<int>(units.size())));
+  }
+  // One state folder per variant: each variant has its own fingerprint.
+  sweep::SweepSummary all;
+  json summary = {{"sweep", f->name},
+                  {"bin", s->name},
+                  {"bed",
+                   {{"hash", fmt::format("{:016x}", bed->bed_hash)},
+                    {"particles", bed->particles},
+                    {"bulk_density_kg_m3", bed->bulk_density},
+                    {"core_bulk_density_kg_m3", bed->core_bulk_density},
+                    {"porosity", bed->porosity},
+                    {"prepare_seconds", bed->wall_seconds}}},
+                  {"threads_per_run", threads},
+                  {"version", VersionString()}};
+  json variants = json::array();
+  const auto fn = soil_bin::MakeBinUnitFunction(*s, *bed, f->variants, threads);
+  int failed = 0;
+  for (std::size_t k = 0; k < f->variants.size(); ++k) {
+    std::vector<sweep::Unit> vu;
+    for (const auto& u : units) {
+      if (sweep::Get(u.values, "variant_index") == static_cast<double>(k)) vu.push_back(u);
+    }
+    so.state_directory = out / "state" / f->variants[k].name;
+    so.fingerprint = soil_bin::SweepFingerprint(*s, *bed, f->variants[k]);
+    LogInfo("variant {}: {} conditions, {} DEM thread(s) each", f->variants[k].name, vu.size(),
+            threads);
+    auto sum = sweep::RunSweep(vu, fn, so);
+    if (!sum.ok()) return ReportAndExit(kTool, sum.status());
+    LogInfo("variant {}: {}", f->variants[k].name, sum->ToString());
+    for (const auto& [id, m] : sum->failures) LogError("{}: {}", id, m);
+    failed += sum->failed;
+    double wall = 0;
+    for (const auto& r : sum->results) wall += r.wall_seconds;
+    const fs::path table = out / (f->variants[k].name + ".csv");
+    const Status st = sweep::WriteSweepTable(VariantTable(*sum, k), table);
+    if (!st.ok()) return ReportAndExit(kTool, st);
+    variants.push_back(
+        {{"name", f->variants[k].name},
+         {"table", table.string()},
+         {"units", sum->units},
+         {"ran", sum->ran},
+         {"reused", sum->reused},
+         {"failed", sum->failed},
+         {"mean_seconds_per_condition", sum->results.empty() ? 0.0 : wall / sum->results.size()},
+         {"wall_seconds", sum->wall_seconds}});
+    all.results.insert(all.results.end(), sum->results.begin(), sum->results.end());
+  }
+  summary["variants"] = variants;
+  Status st = sweep::WriteSweepTable(all, out / "all_units.csv");
+  if (st.ok()) st = WriteFileAtomically(out / "sweep_summary.json", summary.dump(2) + "\n");
+  if (!st.ok()) return ReportAndExit(kTool, st);
+  LogInfo("wrote {} (per variant: <variant>.csv)", (out / "all_units.csv").string());
+  return failed > 0 ? kExitFailure : kExitOk;
+}
 
 int Run(int argc, char** argv) {
   if (argc < 2) return ReportAndExit(kTool, Usage("missing command"));
@@ -76,6 +204,11 @@ int Run(int argc, char** argv) {
       "fore-aft-width", po::value<double>()->default_value(0.110), "shank: fore-aft width (m)")(
       "length", po::value<double>()->default_value(0.533), "shank: length along the axis (m)")(
       "tip", po::value<std::string>()->default_value("0,0,0"), "shank: lowest point X,Y,Z (m)")(
+      "speed", po::value<double>(), "bin: travel speed (mm/s)")("depth", po::value<double>(),
+                                                                "bin: working depth (mm)")(
+      "bed-cache", po::value<std::string>(),
+      "bin, sweep: folder of prepared beds (default: OUTPUT_DIR/beds)")(
+      "max-parallel", po::value<int>(), "sweep: conditions at once (0: the cores)")(
       "scenario", po::value<std::string>(), "scenario file");
   po::positional_options_description pos;
   pos.add("scenario", 1);
@@ -147,6 +280,7 @@ int Run(int argc, char** argv) {
     LogInfo("wrote {} (12 triangles)", vm["output"].as<std::string>());
     return kExitOk;
   }
+  if (cmd == "bin" || cmd == "sweep") return RunSoilBin(cmd, vm);
   if (cmd != "run" && cmd != "validate" && cmd != "hash") {
     return ReportAndExit(kTool, Usage("unknown command '" + cmd + "'"));
   }

@@ -1,0 +1,198 @@
+// The virtual soil bin: the article's linear soil bin with the injector shank, in the DEM core
+// (docs/soil-bin.md gives the procedure, the definitions and the bin-size check).
+//
+//  1. Bed (PrepareBed): a lattice of N = target_bulk_density * L * W * H_bed / m_mean spheres is
+//     dropped into the open box, settled under gravity (optionally with a lower preparation
+//     friction, as the tiller leaves a loose soil), pressed by a horizontal plate (the tamper) down
+//     to the height H_bed at which N particles give the target bulk density, held, and released.
+//     Achieved bulk density = particle mass / (L W H_s), H_s the mean surface height (mean over
+//     columns of one particle diameter of the highest particle top); porosity = 1 - rho_b /
+//     rho_s. A core in the middle of the bed (ASTM D7263-like) gives the local density too. The
+//     bed is saved as a checkpoint keyed by the hash of the bed scenario and reused by every
+//     condition (common random numbers: every condition and every variant starts from the same
+//     bytes).
+//  2. Run (RunBin): the shank's tip starts at the working depth below H_s, start_x from the back
+//     wall, and moves along +x at the travel speed (reached after ramp_time) over `travel`.
+//     Forces of the soil on the shank are averaged over each force interval and written as
+//     forces.csv: draft_N = -F_x (resistance to travel), vertical_N = -F_z (positive when the
+//     soil pulls the tool down), lateral_N = F_y. The steady draft is signal::FindSteadyState on
+//     the draft trace with `steady` (by default exactly soilbin-draft's defaults); vertical and
+//     lateral forces over the same window by signal::StatsOverWindow, as for the lab logs.
+//  3. Rupture: at the cross-section x = section_x (behind the tool at the end), particles within
+//     slice_thickness / 2 are classified; a particle is *loosened* when its displacement from its
+//     position in the prepared bed exceeds loosened_displacement (the lab removes the loosened
+//     soil before the photograph, so the profile is the surface of what did not move). The
+//     profile is profile::UpperEnvelope of the undisturbed particles (lateral y, top z + r, mm)
+//     and profile::AnalyzeRupture gives the area (trapezoid rule), the disturbed width and the
+//     rupture height (depth of the cavity below the fitted surface) exactly as for photographs.
+//  4. Domain check: warnings (also in the summary) when loosened particles come within
+//     wall_margin of a side wall, the bottom or the front end wall, or when the horizontal force
+//     on a wall changes during the steady window by more than wall_force_ratio x the draft.
+#ifndef SOILBIN_SOIL_BIN_SOIL_BIN_H_
+#define SOILBIN_SOIL_BIN_SOIL_BIN_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "soilbin/core/status.h"
+#include "soilbin/dem/geometry.h"
+#include "soilbin/dem/scenario.h"
+#include "soilbin/signal/steady_state.h"
+
+namespace soilbin::soil_bin {
+
+struct BinSettings {
+  std::string name = "soil_bin";
+  // Materials, pairs, time step, damping, gravity and seed of the DEM model (its particles,
+  // geometry, duration and outputs are not used).
+  dem::Scenario physics;
+  std::string soil_material = "soil";
+  std::string tool_material = "steel";  // Shank, walls and compaction plate.
+  // The box (m), origin at the back-bottom-left corner; travel along +x, y across, z up.
+  double length = 0.40, width = 0.24, height = 0.16;
+  // Particles: uniform diameters in [d (1 - spread), d (1 + spread)] (m). The article's 3 mm
+  // is already coarse-grained 3x from D60 = 0.98 mm; larger d coarse-grains further.
+  double particle_diameter = 0.010;
+  double diameter_spread = 0.1;
+  // Bed.
+  double target_bulk_density = 1340.0;  // kg/m3 (1.34 Mg/m3).
+  double bed_height = 0.10;             // m, after compaction.
+  double settle_time = 0.25;            // s of free settling before the plate.
+  double preparation_friction = 0.0;    // Soil-soil friction while settling; < 0: the model's.
+  // Press a plate to the target height. Off by default: with a purely elastic contact law the
+  // pressed bed springs back when the plate leaves (docs/soil-bin.md).
+  bool compact = false;
+  double plate_speed = 0.3;         // m/s.
+  double hold_time = 0.05;          // s at the target height.
+  double relax_time = 0.08;         // s after the plate has left.
+  int max_presses = 3;              // Presses while short of the target (see PrepareBed).
+  double density_tolerance = 0.03;  // Accepted relative deviation of the bulk density.
+  // Tool.
+  dem::ShankParameters shank;  // tip is set from start_x, width / 2 and the depth.
+  double start_x = 0.10;       // Tip's distance from the back wall at t = 0 (m).
+  double travel = 0.15;        // m.
+  double ramp_time = 0.02;     // s to reach the travel speed.
+  double force_interval_s = 0.001;
+  double energy_interval_s = 0.002;
+  // Rupture. NaN: defaults (section at start_x + 0.6 travel, slice 2 d, threshold 0.5 d).
+  double section_x = std::numeric_limits<double>::quiet_NaN();
+  double slice_thickness = std::numeric_limits<double>::quiet_NaN();
+  double loosened_displacement = std::numeric_limits<double>::quiet_NaN();
+  // Domain check. NaN: 1.5 d.
+  double wall_margin = std::numeric_limits<double>::quiet_NaN();
+  double wall_force_ratio = 0.10;
+  signal::SteadyStateOptions steady;  // Default: soilbin-draft's defaults.
+  int num_threads = 0;                // DEM threads per run (0: all cores).
+  bool figures = true;                // Velocity views and energy plot (gnuplot).
+
+  double SectionX() const;
+  double SliceThickness() const;
+  double LoosenedDisplacement() const;
+  double WallMargin() const;
+  bool IsValid(std::string* error) const;
+  // Canonical text of everything that affects the results (for fingerprints).
+  std::string CanonicalText() const;
+};
+
+// Reads a soil-bin file (YAML, data_schema/soil_bin.schema.json; docs/soil-bin.md). Relative
+// paths are relative to the file. Errors name the file and the key.
+Result<BinSettings> LoadBinFile(const std::filesystem::path& path);
+Result<BinSettings> ParseBinYaml(std::string_view yaml, const std::filesystem::path& source);
+const std::string& BinSchemaText();
+
+// Changes of the DEM model for one sweep variant (an effect switched on at a strength, a
+// friction changed). The bed is always prepared with the unmodified model.
+struct PairOverride {
+  std::string a, b;                                        // Material names (either order).
+  std::vector<std::pair<std::string, double>> properties;  // restitution, friction,
+                                                           // rolling_friction.
+  std::vector<dem::EffectSetting> effects;  // Added, or replacing the pair's effect of that name.
+  std::vector<std::string> remove_effects;
+};
+struct Variant {
+  std::string name = "baseline";  // [A-Za-z0-9._-]+
+  std::vector<PairOverride> pairs;
+  std::string CanonicalText() const;
+};
+Status ApplyVariant(const Variant& v, dem::Scenario* physics);
+
+struct BedSummary {
+  std::filesystem::path checkpoint;
+  std::uint64_t bed_hash = 0;
+  bool reused = false;
+  std::size_t particles = 0;
+  double particle_mass = 0;      // kg.
+  double solid_density = 0;      // kg/m3.
+  double surface_height = 0;     // H_s (m).
+  double bulk_density = 0;       // kg/m3, mass / (L W H_s).
+  double core_bulk_density = 0;  // kg/m3, core in the middle of the bed.
+  double porosity = 0;           // 1 - bulk_density / solid_density.
+  double target_bulk_density = 0;
+  double wall_seconds = 0;  // Preparation time (0 when reused).
+  std::int64_t steps = 0;
+  int presses = 0;
+  // Set when |bulk_density / target - 1| > density_tolerance.
+  std::string warning;
+  std::string ToString() const;
+};
+
+// The preparation scenario (its Hash() keys the cache).
+dem::Scenario BedScenario(const BinSettings& s);
+// Prepares the bed, or reuses cache_dir/bed_<hash>.ckpt (+ .json) when present.
+Result<BedSummary> PrepareBed(const BinSettings& s, const std::filesystem::path& cache_dir,
+                              bool progress = false);
+
+struct Condition {
+  double speed_mm_s = 450;
+  double depth_mm = 150;
+};
+
+struct BinRunSummary {
+  Condition condition;
+  std::string variant = "baseline";
+  std::size_t particles = 0;
+  std::int64_t steps = 0;
+  double time_step = 0;
+  bool steady_found = false;
+  std::string steady_reason;
+  double draft_N = 0, draft_sd_N = 0, vertical_N = 0, lateral_N = 0;
+  double steady_start_s = 0, steady_end_s = 0;
+  bool rupture_found = false;
+  std::string rupture_reason;
+  double rupture_mm2 = 0, width_mm = 0, height_mm = 0;
+  int section_particles = 0, loosened_particles = 0;
+  double max_wall_force_ratio = 0;
+  std::vector<std::string> warnings;  // Domain too tight, and the like.
+  double wall_seconds = 0;
+  std::vector<std::filesystem::path> outputs;
+  // The sweep outputs: draft_N, vertical_N, lateral_N, rupture_mm2, width_mm, height_mm, plus
+  // draft_window_sd_N (SD of the draft samples in the steady window), steady_found, rupture_found,
+  // domain_warnings, particles (NaN where not found).
+  std::vector<std::pair<std::string, double>> Outputs() const;
+  std::string ToString() const;
+};
+
+struct RunBinOptions {
+  int num_threads = -1;  // -1: the settings'.
+  bool progress = false;
+};
+
+// One condition on the prepared bed; writes forces.csv, energy.csv, profile.csv, summary.json
+// and (with figures) the velocity views and the energy plot into out_dir.
+Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const Condition& c,
+                             const std::filesystem::path& out_dir, const RunBinOptions& o = {},
+                             const Variant& variant = {});
+
+// Reads forces.csv (time_s, draft_N, vertical_N, lateral_N, ...) back.
+struct ForceTrace {
+  std::vector<double> time_s, draft_N, vertical_N, lateral_N;
+};
+Result<ForceTrace> ReadForceTrace(const std::filesystem::path& csv);
+
+}  // namespace soilbin::soil_bin
+
+#endif  // SOILBIN_SOIL_BIN_SOIL_BIN_H_

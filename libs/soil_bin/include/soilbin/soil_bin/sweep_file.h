@@ -1,0 +1,57 @@
+// A soil-bin sweep file (YAML, data_schema/sweep.schema.json): the bin, the speed x depth grid
+// or list of conditions, and the variants of the model (an effect switched on at a strength)
+// for fingerprints with common random numbers (every variant uses the same bed).
+//
+//   bin: soil_bin_sample.yaml
+//   speeds_mm_s: [350, 400, 450]
+//   depths_mm: [100, 150, 175, 200, 250]
+//   variants:
+//     - {name: baseline}
+//     - name: cohesion
+//       pairs:
+//         - materials: [soil, soil]
+//           effects: [{name: linear_cohesion, parameters: {cohesion_energy_density: 2.0e4}}]
+#ifndef SOILBIN_SOIL_BIN_SWEEP_FILE_H_
+#define SOILBIN_SOIL_BIN_SWEEP_FILE_H_
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "soilbin/core/status.h"
+#include "soilbin/soil_bin/soil_bin.h"
+#include "soilbin/sweep/sweep.h"
+
+namespace soilbin::soil_bin {
+
+struct SweepFile {
+  std::filesystem::path source;
+  std::string name;
+  std::filesystem::path bin_file;
+  std::vector<Condition> conditions;  // Grid (speeds x depths, speed-major) then the list.
+  std::vector<Variant> variants;      // At least one (baseline when none is given).
+  int max_parallel = 0;               // 0: the cores.
+  int threads_per_run = 0;            // 0: RecommendedThreadsPerUnit.
+};
+
+const std::string& SweepSchemaText();
+Result<SweepFile> LoadSweepFile(const std::filesystem::path& path);
+Result<SweepFile> ParseSweepYaml(std::string_view yaml, const std::filesystem::path& source);
+
+// The units of a sweep: one per (variant, condition), id "<variant>_v<speed>_d<depth>", values
+// speed_mm_s, depth_mm, variant_index.
+std::vector<sweep::Unit> SweepUnits(const SweepFile& f);
+
+// The fingerprint of a variant's units: the bin's canonical text, the variant's, the bed hash
+// and the code version.
+std::string SweepFingerprint(const BinSettings& s, const BedSummary& bed, const Variant& v);
+
+// The unit function: runs RunBin for the unit's condition and variant into the unit's folder,
+// with `threads` DEM threads; outputs as BinRunSummary::Outputs(). A run whose steady draft or
+// rupture was not found still succeeds (the outputs are NaN and steady_found/rupture_found 0).
+sweep::UnitFunction MakeBinUnitFunction(const BinSettings& s, const BedSummary& bed,
+                                        const std::vector<Variant>& variants, int threads);
+
+}  // namespace soilbin::soil_bin
+
+#endif  // SOILBIN_SOIL_BIN_SWEEP_FILE_H_

@@ -1,0 +1,424 @@
+// One condition of the virtual soil bin: shank run, forces, steady draft, rupture, domain check.
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "figures.h"
+#include "internal.h"
+#include "soilbin/core/file_util.h"
+#include "soilbin/core/logging.h"
+#include "soilbin/core/progress.h"
+#include "soilbin/core/strings.h"
+#include "soilbin/profile/envelope.h"
+#include "soilbin/profile/rupture.h"
+#include "soilbin/soil_bin/soil_bin.h"
+
+namespace soilbin::soil_bin {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The shank's mesh in its start position, as the engine builds it.
+dem::ShankParameters ShankAt(const BinSettings& s, const BedSummary& bed, const Condition& c) {
+  dem::ShankParameters p = s.shank;
+  p.tip = Eigen::Vector3d(s.start_x, 0.5 * s.width, bed.surface_height - 1e-3 * c.depth_mm);
+  return p;
+}
+
+// Inside the closed convex bar: behind every face plane.
+bool InsideOrTouching(const std::vector<dem::Triangle>& tris, const Eigen::Vector3d& x,
+                      double radius) {
+  bool inside = true;
+  double dmin = std::numeric_limits<double>::infinity();
+  for (const auto& t : tris) {
+    const Eigen::Vector3d n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalized();
+    if ((x - t.v[0]).dot(n) > 0) inside = false;
+    dem::MeshFeature f;
+    int idx;
+    const Eigen::Vector3d c = dem::ClosestPointOnTriangle(x, t.v[0], t.v[1], t.v[2], &f, &idx);
+    dmin = std::min(dmin, (x - c).norm());
+  }
+  return inside || dmin < radius;
+}
+
+std::string Num(double v) { return FormatDoubleRoundTrip(v); }
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> BinRunSummary::Outputs() const {
+  return {{"draft_N", steady_found ? draft_N : kNaN},
+          {"vertical_N", steady_found ? vertical_N : kNaN},
+          {"lateral_N", steady_found ? lateral_N : kNaN},
+          {"rupture_mm2", rupture_found ? rupture_mm2 : kNaN},
+          {"width_mm", rupture_found ? width_mm : kNaN},
+          {"height_mm", rupture_found ? height_mm : kNaN},
+          {"draft_window_sd_N", steady_found ? draft_sd_N : kNaN},
+          {"steady_found", steady_found ? 1.0 : 0.0},
+          {"rupture_found", rupture_found ? 1.0 : 0.0},
+          {"domain_warnings", static_cast<double>(warnings.size())},
+          {"particles", static_cast<double>(particles)}};
+}
+
+std::string BinRunSummary::ToString() const {
+  std::string d =
+      steady_found ? fmt::format(
+                         "draft {:.2f} N (SD {:.2f}, {:.3f}-{:.3f} s), "
+                         "vertical {:.2f} N, lateral {:.2f} N",
+                         draft_N, draft_sd_N, steady_start_s, steady_end_s, vertical_N, lateral_N)
+                   : "no steady draft (" + steady_reason + ")";
+  std::string r = rupture_found ? fmt::format(
+                                      "rupture {:.0f} mm2, width {:.1f} mm, height "
+                                      "{:.1f} mm",
+                                      rupture_mm2, width_mm, height_mm)
+                                : "no rupture (" + rupture_reason + ")";
+  return fmt::format("{} v={:g} mm/s d={:g} mm: {}; {}; {} particles, {} steps, {:.1f} s{}",
+                     variant, condition.speed_mm_s, condition.depth_mm, d, r, particles, steps,
+                     wall_seconds,
+                     warnings.empty() ? "" : fmt::format(", {} warning(s)", warnings.size()));
+}
+
+Result<ForceTrace> ReadForceTrace(const fs::path& csv) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(csv));
+  ForceTrace t;
+  int line = 0;
+  for (std::string_view row : Split(text, '\n')) {
+    ++line;
+    if (line == 1 || Trim(row).empty()) continue;
+    const auto f = Split(row, ',');
+    if (f.size() < 4)
+      return ParseError(fmt::format("{}:{}: expected 4+ columns", csv.string(), line));
+    double v[4];
+    for (int k = 0; k < 4; ++k) {
+      const auto x = ParseDouble(f[k]);
+      if (!x)
+        return ParseError(
+            fmt::format("{}:{}: column {} is not a number", csv.string(), line, k + 1));
+      v[k] = *x;
+    }
+    t.time_s.push_back(v[0]);
+    t.draft_N.push_back(v[1]);
+    t.vertical_N.push_back(v[2]);
+    t.lateral_N.push_back(v[3]);
+  }
+  return t;
+}
+
+Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const Condition& c,
+                             const fs::path& out_dir, const RunBinOptions& o,
+                             const Variant& variant) {
+  std::string error;
+  if (!s.IsValid(&error)) return InvalidArgumentError(s.name + ": " + error);
+  if (!(c.speed_mm_s > 0) || !(c.depth_mm > 0)) {
+    return InvalidArgumentError(fmt::format(
+        "condition: speed {} mm/s and depth {} mm must be positive", c.speed_mm_s, c.depth_mm));
+  }
+  const double depth = 1e-3 * c.depth_mm, speed = 1e-3 * c.speed_mm_s;
+  if (depth >= bed.surface_height - s.particle_diameter) {
+    return InvalidArgumentError(
+        fmt::format("condition: depth {} mm does not fit the bed ({:.1f} mm deep)", c.depth_mm,
+                    1e3 * bed.surface_height));
+  }
+  if (s.start_x + s.travel > s.length - s.particle_diameter) {
+    return InvalidArgumentError(
+        fmt::format("{}: start_x + travel = {:.3f} m runs into the end wall at {:.3f} m", s.name,
+                    s.start_x + s.travel, s.length));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  BinRunSummary sum;
+  sum.condition = c;
+  sum.variant = variant.name;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) return IoError(out_dir.string() + ": cannot create: " + ec.message());
+
+  // The scenario: the model (with the variant), the bed without the particles in the shank.
+  dem::Scenario sc = s.physics;
+  sc.name = fmt::format("{}_{}_v{:g}_d{:g}", s.name, variant.name, c.speed_mm_s, c.depth_mm);
+  SOILBIN_RETURN_IF_ERROR(ApplyVariant(variant, &sc));
+  if (o.num_threads >= 0)
+    sc.options.num_threads = o.num_threads;
+  else
+    sc.options.num_threads = s.num_threads;
+  sc.particles.clear();
+  sc.geometry.clear();
+  sc.output = {};
+  const dem::ShankParameters shank = ShankAt(s, bed, c);
+  const auto tris = dem::GenerateShank(shank);
+  {
+    SOILBIN_ASSIGN_OR_RETURN(const auto ps, dem::ReadCheckpointParticles(bed.checkpoint));
+    std::string dump = fmt::format(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: ATOMS id type radius x y z\n",
+        ps.size());
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (InsideOrTouching(tris, ps[i].position, ps[i].radius)) continue;
+      dump += fmt::format("{} 1 {} {} {} {}\n", i + 1, Num(ps[i].radius), Num(ps[i].position.x()),
+                          Num(ps[i].position.y()), Num(ps[i].position.z()));
+      ++kept;
+    }
+    // The header's count must match the atoms written.
+    const std::string head = fmt::format("ITEM: NUMBER OF ATOMS\n{}\n", ps.size());
+    dump.replace(dump.find(head), head.size(), fmt::format("ITEM: NUMBER OF ATOMS\n{}\n", kept));
+    SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "bed.dump", dump));
+  }
+  dem::ParticleSourceSpec src;
+  src.kind = dem::ParticleSourceSpec::Kind::kLiggghtsDump;
+  src.material = s.soil_material;
+  src.file = fs::absolute(out_dir / "bed.dump");
+  sc.particles.push_back(src);
+  dem::GeometrySpec box;
+  box.name = "bin";
+  box.kind = dem::GeometrySpec::Kind::kBox;
+  box.material = s.tool_material;
+  box.box_max = Eigen::Vector3d(s.length, s.width, s.height);
+  sc.geometry.push_back(box);
+  dem::GeometrySpec tool;
+  tool.name = "shank";
+  tool.kind = dem::GeometrySpec::Kind::kShank;
+  tool.material = s.tool_material;
+  tool.shank = shank;
+  tool.reference_point = shank.tip;
+  tool.motion_times = {0.0, s.ramp_time};
+  tool.motion_velocities = {Eigen::Vector3d::Zero(), Eigen::Vector3d(speed, 0, 0)};
+  sc.geometry.push_back(tool);
+  const double dmax = s.particle_diameter * (1 + s.diameter_spread);
+  sc.options.domain_min = Eigen::Vector3d(-2 * dmax, -2 * dmax, -2 * dmax);
+  sc.options.domain_max = Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, s.height + 1.0);
+  SOILBIN_ASSIGN_OR_RETURN(auto sim, dem::BuildSimulation(sc));
+  fs::remove(out_dir / "bed.dump", ec);
+  sum.particles = sim->particles().size();
+  sum.time_step = sim->time_step();
+  const double duration = s.travel / speed + 0.5 * s.ramp_time;
+  const auto steps = static_cast<std::int64_t>(std::llround(duration / sim->time_step()));
+  const auto force_every =
+      std::max<std::int64_t>(1, std::llround(s.force_interval_s / sim->time_step()));
+  const auto energy_every =
+      std::max<std::int64_t>(1, std::llround(s.energy_interval_s / sim->time_step()));
+  // Geometry indices: bin.0 bottom, bin.1 back (x = 0), bin.2 front end (x = L), bin.3/4 sides.
+  int shank_index = -1;
+  std::vector<int> wall_index;
+  for (std::size_t g = 0; g < sim->geometries().size(); ++g) {
+    const std::string& n = sim->geometries()[g].name;
+    if (n == "shank") shank_index = static_cast<int>(g);
+    if (n == "bin.0" || n == "bin.2" || n == "bin.3" || n == "bin.4") {
+      wall_index.push_back(static_cast<int>(g));
+    }
+  }
+  SOILBIN_CHECK(shank_index >= 0);
+  std::string forces = "time_s,draft_N,vertical_N,lateral_N,contacts";
+  for (int g : wall_index) {
+    forces += fmt::format(",{0}.fx_N,{0}.fy_N,{0}.fz_N", sim->geometries()[g].name);
+  }
+  forces += "\n";
+  std::string energy = dem::EnergyCsvHeader(*sim);
+  energy += dem::EnergyCsvRow(sim->Energy());
+  ForceTrace trace;
+  std::vector<std::vector<Eigen::Vector3d>> wall_trace(wall_index.size());
+  std::vector<Eigen::Vector3d> wall_start;
+  for (int g : wall_index) wall_start.push_back(sim->geometry_loads()[g].force);
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> wall_acc(wall_index.size(), Eigen::Vector3d::Zero());
+  double contacts_acc = 0;
+  std::int64_t in_acc = 0;
+  std::optional<ProgressBar> bar;
+  if (o.progress) bar.emplace(steps, "steps");
+  for (std::int64_t k = 1; k <= steps; ++k) {
+    SOILBIN_RETURN_IF_ERROR(sim->Step(1));
+    const auto& loads = sim->geometry_loads();
+    acc += loads[shank_index].force;
+    contacts_acc += loads[shank_index].contacts;
+    for (std::size_t w = 0; w < wall_index.size(); ++w) wall_acc[w] += loads[wall_index[w]].force;
+    ++in_acc;
+    if (k % force_every == 0) {
+      // Mean over the interval (a box filter, like a load cell's anti-aliasing), stamped at its
+      // centre.
+      const Eigen::Vector3d f = acc / static_cast<double>(in_acc);
+      const double t = sim->time() - 0.5 * (in_acc - 1) * sim->time_step();
+      trace.time_s.push_back(t);
+      trace.draft_N.push_back(-f.x());
+      trace.vertical_N.push_back(-f.z());
+      trace.lateral_N.push_back(f.y());
+      forces += fmt::format("{},{},{},{},{:.3g}", Num(t), Num(-f.x()), Num(-f.z()), Num(f.y()),
+                            contacts_acc / static_cast<double>(in_acc));
+      for (std::size_t w = 0; w < wall_index.size(); ++w) {
+        const Eigen::Vector3d fw = wall_acc[w] / static_cast<double>(in_acc);
+        wall_trace[w].push_back(fw);
+        forces += fmt::format(",{},{},{}", Num(fw.x()), Num(fw.y()), Num(fw.z()));
+        wall_acc[w].setZero();
+      }
+      forces += "\n";
+      acc.setZero();
+      contacts_acc = 0;
+      in_acc = 0;
+    }
+    if (k % energy_every == 0) energy += dem::EnergyCsvRow(sim->Energy());
+    if (bar && k % 100 == 0) bar->Advance(100);
+  }
+  bar.reset();
+  sum.steps = sim->step_count();
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "forces.csv", forces));
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "energy.csv", energy));
+  sum.outputs = {out_dir / "forces.csv", out_dir / "energy.csv"};
+
+  // Steady draft: the lab routine, the lab options.
+  SOILBIN_ASSIGN_OR_RETURN(auto steady,
+                           signal::FindSteadyState(trace.time_s, trace.draft_N, s.steady));
+  sum.steady_found = steady.found;
+  sum.steady_reason = steady.reason;
+  if (steady.found) {
+    sum.draft_N = steady.mean;
+    sum.draft_sd_N = steady.sd;
+    sum.steady_start_s = steady.start_s;
+    sum.steady_end_s = steady.end_s;
+    SOILBIN_ASSIGN_OR_RETURN(
+        auto vz, signal::StatsOverWindow(trace.time_s, trace.vertical_N, steady, s.steady));
+    SOILBIN_ASSIGN_OR_RETURN(
+        auto vy, signal::StatsOverWindow(trace.time_s, trace.lateral_N, steady, s.steady));
+    sum.vertical_N = vz.mean;
+    sum.lateral_N = vy.mean;
+    // Wall forces over the same window, against the start (the bed's own weight and pressure).
+    for (std::size_t w = 0; w < wall_index.size(); ++w) {
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (std::size_t i = 0; i < trace.time_s.size(); ++i) {
+        if (trace.time_s[i] >= steady.start_s && trace.time_s[i] <= steady.end_s) {
+          mean += wall_trace[w][i];
+          ++n;
+        }
+      }
+      if (n == 0) continue;
+      mean /= n;
+      const Eigen::Vector3d change = mean - wall_start[w];
+      const double horizontal = std::hypot(change.x(), change.y());
+      const double ratio = std::abs(steady.mean) > 0 ? horizontal / std::abs(steady.mean) : 0.0;
+      sum.max_wall_force_ratio = std::max(sum.max_wall_force_ratio, ratio);
+      if (ratio > s.wall_force_ratio) {
+        sum.warnings.push_back(fmt::format(
+            "wall {}: horizontal force changed by {:.2f} N during the steady window, {:.0f} % of "
+            "the draft (limit {:.0f} %): the bin is too tight",
+            sim->geometries()[wall_index[w]].name, horizontal, 100 * ratio,
+            100 * s.wall_force_ratio));
+      }
+    }
+  }
+
+  // Rupture at the measuring cross-section.
+  const auto& p = sim->particles();
+  const double xs = s.SectionX(), half = 0.5 * s.SliceThickness(), thr = s.LoosenedDisplacement();
+  const double margin = s.WallMargin();
+  std::vector<profile::ProfilePoint> undisturbed;
+  double min_y = s.width, max_y = 0, min_z = s.height, max_x = 0;
+  int loosened_total = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i], dz = p.z[i] - p.z0[i];
+    const bool loose = std::sqrt(dx * dx + dy * dy + dz * dz) > thr;
+    if (loose) {
+      ++loosened_total;
+      min_y = std::min(min_y, p.y0[i]);
+      max_y = std::max(max_y, p.y0[i]);
+      min_z = std::min(min_z, p.z0[i]);
+      max_x = std::max(max_x, p.x0[i]);
+    }
+    if (std::abs(p.x[i] - xs) > half) continue;
+    ++sum.section_particles;
+    if (loose) {
+      ++sum.loosened_particles;
+      continue;
+    }
+    undisturbed.push_back({1e3 * (p.y[i] - 0.5 * s.width), 1e3 * (p.z[i] + p.radius[i])});
+  }
+  // Domain check on where the loosened particles came from.
+  if (loosened_total > 0) {
+    if (min_y < margin || max_y > s.width - margin) {
+      sum.warnings.push_back(fmt::format(
+          "loosened particles reach a side wall (y from {:.1f} to {:.1f} mm, bin {:.0f} mm wide): "
+          "widen the bin",
+          1e3 * min_y, 1e3 * max_y, 1e3 * s.width));
+    }
+    if (min_z < margin) {
+      sum.warnings.push_back(fmt::format(
+          "loosened particles reach the bottom (from z = {:.1f} mm): deepen the bed", 1e3 * min_z));
+    }
+    if (max_x > s.length - margin) {
+      sum.warnings.push_back(fmt::format(
+          "loosened particles reach the end wall (x up to {:.1f} mm of {:.0f} mm): lengthen the "
+          "bin or shorten the travel",
+          1e3 * max_x, 1e3 * s.length));
+    }
+  }
+  std::vector<profile::ProfilePoint> prof;
+  {
+    profile::EnvelopeOptions eo;
+    eo.bin_mm = 1e3 * s.particle_diameter;
+    eo.x_min_mm = -500 * s.width;
+    eo.x_max_mm = 500 * s.width;
+    auto env = profile::UpperEnvelope(undisturbed, eo);
+    if (!env.ok()) {
+      sum.rupture_reason = env.status().message();
+    } else {
+      prof = *env;
+      profile::RuptureOptions ro;
+      ro.boundary_resolution_mm = 1e3 * s.particle_diameter;
+      auto rup = profile::AnalyzeRupture(prof, ro);
+      if (rup.ok()) {
+        sum.rupture_found = true;
+        sum.rupture_mm2 = rup->area_mm2;
+        sum.width_mm = rup->width_mm;
+        sum.height_mm = rup->depth_mm;
+      } else {
+        sum.rupture_reason = rup.status().message();
+      }
+    }
+    std::string csv = "y_mm,z_mm\n";
+    for (const auto& q : prof) csv += fmt::format("{},{}\n", Num(q.x_mm), Num(q.z_mm));
+    SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "profile.csv", csv));
+    sum.outputs.push_back(out_dir / "profile.csv");
+  }
+  for (const auto& w : sum.warnings) LogWarning("{}: {}", sc.name, w);
+
+  if (s.figures) {
+    auto figs = DrawBinFigures(*sim, s, bed, trace, energy, prof, sum, out_dir);
+    if (figs.ok()) {
+      sum.outputs.insert(sum.outputs.end(), figs->begin(), figs->end());
+    } else {
+      LogWarning("{}: figures skipped: {}", sc.name, figs.status().message());
+    }
+  }
+  sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json j = {{"bin", s.name},
+            {"variant", variant.name},
+            {"speed_mm_s", c.speed_mm_s},
+            {"depth_mm", c.depth_mm},
+            {"bed_hash", fmt::format("{:016x}", bed.bed_hash)},
+            {"bed_bulk_density_kg_m3", bed.bulk_density},
+            {"particles", sum.particles},
+            {"steps", sum.steps},
+            {"time_step_s", sum.time_step},
+            {"steady_found", sum.steady_found},
+            {"steady_reason", sum.steady_reason},
+            {"steady_start_s", sum.steady_start_s},
+            {"steady_end_s", sum.steady_end_s},
+            {"rupture_found", sum.rupture_found},
+            {"rupture_reason", sum.rupture_reason},
+            {"section_x_m", xs},
+            {"section_particles", sum.section_particles},
+            {"loosened_in_section", sum.loosened_particles},
+            {"max_wall_force_ratio", sum.max_wall_force_ratio},
+            {"warnings", sum.warnings},
+            {"wall_seconds", sum.wall_seconds}};
+  for (const auto& [n, v] : sum.Outputs()) j[n] = std::isfinite(v) ? json(v) : json(nullptr);
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "summary.json", j.dump(2) + "\n"));
+  sum.outputs.push_back(out_dir / "summary.json");
+  return sum;
+}
+
+}  // namespace soilbin::soil_bin

@@ -1,0 +1,332 @@
+// Settings, variants and the YAML files of the soil bin and of a soil-bin sweep.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/core/strings.h"
+#include "soilbin/dem_scenario/scenario_file.h"
+#include "soilbin/soil_bin/soil_bin.h"
+#include "soilbin/soil_bin/sweep_file.h"
+#include "yaml_json.h"
+
+namespace soilbin::soil_bin {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+double BinSettings::SectionX() const {
+  return std::isnan(section_x) ? start_x + 0.5 * travel : section_x;
+}
+double BinSettings::SliceThickness() const {
+  return std::isnan(slice_thickness) ? 2.0 * particle_diameter : slice_thickness;
+}
+double BinSettings::LoosenedDisplacement() const {
+  return std::isnan(loosened_displacement) ? 0.5 * particle_diameter : loosened_displacement;
+}
+double BinSettings::WallMargin() const {
+  return std::isnan(wall_margin) ? 1.5 * particle_diameter : wall_margin;
+}
+
+bool BinSettings::IsValid(std::string* error) const {
+  std::string e;
+  auto need = [&](bool ok, const std::string& m) {
+    if (!ok && e.empty()) e = m;
+  };
+  need(length > 0 && width > 0 && height > 0, "bin length, width and height must be positive");
+  need(particle_diameter > 0, "particles.diameter must be positive");
+  need(diameter_spread >= 0 && diameter_spread < 1, "particles.spread must be in [0, 1)");
+  need(target_bulk_density > 0, "bed.target_bulk_density must be positive");
+  need(bed_height > 2 * particle_diameter && bed_height < height,
+       "bed.height must exceed two particle diameters and stay below the bin height");
+  need(settle_time > 0 && plate_speed > 0 && hold_time >= 0 && relax_time >= 0,
+       "bed times and plate_speed must be positive");
+  need(max_presses >= 1 && density_tolerance > 0 && density_tolerance < 1,
+       "bed.max_presses must be >= 1 and bed.density_tolerance in (0, 1)");
+  need(start_x > 0 && travel > 0 && ramp_time >= 0, "tool start_x and travel must be positive");
+  need(force_interval_s > 0 && energy_interval_s > 0, "output intervals must be positive");
+  need(wall_force_ratio > 0, "domain_check.wall_force_ratio must be positive");
+  need(SliceThickness() > 0 && LoosenedDisplacement() > 0, "rupture settings must be positive");
+  need(SectionX() > 0 && SectionX() < length, "rupture.section_x must lie inside the bin");
+  std::string sub;
+  if (e.empty() && !shank.IsValid(&sub)) e = "shank: " + sub;
+  if (e.empty() && !steady.IsValid(&sub)) e = "steady: " + sub;
+  bool soil = false, tool = false;
+  for (const auto& m : physics.materials) {
+    soil |= m.name == soil_material;
+    tool |= m.name == tool_material;
+  }
+  need(soil, "the model has no material '" + soil_material + "'");
+  need(tool, "the model has no material '" + tool_material + "'");
+  if (!e.empty() && error) *error = e;
+  return e.empty();
+}
+
+std::string BinSettings::CanonicalText() const {
+  const auto& st = steady;
+  return fmt::format(
+      "soil_bin;{};{};{};box={},{},{};d={},{};bed={},{},{},{},{},{},{},{},{},{};shank={},{},{},{};"
+      "tool={},{},{};out={},{};rupture={},{},{};check={},{};steady={},{},{},{},{},{},{},{}\n{}",
+      name, soil_material, tool_material, length, width, height, particle_diameter, diameter_spread,
+      target_bulk_density, bed_height, settle_time, preparation_friction, compact, plate_speed,
+      hold_time, relax_time, max_presses, density_tolerance, shank.rake_angle_deg, shank.thickness,
+      shank.fore_aft_width, shank.length, start_x, travel, ramp_time, force_interval_s,
+      energy_interval_s, SectionX(), SliceThickness(), LoosenedDisplacement(), WallMargin(),
+      wall_force_ratio, st.rate_hz, st.tolerance, st.running_window_s, st.min_duration_s,
+      st.engage_fraction, st.spike_threshold, st.spike_window_s, static_cast<int>(st.resample),
+      physics.CanonicalText());
+}
+
+std::string Variant::CanonicalText() const {
+  std::string t = "variant;" + name;
+  for (const auto& p : pairs) {
+    t += fmt::format(";pair={},{}", p.a, p.b);
+    for (const auto& [k, v] : p.properties) t += fmt::format(";{}={}", k, v);
+    for (const auto& e : p.effects) {
+      t += ";effect=" + e.name;
+      for (const auto& [k, v] : e.given) t += fmt::format(",{}={}", k, v);
+    }
+    for (const auto& r : p.remove_effects) t += ";remove=" + r;
+  }
+  return t;
+}
+
+Status ApplyVariant(const Variant& v, dem::Scenario* physics) {
+  for (const auto& po : v.pairs) {
+    dem::Scenario::Pair* pair = nullptr;
+    for (auto& p : physics->pairs) {
+      if ((p.a == po.a && p.b == po.b) || (p.a == po.b && p.b == po.a)) pair = &p;
+    }
+    if (!pair) {
+      return InvalidArgumentError(
+          fmt::format("variant '{}': the model has no pair [{}, {}]", v.name, po.a, po.b));
+    }
+    for (const auto& [k, val] : po.properties) {
+      if (k == "restitution")
+        pair->properties.restitution = val;
+      else if (k == "friction")
+        pair->properties.friction = val;
+      else if (k == "rolling_friction")
+        pair->properties.rolling_friction = val;
+      else
+        return InvalidArgumentError(
+            fmt::format("variant '{}': unknown pair property '{}'", v.name, k));
+    }
+    auto& effects = pair->properties.effects;
+    for (const auto& r : po.remove_effects) {
+      std::erase_if(effects, [&](const dem::EffectSetting& e) { return e.name == r; });
+    }
+    for (const auto& e : po.effects) {
+      bool replaced = false;
+      for (auto& old : effects) {
+        if (old.name == e.name) {
+          old = e;
+          replaced = true;
+        }
+      }
+      if (!replaced) effects.push_back(e);
+    }
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+double Num(const json& j, const char* key, double fallback) {
+  return j.contains(key) ? j[key].get<double>() : fallback;
+}
+
+fs::path Resolve(const fs::path& p, const fs::path& source) {
+  return p.is_absolute() || source.empty() ? p : source.parent_path() / p;
+}
+
+}  // namespace
+
+Result<json> LoadValidatedYaml(std::string_view yaml, const fs::path& source,
+                               const std::string& schema) {
+  const std::string name = source.string();
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  std::map<std::string, std::string> marks;
+  json j = YamlToJson(root, "", &marks);
+  const Status valid = dem::ValidateJson(j.dump(), schema);
+  if (!valid.ok()) {
+    std::string path = valid.message().substr(0, valid.message().find(':'));
+    std::string mark = "1:1";
+    while (true) {
+      if (auto it = marks.find(path); it != marks.end()) {
+        mark = it->second;
+        break;
+      }
+      const auto cut = path.find_last_of(".[");
+      if (cut == std::string::npos) break;
+      path = path.substr(0, cut);
+    }
+    return Status(valid.code(), fmt::format("{}:{}: {}", name, mark, valid.message()));
+  }
+  return j;
+}
+
+Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) {
+  SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, BinSchemaText()));
+  BinSettings s;
+  s.name = j.value("name", source.stem().string());
+  const fs::path physics = Resolve(j["physics"].get<std::string>(), source);
+  auto model = dem::LoadScenarioFile(physics);
+  if (!model.ok()) return model.status().WithContext(source.string() + ": physics");
+  s.physics = std::move(*model);
+  s.soil_material = j.value("soil_material", s.soil_material);
+  s.tool_material = j.value("tool_material", s.tool_material);
+  const json& b = j["bin"];
+  s.length = b["length"].get<double>();
+  s.width = b["width"].get<double>();
+  s.height = b["height"].get<double>();
+  const json& p = j["particles"];
+  s.particle_diameter = p["diameter"].get<double>();
+  s.diameter_spread = Num(p, "spread", s.diameter_spread);
+  const json& bed = j["bed"];
+  s.target_bulk_density = Num(bed, "target_bulk_density", s.target_bulk_density);
+  s.bed_height = bed["height"].get<double>();
+  s.settle_time = Num(bed, "settle_time", s.settle_time);
+  s.preparation_friction = Num(bed, "preparation_friction", s.preparation_friction);
+  s.compact = bed.value("compact", s.compact);
+  s.plate_speed = Num(bed, "plate_speed", s.plate_speed);
+  s.hold_time = Num(bed, "hold_time", s.hold_time);
+  s.relax_time = Num(bed, "relax_time", s.relax_time);
+  s.max_presses = bed.value("max_presses", s.max_presses);
+  s.density_tolerance = Num(bed, "density_tolerance", s.density_tolerance);
+  if (j.contains("shank")) {
+    const json& sh = j["shank"];
+    s.shank.rake_angle_deg = Num(sh, "rake_angle_deg", s.shank.rake_angle_deg);
+    s.shank.thickness = Num(sh, "thickness", s.shank.thickness);
+    s.shank.fore_aft_width = Num(sh, "fore_aft_width", s.shank.fore_aft_width);
+    s.shank.length = Num(sh, "length", s.shank.length);
+  }
+  const json& t = j["tool"];
+  s.start_x = t["start_x"].get<double>();
+  s.travel = t["travel"].get<double>();
+  s.ramp_time = Num(t, "ramp_time", s.ramp_time);
+  if (j.contains("output")) {
+    const json& o = j["output"];
+    s.force_interval_s = Num(o, "force_interval_s", s.force_interval_s);
+    s.energy_interval_s = Num(o, "energy_interval_s", s.energy_interval_s);
+    s.figures = o.value("figures", s.figures);
+  }
+  if (j.contains("rupture")) {
+    const json& r = j["rupture"];
+    s.section_x = Num(r, "section_x", s.section_x);
+    s.slice_thickness = Num(r, "slice_thickness", s.slice_thickness);
+    s.loosened_displacement = Num(r, "loosened_displacement", s.loosened_displacement);
+  }
+  if (j.contains("domain_check")) {
+    const json& d = j["domain_check"];
+    s.wall_margin = Num(d, "wall_margin", s.wall_margin);
+    s.wall_force_ratio = Num(d, "wall_force_ratio", s.wall_force_ratio);
+  }
+  if (j.contains("steady")) {
+    const json& st = j["steady"];
+    auto& o = s.steady;
+    o.rate_hz = Num(st, "rate_hz", o.rate_hz);
+    o.tolerance = Num(st, "tolerance", o.tolerance);
+    o.running_window_s = Num(st, "running_window_s", o.running_window_s);
+    o.min_duration_s = Num(st, "min_duration_s", o.min_duration_s);
+    o.engage_fraction = Num(st, "engage_fraction", o.engage_fraction);
+    o.spike_threshold = Num(st, "spike_threshold", o.spike_threshold);
+    o.spike_window_s = Num(st, "spike_window_s", o.spike_window_s);
+  }
+  s.num_threads = j.value("threads", s.num_threads);
+  std::string error;
+  if (!s.IsValid(&error)) return InvalidArgumentError(source.string() + ": " + error);
+  return s;
+}
+
+Result<BinSettings> LoadBinFile(const fs::path& path) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  return ParseBinYaml(text, path);
+}
+
+Result<Variant> VariantFromJson(const json& v) {
+  Variant out;
+  out.name = v["name"].get<std::string>();
+  if (v.contains("pairs")) {
+    for (const json& p : v["pairs"]) {
+      PairOverride po;
+      po.a = p["materials"][0].get<std::string>();
+      po.b = p["materials"][1].get<std::string>();
+      for (const char* k : {"restitution", "friction", "rolling_friction"}) {
+        if (p.contains(k)) po.properties.emplace_back(k, p[k].get<double>());
+      }
+      if (p.contains("effects")) {
+        for (const json& e : p["effects"]) {
+          dem::EffectSetting es;
+          es.name = e["name"].get<std::string>();
+          if (e.contains("parameters")) {
+            for (auto it = e["parameters"].begin(); it != e["parameters"].end(); ++it) {
+              es.given.emplace_back(it.key(), it.value().get<double>());
+            }
+          }
+          po.effects.push_back(es);
+        }
+      }
+      if (p.contains("remove_effects")) {
+        for (const json& r : p["remove_effects"]) po.remove_effects.push_back(r.get<std::string>());
+      }
+      out.pairs.push_back(po);
+    }
+  }
+  return out;
+}
+
+Result<SweepFile> ParseSweepYaml(std::string_view yaml, const fs::path& source) {
+  SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, SweepSchemaText()));
+  SweepFile f;
+  f.source = source;
+  f.name = j.value("name", source.stem().string());
+  f.bin_file = Resolve(j["bin"].get<std::string>(), source);
+  if (j.contains("speeds_mm_s") != j.contains("depths_mm")) {
+    return InvalidArgumentError(source.string() + ": speeds_mm_s and depths_mm go together");
+  }
+  if (j.contains("speeds_mm_s")) {
+    for (const json& v : j["speeds_mm_s"]) {
+      for (const json& d : j["depths_mm"])
+        f.conditions.push_back({v.get<double>(), d.get<double>()});
+    }
+  }
+  if (j.contains("conditions")) {
+    for (const json& c : j["conditions"]) {
+      f.conditions.push_back({c["speed_mm_s"].get<double>(), c["depth_mm"].get<double>()});
+    }
+  }
+  if (f.conditions.empty()) {
+    return InvalidArgumentError(source.string() +
+                                ": no conditions (give speeds_mm_s and depths_mm, or conditions)");
+  }
+  if (j.contains("variants")) {
+    for (const json& v : j["variants"]) {
+      SOILBIN_ASSIGN_OR_RETURN(Variant var, VariantFromJson(v));
+      for (const auto& o : f.variants) {
+        if (o.name == var.name) {
+          return InvalidArgumentError(source.string() + ": variant '" + var.name + "' twice");
+        }
+      }
+      f.variants.push_back(var);
+    }
+  }
+  if (f.variants.empty()) f.variants.push_back(Variant{});
+  f.max_parallel = j.value("max_parallel", 0);
+  f.threads_per_run = j.value("threads_per_run", 0);
+  return f;
+}
+
+Result<SweepFile> LoadSweepFile(const fs::path& path) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  return ParseSweepYaml(text, path);
+}
+
+}  // namespace soilbin::soil_bin

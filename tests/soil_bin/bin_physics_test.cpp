@@ -1,0 +1,158 @@
+// The virtual soil bin on the smallest useful bed (tests/data/soil_bin/bin_tiny.yaml, about
+// 3,500 particles of 12 mm): bed density, steady-draft wiring, soil-mechanics trends, the domain
+// check, and the sweep CLI's resume. One bed is prepared for the whole suite (cached).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/signal/steady_state.h"
+#include "soilbin/soil_bin/soil_bin.h"
+#include "soilbin/soil_bin/sweep_file.h"
+#include "test_util.h"
+
+namespace soilbin::soil_bin {
+namespace {
+
+class SoilBinPhysicsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::ScratchDir();
+    auto s = LoadBinFile(testing::TestDataPath("soil_bin/bin_tiny.yaml"));
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    settings_ = new BinSettings(*s);
+    auto bed = PrepareBed(*settings_, dir_->path() / "beds");
+    ASSERT_TRUE(bed.ok()) << bed.status().ToString();
+    bed_ = new BedSummary(*bed);
+  }
+  static void TearDownTestSuite() {
+    delete bed_;
+    delete settings_;
+    delete dir_;
+  }
+  static const BinRunSummary& Run(double speed, double depth) {
+    static std::map<std::pair<double, double>, BinRunSummary> cache;
+    auto key = std::make_pair(speed, depth);
+    if (!cache.count(key)) {
+      auto r = RunBin(
+          *settings_, *bed_, {speed, depth},
+          dir_->path() / ("run_" + std::to_string(int(speed)) + "_" + std::to_string(int(depth))));
+      EXPECT_TRUE(r.ok()) << r.status().ToString();
+      if (r.ok()) cache[key] = *r;
+    }
+    return cache[key];
+  }
+  static testing::ScratchDir* dir_;
+  static BinSettings* settings_;
+  static BedSummary* bed_;
+};
+testing::ScratchDir* SoilBinPhysicsTest::dir_ = nullptr;
+BinSettings* SoilBinPhysicsTest::settings_ = nullptr;
+BedSummary* SoilBinPhysicsTest::bed_ = nullptr;
+
+TEST_F(SoilBinPhysicsTest, BedReachesTheTargetBulkDensity) {
+  // Bulk density = particle mass / (L W H_s), recomputed here from the stored particles.
+  auto ps = dem::ReadCheckpointParticles(bed_->checkpoint);
+  ASSERT_TRUE(ps.ok()) << ps.status().ToString();
+  double mass = 0;
+  for (const auto& p : *ps) mass += 2177.0 * 4.0 / 3.0 * M_PI * std::pow(p.radius, 3);
+  testing::ExpectClose(bed_->particle_mass, mass, 0, 1e-9);
+  const double rho = mass / (settings_->length * settings_->width * bed_->surface_height);
+  testing::ExpectClose(bed_->bulk_density, rho, 0, 1e-9);
+  testing::ExpectClose(bed_->bulk_density, 1340.0, 0, settings_->density_tolerance);
+  testing::ExpectClose(bed_->porosity, 1.0 - bed_->bulk_density / 2177.0, 1e-12);
+  EXPECT_TRUE(bed_->warning.empty()) << bed_->warning;
+  // The bed is at rest: no particle moves faster than 1 mm/s.
+  for (const auto& p : *ps) ASSERT_LT(p.velocity.norm(), 1e-3);
+  // Reused, not rebuilt, for the next condition.
+  auto again = PrepareBed(*settings_, dir_->path() / "beds");
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->reused);
+  EXPECT_EQ(again->bed_hash, bed_->bed_hash);
+  EXPECT_EQ(again->bulk_density, bed_->bulk_density);
+}
+
+TEST_F(SoilBinPhysicsTest, SteadyDraftIsTheLabRoutineOnTheWrittenTrace) {
+  const BinRunSummary& r = Run(450, 40);
+  ASSERT_TRUE(r.steady_found) << r.steady_reason;
+  auto trace = ReadForceTrace(dir_->path() / "run_450_40" / "forces.csv");
+  ASSERT_TRUE(trace.ok()) << trace.status().ToString();
+  auto lab = signal::FindSteadyState(trace->time_s, trace->draft_N, settings_->steady);
+  ASSERT_TRUE(lab.ok());
+  ASSERT_TRUE(lab->found);
+  EXPECT_EQ(lab->mean, r.draft_N);
+  EXPECT_EQ(lab->start_s, r.steady_start_s);
+  EXPECT_EQ(lab->end_s, r.steady_end_s);
+  // Plain mean of the trace over the window, within the spike rejection's effect.
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < trace->time_s.size(); ++i) {
+    if (trace->time_s[i] >= r.steady_start_s && trace->time_s[i] <= r.steady_end_s) {
+      sum += trace->draft_N[i];
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 0);
+  testing::ExpectClose(r.draft_N, sum / n, 0, 0.1);
+  EXPECT_GT(r.draft_N, 0);
+}
+
+TEST_F(SoilBinPhysicsTest, DraftRisesWithDepthAndSpeed) {
+  const BinRunSummary& shallow = Run(450, 25);
+  const BinRunSummary& deep = Run(450, 50);
+  const BinRunSummary& slow = Run(200, 50);
+  ASSERT_TRUE(shallow.steady_found && deep.steady_found && slow.steady_found);
+  // Passive earth pressure on a tool grows at least linearly with depth (about d^2 for the
+  // gravitational term): doubling the depth must more than double... at least raise it by 50 %.
+  EXPECT_GT(deep.draft_N, 1.5 * shallow.draft_N)
+      << "25 mm: " << shallow.draft_N << " N, 50 mm: " << deep.draft_N << " N";
+  // The inertial term (rho v^2 A) raises the draft with speed.
+  EXPECT_GT(deep.draft_N, slow.draft_N)
+      << "200 mm/s: " << slow.draft_N << " N, 450 mm/s: " << deep.draft_N << " N";
+  // The rupture deepens and widens with depth.
+  ASSERT_TRUE(shallow.rupture_found && deep.rupture_found);
+  EXPECT_GT(deep.rupture_mm2, shallow.rupture_mm2);
+}
+
+TEST_F(SoilBinPhysicsTest, TightBinIsReported) {
+  // bin_tiny is 180 mm wide for a 50 mm deep shank: the loosened zone reaches the side walls.
+  const BinRunSummary& r = Run(450, 50);
+  bool side = false;
+  for (const auto& w : r.warnings) side |= w.find("side wall") != std::string::npos;
+  EXPECT_TRUE(side) << r.ToString();
+  const auto out = r.Outputs();
+  EXPECT_EQ(sweep::Get(out, "domain_warnings"), static_cast<double>(r.warnings.size()));
+}
+
+TEST_F(SoilBinPhysicsTest, SweepCliResumesAndWritesTheValidateTable) {
+  const auto sweep_file = dir_->path() / "sweep.yaml";
+  const std::string bin = testing::TestDataPath("soil_bin/bin_tiny.yaml").string();
+  ASSERT_TRUE(WriteFileAtomically(sweep_file, "bin: " + bin +
+                                                  "\nconditions:\n"
+                                                  "  - {speed_mm_s: 450, depth_mm: 25}\n"
+                                                  "  - {speed_mm_s: 450, depth_mm: 50}\n")
+                  .ok());
+  const std::string cmd = testing::BinaryPath("soilbin-dem").string() + " sweep " +
+                          sweep_file.string() + " --output-dir " + (dir_->path() / "sw").string() +
+                          " --bed-cache " + (dir_->path() / "beds").string() + " -q";
+  std::string out;
+  ASSERT_EQ(testing::RunCommand(cmd, &out), 0) << out;
+  auto table = ReadFileToString(dir_->path() / "sw" / "baseline.csv");
+  ASSERT_TRUE(table.ok());
+  EXPECT_EQ(table->substr(0, table->find('\n')),
+            "speed_mm_s,depth_mm,draft_N,vertical_N,lateral_N,rupture_mm2,width_mm,height_mm,"
+            "draft_window_sd_N,steady_found,rupture_found,domain_warnings,particles");
+  // Rerun: both conditions reused (same table, byte for byte).
+  ASSERT_EQ(testing::RunCommand(cmd, &out), 0) << out;
+  auto again = ReadFileToString(dir_->path() / "sw" / "baseline.csv");
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, *table);
+  auto summary = ReadFileToString(dir_->path() / "sw" / "sweep_summary.json");
+  ASSERT_TRUE(summary.ok());
+  EXPECT_NE(summary->find("\"reused\": 2"), std::string::npos) << *summary;
+}
+
+}  // namespace
+}  // namespace soilbin::soil_bin
