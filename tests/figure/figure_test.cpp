@@ -120,6 +120,7 @@ TEST(FigureTest, HeatMapBarsAndColourPointsScript) {
   EXPECT_NE(s.find("1.2 0.85 0.05"), std::string::npos);
   EXPECT_NE(s.find("-0.2 0.5 0"), std::string::npos);
   EXPECT_NE(s.find("with yerrorbars"), std::string::npos);
+  EXPECT_NE(s.find("set yrange [0:*]"), std::string::npos);  // Bars grow from zero.
   // Colour-mapped points with a sequential range from the data and equal axes.
   EXPECT_NE(s.find("0.1 0.05 0.2"), std::string::npos);
   EXPECT_NE(s.find("lc palette"), std::string::npos);

@@ -16,7 +16,6 @@
 #include "soilbin/stats/metrics.h"
 #include "soilbin/validation/report_format.h"
 #include "soilbin/validation/validation_table.h"
-#include "svg_chart.h"
 
 namespace soilbin::diagnose {
 namespace {
@@ -68,28 +67,43 @@ std::vector<double> ZOf(const Dataset& ds, const Diagnosis& d, const Grid& sim, 
   return z;
 }
 
-// The residual map of one output: rows = levels of factor 1 (depth), columns = factor 0 (speed).
-internal::HeatMap MapOf(const Dataset& ds, const std::vector<double>& z, const std::string& title) {
-  internal::HeatMap m;
-  m.title = title;
-  m.mark_sigma = true;
+// The residual map of one output: rows = levels of factor 1 (depth), columns = factor 0 (speed);
+// cells beyond 2 and 3 SE are starred, the colour saturates at ±4 SE for every map alike.
+figure::Panel MapOf(const Dataset& ds, const std::vector<double>& z, const std::string& title) {
+  figure::Panel panel;
+  panel.title = title;
   const std::size_t fx = 0, fy = ds.factors.size() > 1 ? 1 : 0;
-  m.column_labels = Levels(ds, fx);
-  m.row_labels = ds.factors.size() > 1 ? Levels(ds, fy) : std::vector<std::string>{""};
-  m.x_label = ds.factors[fx];
-  m.y_label = ds.factors.size() > 1 ? ds.factors[fy] : "";
-  m.values.assign(m.row_labels.size(), std::vector<double>(m.column_labels.size(), kNan));
+  figure::HeatMap m;
+  m.x_labels = Levels(ds, fx);
+  m.y_labels = ds.factors.size() > 1 ? Levels(ds, fy) : std::vector<std::string>{""};
+  m.decimals = 1;
+  m.marks = {2.0, 3.0};
+  panel.x_label = ds.factors[fx];
+  panel.y_label = ds.factors.size() > 1 ? ds.factors[fy] : "";
+  m.values.assign(m.y_labels.size() * m.x_labels.size(), kNan);
   for (int c = 0; c < ds.num_conditions(); ++c) {
     const auto& fv = ds.conditions[c].factor_values;
-    const auto col =
-        std::find(m.column_labels.begin(), m.column_labels.end(), fv[fx]) - m.column_labels.begin();
+    const auto col = std::find(m.x_labels.begin(), m.x_labels.end(), fv[fx]) - m.x_labels.begin();
     const auto row =
         ds.factors.size() > 1
-            ? std::find(m.row_labels.begin(), m.row_labels.end(), fv[fy]) - m.row_labels.begin()
+            ? std::find(m.y_labels.begin(), m.y_labels.end(), fv[fy]) - m.y_labels.begin()
             : 0;
-    m.values[row][col] = z[c];
+    m.values[row * m.x_labels.size() + col] = z[c];
   }
-  return m;
+  panel.heat_map = std::move(m);
+  panel.color_scale = figure::ColorScale::kDiverging;
+  panel.color_range = std::make_pair(-4.0, 4.0);
+  panel.color_label = "z (SE)";
+  return panel;
+}
+
+figure::Figure MapsFigure(const std::string& title, std::vector<figure::Panel> panels) {
+  figure::Figure fig;
+  fig.title = title;
+  fig.width_px = 760;
+  fig.panel_height_px = 300;
+  fig.panels = std::move(panels);
+  return fig;
 }
 
 Status WriteFile(const fs::path& path, const std::string& text, WriteSummary* summary) {
@@ -798,14 +812,17 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
         "s_DEM = CV_DEM·ŷ.");
   }
   {
-    std::vector<internal::HeatMap> maps;
+    std::vector<figure::Panel> maps;
     for (int o = 0; o < ds.num_outputs(); ++o)
       maps.push_back(MapOf(ds, ZOf(ds, d, ds.baseline, o), ds.outputs[o] + " (baseline)"));
-    const std::string svg = internal::HeatMapsSvg(
-        "Residual map z = (DEM − measured)/SE", maps,
-        "red: DEM over-predicts, blue: under-predicts; bold beyond 2 SE, framed beyond 3 SE");
-    SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_residual_map.svg", svg, &summary));
-    html.AddSvg(svg, "Standardised residuals of the baseline over speed × depth.");
+    SOILBIN_ASSIGN_OR_RETURN(
+        std::string svg,
+        RenderFigure(MapsFigure("Residual map z = (DEM − measured)/SE; * beyond 2 SE, ** beyond 3",
+                                std::move(maps)),
+                     figs / "diagnose_residual_map", &summary));
+    html.AddSvg(svg,
+                "Standardised residuals of the baseline over speed × depth (red: the DEM "
+                "over-predicts, blue: it under-predicts).");
   }
   {
     std::vector<std::vector<report::Cell>> rows;
@@ -853,36 +870,46 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
                   "θ is the strength relative to the reference run; Δχ² the misfit removed; p "
                   "the chi-bar-square p-value; BF the Bayes factor against no effect; LOO error "
                   "the RMS leave-one-condition-out prediction error in SE.");
-    internal::BarChart bars;
-    bars.title = "Posterior probability (none has half the prior mass)";
-    bars.y_label = "posterior";
-    bars.series = {"posterior"};
-    bars.colors = {"#1f4e9a"};
-    bars.percent = true;
-    bars.decimals = 1;
-    for (const auto& s : d.candidates) bars.groups.push_back({s.name, {100.0 * s.posterior}});
-    bars.groups.push_back({"none", {100.0 * d.posterior_none}});
-    const std::string bsvg = internal::BarChartSvg(bars);
-    SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_posterior.svg", bsvg, &summary));
+    figure::Figure post;
+    post.width_px = 760;
+    post.panel_height_px = 320;
+    figure::Panel bars_panel;
+    bars_panel.title = "Posterior probability (none has half the prior mass)";
+    bars_panel.y_label = "posterior (%)";
+    bars_panel.y_range = std::make_pair(0.0, 100.0);
+    bars_panel.legend = false;
+    figure::Bars bars;
+    figure::BarGroup posterior{"posterior", {}, {}, "#1f4e9a"};
+    for (const auto& s : d.candidates) {
+      bars.categories.push_back(s.name);
+      posterior.values.push_back(100.0 * s.posterior);
+    }
+    bars.categories.push_back("none");
+    posterior.values.push_back(100.0 * d.posterior_none);
+    bars.groups = {posterior};
+    bars_panel.bars = std::move(bars);
+    post.panels = {bars_panel};
+    SOILBIN_ASSIGN_OR_RETURN(std::string bsvg,
+                             RenderFigure(post, figs / "diagnose_posterior", &summary));
     html.AddSvg(bsvg, "Posterior over the candidates and 'none'.");
-    internal::HeatMap sim;
-    sim.title = "cos(f_j, f_k)";
-    sim.diverging = true;
-    sim.limit = 1.0;
+    figure::Panel sim_panel;
+    sim_panel.title = fmt::format("Fingerprint similarity cos(f_j, f_k); above {:g}: one group",
+                                  d.options.similarity_threshold);
+    figure::HeatMap sim;
     sim.decimals = 2;
     for (const auto& s : d.candidates) {
-      sim.column_labels.push_back(s.name);
-      sim.row_labels.push_back(s.name);
+      sim.x_labels.push_back(s.name);
+      sim.y_labels.push_back(s.name);
     }
-    sim.values = d.similarity;
-    std::size_t longest = 4;
-    for (const auto& s : d.candidates) longest = std::max(longest, s.name.size());
-    sim.cell_width = 12 + 7 * static_cast<int>(longest);
-    const std::string ssvg = internal::HeatMapsSvg(
-        "Fingerprint similarity", {sim},
-        fmt::format("above {:g}: one group (the outputs cannot tell the effects apart)",
-                    d.options.similarity_threshold));
-    SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_similarity.svg", ssvg, &summary));
+    for (const auto& row : d.similarity)
+      sim.values.insert(sim.values.end(), row.begin(), row.end());
+    sim_panel.heat_map = std::move(sim);
+    sim_panel.color_scale = figure::ColorScale::kDiverging;
+    sim_panel.color_range = std::make_pair(-1.0, 1.0);
+    sim_panel.color_label = "cosine";
+    SOILBIN_ASSIGN_OR_RETURN(
+        std::string ssvg,
+        RenderFigure(MapsFigure("", {sim_panel}), figs / "diagnose_similarity", &summary));
     html.AddSvg(ssvg, "Cosine similarity of the fingerprints in standardised units.");
     if (!d.loo.empty()) {
       std::vector<std::vector<report::Cell>> lrows;
@@ -937,43 +964,48 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
                   "Validation metrics before and after (predicted: linear response at θ̂; "
                   "confirmed: the DEM rerun).");
     if (stages.size() > 1) {
-      internal::BarChart bars;
-      bars.title = "The error falls: AARE per output";
-      bars.y_label = "AARE";
-      bars.percent = true;
-      bars.decimals = 2;
+      figure::Figure falls;
+      falls.width_px = 760;
+      falls.panel_height_px = 340;
+      figure::Panel fp;
+      fp.title = "The error falls: AARE per output";
+      fp.y_label = "AARE (%)";
+      fp.legend_position = "outside right top";
+      figure::Bars bars;
       static const char* kColors[] = {"#888888", "#1f4e9a", "#c0392b"};
+      for (int o = 0; o < ds.num_outputs(); ++o) bars.categories.push_back(ds.outputs[o]);
       for (std::size_t s = 0; s < stages.size(); ++s) {
-        bars.series.push_back(stages[s].stage);
-        bars.colors.push_back(kColors[s % 3]);
+        figure::BarGroup g{stages[s].stage, {}, {}, kColors[s % 3]};
+        for (int o = 0; o < ds.num_outputs(); ++o) g.values.push_back(stages[s].aare_pct[o]);
+        bars.groups.push_back(std::move(g));
       }
-      for (int o = 0; o < ds.num_outputs(); ++o) {
-        internal::BarGroup g{ds.outputs[o], {}};
-        for (const auto& s : stages) g.values.push_back(s.aare_pct[o]);
-        bars.groups.push_back(g);
-      }
+      fp.bars = std::move(bars);
       // The noise level: the AARE a perfect model would show, ≈ √(2/π)·CV/√n.
+      static const char* kNoiseColors[] = {"#444444", "#8e44ad", "#2e8b57", "#d35400"};
       for (int o = 0; o < ds.num_outputs(); ++o) {
         double mean_n = 0.0;
         for (int n : ds.measured_n[o]) mean_n += n;
         mean_n /= ds.num_conditions();
-        bars.reference_lines.push_back(100.0 * std::sqrt(2.0 / M_PI) * d.uncertainty[o].cv_pooled /
-                                       std::sqrt(mean_n));
-        bars.reference_labels.push_back("noise " + ds.outputs[o]);
+        fp.y_lines.push_back(
+            {100.0 * std::sqrt(2.0 / M_PI) * d.uncertainty[o].cv_pooled / std::sqrt(mean_n),
+             "noise " + ds.outputs[o], kNoiseColors[o % 4], true});
       }
-      const std::string esvg = internal::BarChartSvg(bars);
-      SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_error_falls.svg", esvg, &summary));
+      falls.panels = {fp};
+      SOILBIN_ASSIGN_OR_RETURN(std::string esvg,
+                               RenderFigure(falls, figs / "diagnose_error_falls", &summary));
       html.AddSvg(esvg,
                   "AARE before (baseline), predicted with the effect, and confirmed by the "
                   "rerun; dashed: the AARE expected from measurement noise alone.");
-      std::vector<internal::HeatMap> maps;
+      std::vector<figure::Panel> maps;
       for (std::size_t s = 1; s < stages.size(); ++s)
         for (int o = 0; o < ds.num_outputs(); ++o)
           maps.push_back(MapOf(ds, ZOf(ds, d, stages[s].simulated, o),
                                ds.outputs[o] + " (" + stages[s].stage + ")"));
-      const std::string msvg = internal::HeatMapsSvg("Residual map after adding the effect", maps,
-                                                     "same scale as the baseline map");
-      SOILBIN_RETURN_IF_ERROR(WriteFile(figs / "diagnose_residual_map_after.svg", msvg, &summary));
+      SOILBIN_ASSIGN_OR_RETURN(
+          std::string msvg,
+          RenderFigure(
+              MapsFigure("Residual map after adding the effect (same scale)", std::move(maps)),
+              figs / "diagnose_residual_map_after", &summary));
       html.AddSvg(msvg, "Standardised residuals with the effect added.");
       SOILBIN_ASSIGN_OR_RETURN(
           std::string parity,

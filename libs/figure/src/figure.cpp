@@ -405,6 +405,11 @@ std::string GnuplotScript(const Figure& f, ImageFormat format, const std::filesy
       line(CategoryTics("x", b->categories));
       x_auto = fmt::format("[-0.6:{}]", Num(static_cast<double>(b->categories.size()) - 0.4));
       line(fmt::format("set boxwidth {} absolute", Num(0.8 / b->groups.size())));
+      // Bars grow from zero: a y axis that starts elsewhere would exaggerate the differences.
+      bool non_negative = true;
+      for (const BarGroup& g : b->groups)
+        for (double v : g.values) non_negative = non_negative && !(v < 0.0);
+      if (non_negative) y_auto = "[0:*]";
       line("set style fill solid 0.85 border lc rgb '#333333'");
     }
     line(panel.x_range ? fmt::format("set xrange [{}:{}]", Num(panel.x_range->first),
