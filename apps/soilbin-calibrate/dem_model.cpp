@@ -65,6 +65,31 @@ Status ApplyColumnOptions(const std::vector<std::pair<std::string, double>>& giv
   return Status::Ok();
 }
 
+// Bed and numerics options only (the repose test has no plunger or cone).
+template <typename Options>
+Status ApplyBedOptions(const std::vector<std::pair<std::string, double>>& given,
+                       const std::string& test, Options* o) {
+  for (const auto& [key, v] : given) {
+    if (key == "particle_diameter")
+      o->bed.particle_diameter = v;
+    else if (key == "container_diameter")
+      o->bed.container_diameter = v;
+    else if (key == "bed_height")
+      o->bed.bed_height = v;
+    else if (key == "seed")
+      o->bed.seed = static_cast<std::uint64_t>(v);
+    else if (key == "rayleigh_fraction")
+      o->numerics.rayleigh_fraction = v;
+    else if (key == "threads")
+      o->numerics.num_threads = static_cast<int>(v);
+    else if (key == "full_size")
+      continue;
+    else
+      return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
+  }
+  return Status::Ok();
+}
+
 bool FullSize(const std::vector<std::pair<std::string, double>>& given) {
   for (const auto& [k, v] : given)
     if (k == "full_size") return v != 0.0;
@@ -181,6 +206,17 @@ class SweepDemModel : public calib::ResponseModel {
         r.outputs.emplace_back("compaction_energy_J", c.compaction_energy_j);
         r.outputs.emplace_back("max_stress_kPa", c.max_stress_kpa);
         r.outputs.emplace_back("compression_particles", static_cast<double>(c.particles));
+      } else if (test == "repose") {
+#ifdef SOILBIN_CALIBRATE_WITH_REPOSE
+        ct::ReposeOptions o = FullSize(given) ? ct::ReposeOptions() : ct::ReposeOptions::Reduced();
+        SOILBIN_RETURN_IF_ERROR(ApplyBedOptions(given, test, &o));
+        if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+        o.output_directory = dir / "repose";
+        o.write_figure = false;
+        SOILBIN_ASSIGN_OR_RETURN(const ct::ReposeSummary c, ct::RunAngleOfRepose(s, o));
+        r.outputs.emplace_back("repose_deg", c.repose_deg);
+        r.outputs.emplace_back("repose_se_deg", c.repose_se_deg);
+#endif
       } else if (test == "cone") {
         ct::ConeOptions o = FullSize(given) ? ct::ConeOptions() : ct::ConeOptions::Reduced();
         SOILBIN_RETURN_IF_ERROR(ApplyColumnOptions(given, test, &o));

@@ -287,7 +287,9 @@ Result<calib::DesignCalibrationSummary> DoDesign(const Context& c, const Flags& 
   return s;
 }
 
-Result<calib::SequentialSummary> DoSequential(const Context& c) {
+// `problem`: c.file.problem, or a copy with a tighter tolerance (compare).
+Result<calib::SequentialSummary> DoSequential(const Context& c,
+                                              const calib::CalibrationProblem& problem) {
   calib::SequentialOptions o = c.file.sequential;
   o.progress = GetVerbosity() != Verbosity::kQuiet;
   EstimateAndAnnounce(
@@ -476,14 +478,14 @@ int main(int argc, char** argv) {
        [](int ac, char** av) {
          return SubMain("sequential", ac, av, [](const Flags& f) -> Status {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
-           return DoSequential(c).status();
+           return DoSequential(c, c.file.problem).status();
          });
        }},
       {"identify", "sensitivities, SVD and the parameter set that fits equally well",
        [](int ac, char** av) {
          return SubMain("identify", ac, av, [](const Flags& f) -> Status {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
-           SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c));
+           SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, c.file.problem));
            return DoIdentify(c, f, s);
          });
        }},
@@ -492,7 +494,13 @@ int main(int argc, char** argv) {
          return SubMain("compare", ac, av, [](const Flags& f) -> Status {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto d, DoDesign(c, f));
-           SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c));
+           // The same target error: the sequential run stops at the CCD's verified error when
+           // that is tighter than the file's tolerance.
+           calib::CalibrationProblem same = c.file.problem;
+           const double ccd =
+               same.MaxAbsRelativeErrorPct(d.verified.empty() ? d.predicted : d.verified);
+           same.tolerance = std::max(1e-6, std::min(same.tolerance, ccd / 100.0));
+           SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, same));
            SOILBIN_RETURN_IF_ERROR(Compare(c, d, s, f.figures));
            return DoIdentify(c, f, s);
          });

@@ -7,7 +7,7 @@
 # docs/soilbin-calibrate.md for the measured run times.
 name: article_calibration
 description: Bayer sandy loam, 3 mm spheres, Hertz-Mindlin + EEPA; the 28-run CCD of Table 3.
-soil_model: soil_model_article.yaml
+soil_model: soil_model.yaml
 tolerance: 0.02
 parameters:
   - {name: shear_modulus, unit: Pa, low: 1.0e6, high: 1.0e7,
