@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 
+#include "session_test_util.h"
 #include "soilbin/archive/processed_session.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/sha256.h"
@@ -19,52 +20,7 @@ namespace soilbin::processing {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::ExpectClose;
-using testing::SampleDataPath;
 using testing::ScratchDir;
-
-const char kSample[] = "session/2026-08-03-bayer-shank";
-
-using Rows = std::map<std::string, std::map<std::string, std::string>>;
-
-// Rows of a CSV keyed by the values of `key` columns joined with '/'.
-Rows ReadRows(const fs::path& p, const std::vector<std::string>& key) {
-  const auto t = io::ReadCsvFile(p);
-  EXPECT_TRUE(t.ok()) << t.status().ToString();
-  Rows rows;
-  if (!t.ok()) return rows;
-  for (std::size_t r = 0; r < t->num_rows(); ++r) {
-    std::map<std::string, std::string> row;
-    for (std::size_t c = 0; c < t->num_columns(); ++c) row[t->header()[c]] = t->cell(r, c);
-    std::string k;
-    for (const auto& col : key) k += (k.empty() ? "" : "/") + row[col];
-    rows[k] = row;
-  }
-  return rows;
-}
-
-// SHA-256 of every file under `dir`, by relative path.
-std::map<std::string, std::string> Digests(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file())
-      out[e.path().lexically_relative(dir).string()] = Sha256File(e.path()).value();
-  return out;
-}
-
-ProcessOptions FastOptions() {
-  ProcessOptions o;
-  o.jobs = 2;
-  o.progress = false;
-  o.figures = false;
-  o.overlays = false;
-  o.report = false;
-  // The sample frames are 800 px wide (about 1.1 px per board mm): a 1 px/mm grid keeps their
-  // detail and is 4 times cheaper than the default 2 px/mm.
-  o.px_per_mm = 1.0;
-  o.processed_at = "2026-08-03T20:00:00Z";
-  return o;
-}
 
 // A small session of 2 conditions x 2 replicates written by the generator.
 fs::path SmallSession(const ScratchDir& scratch, int replicates = 2) {
@@ -79,64 +35,6 @@ fs::path SmallSession(const ScratchDir& scratch, int replicates = 2) {
   const auto s = synth::WriteSyntheticSession(dir, c, o);
   EXPECT_TRUE(s.ok()) << s.status().ToString();
   return dir;
-}
-
-TEST(SessionProcessingTest, SampleSessionRecoversTheTruth) {
-  ScratchDir scratch;
-  const fs::path session = SampleDataPath(kSample);
-  const auto before = Digests(session);
-  const auto s = ProcessSession(session, scratch / "out", FastOptions());
-  ASSERT_TRUE(s.ok()) << s.status().ToString();
-  EXPECT_EQ(s->ok, 45);
-  EXPECT_EQ(s->failed, 0);
-  EXPECT_EQ(s->conditions.size(), 15u);
-  EXPECT_EQ(Digests(session), before) << "the session folder was modified";
-
-  // Run by run against truth.csv: the steady draft within 1 %, the rupture area within 2 %.
-  const Rows truth = ReadRows(session / "truth.csv", {"run_id"});
-  const Rows runs = ReadRows(scratch / "out/runs.csv", {"run_id"});
-  ASSERT_EQ(runs.size(), 45u);
-  std::map<std::string, std::vector<double>> draft_by_condition, rupture_by_condition;
-  for (const auto& [id, t] : truth) {
-    ASSERT_TRUE(runs.count(id)) << id;
-    const auto& r = runs.at(id);
-    EXPECT_EQ(r.at("status"), "ok") << id << ": " << r.at("note");
-    ExpectClose(std::stod(r.at("draft_N")), std::stod(t.at("true_draft_N")), 0.0, 0.01,
-                id + " draft");
-    ExpectClose(std::stod(r.at("rupture_mm2")), std::stod(t.at("true_rupture_mm2")), 0.0, 0.02,
-                id + " rupture");
-    const std::string key = t.at("speed_mm_s") + "/" + t.at("depth_mm");
-    draft_by_condition[key].push_back(std::stod(t.at("true_draft_N")));
-    rupture_by_condition[key].push_back(std::stod(t.at("true_rupture_mm2")));
-  }
-  // Per condition: the processed mean equals the mean of the run truths (1 %, 2 %), and lies
-  // within 4 standard errors of the condition truth the session was generated from (the
-  // replicates scatter with the article's SDs).
-  const Rows conditions = ReadRows(scratch / "out/conditions.csv", {"speed_mm_s", "depth_mm"});
-  const Rows input = ReadRows(session / "truth_conditions.csv", {"speed_mm_s", "depth_mm"});
-  ASSERT_EQ(conditions.size(), 15u);
-  for (const auto& [key, c] : conditions) {
-    ASSERT_TRUE(input.count(key)) << key;
-    const auto& in = input.at(key);
-    EXPECT_EQ(c.at("draft_N_n"), "3");
-    EXPECT_EQ(c.at("rupture_mm2_n"), "3");
-    double d = 0, a = 0;
-    for (double v : draft_by_condition[key]) d += v / 3;
-    for (double v : rupture_by_condition[key]) a += v / 3;
-    ExpectClose(std::stod(c.at("draft_N_mean")), d, 0.0, 0.01, key + " draft mean");
-    ExpectClose(std::stod(c.at("rupture_mm2_mean")), a, 0.0, 0.02, key + " rupture mean");
-    ExpectClose(std::stod(c.at("draft_N_mean")), std::stod(in.at("draft_N")),
-                4 * std::stod(in.at("draft_N_sd")) / std::sqrt(3.0), 0.0, key + " draft truth");
-    ExpectClose(std::stod(c.at("rupture_mm2_mean")), std::stod(in.at("rupture_mm2")),
-                4 * std::stod(in.at("rupture_mm2_sd")) / std::sqrt(3.0) + 0.02 * a, 0.0,
-                key + " rupture truth");
-    EXPECT_GT(std::stod(c.at("draft_N_sd")), 0.0);
-  }
-  // The folder is one the archive files.
-  const auto loaded = archive::LoadProcessedSession(scratch / "out");
-  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
-  EXPECT_EQ(loaded->runs.size(), 45u);
-  EXPECT_EQ(loaded->provenance.inputs.size(), 91u);  // Manifest, 45 logs, 45 frames.
 }
 
 TEST(SessionProcessingTest, ReprocessingGivesByteIdenticalTables) {
@@ -245,7 +143,7 @@ TEST(SessionProcessingTest, OutputInsideTheSessionFolderIsRefused) {
 }
 
 TEST(SessionProcessingTest, ManifestSettingsBecomeDraftAndFrameOptions) {
-  const auto m = LoadSession(SampleDataPath(kSample));
+  const auto m = LoadSession(testing::SampleDataPath(kSample));
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   const auto d = DraftOptionsFor(*m, {});
   ASSERT_TRUE(d.ok()) << d.status().ToString();
