@@ -75,10 +75,10 @@ function(soilbin_app)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 endfunction()
 
-# soilbin_test(NAME <name> SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, each test
-# a CTest case. LABELS tags every case; the label `long` marks tests that run physics for more
-# than a few seconds in an optimised build: the sanitizer preset (a Debug build, 10-30x slower)
-# skips them, so CI stays inside its time budget while the optimised pass runs them all.
+# soilbin_test(NAME <name> SOURCES ... DEPS ... [LABELS <label>]): one GoogleTest binary, each
+# test a CTest case labelled `unit` or the one label given. The label `long` marks tests that run
+# physics for more than a few seconds in an optimised build: the sanitizer preset (a Debug build,
+# 10-30x slower) skips them, so CI stays inside its budget while the optimised pass runs them all.
 function(soilbin_test)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   soilbin_inputs_ready(_ready ${ARG_NAME} ${ARG_SOURCES} ${ARG_DEPS})
@@ -92,8 +92,17 @@ function(soilbin_test)
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
                         GTest::gtest_main soilbin_build_flags)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
-  set(_labels unit ${ARG_LABELS})
+  # One label per test: gtest_discover_tests flattens a list-valued property, so "unit;long"
+  # would not survive. `unit` unless the caller names another.
+  set(_label unit)
+  if(ARG_LABELS)
+    list(LENGTH ARG_LABELS _n)
+    if(_n GREATER 1)
+      message(FATAL_ERROR "soilbin_test(${ARG_NAME}): one label only, got ${ARG_LABELS}")
+    endif()
+    set(_label ${ARG_LABELS})
+  endif()
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
-                                  LABELS "${_labels}")
+                                  LABELS ${_label})
 endfunction()
