@@ -10,7 +10,7 @@
 //     - name: cohesion
 //       pairs:
 //         - materials: [soil, soil]
-//           effects: [{name: linear_cohesion, parameters: {cohesion_energy_density: 2.0e4}}]
+//           effects: [{name: linear_cohesion, parameters: {energy_density: 2.0e4}}]
 #ifndef SOILBIN_SOIL_BIN_SWEEP_FILE_H_
 #define SOILBIN_SOIL_BIN_SWEEP_FILE_H_
 
