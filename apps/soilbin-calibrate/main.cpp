@@ -294,9 +294,8 @@ Result<calib::SequentialSummary> DoSequential(const Context& c,
   o.progress = GetVerbosity() != Verbosity::kQuiet;
   EstimateAndAnnounce(
       c, o.max_runs,
-      fmt::format("at most; stops when every |RE| <= {:.3g} %", 100 * c.file.problem.tolerance));
-  SOILBIN_ASSIGN_OR_RETURN(auto s,
-                           calib::RunSequentialCalibration(c.file.problem, c.model.get(), o));
+      fmt::format("at most; stops when every |RE| <= {:.3g} %", 100 * problem.tolerance));
+  SOILBIN_ASSIGN_OR_RETURN(auto s, calib::RunSequentialCalibration(problem, c.model.get(), o));
   SOILBIN_RETURN_IF_ERROR(
       WriteRuns(c.out / "sequential_runs.csv", c.file.problem, s.points, s.responses));
   SOILBIN_RETURN_IF_ERROR(WriteVerification(c.out / "sequential_verification.csv", c.file.problem,

@@ -3,3 +3,8 @@
 soilbin_test(NAME calib_test
              SOURCES synthetic_calibration_test.cpp problem_test.cpp surrogate_test.cpp
              DEPS soilbin::calib soilbin::dem_scenario)
+if(TARGET soilbin::calibration_tests AND TARGET soilbin::sweep)
+  soilbin_test(NAME calib_dem_test SOURCES dem_calibration_test.cpp
+               DEPS soilbin::dem_scenario soilbin::core fmt::fmt LABELS long)
+  add_dependencies(calib_dem_test soilbin-calibrate)
+endif()
