@@ -17,7 +17,7 @@ namespace soilbin::dem {
 namespace {
 
 constexpr char kMagic[17] = "SOILBIN-DEM-CKPT";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 class Writer {
  public:
@@ -110,11 +110,13 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
   w.Block("nl_state", m.nl_state);
   w.Block("nl_touch", m.nl_touch);
   w.Block("rev_offset", m.rev_offset);
-  w.Block("rev_slot", m.rev_slot);
+  w.Block("rev_pos", m.rev_pos);
+  w.Block("nl_energy", m.nl_energy);
   w.Block("tri_offset", m.tri_offset);
   w.Block("tri_entry", m.tri_entry);
   w.Block("wall", m.wall);
   w.Block("wall_count", m.wall_count);
+  w.Block("wall_energy", m.wall_energy);
   std::vector<double> mesh_disp;
   for (const auto& d : m.mesh_disp_build) mesh_disp.insert(mesh_disp.end(), {d.x(), d.y(), d.z()});
   w.Block("mesh_disp_build", mesh_disp);
@@ -221,11 +223,13 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   get("nl_state", &m.nl_state);
   get("nl_touch", &m.nl_touch);
   get("rev_offset", &m.rev_offset);
-  get("rev_slot", &m.rev_slot);
+  get("rev_pos", &m.rev_pos);
+  get("nl_energy", &m.nl_energy);
   get("tri_offset", &m.tri_offset);
   get("tri_entry", &m.tri_entry);
   get("wall", &m.wall);
   get("wall_count", &m.wall_count);
+  get("wall_energy", &m.wall_energy);
   std::vector<double> mesh_disp;
   get("mesh_disp_build", &mesh_disp);
   std::vector<std::int64_t> st;
@@ -239,7 +243,8 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   }
   if (p_.x.size() != n || m.nl_offset.size() != n + 1 || m.wall.size() != n * kMaxWallContacts ||
       m.acc_eff.size() != n * kMaxActiveEffects || mesh_disp.size() != 3 * geometries_.size() ||
-      m.nl_j.size() != m.nl_offset[n] || st.size() != 3) {
+      m.nl_j.size() != m.nl_offset[n] || m.rev_pos.size() != m.nl_j.size() ||
+      (!m.nl_energy.empty() && m.nl_energy.size() != m.nl_j.size()) || st.size() != 3) {
     return ParseError(where + ": inconsistent block sizes");
   }
   dt_ = scalars[0];
@@ -251,7 +256,20 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
     m.mesh_disp_build[g] =
         Eigen::Vector3d(mesh_disp[3 * g], mesh_disp[3 * g + 1], mesh_disp[3 * g + 2]);
   }
-  m.nl_out.assign(m.nl_j.size(), internal::ContactOut{});
+  // A checkpoint written without energy tracking restarts the contacts' energy histories.
+  if (!options_.track_energy) {
+    m.nl_energy.clear();
+    m.wall_energy.clear();
+  } else {
+    if (m.nl_energy.size() != m.nl_j.size()) {
+      m.nl_energy.assign(m.nl_j.size(), internal::ContactEnergyState{});
+    }
+    if (m.wall_energy.size() != m.wall.size()) {
+      m.wall_energy.assign(m.wall.size(), internal::ContactEnergyState{});
+    }
+  }
+  m.rev_buf.assign(6 * m.nl_j.size(), 0.0);
+  m.rev_touch.assign(m.nl_j.size(), 0);
   m.r_max = 0;
   for (double rr : p_.radius) m.r_max = std::max(m.r_max, rr);
   stats_.steps = st[0];

@@ -5,15 +5,18 @@
 // Equations (EDEM, "Hertz-Mindlin (no slip)"), with delta the overlap, R*, m*, E*, G* effective:
 //   S_n = 2 E* sqrt(R* delta),  F_n = 4/3 E* sqrt(R*) delta^3/2 = 2/3 S_n delta,
 //   F_n^d = -c sqrt(S_n m*) v_n,
-//   S_t = 8 G* sqrt(R* delta),  F_t = -S_t xi - c sqrt(S_t m*) v_t,  |F_t| <= mu |F_n + F_n^d|,
-// xi the tangential displacement accumulated while in contact (rotated into the tangent plane
-// each step, keeping its length); while sliding F_t = mu |F_n| along the trial force and the
-// spring is reset to carry it alone (xi = -F_t / S_t).
-// Energy: stored normal 2/5 F_n delta, stored tangential 1/2 S_t |xi|^2, damping power
-// c sqrt(S_n m*) v_n^2 (+ c sqrt(S_t m*) |v_t|^2 while sticking); while sliding, the friction
-// loss is the tangential work -F_t.v_t dt minus the change of the spring's energy. (The Mindlin
-// spring's stiffness changes with the overlap, so 1/2 S_t |xi|^2 is not an exact potential; the
-// balance closes to about 1 % in a settling bed.)
+//   S_t = 8 G* sqrt(R* delta),  F_s <- R F_s - S_t v_t dt,  F_t^d = -c sqrt(S_t m*) v_t,
+//   F_t = F_s + F_t^d,  |F_t| <= mu |F_n + F_n^d|,
+// F_s the incremental tangential spring force (R rotates last step's force into the current
+// tangent plane keeping its length); while sliding F_t = mu |F_n| along the trial force and the
+// spring carries it alone (F_s = F_t, no dashpot).
+// Energy (only with track_energy; docs/dem-engine.md "Energy ledger"): stored normal
+// 2/5 F_n delta, stored tangential |F_s|^2 / (2 S_t); over a step the dashpots dissipate
+// -1/2 (F_d^old + F_d^new) . v dt and the spring-slider loses -1/2 (R F_s^old + F_s^new) . v_t dt
+// minus the change of its stored energy (Coulomb slip plus the Mindlin stiffness change under a
+// held force), v the half-step relative velocity at the contact point: the trapezoidal work that
+// the velocity-Verlet update gives the particles, so the ledger closes to the integration error
+// of the elastic normal force, O(dt^2).
 #ifndef SOILBIN_DEM_SRC_CONTACT_LAW_H_
 #define SOILBIN_DEM_SRC_CONTACT_LAW_H_
 
@@ -41,17 +44,25 @@ struct ContactInput {
   double r_i, r_j;
   double m_eff, r_eff;
   Eigen::Vector3d v_i, v_j, w_i, w_j;  // Half-step velocities (what the forces see).
-  // Energy accounting only: the velocity change from the half step to the full step, predicted
-  // from the previous accelerations, so that power is F . v(t) (second order) rather than
-  // F . v(t - dt/2), which over-counts damping by O(dt F / m v).
-  Eigen::Vector3d dv_i, dv_j, dw_i, dw_j;
   double dt;
+};
+
+// Energy-accounting history of one contact (only with track_energy): what the trapezoidal work
+// of the next step needs from this one.
+struct ContactEnergyState {
+  double fn_damp;     // Normal dashpot force (N, along n).
+  double ft_damp[3];  // Tangential dashpot force (N).
+  double e_tang;      // Energy in the tangential spring (J).
+  double f[3];        // Total force on i (N); geometry contacts only (work done by geometry).
+  // Per effect of the pair: the normal force (N, along n) and torque on i (N m) it added.
+  double effect[kMaxEffectsPerPair][4];
+  void Clear() { std::memset(this, 0, sizeof(*this)); }
 };
 
 struct ContactEnergyOut {
   double stored_normal = 0, stored_tangential = 0;
-  double damping_power = 0, friction_loss = 0;
-  double effect_power[kMaxEffectsPerPair] = {0, 0, 0, 0};
+  double damping_loss = 0, friction_loss = 0;             // J dissipated during this step.
+  double effect_work[kMaxEffectsPerPair] = {0, 0, 0, 0};  // J done on the effect this step.
   double effect_stored[kMaxEffectsPerPair] = {0, 0, 0, 0};
 };
 
@@ -63,8 +74,9 @@ struct ContactOut {
 
 // Returns false (and clears `state`) when the bodies do not interact; otherwise fills `out`.
 template <bool kEnergy>
-inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactState* state,
-                           ContactOut* out, ContactEnergyOut* energy) {
+[[gnu::always_inline]] inline bool ComputeContact(const ContactInput& in, const PairModel& pm,
+                                                  ContactState* state, ContactEnergyState* es,
+                                                  ContactOut* out, ContactEnergyOut* energy) {
   const double delta = in.r_i + in.r_j - in.dist;
   if (delta <= 0.0 && pm.num_effects == 0) return false;
   const Eigen::Vector3d n = in.d / in.dist;
@@ -95,14 +107,6 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
   const Eigen::Vector3d v_rel = in.v_i - in.v_j - c_i * in.w_i.cross(n) - c_j * in.w_j.cross(n);
   const double vn = v_rel.dot(n);
   const Eigen::Vector3d vt = v_rel - vn * n;
-  double vn_full = vn;
-  Eigen::Vector3d vt_full = vt;
-  if constexpr (kEnergy) {
-    const Eigen::Vector3d v_full =
-        v_rel + in.dv_i - in.dv_j - c_i * in.dw_i.cross(n) - c_j * in.dw_j.cross(n);
-    vn_full = v_full.dot(n);
-    vt_full = v_full - vn_full * n;
-  }
 
   ContactTerms terms;
   terms.torque_i.setZero();
@@ -115,12 +119,20 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
   }
   EffectEnergy eff_energy[kMaxEffectsPerPair];
   if (pm.num_effects > 0) {
-    frame.vn = vn_full;
+    frame.vn = vn;
     frame.omega_rel = in.w_i - in.w_j;
     if (pm.has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.
       b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
                       &eff_energy[0]);
+    }
+    if constexpr (kEnergy) {
+      if (pm.has_normal_law) {
+        // The normal law's work: trapezoidal, like every force (see the top of this file).
+        const double f_new = touching ? terms.fn_elastic : 0.0;
+        energy->effect_work[0] = -0.5 * in.dt * (es->effect[0][0] + f_new) * vn;
+        es->effect[0][0] = f_new;
+      }
     }
   }
   Eigen::Vector3d ft = Eigen::Vector3d::Zero();
@@ -130,53 +142,87 @@ inline bool ComputeContact(const ContactInput& in, const PairModel& pm, ContactS
     const double gt = pm.damping * std::sqrt(terms.st * in.m_eff);
     const double fn_damp = -gn * vn;
     fn = terms.fn_elastic + fn_damp;
-    // Tangential spring: rotate into the current tangent plane keeping its length, then add.
-    Eigen::Vector3d xi(state->shear[0], state->shear[1], state->shear[2]);
-    const double xi_len2 = xi.squaredNorm();
-    if (xi_len2 > 0.0) {
-      xi -= xi.dot(n) * n;
-      const double new_len2 = xi.squaredNorm();
-      if (new_len2 > 0.0) xi *= std::sqrt(xi_len2 / new_len2);
+    // Incremental tangential spring: last step's spring force, rotated into the current tangent
+    // plane keeping its length, plus the current stiffness times this step's tangential
+    // displacement: F_s <- R F_s - S_t v_t dt.
+    Eigen::Vector3d fs(state->shear[0], state->shear[1], state->shear[2]);
+    const double fs_len2 = fs.squaredNorm();
+    if (fs_len2 > 0.0) {
+      fs -= fs.dot(n) * n;
+      const double new_len2 = fs.squaredNorm();
+      if (new_len2 > 0.0) fs *= std::sqrt(fs_len2 / new_len2);
     }
-    const double stored_before = 0.5 * terms.st * xi.squaredNorm();
-    xi += vt * in.dt;
-    ft = -terms.st * xi - gt * vt;
+    const Eigen::Vector3d fs_before = fs;
+    fs -= (terms.st * in.dt) * vt;
+    Eigen::Vector3d fd = -gt * vt;
+    ft = fs + fd;
     const double limit = pm.friction * std::fabs(fn);
     const double ft2 = ft.squaredNorm();
-    bool sliding = false;
     if (ft2 > limit * limit) {
-      sliding = true;
+      // Sliding: the friction force mu |F_n| along the trial force, carried by the spring alone.
       ft *= limit / std::sqrt(ft2);
-      // While sliding the spring carries the whole friction force (no dashpot).
-      xi = terms.st > 0 ? Eigen::Vector3d(-ft / terms.st) : Eigen::Vector3d::Zero();
+      fs = ft;
+      fd.setZero();
     }
-    state->shear[0] = xi.x();
-    state->shear[1] = xi.y();
-    state->shear[2] = xi.z();
+    state->shear[0] = fs.x();
+    state->shear[1] = fs.y();
+    state->shear[2] = fs.z();
     if constexpr (kEnergy) {
+      // Work over the step with the trapezoidal rule on the half-step velocity, the work the
+      // velocity-Verlet update gives the particles (simulation.h). Dashpots: dissipated.
+      // Spring and slider: what goes in minus what the spring stores is lost to friction (the
+      // Coulomb slip, and the change of the Mindlin stiffness under a held force).
+      const double e_tang = terms.st > 0.0 ? 0.5 * fs.squaredNorm() / terms.st : 0.0;
+      const Eigen::Vector3d fd_prev(es->ft_damp[0], es->ft_damp[1], es->ft_damp[2]);
       energy->stored_normal = terms.stored_normal;
-      energy->stored_tangential = 0.5 * terms.st * xi.squaredNorm();
-      // While sticking the dashpots dissipate; while sliding, all tangential work not stored in
-      // the spring is lost to friction.
-      energy->damping_power = gn * vn * vn_full + (sliding ? 0.0 : gt * vt.dot(vt_full));
-      energy->friction_loss =
-          sliding ? -ft.dot(vt_full) * in.dt - (energy->stored_tangential - stored_before) : 0.0;
+      energy->stored_tangential = e_tang;
+      energy->damping_loss = -0.5 * in.dt * ((es->fn_damp + fn_damp) * vn + (fd_prev + fd).dot(vt));
+      energy->friction_loss = -0.5 * in.dt * (fs_before + fs).dot(vt) - (e_tang - es->e_tang);
+      es->fn_damp = fn_damp;
+      es->ft_damp[0] = fd.x();
+      es->ft_damp[1] = fd.y();
+      es->ft_damp[2] = fd.z();
+      es->e_tang = e_tang;
     }
   } else {
     state->shear[0] = state->shear[1] = state->shear[2] = 0.0;
+    if constexpr (kEnergy) {
+      // Not touching but within an effect's range: a contact that just separated releases what
+      // its spring held; the dashpots' last forces act over the first half of the step.
+      const Eigen::Vector3d fd_prev(es->ft_damp[0], es->ft_damp[1], es->ft_damp[2]);
+      energy->damping_loss = -0.5 * in.dt * (es->fn_damp * vn + fd_prev.dot(vt));
+      energy->friction_loss = es->e_tang;
+      es->fn_damp = 0.0;
+      es->ft_damp[0] = es->ft_damp[1] = es->ft_damp[2] = 0.0;
+      es->e_tang = 0.0;
+    }
   }
   if (pm.num_effects > 0) {
     for (int k = pm.has_normal_law ? 1 : 0; k < pm.num_effects; ++k) {
       const EffectBinding& b = pm.effects[k];
       terms.coulomb_normal = std::fabs(fn);
+      const double fn_before = terms.fn_extra;
+      const Eigen::Vector3d t_before = terms.torque_i;
       b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
                       &eff_energy[k]);
+      if constexpr (kEnergy) {
+        // The work done on the effect by the particles, from the force and torque it added:
+        // trapezoidal over the step, with the half-step normal and angular relative velocity.
+        const double df = terms.fn_extra - fn_before;
+        const Eigen::Vector3d dm = terms.torque_i - t_before;
+        double* h = es->effect[k];
+        energy->effect_work[k] =
+            -0.5 * in.dt *
+            ((h[0] + df) * vn +
+             Eigen::Vector3d(h[1] + dm.x(), h[2] + dm.y(), h[3] + dm.z()).dot(frame.omega_rel));
+        h[0] = df;
+        h[1] = dm.x();
+        h[2] = dm.y();
+        h[3] = dm.z();
+      }
     }
     if constexpr (kEnergy) {
-      for (int k = 0; k < pm.num_effects; ++k) {
-        energy->effect_power[k] = eff_energy[k].power_in;
-        energy->effect_stored[k] = eff_energy[k].stored;
-      }
+      for (int k = 0; k < pm.num_effects; ++k) energy->effect_stored[k] = eff_energy[k].stored;
       if (pm.has_normal_law) energy->stored_normal = 0.0;  // Reported by the effect instead.
     }
   }

@@ -79,6 +79,8 @@ Status Simulation::Impl::Setup(Simulation* s) {
   }
   wall.assign(n * kMaxWallContacts, WallSlot{});
   wall_count.assign(n, 0);
+  wall_energy.assign(s->options_.track_energy ? n * kMaxWallContacts : 0,
+                     internal::ContactEnergyState{});
   for (auto* v : {&acc_damp, &acc_fric, &acc_wgeom, &st_norm, &st_tang}) v->assign(n, 0.0);
   acc_eff.assign(n * kMaxActiveEffects, 0.0);
   st_eff.assign(n * kMaxActiveEffects, 0.0);
@@ -102,6 +104,7 @@ void Simulation::Impl::Permute(Simulation* s, const std::vector<std::uint32_t>& 
   ApplyOrder(st_eff, order, kMaxActiveEffects);
   ApplyOrder(wall, order, kMaxWallContacts);
   ApplyOrder(wall_count, order, 1);
+  if (!wall_energy.empty()) ApplyOrder(wall_energy, order, kMaxWallContacts);
 }
 
 Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
@@ -163,6 +166,9 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   std::vector<std::int64_t> old_jid;
   std::vector<ContactState> old_state;
   std::vector<std::uint8_t> old_touch;
+  std::vector<internal::ContactEnergyState> old_energy;
+  const bool energy = s->options_.track_energy;
+  old_energy.swap(nl_energy);
   old_offset.swap(nl_offset);
   old_jid.swap(nl_jid);
   old_state.swap(nl_state);
@@ -220,7 +226,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   nl_jid.resize(m);
   nl_state.resize(m);
   nl_touch.resize(m);
-  nl_out.resize(m);
+  nl_energy.resize(energy ? m : 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = nl_offset[i];
@@ -233,24 +239,29 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
       nl_jid[s2] = jid;
       nl_touch[s2] = 0;
       nl_state[s2].Clear();
+      if (energy) nl_energy[s2].Clear();
       for (std::uint32_t o = ob; o < oe; ++o) {
         if (old_jid[o] == jid) {
           nl_state[s2] = old_state[o];
           nl_touch[s2] = old_touch[o];
+          if (energy && o < old_energy.size()) nl_energy[s2] = old_energy[o];
           break;
         }
       }
     }
   }
-  // Reverse lists (serial, fixed order).
+  // Reverse lists (serial, fixed order): slot k's contribution to its j is written at rev_pos[k],
+  // so that each particle reads its j-side contributions contiguously, in list order.
   rev_offset.assign(n + 1, 0);
   for (std::size_t k = 0; k < m; ++k) ++rev_offset[nl_j[k] + 1];
   for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
-  rev_slot.resize(m);
+  rev_pos.resize(m);
+  rev_buf.assign(6 * m, 0.0);
+  rev_touch.assign(m, 0);
   {
     std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) rev_slot[fill[nl_j[k]]++] = k;
+      for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) rev_pos[k] = fill[nl_j[k]]++;
     }
   }
   // Mesh triangle candidates within r + skin of each particle.
@@ -298,72 +309,108 @@ template <bool kEnergy>
 void Simulation::Impl::PairForces(Simulation* s) {
   ParticleArrays& p = s->p_;
   const std::size_t n = p.size();
-  const int nm = s->materials_.num_materials();
   const double dt = s->dt_;
   const int threads = Threads(s->options_, s->p_.size());
   const MaterialTable& mt = s->materials_;
+  const int nm = mt.num_materials();
+  // Without any effect in the table no pair acts before touching: the distance decides alone and
+  // the pair model is looked up only for touching pairs.
+  const bool any_effects = num_active > 0;
+  const double* const px = p.x.data();
+  const double* const py = p.y.data();
+  const double* const pz = p.z.data();
+  const double* const pr = p.radius.data();
   std::size_t touching = 0;
+  // Pass 1, each pair once (by the particle with the smaller id): the force and torque on i are
+  // summed in list order right away; what j receives is written to j's reverse buffer.
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : touching)
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
     const int mi = p.material[i];
+    const double imi = p.inv_mass[i];
+    const Eigen::Vector3d v_i(p.vx[i], p.vy[i], p.vz[i]);
+    const Eigen::Vector3d w_i(p.wx[i], p.wy[i], p.wz[i]);
+    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+    int c = 0;
     double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
     double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
-    for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) {
+    const std::uint32_t kb = nl_offset[i], ke = nl_offset[i + 1];
+    for (std::uint32_t k = kb; k < ke; ++k) {
       const std::uint32_t j = nl_j[k];
-      const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+      const double dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
-      const double rj = p.radius[j];
+      const double rj = pr[j];
       const double cut = ri + rj;
-      const PairModel& pm = mt.model(mi, p.material[j]);
-      if (d2 >= cut * cut && pm.num_effects == 0) {
+      const std::uint32_t rp = rev_pos[k];
+      if (d2 >= cut * cut && (!any_effects || mt.model(mi, p.material[j]).num_effects == 0)) {
         if (nl_touch[k]) {
-          nl_state[k].Clear();
+          ReleasePair<kEnergy>(k, &e_fric);
           nl_touch[k] = 0;
         }
+        rev_touch[rp] = 0;
         continue;
       }
+      const PairModel& pm = mt.model(mi, p.material[j]);
       ContactInput in;
       in.d = Eigen::Vector3d(dx, dy, dz);
       in.dist = std::sqrt(d2);
       in.r_i = ri;
       in.r_j = rj;
-      const double mi_ = 1.0 / p.inv_mass[i], mj_ = 1.0 / p.inv_mass[j];
-      in.m_eff = mi_ * mj_ / (mi_ + mj_);
-      in.r_eff = ri * rj / (ri + rj);
-      in.v_i = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]);
+      in.m_eff = 1.0 / (imi + p.inv_mass[j]);
+      in.r_eff = ri * rj / cut;
+      in.v_i = v_i;
       in.v_j = Eigen::Vector3d(p.vx[j], p.vy[j], p.vz[j]);
-      in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
+      in.w_i = w_i;
       in.w_j = Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]);
       in.dt = dt;
-      if constexpr (kEnergy) {
-        const double hi_ = 0.5 * dt * p.inv_mass[i], hj_ = 0.5 * dt * p.inv_mass[j];
-        in.dv_i = Eigen::Vector3d(p.fx[i], p.fy[i], p.fz[i]) * hi_;
-        in.dv_j = Eigen::Vector3d(p.fx[j], p.fy[j], p.fz[j]) * hj_;
-        in.dw_i = Eigen::Vector3d(p.tx[i], p.ty[i], p.tz[i]) * (0.5 * dt * p.inv_inertia[i]);
-        in.dw_j = Eigen::Vector3d(p.tx[j], p.ty[j], p.tz[j]) * (0.5 * dt * p.inv_inertia[j]);
-      }
+      ContactOut o;
       ContactEnergyOut eo;
-      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], &nl_out[k], &eo)) {
+      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], EnergySlot<kEnergy>(k), &o,
+                                             &eo)) {
+        if (nl_touch[k]) ReleasePair<kEnergy>(k, &e_fric);
         nl_state[k].Clear();
         nl_touch[k] = 0;
+        rev_touch[rp] = 0;
         continue;
       }
-      const bool over = in.dist < cut;
-      nl_touch[k] = over ? 2 : 1;
+      const bool over = d2 < cut * cut;
+      const std::uint8_t t = over ? 2 : 1;
+      nl_touch[k] = t;
+      rev_touch[rp] = t;
       touching += over ? 1 : 0;
+      c += over ? 1 : 0;
+      fx += o.force_i.x();
+      fy += o.force_i.y();
+      fz += o.force_i.z();
+      tx += o.torque_i.x();
+      ty += o.torque_i.y();
+      tz += o.torque_i.z();
+      double* rb = &rev_buf[6 * static_cast<std::size_t>(rp)];
+      rb[0] = -o.force_i.x();
+      rb[1] = -o.force_i.y();
+      rb[2] = -o.force_i.z();
+      rb[3] = o.torque_j.x();
+      rb[4] = o.torque_j.y();
+      rb[5] = o.torque_j.z();
       if constexpr (kEnergy) {
         e_norm += eo.stored_normal;
         e_tang += eo.stored_tangential;
-        e_damp += eo.damping_power * dt;
+        e_damp += eo.damping_loss;
         e_fric += eo.friction_loss;
         for (int e = 0; e < pm.num_effects; ++e) {
           const int slot = eff_slot[pm.effects[e].catalogue_index];
-          e_eff_w[slot] += eo.effect_power[e] * dt;
+          e_eff_w[slot] += eo.effect_work[e];
           e_eff_s[slot] += eo.effect_stored[e];
         }
       }
     }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.fz[i] = fz;
+    p.tx[i] = tx;
+    p.ty[i] = ty;
+    p.tz[i] = tz;
+    p.contacts[i] = c;
     if constexpr (kEnergy) {
       st_norm[i] = e_norm;
       st_tang[i] = e_tang;
@@ -377,46 +424,25 @@ void Simulation::Impl::PairForces(Simulation* s) {
   }
   s->stats_.touching_pairs = touching;
   (void)nm;
-  if constexpr (kEnergy) {
-    prev_f.resize(3 * n);
-    prev_t.resize(3 * n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::size_t i = 0; i < n; ++i) {
-      prev_f[3 * i] = p.fx[i];
-      prev_f[3 * i + 1] = p.fy[i];
-      prev_f[3 * i + 2] = p.fz[i];
-      prev_t[3 * i] = p.tx[i];
-      prev_t[3 * i + 1] = p.ty[i];
-      prev_t[3 * i + 2] = p.tz[i];
-    }
-  }
-  // Gather: each particle sums its own slots, then the slots in which it is j, in list order.
+  // Pass 2: each particle adds what it received as j, contiguously and in list order, after its
+  // own sum (the order of every floating-point sum is fixed: no atomics, any thread count).
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    int c = 0;
-    for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) {
-      if (!nl_touch[k]) continue;
-      const ContactOut& o = nl_out[k];
-      fx += o.force_i.x();
-      fy += o.force_i.y();
-      fz += o.force_i.z();
-      tx += o.torque_i.x();
-      ty += o.torque_i.y();
-      tz += o.torque_i.z();
-      c += nl_touch[k] == 2;
-    }
-    for (std::uint32_t r = rev_offset[i]; r < rev_offset[i + 1]; ++r) {
-      const std::uint32_t k = rev_slot[r];
-      if (!nl_touch[k]) continue;
-      const ContactOut& o = nl_out[k];
-      fx -= o.force_i.x();
-      fy -= o.force_i.y();
-      fz -= o.force_i.z();
-      tx += o.torque_j.x();
-      ty += o.torque_j.y();
-      tz += o.torque_j.z();
-      c += nl_touch[k] == 2;
+    const std::uint32_t rb = rev_offset[i], re = rev_offset[i + 1];
+    if (rb == re) continue;
+    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+    int c = p.contacts[i];
+    for (std::uint32_t r = rb; r < re; ++r) {
+      const std::uint8_t t = rev_touch[r];
+      if (!t) continue;
+      const double* b = &rev_buf[6 * static_cast<std::size_t>(r)];
+      fx += b[0];
+      fy += b[1];
+      fz += b[2];
+      tx += b[3];
+      ty += b[4];
+      tz += b[5];
+      c += t == 2;
     }
     p.fx[i] = fx;
     p.fy[i] = fy;
@@ -446,7 +472,6 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
   }
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   chunk_loads.assign(nchunks * ng * 8, 0.0);
-  const Eigen::Vector3d gravity = s->options_.gravity;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     double* loads = &chunk_loads[ch * ng * 8];
@@ -465,6 +490,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
     };
     Accepted acc[kMaxWallContacts];
     WallSlot new_slots[kMaxWallContacts];
+    internal::ContactEnergyState new_energy[kMaxWallContacts];
     const std::size_t end = std::min(n, (ch + 1) * kChunk);
     for (std::size_t i = ch * kChunk; i < end; ++i) {
       const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
@@ -546,25 +572,28 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       }
       // Forces, with the history looked up by key among last step's contacts.
       const int old_n = wall_count[i];
+      if (na == 0 && old_n == 0) continue;  // Most particles touch no geometry.
       WallSlot* old = &wall[i * kMaxWallContacts];
+      internal::ContactEnergyState* old_e = kEnergy ? &wall_energy[i * kMaxWallContacts] : nullptr;
+      bool matched[kMaxWallContacts] = {false, false, false, false, false, false, false, false};
       Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), t_sum = Eigen::Vector3d::Zero();
       int nn = 0, touching = 0;
       double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0, e_wg = 0;
       double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
       const double m = 1.0 / p.inv_mass[i];
-      Eigen::Vector3d f_prev = Eigen::Vector3d::Zero(), t_prev = Eigen::Vector3d::Zero();
-      if constexpr (kEnergy) {
-        f_prev = Eigen::Vector3d(prev_f[3 * i], prev_f[3 * i + 1], prev_f[3 * i + 2]);
-        t_prev = Eigen::Vector3d(prev_t[3 * i], prev_t[3 * i + 1], prev_t[3 * i + 2]);
-      }
       for (int a = 0; a < na; ++a) {
         const Geometry& geo = s->geometries_[acc[a].g];
         WallSlot& ns = new_slots[nn];
+        internal::ContactEnergyState* ne = kEnergy ? &new_energy[nn] : nullptr;
         ns.key = acc[a].key;
         ns.state.Clear();
+        if constexpr (kEnergy) ne->Clear();
+        int from = -1;
         for (int q = 0; q < old_n; ++q) {
           if (old[q].key == ns.key) {
             ns.state = old[q].state;
+            if constexpr (kEnergy) *ne = old_e[q];
+            from = q;
             break;
           }
         }
@@ -583,16 +612,11 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
         in.w_j = Eigen::Vector3d::Zero();
         in.dt = dt;
-        if constexpr (kEnergy) {
-          in.dv_i = (f_prev * p.inv_mass[i] + gravity) * (0.5 * dt);
-          in.dv_j = Eigen::Vector3d::Zero();
-          in.dw_i = t_prev * (0.5 * dt * p.inv_inertia[i]);
-          in.dw_j = Eigen::Vector3d::Zero();
-        }
         const PairModel& pm = mt.model(p.material[i], geo.material);
         ContactOut o;
         ContactEnergyOut eo;
-        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, &o, &eo)) continue;
+        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, ne, &o, &eo)) continue;
+        if (from >= 0) matched[from] = true;
         ++nn;
         ++touching;
         f_sum += o.force_i;
@@ -610,15 +634,32 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         if constexpr (kEnergy) {
           e_norm += eo.stored_normal;
           e_tang += eo.stored_tangential;
-          e_damp += eo.damping_power * dt;
+          e_damp += eo.damping_loss;
           e_fric += eo.friction_loss;
-          e_wg += o.force_i.dot(in.v_j) * dt;
+          // Work done by the geometry on the particle: trapezoidal force times its displacement.
+          const Eigen::Vector3d f_prev(ne->f[0], ne->f[1], ne->f[2]);
+          e_wg += 0.5 * (f_prev + o.force_i).dot(in.v_j) * dt;
+          ne->f[0] = o.force_i.x();
+          ne->f[1] = o.force_i.y();
+          ne->f[2] = o.force_i.z();
           for (int e = 0; e < pm.num_effects; ++e) {
             const int slot = eff_slot[pm.effects[e].catalogue_index];
-            e_eff_w[slot] += eo.effect_power[e] * dt;
+            e_eff_w[slot] += eo.effect_work[e];
             e_eff_s[slot] += eo.effect_stored[e];
           }
         }
+      }
+      if constexpr (kEnergy) {
+        // Contacts that ended: the work of last step's force during this step's geometry motion
+        // (trapezoid, second half) and the energy left in the tangential spring.
+        for (int q = 0; q < old_n; ++q) {
+          if (matched[q]) continue;
+          const internal::ContactEnergyState& oe = old_e[q];
+          const int g = static_cast<int>(old[q].key >> 40);
+          e_wg += 0.5 * Eigen::Vector3d(oe.f[0], oe.f[1], oe.f[2]).dot(vel[g]) * dt;
+          e_fric += oe.e_tang;
+        }
+        for (int q = 0; q < nn; ++q) old_e[q] = new_energy[q];
       }
       for (int q = 0; q < nn; ++q) old[q] = new_slots[q];
       wall_count[i] = static_cast<std::uint8_t>(nn);
@@ -804,9 +845,11 @@ std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
   std::size_t b = p.size() * (sizeof(std::int64_t) + 2 * sizeof(int) + 21 * sizeof(double));
   b += nl_offset.capacity() * 4 + nl_j.capacity() * 4 + nl_jid.capacity() * 8 +
        nl_state.capacity() * sizeof(ContactState) + nl_touch.capacity() +
-       nl_out.capacity() * sizeof(ContactOut) + rev_offset.capacity() * 4 + rev_slot.capacity() * 4;
+       nl_energy.capacity() * sizeof(internal::ContactEnergyState) + rev_offset.capacity() * 4 +
+       rev_pos.capacity() * 4 + rev_buf.capacity() * 8 + rev_touch.capacity();
   b += (xr.capacity() + yr.capacity() + zr.capacity()) * 8;
-  b += wall.capacity() * sizeof(WallSlot) + wall_count.capacity();
+  b += wall.capacity() * sizeof(WallSlot) + wall_count.capacity() +
+       wall_energy.capacity() * sizeof(internal::ContactEnergyState);
   b += (acc_damp.capacity() + acc_fric.capacity() + acc_wgeom.capacity() + acc_eff.capacity() +
         st_norm.capacity() + st_tang.capacity() + st_eff.capacity()) *
        8;

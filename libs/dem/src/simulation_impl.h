@@ -28,8 +28,14 @@ struct Simulation::Impl {
   std::vector<std::int64_t> nl_jid;
   std::vector<internal::ContactState> nl_state;
   std::vector<std::uint8_t> nl_touch;  // 0: none, 1: interacting, 2: overlapping.
-  std::vector<internal::ContactOut> nl_out;
-  std::vector<std::uint32_t> rev_offset, rev_slot;  // Slots in which a particle is j.
+  // Energy history per pair (empty without track_energy).
+  std::vector<internal::ContactEnergyState> nl_energy;
+  // Reverse lists: the slots in which a particle is j, at rev_offset[j] .. rev_offset[j + 1];
+  // slot k writes what j receives (-force, torque on j) to rev_buf[6 rev_pos[k]], and whether it
+  // acts (0 no, 1 interacting, 2 overlapping) to rev_touch[rev_pos[k]].
+  std::vector<std::uint32_t> rev_offset, rev_pos;
+  std::vector<double> rev_buf;
+  std::vector<std::uint8_t> rev_touch;
   // Positions at the last build, and mesh displacements then.
   std::vector<double> xr, yr, zr;
   std::vector<Eigen::Vector3d> mesh_disp_build;
@@ -39,6 +45,7 @@ struct Simulation::Impl {
   // Geometry contacts (history) per particle.
   std::vector<WallSlot> wall;
   std::vector<std::uint8_t> wall_count;
+  std::vector<internal::ContactEnergyState> wall_energy;  // Parallel to wall (track_energy only).
   // Energy accumulators per particle.
   std::vector<double> acc_damp, acc_fric, acc_wgeom, acc_eff;  // acc_eff: N x kMaxActiveEffects.
   std::vector<double> st_norm, st_tang, st_eff;                // Stored now.
@@ -53,7 +60,6 @@ struct Simulation::Impl {
   std::int64_t last_sort_step = -1;
   std::vector<double> chunk_loads;  // chunks x geometries x 8 (force, torque, count, work).
   std::vector<std::uint32_t> perm;
-  std::vector<double> prev_f, prev_t;  // Forces of the previous step (energy accounting).
   std::vector<int> plane_ids, mesh_ids;
 
   Status Setup(Simulation* s);
@@ -61,6 +67,28 @@ struct Simulation::Impl {
   void ComputeForces(Simulation* s, bool accumulate);
   template <bool kEnergy>
   void PairForces(Simulation* s);
+  // The energy history of pair slot k (nullptr without energy tracking).
+  template <bool kEnergy>
+  internal::ContactEnergyState* EnergySlot(std::size_t k) {
+    if constexpr (kEnergy) {
+      return &nl_energy[k];
+    } else {
+      (void)k;
+      return nullptr;
+    }
+  }
+  // A pair stops interacting: the energy left in its tangential spring is released (booked as
+  // friction loss) and its history cleared.
+  template <bool kEnergy>
+  void ReleasePair(std::size_t k, double* friction_loss) {
+    nl_state[k].Clear();
+    if constexpr (kEnergy) {
+      *friction_loss += nl_energy[k].e_tang;
+      nl_energy[k].Clear();
+    } else {
+      (void)friction_loss;
+    }
+  }
   template <bool kEnergy>
   void GeometryForces(Simulation* s);
   Status Advance(Simulation* s);
