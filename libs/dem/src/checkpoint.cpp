@@ -268,6 +268,7 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
       m.wall_energy.assign(m.wall.size(), internal::ContactEnergyState{});
     }
   }
+  m.near_geom.assign(n, 1);  // Until the next build every particle checks its geometry.
   m.rev_buf.assign(6 * m.nl_j.size(), 0.0);
   m.rev_touch.assign(m.nl_j.size(), 0);
   m.r_max = 0;

@@ -267,7 +267,9 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   // Mesh triangle candidates within r + skin of each particle.
   tri_offset.assign(n + 1, 0);
   tri_entry.clear();
-  for (int g : mesh_ids) mesh_disp_build[g] = s->geometries_[g].motion.Displacement(s->time_);
+  for (std::size_t g = 0; g < s->geometries_.size(); ++g) {
+    mesh_disp_build[g] = s->geometries_[g].motion.Displacement(s->time_);
+  }
   if (!mesh_ids.empty()) {
     std::vector<std::vector<std::uint64_t>> per(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -296,6 +298,20 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
       tri_offset[i + 1] = tri_offset[i] + static_cast<std::uint32_t>(per[i].size());
       tri_entry.insert(tri_entry.end(), per[i].begin(), per[i].end());
     }
+  }
+  // Particles that may touch geometry before the next build: a mesh candidate, or a plane
+  // within r + skin (until the next build no particle moves more than skin / 2, and particle plus
+  // geometry displacement stays below skin). The others skip the geometry contacts.
+  near_geom.assign(n, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    bool near = tri_offset[i + 1] > tri_offset[i];
+    const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
+    for (int g : plane_ids) {
+      const Geometry& geo = s->geometries_[g];
+      near |= (x - geo.point - mesh_disp_build[g]).dot(geo.normal) < p.radius[i] + skin;
+    }
+    near_geom[i] = near ? 1 : 0;
   }
   xr = p.x;
   yr = p.y;
@@ -341,15 +357,16 @@ void Simulation::Impl::PairForces(Simulation* s) {
       const double d2 = dx * dx + dy * dy + dz * dz;
       const double rj = pr[j];
       const double cut = ri + rj;
-      const std::uint32_t rp = rev_pos[k];
       if (d2 >= cut * cut && (!any_effects || mt.model(mi, p.material[j]).num_effects == 0)) {
+        // rev_touch mirrors nl_touch, so a pair that stays apart writes nothing.
         if (nl_touch[k]) {
           ReleasePair<kEnergy>(k, &e_fric);
           nl_touch[k] = 0;
+          rev_touch[rev_pos[k]] = 0;
         }
-        rev_touch[rp] = 0;
         continue;
       }
+      const std::uint32_t rp = rev_pos[k];
       const PairModel& pm = mt.model(mi, p.material[j]);
       ContactInput in;
       in.d = Eigen::Vector3d(dx, dy, dz);
@@ -424,46 +441,19 @@ void Simulation::Impl::PairForces(Simulation* s) {
   }
   s->stats_.touching_pairs = touching;
   (void)nm;
-  // Pass 2: each particle adds what it received as j, contiguously and in list order, after its
-  // own sum (the order of every floating-point sum is fixed: no atomics, any thread count).
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t rb = rev_offset[i], re = rev_offset[i + 1];
-    if (rb == re) continue;
-    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-    int c = p.contacts[i];
-    for (std::uint32_t r = rb; r < re; ++r) {
-      const std::uint8_t t = rev_touch[r];
-      if (!t) continue;
-      const double* b = &rev_buf[6 * static_cast<std::size_t>(r)];
-      fx += b[0];
-      fy += b[1];
-      fz += b[2];
-      tx += b[3];
-      ty += b[4];
-      tz += b[5];
-      c += t == 2;
-    }
-    p.fx[i] = fx;
-    p.fy[i] = fy;
-    p.fz[i] = fz;
-    p.tx[i] = tx;
-    p.ty[i] = ty;
-    p.tz[i] = tz;
-    p.contacts[i] = c;
-  }
 }
 
 template <bool kEnergy>
-void Simulation::Impl::GeometryForces(Simulation* s) {
+void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
   ParticleArrays& p = s->p_;
   const std::size_t n = p.size();
   const std::size_t ng = s->geometries_.size();
   for (auto& l : s->loads_) l = GeometryLoad{};
-  if (ng == 0 || n == 0) return;
-  const double dt = s->dt_, t = s->time_;
+  if (n == 0) return;
+  const double gx = s->options_.gravity.x(), gy = s->options_.gravity.y(),
+               gz = s->options_.gravity.z();
+  const double t = s->time_;
   const int threads = Threads(s->options_, s->p_.size());
-  const MaterialTable& mt = s->materials_;
   // Geometry state at this time.
   std::vector<Eigen::Vector3d> disp(ng), vel(ng);
   for (std::size_t g = 0; g < ng; ++g) {
@@ -475,24 +465,59 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     double* loads = &chunk_loads[ch * ng * 8];
-    struct Candidate {
-      int g, tri;
-      MeshFeature f;
-      int id;  // Face: triangle; edge: edge id; vertex: vertex id.
-      Eigen::Vector3d c;
-      double d2;
-    };
-    Candidate cand[kMaxMeshCandidates];
-    struct Accepted {
-      int g;
-      std::uint64_t key;
-      Eigen::Vector3d c;
-    };
-    Accepted acc[kMaxWallContacts];
-    WallSlot new_slots[kMaxWallContacts];
-    internal::ContactEnergyState new_energy[kMaxWallContacts];
     const std::size_t end = std::min(n, (ch + 1) * kChunk);
     for (std::size_t i = ch * kChunk; i < end; ++i) {
+      GatherReverse(p, i);
+      if (ng > 0 && (near_geom[i] || wall_count[i])) {
+        GeometryContacts<kEnergy>(s, i, disp, vel, loads);
+      }
+      if (kick > 0.0) {
+        const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+        p.vx[i] += kick * (p.fx[i] * im + gx);
+        p.vy[i] += kick * (p.fy[i] * im + gy);
+        p.vz[i] += kick * (p.fz[i] * im + gz);
+        p.wx[i] += kick * p.tx[i] * ii;
+        p.wy[i] += kick * p.ty[i] * ii;
+        p.wz[i] += kick * p.tz[i] * ii;
+      }
+    }
+  }
+  for (std::size_t ch = 0; ch < nchunks; ++ch) {
+    for (std::size_t g = 0; g < ng; ++g) {
+      const double* l = &chunk_loads[(ch * ng + g) * 8];
+      GeometryLoad& L = s->loads_[g];
+      L.force += Eigen::Vector3d(l[0], l[1], l[2]);
+      L.torque += Eigen::Vector3d(l[3], l[4], l[5]);
+      L.contacts += static_cast<int>(l[6]);
+    }
+  }
+}
+
+template <bool kEnergy>
+void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
+                                        const std::vector<Eigen::Vector3d>& disp,
+                                        const std::vector<Eigen::Vector3d>& vel, double* loads) {
+  ParticleArrays& p = s->p_;
+  const double dt = s->dt_;
+  const MaterialTable& mt = s->materials_;
+  struct Candidate {
+    int g, tri;
+    MeshFeature f;
+    int id;  // Face: triangle; edge: edge id; vertex: vertex id.
+    Eigen::Vector3d c;
+    double d2;
+  };
+  Candidate cand[kMaxMeshCandidates];
+  struct Accepted {
+    int g;
+    std::uint64_t key;
+    Eigen::Vector3d c;
+  };
+  Accepted acc[kMaxWallContacts];
+  WallSlot new_slots[kMaxWallContacts];
+  internal::ContactEnergyState new_energy[kMaxWallContacts];
+  {
+    {
       const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
       const double r = p.radius[i];
       int na = 0;
@@ -572,7 +597,7 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       }
       // Forces, with the history looked up by key among last step's contacts.
       const int old_n = wall_count[i];
-      if (na == 0 && old_n == 0) continue;  // Most particles touch no geometry.
+      if (na == 0 && old_n == 0) return;  // Most particles touch no geometry.
       WallSlot* old = &wall[i * kMaxWallContacts];
       internal::ContactEnergyState* old_e = kEnergy ? &wall_energy[i * kMaxWallContacts] : nullptr;
       bool matched[kMaxWallContacts] = {false, false, false, false, false, false, false, false};
@@ -683,24 +708,15 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       }
     }
   }
-  for (std::size_t ch = 0; ch < nchunks; ++ch) {
-    for (std::size_t g = 0; g < ng; ++g) {
-      const double* l = &chunk_loads[(ch * ng + g) * 8];
-      GeometryLoad& L = s->loads_[g];
-      L.force += Eigen::Vector3d(l[0], l[1], l[2]);
-      L.torque += Eigen::Vector3d(l[3], l[4], l[5]);
-      L.contacts += static_cast<int>(l[6]);
-    }
-  }
 }
 
-void Simulation::Impl::ComputeForces(Simulation* s, bool accumulate) {
+void Simulation::Impl::ComputeForces(Simulation* s, bool accumulate, double kick) {
   if (s->options_.track_energy) {
     PairForces<true>(s);
-    GeometryForces<true>(s);
+    GeometryForces<true>(s, kick);
   } else {
     PairForces<false>(s);
-    GeometryForces<false>(s);
+    GeometryForces<false>(s, kick);
   }
   if (!accumulate) {
     std::fill(acc_damp.begin(), acc_damp.end(), 0.0);
@@ -735,7 +751,7 @@ Status Simulation::Impl::Advance(Simulation* s) {
   }
   s->time_ = static_cast<double>(s->step_ + 1) * dt;
   double mesh_move = 0.0;
-  for (int g : mesh_ids) {
+  for (std::size_t g = 0; g < s->geometries_.size(); ++g) {
     mesh_move = std::max(
         mesh_move, (s->geometries_[g].motion.Displacement(s->time_) - mesh_disp_build[g]).norm());
   }
@@ -745,17 +761,8 @@ Status Simulation::Impl::Advance(Simulation* s) {
         s->options_.sort_interval > 0 && s->step_ + 1 - last_sort_step >= s->options_.sort_interval;
     SOILBIN_RETURN_IF_ERROR(BuildNeighbors(s, sort));
   }
-  ComputeForces(s, /*accumulate=*/true);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-    p.vx[i] += h * (p.fx[i] * im + gx);
-    p.vy[i] += h * (p.fy[i] * im + gy);
-    p.vz[i] += h * (p.fz[i] * im + gz);
-    p.wx[i] += h * p.tx[i] * ii;
-    p.wy[i] += h * p.ty[i] * ii;
-    p.wz[i] += h * p.tz[i] * ii;
-  }
+  // Forces, then the second half kick, fused into the particle loop that gathers them.
+  ComputeForces(s, /*accumulate=*/true, /*kick=*/h);
   return Status::Ok();
 }
 
@@ -853,6 +860,7 @@ std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
   b += (acc_damp.capacity() + acc_fric.capacity() + acc_wgeom.capacity() + acc_eff.capacity() +
         st_norm.capacity() + st_tang.capacity() + st_eff.capacity()) *
        8;
+  b += near_geom.capacity();
   b += (cell_start.capacity() + cell_list.capacity() + cell_of.capacity() + perm.capacity()) * 4;
   b += tri_offset.capacity() * 4 + tri_entry.capacity() * 8;
   return b;

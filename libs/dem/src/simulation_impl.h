@@ -36,12 +36,14 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> rev_offset, rev_pos;
   std::vector<double> rev_buf;
   std::vector<std::uint8_t> rev_touch;
-  // Positions at the last build, and mesh displacements then.
+  // Positions at the last build, and geometry (plane and mesh) displacements then.
   std::vector<double> xr, yr, zr;
   std::vector<Eigen::Vector3d> mesh_disp_build;
   // Triangle candidates per particle: geometry << 32 | triangle.
   std::vector<std::uint32_t> tri_offset;
   std::vector<std::uint64_t> tri_entry;
+  // 1 where a particle may touch geometry before the next neighbour build.
+  std::vector<std::uint8_t> near_geom;
   // Geometry contacts (history) per particle.
   std::vector<WallSlot> wall;
   std::vector<std::uint8_t> wall_count;
@@ -64,7 +66,9 @@ struct Simulation::Impl {
 
   Status Setup(Simulation* s);
   Status BuildNeighbors(Simulation* s, bool sort);
-  void ComputeForces(Simulation* s, bool accumulate);
+  // Pair forces, then per particle (in fixed chunks): what it received as j, its geometry
+  // contacts and, with kick > 0, the half kick v += kick F / m (the second half of Advance).
+  void ComputeForces(Simulation* s, bool accumulate, double kick = 0.0);
   template <bool kEnergy>
   void PairForces(Simulation* s);
   // The energy history of pair slot k (nullptr without energy tracking).
@@ -90,7 +94,36 @@ struct Simulation::Impl {
     }
   }
   template <bool kEnergy>
-  void GeometryForces(Simulation* s);
+  void GeometryForces(Simulation* s, double kick);
+  template <bool kEnergy>
+  void GeometryContacts(Simulation* s, std::size_t i, const std::vector<Eigen::Vector3d>& disp,
+                        const std::vector<Eigen::Vector3d>& vel, double* loads);
+  // Adds what particle i received as j (contiguous, in list order) to its own sum.
+  void GatherReverse(ParticleArrays& p, std::size_t i) {
+    const std::uint32_t rb = rev_offset[i], re = rev_offset[i + 1];
+    if (rb == re) return;
+    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+    int c = p.contacts[i];
+    for (std::uint32_t r = rb; r < re; ++r) {
+      const std::uint8_t t = rev_touch[r];
+      if (!t) continue;
+      const double* b = &rev_buf[6 * static_cast<std::size_t>(r)];
+      fx += b[0];
+      fy += b[1];
+      fz += b[2];
+      tx += b[3];
+      ty += b[4];
+      tz += b[5];
+      c += t == 2;
+    }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.fz[i] = fz;
+    p.tx[i] = tx;
+    p.ty[i] = ty;
+    p.tz[i] = tz;
+    p.contacts[i] = c;
+  }
   Status Advance(Simulation* s);
   Status CheckHealth(Simulation* s);
   EnergyBudget Energy(const Simulation* s) const;
