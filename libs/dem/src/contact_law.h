@@ -73,16 +73,20 @@ struct ContactOut {
 };
 
 // Returns false (and clears `state`) when the bodies do not interact; otherwise fills `out`.
-template <bool kEnergy>
-[[gnu::always_inline]] inline bool ComputeContact(const ContactInput& in, const PairModel& pm,
-                                                  ContactState* state, ContactEnergyState* es,
-                                                  ContactOut* out, ContactEnergyOut* energy) {
+// kEffects = false is the path for pairs without effects (pm.num_effects == 0): the same
+// arithmetic with the effect hooks compiled out, so such a pair pays nothing for the catalogue.
+template <bool kEnergy, bool kEffects>
+[[gnu::always_inline]] inline bool ComputeContactImpl(const ContactInput& in, const PairModel& pm,
+                                                      ContactState* state, ContactEnergyState* es,
+                                                      ContactOut* out, ContactEnergyOut* energy) {
+  const int num_effects = kEffects ? pm.num_effects : 0;
+  const bool has_normal_law = kEffects && pm.has_normal_law;
   const double delta = in.r_i + in.r_j - in.dist;
-  if (delta <= 0.0 && pm.num_effects == 0) return false;
+  if (delta <= 0.0 && num_effects == 0) return false;
   const Eigen::Vector3d n = in.d / in.dist;
   ContactFrame frame;
   bool any_range = false;
-  if (pm.num_effects > 0) {
+  if (num_effects > 0) {
     frame.n = n;
     frame.overlap = delta;
     frame.r_i = in.r_i;
@@ -93,7 +97,7 @@ template <bool kEnergy>
     frame.g_star = pm.g_star;
     frame.dt = in.dt;
     if (delta <= 0.0) {
-      for (int k = 0; k < pm.num_effects; ++k) {
+      for (int k = 0; k < num_effects; ++k) {
         const EffectBinding& b = pm.effects[k];
         if (delta > -b.effect->InteractionRange(b.params.data(), frame)) any_range = true;
       }
@@ -118,16 +122,16 @@ template <bool kEnergy>
     terms.stored_normal = 0.4 * terms.fn_elastic * delta;
   }
   EffectEnergy eff_energy[kMaxEffectsPerPair];
-  if (pm.num_effects > 0) {
+  if (num_effects > 0) {
     frame.vn = vn;
     frame.omega_rel = in.w_i - in.w_j;
-    if (pm.has_normal_law && touching) {
+    if (has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.
       b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
                       &eff_energy[0]);
     }
     if constexpr (kEnergy) {
-      if (pm.has_normal_law) {
+      if (has_normal_law) {
         // The normal law's work: trapezoidal, like every force (see the top of this file).
         const double f_new = touching ? terms.fn_elastic : 0.0;
         energy->effect_work[0] = -0.5 * in.dt * (es->effect[0][0] + f_new) * vn;
@@ -197,8 +201,8 @@ template <bool kEnergy>
       es->e_tang = 0.0;
     }
   }
-  if (pm.num_effects > 0) {
-    for (int k = pm.has_normal_law ? 1 : 0; k < pm.num_effects; ++k) {
+  if (num_effects > 0) {
+    for (int k = has_normal_law ? 1 : 0; k < num_effects; ++k) {
       const EffectBinding& b = pm.effects[k];
       terms.coulomb_normal = std::fabs(fn);
       const double fn_before = terms.fn_extra;
@@ -222,15 +226,31 @@ template <bool kEnergy>
       }
     }
     if constexpr (kEnergy) {
-      for (int k = 0; k < pm.num_effects; ++k) energy->effect_stored[k] = eff_energy[k].stored;
-      if (pm.has_normal_law) energy->stored_normal = 0.0;  // Reported by the effect instead.
+      for (int k = 0; k < num_effects; ++k) energy->effect_stored[k] = eff_energy[k].stored;
+      if (has_normal_law) energy->stored_normal = 0.0;  // Reported by the effect instead.
     }
   }
-  out->force_i = (fn + terms.fn_extra) * n + ft;
   const Eigen::Vector3d nxft = n.cross(ft);
-  out->torque_i = -c_i * nxft + terms.torque_i;
-  out->torque_j = -c_j * nxft - terms.torque_i;
+  if constexpr (kEffects) {
+    out->force_i = (fn + terms.fn_extra) * n + ft;
+    out->torque_i = -c_i * nxft + terms.torque_i;
+    out->torque_j = -c_j * nxft - terms.torque_i;
+  } else {
+    out->force_i = fn * n + ft;
+    out->torque_i = -c_i * nxft;
+    out->torque_j = -c_j * nxft;
+  }
   return true;
+}
+
+template <bool kEnergy>
+[[gnu::always_inline]] inline bool ComputeContact(const ContactInput& in, const PairModel& pm,
+                                                  ContactState* state, ContactEnergyState* es,
+                                                  ContactOut* out, ContactEnergyOut* energy) {
+  if (pm.num_effects == 0) {
+    return ComputeContactImpl<kEnergy, false>(in, pm, state, es, out, energy);
+  }
+  return ComputeContactImpl<kEnergy, true>(in, pm, state, es, out, energy);
 }
 
 }  // namespace soilbin::dem::internal
