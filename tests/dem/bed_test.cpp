@@ -54,12 +54,10 @@ double SolidFraction(const Simulation& sim, const Eigen::Vector3d& lo, const Eig
 }
 
 // Settles 900 spheres (d uniform in [2.7, 3.3] mm) into a 24 x 24 mm box and measures the solid
-// fraction of the core; checks the energy ledger on the way. The ledger's damping term is
-// integrated with a predicted full-step velocity, so it closes to O(dt) (about 2-3 % of the
-// released energy at 12 steps per contact).
-// With friction the ledger is looser: the Mindlin spring's stiffness grows with the overlap, so
-// 1/2 S_t |xi|^2 is not an exact potential (the total-form tangential law is not energy
-// conserving); about 8 % here.
+// fraction of the core; checks the energy ledger on the way. Every force's work is booked with
+// the trapezoidal rule on the half-step velocity (the work velocity Verlet gives the particles),
+// the tangential spring is incremental and its stiffness change booked as friction loss, so the
+// ledger closes to the integration error of the Hertz force: below 1 % of the released energy.
 void SettleAndMeasure(double mu, double phi_lo, double phi_hi, double ledger_tol) {
   auto sim = Bed(900, 1, 0.3, mu);
   const EnergyBudget e0 = sim->Energy();
@@ -87,12 +85,12 @@ void SettleAndMeasure(double mu, double phi_lo, double phi_hi, double ledger_tol
 
 TEST(DemBedTest, FrictionalBedSettlesToPouredPacking) {
   // Poured frictional (mu = 0.5) spheres: between random loose and poured packing.
-  SettleAndMeasure(0.5, 0.56, 0.63, 0.10);
+  SettleAndMeasure(0.5, 0.56, 0.63, 0.01);
 }
 
 TEST(DemBedTest, FrictionlessBedSettlesToRandomClosePacking) {
   // Frictionless spheres settle to random close packing, about 0.64 (Scott & Kilgour 1969).
-  SettleAndMeasure(0.0, 0.625, 0.66, 0.03);
+  SettleAndMeasure(0.0, 0.625, 0.66, 0.015);
 }
 
 TEST(DemBedTest, BitIdenticalOnOneAndTwoThreadsWithResorting) {

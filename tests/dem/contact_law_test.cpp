@@ -226,31 +226,58 @@ TEST(DemContactLawTest, RunawayIsReportedWithStepParticleAndCause) {
 namespace soilbin::dem {
 namespace {
 
+// Relative ledger error |E(t) - E(0)| / E(0) after an oblique damped (and frictional) impact of
+// two spheres at time step dt, once they have separated.
+double ImpactLedgerError(double mu, double dt, EnergyBudget* out = nullptr) {
+  SimulationOptions o;
+  o.gravity.setZero();
+  o.time_step = dt;
+  o.num_threads = 1;
+  Simulation sim(testing::OneMaterial(kRho, kG, kNu, 0.3, mu), o);
+  ParticleSpec a, b;
+  a.radius = b.radius = kR;
+  a.position = Eigen::Vector3d(-kR - 1e-4, 0.5 * kR, 0);
+  b.position = Eigen::Vector3d(kR + 1e-4, 0, 0);
+  a.velocity = Eigen::Vector3d(0.6, 0, 0);
+  b.velocity = Eigen::Vector3d(-0.6, 0, 0);
+  EXPECT_TRUE(sim.AddParticle(a).ok());
+  EXPECT_TRUE(sim.AddParticle(b).ok());
+  EXPECT_TRUE(sim.Initialize().ok());
+  const double e0 = sim.Energy().Total();
+  EXPECT_TRUE(sim.Step(static_cast<std::int64_t>(8e-3 / dt)).ok());
+  EXPECT_EQ(sim.particles().contacts[0], 0) << "still in contact";
+  const EnergyBudget e = sim.Energy();
+  if (out) *out = e;
+  return std::fabs(e.Total() - e0) / e0;
+}
+
+// The ledger books every force's work with the trapezoidal rule on the half-step velocity, which
+// is the work the velocity-Verlet update gives the particles; what is left is the integrator's own
+// energy error on the elastic normal force (mostly the step in which the contact starts), which
+// falls with dt: 2.2 % (frictionless) and 1.3 % (mu = 0.5) of the impact energy at 20 % of the
+// Rayleigh step for this short, fast impact (about 12 steps of contact), 0.6 % at half the step.
 TEST(DemContactLawTest, DampingDissipationClosesTheEnergyLedger) {
   for (double mu : {0.0, 0.5}) {
-    SimulationOptions o;
-    o.gravity.setZero();
-    o.time_step = 2e-5;
-    o.num_threads = 1;
-    Simulation sim(testing::OneMaterial(kRho, kG, kNu, 0.3, mu), o);
-    ParticleSpec a, b;
-    a.radius = b.radius = kR;
-    a.position = Eigen::Vector3d(-kR - 1e-5, 0.5 * kR, 0);
-    b.position = Eigen::Vector3d(kR + 1e-5, 0, 0);
-    a.velocity = Eigen::Vector3d(0.6, 0, 0);
-    b.velocity = Eigen::Vector3d(-0.6, 0, 0);
-    ASSERT_TRUE(sim.AddParticle(a).ok());
-    ASSERT_TRUE(sim.AddParticle(b).ok());
-    ASSERT_TRUE(sim.Initialize().ok());
-    const double e0 = sim.Energy().Total();
-    ASSERT_TRUE(sim.Step(400).ok());
-    const EnergyBudget e = sim.Energy();
-    EXPECT_EQ(sim.particles().contacts[0], 0);
-    std::printf("mu %.1f: KE %.4g, damping %.4g, friction %.4g, total %.6g vs %.6g\n", mu,
+    EnergyBudget e;
+    const double err = ImpactLedgerError(mu, 2e-5, &e);
+    std::printf("mu %.1f: KE %.4g, damping %.4g, friction %.4g, ledger error %.3g\n", mu,
                 e.kinetic_translational + e.kinetic_rotational, e.dissipated_damping,
-                e.dissipated_friction, e.Total(), e0);
-    // O(dt) accounting of the damping power (see bed_test.cpp): 4 % at 12 steps per contact.
-    soilbin::testing::ExpectClose(e.Total(), e0, 0, 0.04, "ledger after a damped impact");
+                e.dissipated_friction, err);
+    EXPECT_GT(e.dissipated_damping, 0.5 * (e.kinetic_translational + e.kinetic_rotational));
+    if (mu > 0) {
+      EXPECT_GT(e.dissipated_friction, 0.0);
+    }
+    EXPECT_LT(err, 0.03) << "mu " << mu;
+  }
+}
+
+TEST(DemContactLawTest, LedgerErrorIsSecondOrderInTheTimeStep) {
+  for (double mu : {0.0, 0.5}) {
+    const double coarse = ImpactLedgerError(mu, 2e-5), fine = ImpactLedgerError(mu, 1e-5);
+    std::printf("mu %.1f: ledger error %.3g at dt, %.3g at dt/2 (ratio %.2f)\n", mu, coarse, fine,
+                coarse / fine);
+    // Second order without friction; with friction the slip onset adds a first-order part.
+    EXPECT_GT(coarse / fine, mu > 0 ? 1.8 : 3.0) << "mu " << mu;
   }
 }
 
