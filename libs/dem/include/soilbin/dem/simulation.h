@@ -6,18 +6,21 @@
 //  - Integration (the standard DEM half-step, as LIGGGHTS nve/sphere):
 //      v += dt/2 F/m, w += dt/2 T/I;  x += dt v;  F, T = forces(x, v, w);  v += dt/2 F/m, ...
 //    so forces see the positions at t + dt and the half-step velocities.
-//  - Contact law (contact_law.cpp): Hertz normal F = 4/3 E* sqrt(R*) delta^3/2, Mindlin no-slip
-//    tangential spring S_t = 8 G* sqrt(R* delta) on the accumulated tangential displacement
-//    (projected onto the current tangent plane each step), damping -c sqrt(S m*) v on both, and
-//    the Coulomb limit |F_t| <= mu |F_n| with the spring reset to the limit while sliding.
+//  - Contact law (contact_law.h): Hertz normal F = 4/3 E* sqrt(R*) delta^3/2, incremental Mindlin
+//    no-slip tangential spring F_s <- R F_s - S_t v_t dt, S_t = 8 G* sqrt(R* delta) (R rotates
+//    it into the current tangent plane), damping -c sqrt(S m*) v on both, and the Coulomb limit
+//    |F_t| <= mu |F_n| with the spring set to the limit while sliding.
 //  - Neighbours: cell list (cell >= largest diameter + skin), Verlet half list with a skin; the
 //    list is rebuilt when a particle has moved more than skin/2 (or a mesh more than skin minus
 //    the largest particle displacement), and particles are re-sorted along the cells every
 //    `sort_interval` steps (at a rebuild) for memory locality.
-//  - Determinism: each pair is computed once, by the particle with the smaller id, into its own
-//    slot; each particle then sums its slots in a fixed order (no atomics, no reductions whose
+//  - Determinism: each pair is computed once, by the particle with the smaller id, which sums its
+//    own share in list order and writes the other's into that particle's reverse buffer; each
+//    particle then adds its reverse buffer in a fixed order (no atomics, no reductions whose
 //    order depends on the thread count). Sums over particles (energies, geometry forces) use
 //    fixed chunks. Output is bit-identical for any number of threads and across a checkpoint.
+//  - Energy ledger (track_energy): every force's work is booked with the trapezoidal rule on the
+//    half-step velocities, the work velocity Verlet gives the particles (docs/dem-engine.md).
 //  - Health: every `health_interval` steps positions and velocities are checked; non-finite
 //    values, speeds above max_speed, or kinetic energy above the runaway bound stop the run with
 //    a DataError naming the step, the particle (id) and the cause.
