@@ -101,6 +101,8 @@ Status Simulation::Impl::Setup(Simulation* s) {
   }
   wall.assign(n * kMaxWallContacts, WallSlot{});
   wall_count.assign(n, 0);
+  wall_energy.assign(s->options_.track_energy ? n * kMaxWallContacts : 0,
+                     internal::ContactEnergyState{});
   for (auto* v : {&acc_damp, &acc_fric, &acc_wgeom, &st_norm, &st_tang}) v->assign(n, 0.0);
   acc_eff.assign(n * kMaxActiveEffects, 0.0);
   st_eff.assign(n * kMaxActiveEffects, 0.0);
@@ -124,6 +126,7 @@ void Simulation::Impl::Permute(Simulation* s, const std::vector<std::uint32_t>& 
   ApplyOrder(st_eff, order, kMaxActiveEffects);
   ApplyOrder(wall, order, kMaxWallContacts);
   ApplyOrder(wall_count, order, 1);
+  if (!wall_energy.empty()) ApplyOrder(wall_energy, order, kMaxWallContacts);
 }
 
 Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
@@ -185,6 +188,9 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   std::vector<std::int64_t> old_jid;
   std::vector<ContactState> old_state;
   std::vector<std::uint8_t> old_touch;
+  std::vector<internal::ContactEnergyState> old_energy;
+  const bool energy = s->options_.track_energy;
+  old_energy.swap(nl_energy);
   old_offset.swap(nl_offset);
   old_jid.swap(nl_jid);
   old_state.swap(nl_state);
@@ -242,7 +248,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   nl_jid.resize(m);
   nl_state.resize(m);
   nl_touch.resize(m);
-  nl_out.resize(m);
+  nl_energy.resize(energy ? m : 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = nl_offset[i];
@@ -255,30 +261,37 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
       nl_jid[s2] = jid;
       nl_touch[s2] = 0;
       nl_state[s2].Clear();
+      if (energy) nl_energy[s2].Clear();
       for (std::uint32_t o = ob; o < oe; ++o) {
         if (old_jid[o] == jid) {
           nl_state[s2] = old_state[o];
           nl_touch[s2] = old_touch[o];
+          if (energy && o < old_energy.size()) nl_energy[s2] = old_energy[o];
           break;
         }
       }
     }
   }
-  // Reverse lists (serial, fixed order).
+  // Reverse lists (serial, fixed order): slot k's contribution to its j is written at rev_pos[k],
+  // so that each particle reads its j-side contributions contiguously, in list order.
   rev_offset.assign(n + 1, 0);
   for (std::size_t k = 0; k < m; ++k) ++rev_offset[nl_j[k] + 1];
   for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
-  rev_slot.resize(m);
+  rev_pos.resize(m);
+  rev_buf.assign(6 * m, 0.0);
+  rev_touch.assign(m, 0);
   {
     std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) rev_slot[fill[nl_j[k]]++] = k;
+      for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) rev_pos[k] = fill[nl_j[k]]++;
     }
   }
   // Mesh triangle candidates within r + skin of each particle.
   tri_offset.assign(n + 1, 0);
   tri_entry.clear();
-  for (int g : mesh_ids) mesh_disp_build[g] = s->geometries_[g].motion.Displacement(s->time_);
+  for (std::size_t g = 0; g < s->geometries_.size(); ++g) {
+    mesh_disp_build[g] = s->geometries_[g].motion.Displacement(s->time_);
+  }
   if (!mesh_ids.empty()) {
     std::vector<std::vector<std::uint64_t>> per(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -308,6 +321,20 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
       tri_entry.insert(tri_entry.end(), per[i].begin(), per[i].end());
     }
   }
+  // Particles that may touch geometry before the next build: a mesh candidate, or a plane
+  // within r + skin (until the next build no particle moves more than skin / 2, and particle plus
+  // geometry displacement stays below skin). The others skip the geometry contacts.
+  near_geom.assign(n, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) {
+    bool near = tri_offset[i + 1] > tri_offset[i];
+    const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
+    for (int g : plane_ids) {
+      const Geometry& geo = s->geometries_[g];
+      near |= (x - geo.point - mesh_disp_build[g]).dot(geo.normal) < p.radius[i] + skin;
+    }
+    near_geom[i] = near ? 1 : 0;
+  }
   xr = p.x;
   yr = p.y;
   zr = p.z;
@@ -320,72 +347,109 @@ template <bool kEnergy>
 void Simulation::Impl::PairForces(Simulation* s) {
   ParticleArrays& p = s->p_;
   const std::size_t n = p.size();
-  const int nm = s->materials_.num_materials();
   const double dt = s->dt_;
   const int threads = Threads(s->options_, s->p_.size());
   const MaterialTable& mt = s->materials_;
+  const int nm = mt.num_materials();
+  // Without any effect in the table no pair acts before touching: the distance decides alone and
+  // the pair model is looked up only for touching pairs.
+  const bool any_effects = num_active > 0;
+  const double* const px = p.x.data();
+  const double* const py = p.y.data();
+  const double* const pz = p.z.data();
+  const double* const pr = p.radius.data();
   std::size_t touching = 0;
+  // Pass 1, each pair once (by the particle with the smaller id): the force and torque on i are
+  // summed in list order right away; what j receives is written to j's reverse buffer.
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : touching)
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
     const int mi = p.material[i];
+    const double imi = p.inv_mass[i];
+    const Eigen::Vector3d v_i(p.vx[i], p.vy[i], p.vz[i]);
+    const Eigen::Vector3d w_i(p.wx[i], p.wy[i], p.wz[i]);
+    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+    int c = 0;
     double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
     double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
-    for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) {
+    const std::uint32_t kb = nl_offset[i], ke = nl_offset[i + 1];
+    for (std::uint32_t k = kb; k < ke; ++k) {
       const std::uint32_t j = nl_j[k];
-      const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+      const double dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
-      const double rj = p.radius[j];
+      const double rj = pr[j];
       const double cut = ri + rj;
-      const PairModel& pm = mt.model(mi, p.material[j]);
-      if (d2 >= cut * cut && pm.num_effects == 0) {
+      if (d2 >= cut * cut && (!any_effects || mt.model(mi, p.material[j]).num_effects == 0)) {
+        // rev_touch mirrors nl_touch, so a pair that stays apart writes nothing.
         if (nl_touch[k]) {
-          nl_state[k].Clear();
+          ReleasePair<kEnergy>(k, &e_fric);
           nl_touch[k] = 0;
+          rev_touch[rev_pos[k]] = 0;
         }
         continue;
       }
+      const std::uint32_t rp = rev_pos[k];
+      const PairModel& pm = mt.model(mi, p.material[j]);
       ContactInput in;
       in.d = Eigen::Vector3d(dx, dy, dz);
       in.dist = std::sqrt(d2);
       in.r_i = ri;
       in.r_j = rj;
-      const double mi_ = 1.0 / p.inv_mass[i], mj_ = 1.0 / p.inv_mass[j];
-      in.m_eff = mi_ * mj_ / (mi_ + mj_);
-      in.r_eff = ri * rj / (ri + rj);
-      in.v_i = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]);
+      in.m_eff = 1.0 / (imi + p.inv_mass[j]);
+      in.r_eff = ri * rj / cut;
+      in.v_i = v_i;
       in.v_j = Eigen::Vector3d(p.vx[j], p.vy[j], p.vz[j]);
-      in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
+      in.w_i = w_i;
       in.w_j = Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]);
       in.dt = dt;
-      if constexpr (kEnergy) {
-        const double hi_ = 0.5 * dt * p.inv_mass[i], hj_ = 0.5 * dt * p.inv_mass[j];
-        in.dv_i = Eigen::Vector3d(p.fx[i], p.fy[i], p.fz[i]) * hi_;
-        in.dv_j = Eigen::Vector3d(p.fx[j], p.fy[j], p.fz[j]) * hj_;
-        in.dw_i = Eigen::Vector3d(p.tx[i], p.ty[i], p.tz[i]) * (0.5 * dt * p.inv_inertia[i]);
-        in.dw_j = Eigen::Vector3d(p.tx[j], p.ty[j], p.tz[j]) * (0.5 * dt * p.inv_inertia[j]);
-      }
+      ContactOut o;
       ContactEnergyOut eo;
-      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], &nl_out[k], &eo)) {
+      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], EnergySlot<kEnergy>(k), &o,
+                                             &eo)) {
+        if (nl_touch[k]) ReleasePair<kEnergy>(k, &e_fric);
         nl_state[k].Clear();
         nl_touch[k] = 0;
+        rev_touch[rp] = 0;
         continue;
       }
-      const bool over = in.dist < cut;
-      nl_touch[k] = over ? 2 : 1;
+      const bool over = d2 < cut * cut;
+      const std::uint8_t t = over ? 2 : 1;
+      nl_touch[k] = t;
+      rev_touch[rp] = t;
       touching += over ? 1 : 0;
+      c += over ? 1 : 0;
+      fx += o.force_i.x();
+      fy += o.force_i.y();
+      fz += o.force_i.z();
+      tx += o.torque_i.x();
+      ty += o.torque_i.y();
+      tz += o.torque_i.z();
+      double* rb = &rev_buf[6 * static_cast<std::size_t>(rp)];
+      rb[0] = -o.force_i.x();
+      rb[1] = -o.force_i.y();
+      rb[2] = -o.force_i.z();
+      rb[3] = o.torque_j.x();
+      rb[4] = o.torque_j.y();
+      rb[5] = o.torque_j.z();
       if constexpr (kEnergy) {
         e_norm += eo.stored_normal;
         e_tang += eo.stored_tangential;
-        e_damp += eo.damping_power * dt;
+        e_damp += eo.damping_loss;
         e_fric += eo.friction_loss;
         for (int e = 0; e < pm.num_effects; ++e) {
           const int slot = eff_slot[pm.effects[e].catalogue_index];
-          e_eff_w[slot] += eo.effect_power[e] * dt;
+          e_eff_w[slot] += eo.effect_work[e];
           e_eff_s[slot] += eo.effect_stored[e];
         }
       }
     }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.fz[i] = fz;
+    p.tx[i] = tx;
+    p.ty[i] = ty;
+    p.tz[i] = tz;
+    p.contacts[i] = c;
     if constexpr (kEnergy) {
       st_norm[i] = e_norm;
       st_tang[i] = e_tang;
@@ -399,67 +463,19 @@ void Simulation::Impl::PairForces(Simulation* s) {
   }
   s->stats_.touching_pairs = touching;
   (void)nm;
-  if constexpr (kEnergy) {
-    prev_f.resize(3 * n);
-    prev_t.resize(3 * n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::size_t i = 0; i < n; ++i) {
-      prev_f[3 * i] = p.fx[i];
-      prev_f[3 * i + 1] = p.fy[i];
-      prev_f[3 * i + 2] = p.fz[i];
-      prev_t[3 * i] = p.tx[i];
-      prev_t[3 * i + 1] = p.ty[i];
-      prev_t[3 * i + 2] = p.tz[i];
-    }
-  }
-  // Gather: each particle sums its own slots, then the slots in which it is j, in list order.
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    int c = 0;
-    for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) {
-      if (!nl_touch[k]) continue;
-      const ContactOut& o = nl_out[k];
-      fx += o.force_i.x();
-      fy += o.force_i.y();
-      fz += o.force_i.z();
-      tx += o.torque_i.x();
-      ty += o.torque_i.y();
-      tz += o.torque_i.z();
-      c += nl_touch[k] == 2;
-    }
-    for (std::uint32_t r = rev_offset[i]; r < rev_offset[i + 1]; ++r) {
-      const std::uint32_t k = rev_slot[r];
-      if (!nl_touch[k]) continue;
-      const ContactOut& o = nl_out[k];
-      fx -= o.force_i.x();
-      fy -= o.force_i.y();
-      fz -= o.force_i.z();
-      tx += o.torque_j.x();
-      ty += o.torque_j.y();
-      tz += o.torque_j.z();
-      c += nl_touch[k] == 2;
-    }
-    p.fx[i] = fx;
-    p.fy[i] = fy;
-    p.fz[i] = fz;
-    p.tx[i] = tx;
-    p.ty[i] = ty;
-    p.tz[i] = tz;
-    p.contacts[i] = c;
-  }
 }
 
 template <bool kEnergy>
-void Simulation::Impl::GeometryForces(Simulation* s) {
+void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
   ParticleArrays& p = s->p_;
   const std::size_t n = p.size();
   const std::size_t ng = s->geometries_.size();
   for (auto& l : s->loads_) l = GeometryLoad{};
-  if (ng == 0 || n == 0) return;
-  const double dt = s->dt_, t = s->time_;
+  if (n == 0) return;
+  const double gx = s->options_.gravity.x(), gy = s->options_.gravity.y(),
+               gz = s->options_.gravity.z();
+  const double t = s->time_;
   const int threads = Threads(s->options_, s->p_.size());
-  const MaterialTable& mt = s->materials_;
   // Geometry state at this time.
   std::vector<Eigen::Vector3d> disp(ng), vel(ng);
   for (std::size_t g = 0; g < ng; ++g) {
@@ -468,27 +484,62 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
   }
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   chunk_loads.assign(nchunks * ng * 8, 0.0);
-  const Eigen::Vector3d gravity = s->options_.gravity;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     double* loads = &chunk_loads[ch * ng * 8];
-    struct Candidate {
-      int g, tri;
-      MeshFeature f;
-      int id;  // Face: triangle; edge: edge id; vertex: vertex id.
-      Eigen::Vector3d c;
-      double d2;
-    };
-    Candidate cand[kMaxMeshCandidates];
-    struct Accepted {
-      int g;
-      std::uint64_t key;
-      Eigen::Vector3d c;
-    };
-    Accepted acc[kMaxWallContacts];
-    WallSlot new_slots[kMaxWallContacts];
     const std::size_t end = std::min(n, (ch + 1) * kChunk);
     for (std::size_t i = ch * kChunk; i < end; ++i) {
+      GatherReverse(p, i);
+      if (ng > 0 && (near_geom[i] || wall_count[i])) {
+        GeometryContacts<kEnergy>(s, i, disp, vel, loads);
+      }
+      if (kick > 0.0) {
+        const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+        p.vx[i] += kick * (p.fx[i] * im + gx);
+        p.vy[i] += kick * (p.fy[i] * im + gy);
+        p.vz[i] += kick * (p.fz[i] * im + gz);
+        p.wx[i] += kick * p.tx[i] * ii;
+        p.wy[i] += kick * p.ty[i] * ii;
+        p.wz[i] += kick * p.tz[i] * ii;
+      }
+    }
+  }
+  for (std::size_t ch = 0; ch < nchunks; ++ch) {
+    for (std::size_t g = 0; g < ng; ++g) {
+      const double* l = &chunk_loads[(ch * ng + g) * 8];
+      GeometryLoad& L = s->loads_[g];
+      L.force += Eigen::Vector3d(l[0], l[1], l[2]);
+      L.torque += Eigen::Vector3d(l[3], l[4], l[5]);
+      L.contacts += static_cast<int>(l[6]);
+    }
+  }
+}
+
+template <bool kEnergy>
+void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
+                                        const std::vector<Eigen::Vector3d>& disp,
+                                        const std::vector<Eigen::Vector3d>& vel, double* loads) {
+  ParticleArrays& p = s->p_;
+  const double dt = s->dt_;
+  const MaterialTable& mt = s->materials_;
+  struct Candidate {
+    int g, tri;
+    MeshFeature f;
+    int id;  // Face: triangle; edge: edge id; vertex: vertex id.
+    Eigen::Vector3d c;
+    double d2;
+  };
+  Candidate cand[kMaxMeshCandidates];
+  struct Accepted {
+    int g;
+    std::uint64_t key;
+    Eigen::Vector3d c;
+  };
+  Accepted acc[kMaxWallContacts];
+  WallSlot new_slots[kMaxWallContacts];
+  internal::ContactEnergyState new_energy[kMaxWallContacts];
+  {
+    {
       const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
       const double r = p.radius[i];
       int na = 0;
@@ -568,25 +619,28 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       }
       // Forces, with the history looked up by key among last step's contacts.
       const int old_n = wall_count[i];
+      if (na == 0 && old_n == 0) return;  // Most particles touch no geometry.
       WallSlot* old = &wall[i * kMaxWallContacts];
+      internal::ContactEnergyState* old_e = kEnergy ? &wall_energy[i * kMaxWallContacts] : nullptr;
+      bool matched[kMaxWallContacts] = {false, false, false, false, false, false, false, false};
       Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), t_sum = Eigen::Vector3d::Zero();
       int nn = 0, touching = 0;
       double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0, e_wg = 0;
       double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
       const double m = 1.0 / p.inv_mass[i];
-      Eigen::Vector3d f_prev = Eigen::Vector3d::Zero(), t_prev = Eigen::Vector3d::Zero();
-      if constexpr (kEnergy) {
-        f_prev = Eigen::Vector3d(prev_f[3 * i], prev_f[3 * i + 1], prev_f[3 * i + 2]);
-        t_prev = Eigen::Vector3d(prev_t[3 * i], prev_t[3 * i + 1], prev_t[3 * i + 2]);
-      }
       for (int a = 0; a < na; ++a) {
         const Geometry& geo = s->geometries_[acc[a].g];
         WallSlot& ns = new_slots[nn];
+        internal::ContactEnergyState* ne = kEnergy ? &new_energy[nn] : nullptr;
         ns.key = acc[a].key;
         ns.state.Clear();
+        if constexpr (kEnergy) ne->Clear();
+        int from = -1;
         for (int q = 0; q < old_n; ++q) {
           if (old[q].key == ns.key) {
             ns.state = old[q].state;
+            if constexpr (kEnergy) *ne = old_e[q];
+            from = q;
             break;
           }
         }
@@ -605,16 +659,11 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         in.w_i = Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]);
         in.w_j = Eigen::Vector3d::Zero();
         in.dt = dt;
-        if constexpr (kEnergy) {
-          in.dv_i = (f_prev * p.inv_mass[i] + gravity) * (0.5 * dt);
-          in.dv_j = Eigen::Vector3d::Zero();
-          in.dw_i = t_prev * (0.5 * dt * p.inv_inertia[i]);
-          in.dw_j = Eigen::Vector3d::Zero();
-        }
         const PairModel& pm = mt.model(p.material[i], geo.material);
         ContactOut o;
         ContactEnergyOut eo;
-        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, &o, &eo)) continue;
+        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, ne, &o, &eo)) continue;
+        if (from >= 0) matched[from] = true;
         ++nn;
         if (in.dist < r) ++touching;
         f_sum += o.force_i;
@@ -632,15 +681,32 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
         if constexpr (kEnergy) {
           e_norm += eo.stored_normal;
           e_tang += eo.stored_tangential;
-          e_damp += eo.damping_power * dt;
+          e_damp += eo.damping_loss;
           e_fric += eo.friction_loss;
-          e_wg += o.force_i.dot(in.v_j) * dt;
+          // Work done by the geometry on the particle: trapezoidal force times its displacement.
+          const Eigen::Vector3d f_prev(ne->f[0], ne->f[1], ne->f[2]);
+          e_wg += 0.5 * (f_prev + o.force_i).dot(in.v_j) * dt;
+          ne->f[0] = o.force_i.x();
+          ne->f[1] = o.force_i.y();
+          ne->f[2] = o.force_i.z();
           for (int e = 0; e < pm.num_effects; ++e) {
             const int slot = eff_slot[pm.effects[e].catalogue_index];
-            e_eff_w[slot] += eo.effect_power[e] * dt;
+            e_eff_w[slot] += eo.effect_work[e];
             e_eff_s[slot] += eo.effect_stored[e];
           }
         }
+      }
+      if constexpr (kEnergy) {
+        // Contacts that ended: the work of last step's force during this step's geometry motion
+        // (trapezoid, second half) and the energy left in the tangential spring.
+        for (int q = 0; q < old_n; ++q) {
+          if (matched[q]) continue;
+          const internal::ContactEnergyState& oe = old_e[q];
+          const int g = static_cast<int>(old[q].key >> 40);
+          e_wg += 0.5 * Eigen::Vector3d(oe.f[0], oe.f[1], oe.f[2]).dot(vel[g]) * dt;
+          e_fric += oe.e_tang;
+        }
+        for (int q = 0; q < nn; ++q) old_e[q] = new_energy[q];
       }
       for (int q = 0; q < nn; ++q) old[q] = new_slots[q];
       wall_count[i] = static_cast<std::uint8_t>(nn);
@@ -664,24 +730,15 @@ void Simulation::Impl::GeometryForces(Simulation* s) {
       }
     }
   }
-  for (std::size_t ch = 0; ch < nchunks; ++ch) {
-    for (std::size_t g = 0; g < ng; ++g) {
-      const double* l = &chunk_loads[(ch * ng + g) * 8];
-      GeometryLoad& L = s->loads_[g];
-      L.force += Eigen::Vector3d(l[0], l[1], l[2]);
-      L.torque += Eigen::Vector3d(l[3], l[4], l[5]);
-      L.contacts += static_cast<int>(l[6]);
-    }
-  }
 }
 
-void Simulation::Impl::ComputeForces(Simulation* s, bool accumulate) {
+void Simulation::Impl::ComputeForces(Simulation* s, bool accumulate, double kick) {
   if (s->options_.track_energy) {
     PairForces<true>(s);
-    GeometryForces<true>(s);
+    GeometryForces<true>(s, kick);
   } else {
     PairForces<false>(s);
-    GeometryForces<false>(s);
+    GeometryForces<false>(s, kick);
   }
   if (!accumulate) {
     std::fill(acc_damp.begin(), acc_damp.end(), 0.0);
@@ -716,7 +773,7 @@ Status Simulation::Impl::Advance(Simulation* s) {
   }
   s->time_ = static_cast<double>(s->step_ + 1) * dt;
   double mesh_move = 0.0;
-  for (int g : mesh_ids) {
+  for (std::size_t g = 0; g < s->geometries_.size(); ++g) {
     mesh_move = std::max(
         mesh_move, (s->geometries_[g].motion.Displacement(s->time_) - mesh_disp_build[g]).norm());
   }
@@ -726,17 +783,8 @@ Status Simulation::Impl::Advance(Simulation* s) {
         s->options_.sort_interval > 0 && s->step_ + 1 - last_sort_step >= s->options_.sort_interval;
     SOILBIN_RETURN_IF_ERROR(BuildNeighbors(s, sort));
   }
-  ComputeForces(s, /*accumulate=*/true);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-    p.vx[i] += h * (p.fx[i] * im + gx);
-    p.vy[i] += h * (p.fy[i] * im + gy);
-    p.vz[i] += h * (p.fz[i] * im + gz);
-    p.wx[i] += h * p.tx[i] * ii;
-    p.wy[i] += h * p.ty[i] * ii;
-    p.wz[i] += h * p.tz[i] * ii;
-  }
+  // Forces, then the second half kick, fused into the particle loop that gathers them.
+  ComputeForces(s, /*accumulate=*/true, /*kick=*/h);
   return Status::Ok();
 }
 
@@ -826,12 +874,15 @@ std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
   std::size_t b = p.size() * (sizeof(std::int64_t) + 2 * sizeof(int) + 21 * sizeof(double));
   b += nl_offset.capacity() * 4 + nl_j.capacity() * 4 + nl_jid.capacity() * 8 +
        nl_state.capacity() * sizeof(ContactState) + nl_touch.capacity() +
-       nl_out.capacity() * sizeof(ContactOut) + rev_offset.capacity() * 4 + rev_slot.capacity() * 4;
+       nl_energy.capacity() * sizeof(internal::ContactEnergyState) + rev_offset.capacity() * 4 +
+       rev_pos.capacity() * 4 + rev_buf.capacity() * 8 + rev_touch.capacity();
   b += (xr.capacity() + yr.capacity() + zr.capacity()) * 8;
-  b += wall.capacity() * sizeof(WallSlot) + wall_count.capacity();
+  b += wall.capacity() * sizeof(WallSlot) + wall_count.capacity() +
+       wall_energy.capacity() * sizeof(internal::ContactEnergyState);
   b += (acc_damp.capacity() + acc_fric.capacity() + acc_wgeom.capacity() + acc_eff.capacity() +
         st_norm.capacity() + st_tang.capacity() + st_eff.capacity()) *
        8;
+  b += near_geom.capacity();
   b += (cell_start.capacity() + cell_list.capacity() + cell_of.capacity() + perm.capacity()) * 4;
   b += tri_offset.capacity() * 4 + tri_entry.capacity() * 8;
   return b;

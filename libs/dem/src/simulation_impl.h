@@ -28,17 +28,26 @@ struct Simulation::Impl {
   std::vector<std::int64_t> nl_jid;
   std::vector<internal::ContactState> nl_state;
   std::vector<std::uint8_t> nl_touch;  // 0: none, 1: interacting, 2: overlapping.
-  std::vector<internal::ContactOut> nl_out;
-  std::vector<std::uint32_t> rev_offset, rev_slot;  // Slots in which a particle is j.
-  // Positions at the last build, and mesh displacements then.
+  // Energy history per pair (empty without track_energy).
+  std::vector<internal::ContactEnergyState> nl_energy;
+  // Reverse lists: the slots in which a particle is j, at rev_offset[j] .. rev_offset[j + 1];
+  // slot k writes what j receives (-force, torque on j) to rev_buf[6 rev_pos[k]], and whether it
+  // acts (0 no, 1 interacting, 2 overlapping) to rev_touch[rev_pos[k]].
+  std::vector<std::uint32_t> rev_offset, rev_pos;
+  std::vector<double> rev_buf;
+  std::vector<std::uint8_t> rev_touch;
+  // Positions at the last build, and geometry (plane and mesh) displacements then.
   std::vector<double> xr, yr, zr;
   std::vector<Eigen::Vector3d> mesh_disp_build;
   // Triangle candidates per particle: geometry << 32 | triangle.
   std::vector<std::uint32_t> tri_offset;
   std::vector<std::uint64_t> tri_entry;
+  // 1 where a particle may touch geometry before the next neighbour build.
+  std::vector<std::uint8_t> near_geom;
   // Geometry contacts (history) per particle.
   std::vector<WallSlot> wall;
   std::vector<std::uint8_t> wall_count;
+  std::vector<internal::ContactEnergyState> wall_energy;  // Parallel to wall (track_energy only).
   // Energy accumulators per particle.
   std::vector<double> acc_damp, acc_fric, acc_wgeom, acc_eff;  // acc_eff: N x kMaxActiveEffects.
   std::vector<double> st_norm, st_tang, st_eff;                // Stored now.
@@ -56,16 +65,68 @@ struct Simulation::Impl {
   std::int64_t last_sort_step = -1;
   std::vector<double> chunk_loads;  // chunks x geometries x 8 (force, torque, count, work).
   std::vector<std::uint32_t> perm;
-  std::vector<double> prev_f, prev_t;  // Forces of the previous step (energy accounting).
   std::vector<int> plane_ids, mesh_ids;
 
   Status Setup(Simulation* s);
   Status BuildNeighbors(Simulation* s, bool sort);
-  void ComputeForces(Simulation* s, bool accumulate);
+  // Pair forces, then per particle (in fixed chunks): what it received as j, its geometry
+  // contacts and, with kick > 0, the half kick v += kick F / m (the second half of Advance).
+  void ComputeForces(Simulation* s, bool accumulate, double kick = 0.0);
   template <bool kEnergy>
   void PairForces(Simulation* s);
+  // The energy history of pair slot k (nullptr without energy tracking).
   template <bool kEnergy>
-  void GeometryForces(Simulation* s);
+  internal::ContactEnergyState* EnergySlot(std::size_t k) {
+    if constexpr (kEnergy) {
+      return &nl_energy[k];
+    } else {
+      (void)k;
+      return nullptr;
+    }
+  }
+  // A pair stops interacting: the energy left in its tangential spring is released (booked as
+  // friction loss) and its history cleared.
+  template <bool kEnergy>
+  void ReleasePair(std::size_t k, double* friction_loss) {
+    nl_state[k].Clear();
+    if constexpr (kEnergy) {
+      *friction_loss += nl_energy[k].e_tang;
+      nl_energy[k].Clear();
+    } else {
+      (void)friction_loss;
+    }
+  }
+  template <bool kEnergy>
+  void GeometryForces(Simulation* s, double kick);
+  template <bool kEnergy>
+  void GeometryContacts(Simulation* s, std::size_t i, const std::vector<Eigen::Vector3d>& disp,
+                        const std::vector<Eigen::Vector3d>& vel, double* loads);
+  // Adds what particle i received as j (contiguous, in list order) to its own sum.
+  void GatherReverse(ParticleArrays& p, std::size_t i) {
+    const std::uint32_t rb = rev_offset[i], re = rev_offset[i + 1];
+    if (rb == re) return;
+    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
+    int c = p.contacts[i];
+    for (std::uint32_t r = rb; r < re; ++r) {
+      const std::uint8_t t = rev_touch[r];
+      if (!t) continue;
+      const double* b = &rev_buf[6 * static_cast<std::size_t>(r)];
+      fx += b[0];
+      fy += b[1];
+      fz += b[2];
+      tx += b[3];
+      ty += b[4];
+      tz += b[5];
+      c += t == 2;
+    }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.fz[i] = fz;
+    p.tx[i] = tx;
+    p.ty[i] = ty;
+    p.tz[i] = tz;
+    p.contacts[i] = c;
+  }
   Status Advance(Simulation* s);
   Status CheckHealth(Simulation* s);
   EnergyBudget Energy(const Simulation* s) const;

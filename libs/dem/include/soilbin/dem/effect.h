@@ -18,9 +18,11 @@
 // effects, evaluated at the largest particle radius (so a range must not shrink as the radii
 // grow); a contact whose separation exceeds every effect's range is dropped and its state cleared.
 //
-// Energy: every effect reports power_in, the rate (W) at which the particles do work on it, and
-// stored, the energy (J) it holds now. What it has dissipated is the integral of power_in minus
-// stored; the engine integrates and reports both (energy.h).
+// Energy: the engine books the work of the normal force and torque an effect adds with the
+// trapezoidal rule on the half-step velocity (exactly the work the integrator gives the
+// particles); an effect reports `stored`, the energy (J) it holds now, and what it has dissipated
+// is that work minus stored. `power_in` (the rate at which the particles work on the effect) is
+// the effect's own account, used by its tests to check the engine's books.
 #ifndef SOILBIN_DEM_EFFECT_H_
 #define SOILBIN_DEM_EFFECT_H_
 
@@ -75,12 +77,10 @@ struct ContactFrame {
   double m_eff = 0;           // m* (kg).
   double e_star = 0;          // Effective Young's modulus E* (Pa).
   double g_star = 0;          // Effective shear modulus G* (Pa).
-  double vn = 0;              // Normal relative velocity (v_i - v_j).n at the contact (m/s),
-                              // predicted at the full step when the energy budget is tracked:
-                              // use it for power_in.
-  double vn_step = 0;         // The same at the half step, as the base law's forces see it: a
-                              // velocity-dependent force must use this one, so that results do
-                              // not depend on whether the energy budget is tracked.
+  double vn = 0;              // Normal relative velocity (v_i - v_j).n at the contact (m/s), at
+                              // the half step the base law's forces see.
+  double vn_step = 0;         // The same value (kept for effects written against it): results
+                              // never depend on whether the energy budget is tracked.
   Eigen::Vector3d omega_rel;  // omega_i - omega_j (rad/s).
   double dt = 0;              // Time step (s).
 };
