@@ -476,11 +476,14 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
                gz = s->options_.gravity.z();
   const double t = s->time_;
   const int threads = Threads(s->options_, s->p_.size());
-  // Geometry state at this time.
+  // Geometry state: the position at this time, and the velocity at the half step before it, the
+  // time of the particles' velocities here (velocity Verlet), so that the relative velocity at a
+  // contact, and the trapezoidal work of a force over the step, use one time for both sides.
   std::vector<Eigen::Vector3d> disp(ng), vel(ng);
+  const double t_half = std::max(0.0, t - 0.5 * s->dt_);
   for (std::size_t g = 0; g < ng; ++g) {
     disp[g] = s->geometries_[g].motion.Displacement(t);
-    vel[g] = s->geometries_[g].motion.Velocity(t);
+    vel[g] = s->geometries_[g].motion.Velocity(t_half);
   }
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   chunk_loads.assign(nchunks * ng * 8, 0.0);
