@@ -103,7 +103,8 @@ TEST(SoilBinSettingsTest, SweepFileGridVariantsUnitsAndFingerprints) {
   for (const auto& u : units) EXPECT_TRUE(sweep::IsValidUnitId(u.id)) << u.id;
 
   auto g = ParseSweepYaml(
-      "bin: ../../tests/data/soil_bin/bin_tiny.yaml\nconditions: [{speed_mm_s: 450, depth_mm: 40}]\n"
+      "bin: ../../tests/data/soil_bin/bin_tiny.yaml\nconditions: [{speed_mm_s: 450, depth_mm: "
+      "40}]\n"
       "variants:\n  - {name: baseline}\n  - name: cohesion\n    pairs:\n"
       "      - materials: [soil, soil]\n        effects: [{name: linear_cohesion}]\n",
       testing::SampleDataPath("dem/inline_sweep.yaml"));
