@@ -167,8 +167,12 @@ Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
     }
     if (dj.contains("window")) c.design.window = dj["window"].get<double>();
   }
+  // A design given in the file must be valid; the default one is checked only when the design
+  // method runs (GenerateDesign), so that e.g. a one-parameter sequential calibration, for which
+  // no central composite design exists, is not refused.
   std::string error;
-  if (!d.IsValid(&error)) return InvalidArgumentError(fmt::format("{}: design: {}", file, error));
+  if (j.contains("design") && !d.IsValid(&error))
+    return InvalidArgumentError(fmt::format("{}: design: {}", file, error));
   c.design.design = d;
   if (j.contains("sequential")) {
     const json& sj = j["sequential"];
