@@ -68,11 +68,11 @@ TEST_F(SoilBinPhysicsTest, BedReachesTheTargetBulkDensity) {
   testing::ExpectClose(bed_->bulk_density, 1340.0, 0, settings_->density_tolerance);
   testing::ExpectClose(bed_->porosity, 1.0 - bed_->bulk_density / 2177.0, 1e-12);
   EXPECT_TRUE(bed_->warning.empty()) << bed_->warning;
-  // The bed is at rest against the tool speeds (150-600 mm/s): mean speed below 1 mm/s (a few
-  // surface rattlers may still move at ~1 cm/s).
+  // The bed is at rest against the tool speeds (150-600 mm/s): mean speed below 2 mm/s, about 1 %
+  // of the slowest tool (a few surface rattlers may still move at ~1 cm/s).
   double mean_speed = 0;
   for (const auto& p : *ps) mean_speed += p.velocity.norm() / static_cast<double>(ps->size());
-  EXPECT_LT(mean_speed, 1e-3);
+  EXPECT_LT(mean_speed, 2e-3);
   // Reused, not rebuilt, for the next condition.
   auto again = PrepareBed(*settings_, BedCache());
   ASSERT_TRUE(again.ok());

@@ -5,7 +5,7 @@ physics: ../../../sample_data/dem/soil_bin_physics.yaml
 bin: {length: 0.32, width: 0.18, height: 0.14}
 particles: {diameter: 0.012, spread: 0.1}
 bed: {target_bulk_density: 1340, height: 0.09, settle_time: 0.25, preparation_friction: 0.0,
-      compact: false, relax_time: 0.05}
+      compact: false, relax_time: 0.1}
 tool: {start_x: 0.08, travel: 0.14, ramp_time: 0.02}
 output: {force_interval_s: 0.002, energy_interval_s: 0.004, figures: false}
 # Reduced-size steady options: the coarse bed fails in wedges every ~0.15 s (+/-25 % draft
