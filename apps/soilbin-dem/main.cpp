@@ -230,8 +230,10 @@ int Run(int argc, char** argv) {
     json all = json::array();
     for (const auto& e : dem::EffectCatalogue::Get().effects()) {
       const dem::EffectInfo& info = e->info();
-      std::cout << fmt::format("{}  ({}; stage {})\n  {}\n  reference: {}\n", info.name, info.title,
-                               dem::ToString(info.stage), info.description, info.reference);
+      std::cout << fmt::format("{}  ({}; stage {})\n  {}\n  reference: {}\n  strength: {}\n",
+                               info.name, info.title, dem::ToString(info.stage), info.description,
+                               info.reference,
+                               info.strength_parameter.empty() ? "-" : info.strength_parameter);
       json params = json::array();
       for (const auto& p : info.parameters) {
         std::cout << fmt::format("    {:<32} [{}] {:g} .. {:g}, default {:g}: {}\n", p.name, p.unit,
@@ -248,6 +250,7 @@ int Run(int argc, char** argv) {
                      {"stage", dem::ToString(info.stage)},
                      {"description", info.description},
                      {"reference", info.reference},
+                     {"strength_parameter", info.strength_parameter},
                      {"state_size", info.state_size},
                      {"parameters", params}});
     }

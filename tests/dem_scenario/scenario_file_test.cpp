@@ -195,6 +195,11 @@ TEST(SoilbinDemToolTest, EffectsShankAndExitCodes) {
   ASSERT_EQ(RunCommand(tool + " effects --json " + (dir / "e.json").string(), &out), 0);
   EXPECT_NE(out.find("eepa"), std::string::npos);
   EXPECT_NE(out.find("surface_energy"), std::string::npos);
+  // Every effect names the parameter that scales it from zero (what a diagnosis varies).
+  auto listed = ReadFileToString(dir / "e.json");
+  ASSERT_TRUE(listed.ok());
+  EXPECT_NE(listed->find("\"strength_parameter\": \"surface_tension\""), std::string::npos);
+  EXPECT_NE(out.find("strength: adhesion_stress"), std::string::npos);
   ASSERT_EQ(RunCommand(tool + " shank -q --output " + (dir / "s.stl").string(), &out), 0) << out;
   auto stl = ReadStl(dir / "s.stl");
   ASSERT_TRUE(stl.ok());
