@@ -88,10 +88,6 @@ function(soilbin_test)
   elseif(NOT _ready)
     return()
   endif()
-  add_executable(${ARG_NAME} ${ARG_SOURCES})
-  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
-                        GTest::gtest_main soilbin_build_flags)
-  set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
   # One label per test: gtest_discover_tests flattens a list-valued property, so "unit;long"
   # would not survive. `unit` unless the caller names another.
   set(_label unit)
@@ -102,6 +98,15 @@ function(soilbin_test)
     endif()
     set(_label ${ARG_LABELS})
   endif()
+  # The sanitizer pass never runs `long` tests (CMakePresets.json), so it does not build them:
+  # callers guard anything they add to such a target with if(TARGET ...).
+  if(SOILBIN_SANITIZE AND _label STREQUAL "long")
+    return()
+  endif()
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
+                        GTest::gtest_main soilbin_build_flags)
+  set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
                                   LABELS ${_label})

@@ -6,5 +6,7 @@ soilbin_test(NAME calib_test
 if(TARGET soilbin::calibration_tests AND TARGET soilbin::sweep)
   soilbin_test(NAME calib_dem_test SOURCES dem_calibration_test.cpp
                DEPS soilbin::dem_scenario soilbin::core fmt::fmt LABELS long)
-  add_dependencies(calib_dem_test soilbin-calibrate)
+  if(TARGET calib_dem_test)
+    add_dependencies(calib_dem_test soilbin-calibrate)
+  endif()
 endif()
