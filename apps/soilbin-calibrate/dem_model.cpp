@@ -27,65 +27,58 @@ namespace {
 
 namespace ct = calibration_tests;
 
-// Options common to the column tests, by name (the calibration file's tests[].options).
+// Bed and numerics options, shared by every test; false when `key` is not one of them.
 template <typename Options>
-Status ApplyColumnOptions(const std::vector<std::pair<std::string, double>>& given,
-                          const std::string& test, Options* o) {
-  for (const auto& [key, v] : given) {
-    if (key == "particle_diameter")
-      o->bed.particle_diameter = v;
-    else if (key == "container_diameter")
-      o->bed.container_diameter = v;
-    else if (key == "bed_height")
-      o->bed.bed_height = v;
-    else if (key == "fill_friction_scale")
-      o->bed.fill_friction_scale = v;
-    else if (key == "seed")
-      o->bed.seed = static_cast<std::uint64_t>(v);
-    else if (key == "speed_up")
-      o->speed_up = v;
-    else if (key == "rayleigh_fraction")
-      o->numerics.rayleigh_fraction = v;
-    else if (key == "threads")
-      o->numerics.num_threads = static_cast<int>(v);
-    else if (key == "full_size")
-      continue;
-    else if constexpr (std::is_same_v<Options, ct::ConeOptions>) {
-      if (key == "max_depth")
-        o->max_depth = v;
-      else
-        return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
-    } else {
-      if (key == "travel")
-        o->travel = v;
-      else
-        return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
-    }
-  }
-  return Status::Ok();
+bool ApplyBedOption(const std::string& key, double v, Options* o) {
+  if (key == "particle_diameter")
+    o->bed.particle_diameter = v;
+  else if (key == "container_diameter")
+    o->bed.container_diameter = v;
+  else if (key == "bed_height")
+    o->bed.bed_height = v;
+  else if (key == "seed")
+    o->bed.seed = static_cast<std::uint64_t>(v);
+  else if (key == "rayleigh_fraction")
+    o->numerics.rayleigh_fraction = v;
+  else if (key == "threads")
+    o->numerics.num_threads = static_cast<int>(v);
+  else
+    return key == "full_size";  // Read by FullSize().
+  return true;
 }
 
-// Bed and numerics options only (the repose test has no plunger or cone).
+// A test's options by name (the calibration file's tests[].options): the shared bed options,
+// then those of the column tests (cone, compression) and of each test alone.
 template <typename Options>
-Status ApplyBedOptions(const std::vector<std::pair<std::string, double>>& given,
-                       const std::string& test, Options* o) {
+Status ApplyTestOptions(const std::vector<std::pair<std::string, double>>& given,
+                        const std::string& test, Options* o) {
+  constexpr bool kCone = std::is_same_v<Options, ct::ConeOptions>;
+  constexpr bool kCompression = std::is_same_v<Options, ct::CompressionOptions>;
   for (const auto& [key, v] : given) {
-    if (key == "particle_diameter")
-      o->bed.particle_diameter = v;
-    else if (key == "container_diameter")
-      o->bed.container_diameter = v;
-    else if (key == "bed_height")
-      o->bed.bed_height = v;
-    else if (key == "seed")
-      o->bed.seed = static_cast<std::uint64_t>(v);
-    else if (key == "rayleigh_fraction")
-      o->numerics.rayleigh_fraction = v;
-    else if (key == "threads")
-      o->numerics.num_threads = static_cast<int>(v);
-    else if (key == "full_size")
-      continue;
-    else
-      return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
+    if (ApplyBedOption(key, v, o)) continue;
+    if constexpr (kCone || kCompression) {
+      if (key == "fill_friction_scale") {
+        o->bed.fill_friction_scale = v;
+        continue;
+      }
+      if (key == "speed_up") {
+        o->speed_up = v;
+        continue;
+      }
+    }
+    if constexpr (kCone) {
+      if (key == "max_depth") {
+        o->max_depth = v;
+        continue;
+      }
+    }
+    if constexpr (kCompression) {
+      if (key == "travel") {
+        o->travel = v;
+        continue;
+      }
+    }
+    return InvalidArgumentError(fmt::format("tests[{}]: unknown option '{}'", test, key));
   }
   return Status::Ok();
 }
@@ -198,7 +191,7 @@ class SweepDemModel : public calib::ResponseModel {
       if (test == "compression") {
         ct::CompressionOptions o =
             FullSize(given) ? ct::CompressionOptions() : ct::CompressionOptions::Reduced();
-        SOILBIN_RETURN_IF_ERROR(ApplyColumnOptions(given, test, &o));
+        SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
         o.output_directory = dir / "compression";
         o.write_figure = false;
@@ -209,7 +202,7 @@ class SweepDemModel : public calib::ResponseModel {
       } else if (test == "repose") {
 #ifdef SOILBIN_CALIBRATE_WITH_REPOSE
         ct::ReposeOptions o = FullSize(given) ? ct::ReposeOptions() : ct::ReposeOptions::Reduced();
-        SOILBIN_RETURN_IF_ERROR(ApplyBedOptions(given, test, &o));
+        SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
         o.output_directory = dir / "repose";
         o.write_figure = false;
@@ -219,7 +212,7 @@ class SweepDemModel : public calib::ResponseModel {
 #endif
       } else if (test == "cone") {
         ct::ConeOptions o = FullSize(given) ? ct::ConeOptions() : ct::ConeOptions::Reduced();
-        SOILBIN_RETURN_IF_ERROR(ApplyColumnOptions(given, test, &o));
+        SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
         o.output_directory = dir / "cone";
         o.write_figure = false;
