@@ -8,8 +8,11 @@
 //                     --length 0.533 --tip X,Y,Z]
 //   soilbin-dem hash SCENARIO.yaml         the scenario hash that checkpoints carry
 //   soilbin-dem bin BIN.yaml --speed MM_S --depth MM [--output-dir DIR] [--bed-cache DIR]
-//                            [--threads N]  one virtual soil-bin condition (docs/soil-bin.md)
-//   soilbin-dem sweep SWEEP.yaml [--output-dir DIR] [--max-parallel N] [--threads N]
+//                            [--threads N] [--seed N] [--effect-override FILE]  one virtual
+//                            soil-bin condition (docs/soil-bin.md)
+//   soilbin-dem sweep SCENARIO [--conditions FILE] [--seed N] [--effect-override FILE]
+//                    [--table FILE] [--output-dir DIR] [--bed-cache DIR] [--max-parallel N]
+//                    [--threads N]   SCENARIO: a sweep file or a bin file (then --conditions);
 //                            the soil bin over speed x depth (x variants), parallel, resumable
 //
 // Flags and outputs are documented in docs/soilbin-dem.md; the scenario format in
@@ -19,6 +22,7 @@
 #include <boost/program_options.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +35,7 @@
 #include "soilbin/dem/geometry.h"
 #include "soilbin/dem/scenario.h"
 #include "soilbin/dem_scenario/scenario_file.h"
+#include "soilbin/soil_bin/effect_override.h"
 #include "soilbin/soil_bin/soil_bin.h"
 #include "soilbin/soil_bin/sweep_file.h"
 #include "soilbin/sweep/sweep.h"
@@ -56,8 +61,10 @@ constexpr char kUsage[] =
     "  bin BIN            one virtual soil-bin condition (--speed, --depth): forces, steady "
     "draft,\n"
     "                     rupture, figures\n"
-    "  sweep SWEEP        the soil bin over a speed x depth grid (and model variants), parallel\n"
-    "                     and resumable; writes the simulation table soilbin-validate reads\n"
+    "  sweep SCENARIO     the soil bin over a speed x depth grid (and model variants), parallel\n"
+    "                     and resumable; writes the simulation table soilbin-validate reads.\n"
+    "                     SCENARIO: a sweep file, or a bin file with --conditions FILE;\n"
+    "                     --seed N, --effect-override FILE, --table FILE (docs/soilbin-dem.md)\n"
     "common options: -h/--help, -q/--quiet, -v/--verbose, --version\n";
 
 Status Usage(const std::string& m) { return InvalidArgumentError(m + "\n" + kUsage); }
@@ -75,40 +82,127 @@ sweep::SweepSummary VariantTable(const sweep::SweepSummary& all, std::size_t var
   return t;
 }
 
-int RunSoilBin(const std::string& cmd, const po::variables_map& vm) {
-  if (!vm.count("scenario")) {
-    return ReportAndExit(kTool, Usage(cmd + ": missing " + (cmd == "bin" ? "BIN" : "SWEEP")));
+// --seed N: a non-negative integer (the bed's packing: fill positions and sizes).
+Result<std::uint64_t> ParseSeed(const std::string& text) {
+  if (text.empty() || text.size() > 19 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    return InvalidArgumentError("--seed: expected a non-negative integer, found '" + text + "'");
   }
+  return std::stoull(text);
+}
+
+// The bin settings with --seed, and the variant(s) with --effect-override applied.
+struct ModelFlags {
+  std::optional<std::uint64_t> seed;
+  std::optional<soil_bin::EffectOverride> effect_override;
+};
+
+Result<ModelFlags> ReadModelFlags(const po::variables_map& vm) {
+  ModelFlags m;
+  if (vm.count("seed")) {
+    SOILBIN_ASSIGN_OR_RETURN(m.seed, ParseSeed(vm["seed"].as<std::string>()));
+  }
+  if (vm.count("effect-override")) {
+    SOILBIN_ASSIGN_OR_RETURN(m.effect_override,
+                             soil_bin::LoadEffectOverride(vm["effect-override"].as<std::string>()));
+  }
+  return m;
+}
+
+Status ApplyModelFlags(const ModelFlags& m, soil_bin::BinSettings* s,
+                       std::vector<soil_bin::Variant>* variants) {
+  if (m.seed) s->physics.seed = *m.seed;
+  for (auto& v : *variants) {
+    if (m.effect_override) {
+      SOILBIN_RETURN_IF_ERROR(soil_bin::ApplyEffectOverride(*m.effect_override, *s, &v));
+    }
+    SOILBIN_RETURN_IF_ERROR(soil_bin::CheckVariantBuilds(*s, v));
+  }
+  return Status::Ok();
+}
+
+json OverrideJson(const soil_bin::EffectOverride& o) {
+  json effects = json::array();
+  for (const auto& e : o.effects) {
+    effects.push_back(
+        {{"effect", e.effect}, {"pair", e.pair}, {"parameter", e.parameter}, {"value", e.value}});
+  }
+  return {{"file", o.source.string()},
+          {"sha256", o.sha256},
+          {"status", o.status},
+          {"effects", effects}};
+}
+
+int RunBinCommand(const po::variables_map& vm) {
+  if (!vm.count("scenario")) return ReportAndExit(kTool, Usage("bin: missing BIN"));
   const fs::path file = vm["scenario"].as<std::string>();
   const bool progress = GetVerbosity() != Verbosity::kQuiet;
-  if (cmd == "bin") {
-    if (!vm.count("speed") || !vm.count("depth")) {
-      return ReportAndExit(kTool, Usage("bin: --speed MM_S and --depth MM are required"));
-    }
-    auto s = soil_bin::LoadBinFile(file);
-    if (!s.ok()) return ReportAndExit(kTool, s.status());
-    const fs::path out = vm.count("output-dir") ? fs::path(vm["output-dir"].as<std::string>())
-                                                : fs::path(s->name + "_out");
-    const fs::path cache =
-        vm.count("bed-cache") ? fs::path(vm["bed-cache"].as<std::string>()) : out / "beds";
-    if (vm.count("threads")) s->num_threads = vm["threads"].as<int>();
-    auto bed = soil_bin::PrepareBed(*s, cache, progress);
-    if (!bed.ok()) return ReportAndExit(kTool, bed.status());
-    soil_bin::RunBinOptions o;
-    o.progress = progress;
-    auto r =
-        soil_bin::RunBin(*s, *bed, {vm["speed"].as<double>(), vm["depth"].as<double>()}, out, o);
-    if (!r.ok()) return ReportAndExit(kTool, r.status());
-    LogInfo("{}", r->ToString());
-    for (const auto& w : r->warnings) LogWarning("{}", w);
-    return kExitOk;
+  if (!vm.count("speed") || !vm.count("depth")) {
+    return ReportAndExit(kTool, Usage("bin: --speed MM_S and --depth MM are required"));
   }
-  auto f = soil_bin::LoadSweepFile(file);
+  auto flags = ReadModelFlags(vm);
+  if (!flags.ok()) return ReportAndExit(kTool, flags.status());
+  auto s = soil_bin::LoadBinFile(file);
+  if (!s.ok()) return ReportAndExit(kTool, s.status());
+  std::vector<soil_bin::Variant> variant(1);
+  if (const Status st = ApplyModelFlags(*flags, &*s, &variant); !st.ok()) {
+    return ReportAndExit(kTool, st);
+  }
+  const fs::path out = vm.count("output-dir") ? fs::path(vm["output-dir"].as<std::string>())
+                                              : fs::path(s->name + "_out");
+  const fs::path cache =
+      vm.count("bed-cache") ? fs::path(vm["bed-cache"].as<std::string>()) : out / "beds";
+  if (vm.count("threads")) s->num_threads = vm["threads"].as<int>();
+  auto bed = soil_bin::PrepareBed(*s, cache, progress);
+  if (!bed.ok()) return ReportAndExit(kTool, bed.status());
+  soil_bin::RunBinOptions o;
+  o.progress = progress;
+  auto r = soil_bin::RunBin(*s, *bed, {vm["speed"].as<double>(), vm["depth"].as<double>()}, out, o,
+                            variant[0]);
+  if (!r.ok()) return ReportAndExit(kTool, r.status());
+  LogInfo("{}", r->ToString());
+  for (const auto& w : r->warnings) LogWarning("{}", w);
+  return kExitOk;
+}
+
+// soilbin-dem sweep SCENARIO [--conditions FILE] [--seed N] [--effect-override FILE]
+//                            [--table FILE] [--output-dir DIR] [--bed-cache DIR] ...
+// Every input is read and checked before the bed is prepared, so that a bad flag or file costs
+// no DEM time.
+int RunSweepCommand(const po::variables_map& vm) {
+  if (!vm.count("scenario")) return ReportAndExit(kTool, Usage("sweep: missing SCENARIO"));
+  const fs::path file = vm["scenario"].as<std::string>();
+  const bool progress = GetVerbosity() != Verbosity::kQuiet;
+  const bool has_conditions = vm.count("conditions") > 0;
+  auto f = soil_bin::LoadSweepScenario(file, !has_conditions);
   if (!f.ok()) return ReportAndExit(kTool, f.status());
+  if (has_conditions) {
+    auto c = soil_bin::LoadConditionsCsv(vm["conditions"].as<std::string>());
+    if (!c.ok()) return ReportAndExit(kTool, c.status());
+    f->conditions = std::move(*c);
+  }
+  auto flags = ReadModelFlags(vm);
+  if (!flags.ok()) return ReportAndExit(kTool, flags.status());
+  const std::optional<fs::path> table_file =
+      vm.count("table") ? std::optional<fs::path>(vm["table"].as<std::string>()) : std::nullopt;
+  if (table_file && f->variants.size() != 1) {
+    return ReportAndExit(
+        kTool, Usage(fmt::format("--table writes one simulation table, but {} has {} variants "
+                                 "(use the per-variant tables in the output folder)",
+                                 file.string(), f->variants.size())));
+  }
   auto s = soil_bin::LoadBinFile(f->bin_file);
   if (!s.ok()) return ReportAndExit(kTool, s.status());
-  const fs::path out = vm.count("output-dir") ? fs::path(vm["output-dir"].as<std::string>())
-                                              : fs::path(f->name + "_out");
+  if (const Status st = ApplyModelFlags(*flags, &*s, &f->variants); !st.ok()) {
+    return ReportAndExit(kTool, st);
+  }
+  // Each planned run (one --table) keeps its own resumable state next to its table.
+  fs::path out = fs::path(f->name + "_out");
+  if (vm.count("output-dir")) {
+    out = vm["output-dir"].as<std::string>();
+  } else if (table_file) {
+    out = fs::path(*table_file).replace_extension().string() + "_sweep";
+  }
   const fs::path cache =
       vm.count("bed-cache") ? fs::path(vm["bed-cache"].as<std::string>()) : out / "beds";
   auto bed = soil_bin::PrepareBed(*s, cache, progress);
@@ -124,19 +218,29 @@ int RunSoilBin(const std::string& cmd, const po::variables_map& vm) {
     threads = sweep::RecommendedThreadsPerUnit(
         sweep::EffectiveParallelism(so, static_cast<int>(units.size())));
   }
-  // One state folder per variant: each variant has its own fingerprint.
+  // One state folder per variant: each variant has its own fingerprint (with the override's
+  // effects in the variant, so a resumed sweep never mixes runs of different overrides).
   sweep::SweepSummary all;
-  json summary = {{"sweep", f->name},
-                  {"bin", s->name},
-                  {"bed",
-                   {{"hash", fmt::format("{:016x}", bed->bed_hash)},
-                    {"particles", bed->particles},
-                    {"bulk_density_kg_m3", bed->bulk_density},
-                    {"core_bulk_density_kg_m3", bed->core_bulk_density},
-                    {"porosity", bed->porosity},
-                    {"prepare_seconds", bed->wall_seconds}}},
-                  {"threads_per_run", threads},
-                  {"version", VersionString()}};
+  json summary = {
+      {"sweep", f->name},
+      {"scenario", file.string()},
+      {"scenario_kind", soil_bin::ToString(f->kind)},
+      {"bin", s->name},
+      {"seed", s->physics.seed},
+      {"conditions", has_conditions ? json(vm["conditions"].as<std::string>()) : json(nullptr)},
+      {"effect_override",
+       flags->effect_override ? OverrideJson(*flags->effect_override) : json(nullptr)},
+      {"bed",
+       {{"hash", fmt::format("{:016x}", bed->bed_hash)},
+        {"checkpoint", bed->checkpoint.string()},
+        {"reused", bed->reused},
+        {"particles", bed->particles},
+        {"bulk_density_kg_m3", bed->bulk_density},
+        {"core_bulk_density_kg_m3", bed->core_bulk_density},
+        {"porosity", bed->porosity},
+        {"prepare_seconds", bed->wall_seconds}}},
+      {"threads_per_run", threads},
+      {"version", VersionString()}};
   json variants = json::array();
   const auto fn = soil_bin::MakeBinUnitFunction(*s, *bed, f->variants, threads);
   int failed = 0;
@@ -162,6 +266,7 @@ int RunSoilBin(const std::string& cmd, const po::variables_map& vm) {
     variants.push_back(
         {{"name", f->variants[k].name},
          {"table", table.string()},
+         {"fingerprint", so.fingerprint},
          {"units", sum->units},
          {"ran", sum->ran},
          {"reused", sum->reused},
@@ -172,9 +277,21 @@ int RunSoilBin(const std::string& cmd, const po::variables_map& vm) {
   }
   summary["variants"] = variants;
   Status st = sweep::WriteSweepTable(all, out / "all_units.csv");
+  if (st.ok() && table_file) {
+    // Only a complete table: the diagnosis takes an existing table as a finished run.
+    if (failed == 0) {
+      st = sweep::WriteSweepTable(VariantTable(all, 0), *table_file);
+      summary["table"] = table_file->string();
+    } else {
+      LogError("{} not written: {} condition(s) failed (rerun the command to retry them)",
+               table_file->string(), failed);
+      summary["table"] = nullptr;
+    }
+  }
   if (st.ok()) st = WriteFileAtomically(out / "sweep_summary.json", summary.dump(2) + "\n");
   if (!st.ok()) return ReportAndExit(kTool, st);
-  LogInfo("wrote {} (per variant: <variant>.csv)", (out / "all_units.csv").string());
+  LogInfo("wrote {} (per variant: <variant>.csv){}", (out / "all_units.csv").string(),
+          table_file && failed == 0 ? " and " + table_file->string() : "");
   return failed > 0 ? kExitFailure : kExitOk;
 }
 
@@ -209,7 +326,15 @@ int Run(int argc, char** argv) {
       "bed-cache", po::value<std::string>(),
       "bin, sweep: folder of prepared beds (default: OUTPUT_DIR/beds)")(
       "max-parallel", po::value<int>(), "sweep: conditions at once (0: the cores)")(
-      "scenario", po::value<std::string>(), "scenario file");
+      "conditions", po::value<std::string>(),
+      "sweep: CSV of the conditions (speed_mm_s, depth_mm), replacing the file's grid/list")(
+      "seed", po::value<std::string>(),
+      "bin, sweep: the DEM model's seed (the bed's packing; default: the physics file's)")(
+      "effect-override", po::value<std::string>(),
+      "bin, sweep: effects to switch on over every variant (soilbin-effect-override/1 JSON)")(
+      "table", po::value<std::string>(),
+      "sweep: also write the simulation table here (one variant; default output folder: "
+      "FILE without extension + _sweep)")("scenario", po::value<std::string>(), "scenario file");
   po::positional_options_description pos;
   pos.add("scenario", 1);
   po::variables_map vm;
@@ -283,7 +408,8 @@ int Run(int argc, char** argv) {
     LogInfo("wrote {} (12 triangles)", vm["output"].as<std::string>());
     return kExitOk;
   }
-  if (cmd == "bin" || cmd == "sweep") return RunSoilBin(cmd, vm);
+  if (cmd == "bin") return RunBinCommand(vm);
+  if (cmd == "sweep") return RunSweepCommand(vm);
   if (cmd != "run" && cmd != "validate" && cmd != "hash") {
     return ReportAndExit(kTool, Usage("unknown command '" + cmd + "'"));
   }

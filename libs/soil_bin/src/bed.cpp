@@ -150,6 +150,14 @@ dem::Scenario BedScenario(const BinSettings& s) {
   return sc;
 }
 
+std::uint64_t BedHash(const BinSettings& s) {
+  // Scenario::Hash() leaves the name out, so the preparation settings (in the name) are hashed
+  // with the canonical text (which holds the model's seed: a new seed is a new bed).
+  const dem::Scenario key = BedScenario(s);
+  const std::string hex = Sha256Hex(key.CanonicalText() + "\n" + key.name);
+  return std::stoull(hex.substr(0, 16), nullptr, 16);
+}
+
 std::string BedSummary::ToString() const {
   return fmt::format(
       "bed {:016x}: {} particles, surface {:.1f} mm, bulk density {:.0f} kg/m3 (target {:.0f}; "
@@ -163,13 +171,8 @@ Result<BedSummary> PrepareBed(const BinSettings& s, const fs::path& cache_dir, b
   std::string error;
   if (!s.IsValid(&error)) return InvalidArgumentError(s.name + ": " + error);
   const double rho_s = SolidDensity(s);
-  const dem::Scenario key = BedScenario(s);
   BedSummary b;
-  {
-    // Scenario::Hash() leaves the name out, so the preparation settings are hashed here.
-    const std::string hex = Sha256Hex(key.CanonicalText() + "\n" + key.name);
-    b.bed_hash = std::stoull(hex.substr(0, 16), nullptr, 16);
-  }
+  b.bed_hash = BedHash(s);
   b.target_bulk_density = s.target_bulk_density;
   b.solid_density = rho_s;
   const std::string stem = fmt::format("bed_{:016x}", b.bed_hash);

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/dem_scenario/scenario_file.h"
+#include "soilbin/io/csv_table.h"
 #include "soilbin/soil_bin/soil_bin.h"
 #include "soilbin/soil_bin/sweep_file.h"
 #include "yaml_json.h"
@@ -283,7 +285,8 @@ Result<Variant> VariantFromJson(const json& v) {
   return out;
 }
 
-Result<SweepFile> ParseSweepYaml(std::string_view yaml, const fs::path& source) {
+Result<SweepFile> ParseSweepYaml(std::string_view yaml, const fs::path& source,
+                                 bool require_conditions) {
   SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, SweepSchemaText()));
   SweepFile f;
   f.source = source;
@@ -303,7 +306,7 @@ Result<SweepFile> ParseSweepYaml(std::string_view yaml, const fs::path& source) 
       f.conditions.push_back({c["speed_mm_s"].get<double>(), c["depth_mm"].get<double>()});
     }
   }
-  if (f.conditions.empty()) {
+  if (f.conditions.empty() && require_conditions) {
     return InvalidArgumentError(source.string() +
                                 ": no conditions (give speeds_mm_s and depths_mm, or conditions)");
   }
@@ -324,9 +327,83 @@ Result<SweepFile> ParseSweepYaml(std::string_view yaml, const fs::path& source) 
   return f;
 }
 
-Result<SweepFile> LoadSweepFile(const fs::path& path) {
+Result<SweepFile> LoadSweepFile(const fs::path& path, bool require_conditions) {
   SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
-  return ParseSweepYaml(text, path);
+  return ParseSweepYaml(text, path, require_conditions);
+}
+
+const char* ToString(ScenarioKind kind) {
+  return kind == ScenarioKind::kSweepFile ? "sweep file" : "soil-bin file";
+}
+
+Result<ScenarioKind> DetectScenarioKind(const fs::path& path) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  const std::string name = path.string();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  const std::string expected =
+      "expected a sweep file (bin: PATH of a soil-bin file, docs/sweep.md) or a soil-bin file "
+      "(bin: {length, width, height}, docs/soil-bin.md)";
+  if (!root.IsMap()) return DataError(fmt::format("{}:1:1: not a mapping: {}", name, expected));
+  const YAML::Node bin = root["bin"];
+  if (!bin) return DataError(fmt::format("{}:1:1: no key 'bin': {}", name, expected));
+  if (bin.IsScalar()) return ScenarioKind::kSweepFile;
+  if (bin.IsMap()) return ScenarioKind::kBinFile;
+  return DataError(fmt::format("{}:{}:{}: 'bin' is neither a path nor a mapping: {}", name,
+                               bin.Mark().line + 1, bin.Mark().column + 1, expected));
+}
+
+Result<SweepFile> LoadSweepScenario(const fs::path& path, bool require_conditions) {
+  SOILBIN_ASSIGN_OR_RETURN(const ScenarioKind kind, DetectScenarioKind(path));
+  if (kind == ScenarioKind::kSweepFile) return LoadSweepFile(path, require_conditions);
+  SOILBIN_ASSIGN_OR_RETURN(const BinSettings s, LoadBinFile(path));
+  SweepFile f;
+  f.source = path;
+  f.kind = ScenarioKind::kBinFile;
+  f.name = s.name;
+  f.bin_file = path;
+  f.variants.push_back(Variant{});
+  f.threads_per_run = std::max(0, s.num_threads);
+  if (require_conditions) {
+    return InvalidArgumentError(path.string() +
+                                ": a soil-bin file has no conditions: give --conditions FILE");
+  }
+  return f;
+}
+
+Result<std::vector<Condition>> LoadConditionsCsv(const fs::path& path) {
+  SOILBIN_ASSIGN_OR_RETURN(const io::CsvTable t, io::ReadCsvFile(path));
+  SOILBIN_ASSIGN_OR_RETURN(const std::size_t vs, t.ColumnIndex("speed_mm_s"));
+  SOILBIN_ASSIGN_OR_RETURN(const std::size_t ds, t.ColumnIndex("depth_mm"));
+  if (t.num_rows() == 0) {
+    return DataError(path.string() + ":2: no conditions (expected rows of speed_mm_s, depth_mm)");
+  }
+  std::vector<Condition> out;
+  std::vector<int> lines;
+  for (std::size_t r = 0; r < t.num_rows(); ++r) {
+    Condition c;
+    for (const auto& [col, value] : {std::pair{vs, &c.speed_mm_s}, std::pair{ds, &c.depth_mm}}) {
+      SOILBIN_ASSIGN_OR_RETURN(*value, t.Number(r, col));
+      if (!(*value > 0) || !std::isfinite(*value)) {
+        return DataError(fmt::format("{}:{}:{} '{}': expected a positive number, found '{}'",
+                                     t.source(), t.line_of_row(r), col + 1, t.header()[col],
+                                     t.cell(r, col)));
+      }
+    }
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (out[k].speed_mm_s == c.speed_mm_s && out[k].depth_mm == c.depth_mm) {
+        return DataError(fmt::format("{}: condition speed_mm_s {:g}, depth_mm {:g} twice (line {})",
+                                     t.Where(r), c.speed_mm_s, c.depth_mm, lines[k]));
+      }
+    }
+    out.push_back(c);
+    lines.push_back(t.line_of_row(r));
+  }
+  return out;
 }
 
 }  // namespace soilbin::soil_bin

@@ -140,8 +140,12 @@ struct BedSummary {
   std::string ToString() const;
 };
 
-// The preparation scenario (its Hash() keys the cache).
+// The preparation scenario (its canonical text and name key the cache).
 dem::Scenario BedScenario(const BinSettings& s);
+// The cache key of the bed: SHA-256 (first 64 bits) of BedScenario's canonical text and name.
+// It covers the model's seed (the fill's positions and sizes), so beds of different seeds never
+// share a checkpoint and runs with the same seed share one (common random numbers).
+std::uint64_t BedHash(const BinSettings& s);
 // Prepares the bed, or reuses cache_dir/bed_<hash>.ckpt (+ .json) when present.
 Result<BedSummary> PrepareBed(const BinSettings& s, const std::filesystem::path& cache_dir,
                               bool progress = false);

@@ -24,8 +24,14 @@
 
 namespace soilbin::soil_bin {
 
+// What a SCENARIO argument of `soilbin-dem sweep` is: a sweep file (its `bin:` is the path of a
+// bin file) or a soil-bin file (its `bin:` is the box mapping {length, width, height}).
+enum class ScenarioKind { kSweepFile, kBinFile };
+const char* ToString(ScenarioKind kind);
+
 struct SweepFile {
   std::filesystem::path source;
+  ScenarioKind kind = ScenarioKind::kSweepFile;
   std::string name;
   std::filesystem::path bin_file;
   std::vector<Condition> conditions;  // Grid (speeds x depths, speed-major) then the list.
@@ -35,8 +41,25 @@ struct SweepFile {
 };
 
 const std::string& SweepSchemaText();
-Result<SweepFile> LoadSweepFile(const std::filesystem::path& path);
-Result<SweepFile> ParseSweepYaml(std::string_view yaml, const std::filesystem::path& source);
+// With require_conditions false a file without a grid or list is accepted (the conditions then
+// come from LoadConditionsCsv).
+Result<SweepFile> LoadSweepFile(const std::filesystem::path& path, bool require_conditions = true);
+Result<SweepFile> ParseSweepYaml(std::string_view yaml, const std::filesystem::path& source,
+                                 bool require_conditions = true);
+
+// The kind of a SCENARIO file; anything else is an error naming the file and what was expected.
+Result<ScenarioKind> DetectScenarioKind(const std::filesystem::path& path);
+
+// A sweep file as LoadSweepFile, or a bin file as a sweep of one variant "baseline" over no
+// conditions yet (name: the bin's name; threads_per_run: the bin's `threads`).
+Result<SweepFile> LoadSweepScenario(const std::filesystem::path& path,
+                                    bool require_conditions = true);
+
+// The conditions of a sweep from a CSV table (libs/io dialect) with the columns speed_mm_s and
+// depth_mm; other columns are ignored, the row order is kept. Errors name file:line:column and
+// what was expected: a cell that is not a positive number, a missing column, a condition that
+// repeats an earlier row, no rows.
+Result<std::vector<Condition>> LoadConditionsCsv(const std::filesystem::path& path);
 
 // The units of a sweep: one per (variant, condition), id "<variant>_v<speed>_d<depth>", values
 // speed_mm_s, depth_mm, variant_index.
