@@ -1,10 +1,10 @@
 // soilbin-calibrate: DEM calibration against the lab tests (the article's Tables 2-5 and beyond).
 //
-//   soilbin-calibrate design     --calibration FILE [--out-dir DIR]   article: CCD -> RSM -> target
-//   D soilbin-calibrate sequential --calibration FILE [--out-dir DIR]   Ceres on a refined
-//   surrogate soilbin-calibrate identify   --calibration FILE [--fix NAME=V]... what the targets
-//   pin down soilbin-calibrate compare    --calibration FILE [--out-dir DIR]   all three, side by
-//   side
+//   soilbin-calibrate design     -c FILE [-o DIR]          article: CCD -> RSM -> target D
+//   soilbin-calibrate sequential -c FILE [-o DIR]          Ceres on a refined surrogate
+//   soilbin-calibrate identify   -c FILE [--fix NAME=V]... what the targets pin down
+//   soilbin-calibrate compare    -c FILE [-o DIR]          all three, side by side
+//   soilbin-calibrate evaluate   -c FILE [--fix NAME=V]... the model at one point (known truth)
 // `--model dem` (default) runs the virtual tests through the sweep runner (parallel, resumable:
 // rerunning a command reuses every DEM run already in --state-dir); `--model synthetic` uses the
 // analytic model of known truth (synthetic_model.h). Flags, outputs and the method are documented
@@ -18,6 +18,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,7 @@ struct Flags {
   int samples = 200000;
   double tolerance = 0.0;  // > 0 overrides the file.
   int max_runs = 0;        // > 0 overrides the file.
+  std::string sensitivity = "auto";
 };
 
 void AddCommon(po::options_description& d, Flags* f) {
@@ -71,6 +73,10 @@ void AddCommon(po::options_description& d, Flags* f) {
       "max-runs", po::value(&f->max_runs), "sequential: model runs at most (overrides the file)")(
       "samples", po::value(&f->samples)->default_value(f->samples),
       "identify: surrogate samples for the set that fits equally well")(
+      "sensitivity", po::value(&f->sensitivity)->default_value(f->sensitivity),
+      "identify: regression (planes through the model runs, their scatter added to the target "
+      "scales: for the noisy DEM), surrogate (derivatives of the RBF interpolant: smooth models), "
+      "auto (regression for the DEM, surrogate for the synthetic model)")(
       "no-figures", po::bool_switch()->notifier([f](bool b) { f->figures = !b; }),
       "skip the PNG/SVG figures");
 }
@@ -320,24 +326,64 @@ Result<calib::SequentialSummary> DoSequential(const Context& c,
   return s;
 }
 
-Status DoIdentify(const Context& c, const Flags& f, const calib::SequentialSummary& seq) {
-  // The surrogate on every model run so far (the cheap model that the sampling needs).
+// `points`, `responses`: every model run of the calibration (all methods); `chosen`: the solution.
+Status DoIdentify(const Context& c, const Flags& f, const std::vector<std::vector<double>>& points,
+                  const Eigen::MatrixXd& responses, const std::vector<double>& chosen) {
   const calib::CalibrationProblem& p = c.file.problem;
   const int k = p.num_free();
-  Eigen::MatrixXd x(seq.model_runs, k);
-  for (int r = 0; r < seq.model_runs; ++r) {
-    const auto cr = p.FreeCodedFromFull(seq.points[r]);
+  const int n = static_cast<int>(points.size());
+  Eigen::MatrixXd x(n, k);
+  for (int r = 0; r < n; ++r) {
+    const auto cr = p.FreeCodedFromFull(points[r]);
     for (int j = 0; j < k; ++j) x(r, j) = cr[j];
   }
-  SOILBIN_ASSIGN_OR_RETURN(const calib::MultiSurrogate sur,
-                           calib::MultiSurrogate::Fit(x, seq.responses));
-  calib::CodedModel cm = [&sur](const Eigen::VectorXd& xc) { return sur.Predict(xc); };
+  std::string mode = f.sensitivity;
+  if (mode == "auto") mode = f.model == "dem" ? "regression" : "surrogate";
+  if (mode != "regression" && mode != "surrogate")
+    return InvalidArgumentError(
+        fmt::format("--sensitivity '{}': expected auto, regression or surrogate", f.sensitivity));
+  if (mode == "regression" && n < k + 3) {
+    LogWarning(
+        "identify: {} model runs are too few for planes in {} parameters (need {}); "
+        "using the surrogate's derivatives, which read DEM scatter as slope",
+        n, k, k + 3);
+    mode = "surrogate";
+  }
   calib::IdentifiabilityOptions o;
   o.samples = f.samples;
-  SOILBIN_ASSIGN_OR_RETURN(const auto id, calib::AnalyseIdentifiability(p, cm, seq.chosen, o));
+  calib::CodedModel cm;
+  std::optional<calib::RunRegression> reg;
+  std::optional<calib::MultiSurrogate> sur;
+  if (mode == "regression") {
+    SOILBIN_ASSIGN_OR_RETURN(reg, calib::RegressRuns(x, responses));
+    o.model_noise.assign(reg->residual_sd.data(),
+                         reg->residual_sd.data() + reg->residual_sd.size());
+    cm = [&reg](const Eigen::VectorXd& xc) { return reg->Predict(xc); };
+  } else {
+    // The surrogate on every model run so far (the cheap model that the sampling needs).
+    SOILBIN_ASSIGN_OR_RETURN(sur, calib::MultiSurrogate::Fit(x, responses));
+    cm = [&sur](const Eigen::VectorXd& xc) { return sur->Predict(xc); };
+  }
+  SOILBIN_ASSIGN_OR_RETURN(const auto id, calib::AnalyseIdentifiability(p, cm, chosen, o));
   json j;
+  j["sensitivity_source"] = mode;
+  j["model_runs"] = n;
   j["parameters"] = id.parameters;
   j["targets"] = id.targets;
+  j["target_scale"] = id.target_scale;
+  if (reg) {
+    j["regression"]["dof"] = reg->dof;
+    for (int i = 0; i < reg->slope.rows(); ++i) {
+      std::vector<double> b, se;
+      for (int q = 0; q < k; ++q) {
+        b.push_back(reg->slope(i, q));
+        se.push_back(reg->slope_se(i, q));
+      }
+      j["regression"]["slope"].push_back(b);
+      j["regression"]["slope_se"].push_back(se);
+      j["regression"]["residual_sd"].push_back(reg->residual_sd(i));
+    }
+  }
   for (int i = 0; i < id.scaled_sensitivity.rows(); ++i) {
     std::vector<double> srow, nrow;
     for (int q = 0; q < k; ++q) {
@@ -388,7 +434,12 @@ Status DoIdentify(const Context& c, const Flags& f, const calib::SequentialSumma
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "identifiability.csv", csv));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "sensitivity.csv", sens));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "identifiability.json", j.dump(2)));
-  std::cout << fmt::format("identifiability: pinned: {}; free: {}\n",
+  if (reg)
+    for (int i = 0; i < reg->slope.rows(); ++i)
+      std::cout << fmt::format("  {}: model scatter {:.4g}, scale with it {:.4g} {}\n",
+                               p.targets[i].name, reg->residual_sd(i), id.target_scale[i],
+                               p.targets[i].unit);
+  std::cout << fmt::format("identifiability ({} model runs, {}): pinned: {}; free: {}\n", n, mode,
                            fmt::join(id.IdentifiableNames(), ", "),
                            fmt::join(id.FreeNames(), ", "));
   for (int q : id.free_directions)
@@ -450,6 +501,39 @@ Status Compare(const Context& c, const calib::DesignCalibrationSummary& d,
   return Status::Ok();
 }
 
+// The model at one point: the --fix values, the file's fixed values, the others at the box
+// centre. The point does not change the problem (every parameter may be given).
+Status DoEvaluate(const Context& c, const std::vector<std::string>& at) {
+  const calib::CalibrationProblem& p = c.file.problem;
+  std::vector<double> point;
+  for (const auto& q : p.parameters)
+    point.push_back(q.fixed ? q.fixed_value : q.AsFactor().centre());
+  for (const std::string& fx : at) {
+    const auto eq = fx.find('=');
+    const int i = eq == std::string::npos ? -1 : p.IndexOfParameter(fx.substr(0, eq));
+    char* end = nullptr;
+    const double v = i < 0 ? 0.0 : std::strtod(fx.c_str() + eq + 1, &end);
+    if (i < 0 || !end || *end != '\0' || !std::isfinite(v))
+      return InvalidArgumentError(
+          fmt::format("--fix '{}': expected NAME=VALUE with a parameter of the file", fx));
+    point[i] = v;
+  }
+  EstimateAndAnnounce(c, 1, "one point");
+  SOILBIN_ASSIGN_OR_RETURN(const auto y, c.model->EvaluateBatch({point}));
+  if (y.size() != 1 || y[0].size() != p.targets.size())
+    return InternalError("evaluate: the model returned the wrong number of responses");
+  std::string t = "target,unit,value\n";
+  for (std::size_t i = 0; i < p.targets.size(); ++i) {
+    t += fmt::format("{},{},{}\n", p.targets[i].name, p.targets[i].unit, Csv(y[0][i]));
+    std::cout << fmt::format("{} = {} {}\n", p.targets[i].name, Csv(y[0][i]), p.targets[i].unit);
+  }
+  std::string params = "parameter,unit,value\n";
+  for (std::size_t j = 0; j < p.parameters.size(); ++j)
+    params += fmt::format("{},{},{}\n", p.parameters[j].name, p.parameters[j].unit, Csv(point[j]));
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "evaluate_parameters.csv", params));
+  return WriteFileAtomically(c.out / "evaluate.csv", t);
+}
+
 int SubMain(const std::string& name, int argc, char** argv,
             const std::function<Status(const Flags&)>& body) {
   Flags f;
@@ -485,7 +569,7 @@ int main(int argc, char** argv) {
          return SubMain("identify", ac, av, [](const Flags& f) -> Status {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, c.file.problem));
-           return DoIdentify(c, f, s);
+           return DoIdentify(c, f, s.points, s.responses, s.chosen);
          });
        }},
       {"compare", "design and sequential side by side (runs, wall time, errors), then identify",
@@ -501,7 +585,31 @@ int main(int argc, char** argv) {
            same.tolerance = std::max(1e-6, std::min(same.tolerance, ccd / 100.0));
            SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, same));
            SOILBIN_RETURN_IF_ERROR(Compare(c, d, s, f.figures));
-           return DoIdentify(c, f, s);
+           // Every DEM run of both methods informs the sensitivities.
+           std::vector<std::vector<double>> points = d.points;
+           Eigen::MatrixXd y = d.responses;
+           if (!d.verified.empty()) {
+             points.push_back(d.chosen);
+             y.conservativeResize(y.rows() + 1, Eigen::NoChange);
+             for (std::size_t i = 0; i < d.verified.size(); ++i)
+               y(y.rows() - 1, static_cast<Eigen::Index>(i)) = d.verified[i];
+           }
+           points.insert(points.end(), s.points.begin(), s.points.end());
+           Eigen::MatrixXd all(y.rows() + s.responses.rows(), y.cols());
+           all << y, s.responses;
+           y = all;
+           return DoIdentify(c, f, points, y, s.chosen);
+         });
+       }},
+      {"evaluate",
+       "the model once at one point (fixed values and --fix; others at the box centre): e.g. the "
+       "targets of a known-truth calibration",
+       [](int ac, char** av) {
+         return SubMain("evaluate", ac, av, [](const Flags& f) -> Status {
+           Flags g = f;
+           g.fix.clear();  // The point, not fixed parameters: all five may be given.
+           SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(g));
+           return DoEvaluate(c, f.fix);
          });
        }},
   };

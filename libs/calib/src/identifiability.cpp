@@ -20,6 +20,8 @@ bool IdentifiabilityOptions::IsValid(std::string* error) const {
     return fail("identifiable_ratio must be in (0, 1)");
   if (!(acceptance_sigma > 0)) return fail("acceptance_sigma must be > 0");
   if (samples < 0) return fail("samples must be >= 0");
+  for (double n : model_noise)
+    if (!(n >= 0) || !std::isfinite(n)) return fail("model_noise must be finite and >= 0");
   return true;
 }
 
@@ -62,9 +64,17 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
   const std::vector<int> free = problem.FreeIndices();
   const int k = static_cast<int>(free.size());
   const int m = static_cast<int>(problem.targets.size());
+  if (!options.model_noise.empty() && static_cast<int>(options.model_noise.size()) != m)
+    return InvalidArgumentError("identifiability: model_noise needs one value per target");
   IdentifiabilitySummary s;
   for (int j : free) s.parameters.push_back(problem.parameters[j].name);
   for (const auto& t : problem.targets) s.targets.push_back(t.name);
+  // s_i' = √(s_i² + σ_i²).
+  for (int i = 0; i < m; ++i) {
+    const double si = problem.TargetScale(i);
+    const double ni = options.model_noise.empty() ? 0.0 : options.model_noise[i];
+    s.target_scale.push_back(std::sqrt(si * si + ni * ni));
+  }
 
   const std::vector<double> xs = problem.FreeCodedFromFull(solution_full);
   Eigen::VectorXd x0 = Eigen::Map<const Eigen::VectorXd>(xs.data(), k);
@@ -81,7 +91,7 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
       return InvalidArgumentError("identifiability: model returned the wrong number of targets");
     for (int i = 0; i < m; ++i) {
       const double d = (yp[i] - ym[i]) / h;
-      s.scaled_sensitivity(i, j) = d / problem.TargetScale(i);
+      s.scaled_sensitivity(i, j) = d / s.target_scale[i];
       s.normalised_sensitivity(i, j) = d / std::abs(problem.targets[i].measured);
     }
   }
@@ -120,7 +130,7 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
     bool ok = true;
     for (int i = 0; i < m && ok; ++i)
       ok = std::abs(y[i] - problem.targets[i].measured) <=
-           options.acceptance_sigma * problem.TargetScale(i);
+           options.acceptance_sigma * s.target_scale[i];
     if (ok) accepted.emplace_back(x.data(), x.data() + k);
   }
   s.samples = options.samples;
@@ -165,6 +175,49 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
     s.accepted_points.push_back(nat);
   }
   return s;
+}
+
+std::vector<double> RunRegression::Predict(const Eigen::VectorXd& coded) const {
+  const Eigen::VectorXd y = intercept + slope * coded;
+  return std::vector<double>(y.data(), y.data() + y.size());
+}
+
+Result<RunRegression> RegressRuns(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  const int n = static_cast<int>(x.rows());
+  const int k = static_cast<int>(x.cols());
+  const int m = static_cast<int>(y.cols());
+  if (y.rows() != n) return InvalidArgumentError("RegressRuns: x and y rows differ");
+  if (n < k + 3)
+    return FailedPreconditionError(fmt::format(
+        "RegressRuns: {} runs leave fewer than 2 residual degrees of freedom for a plane in {} "
+        "parameters (need {})",
+        n, k, k + 3));
+  if (!x.allFinite() || !y.allFinite()) return DataError("RegressRuns: a value is not finite");
+  Eigen::MatrixXd p(n, k + 1);
+  p.col(0).setOnes();
+  p.rightCols(k) = x;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < k + 1)
+    return FailedPreconditionError(
+        "RegressRuns: the runs lie in a lower-dimensional plane (affinely dependent)");
+  const Eigen::MatrixXd pinv = (p.transpose() * p).inverse();
+  RunRegression r;
+  r.dof = n - k - 1;
+  r.intercept.resize(m);
+  r.slope.resize(m, k);
+  r.slope_se.resize(m, k);
+  r.residual_sd.resize(m);
+  for (int i = 0; i < m; ++i) {
+    const Eigen::VectorXd beta = qr.solve(y.col(i));
+    const double rss = (y.col(i) - p * beta).squaredNorm();
+    const double sd = std::sqrt(rss / r.dof);
+    r.intercept(i) = beta(0);
+    r.slope.row(i) = beta.tail(k).transpose();
+    for (int j = 0; j < k; ++j) r.slope_se(i, j) = sd * std::sqrt(pinv(j + 1, j + 1));
+    r.residual_sd(i) = sd;
+  }
+  return r;
 }
 
 }  // namespace soilbin::calib

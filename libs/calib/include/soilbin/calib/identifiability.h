@@ -23,6 +23,18 @@
 // every |y_i − T_i| ≤ k·s_i (k = `acceptance_sigma`, default 2); per-parameter minimum, maximum and
 // 5 %–95 % quantiles of the kept points are reported. A parameter whose kept range covers most of
 // its box is not pinned down, whatever the point estimate says.
+//
+// Noisy models (the DEM). A DEM response scatters at fixed parameters (the packing of a small
+// bed changes chaotically with every parameter), and an interpolating surrogate turns that
+// scatter into slopes: between two runs a coded distance δ apart, a scatter σ reads as a slope
+// σ/δ, large where the sequential calibration clusters its runs. For such models the
+// sensitivities come from the runs by least squares instead (RegressRuns): per target the plane
+//   y_i ≈ a_i + b_iᵀx   over the n runs (coded), residual sd σ_i with n − k − 1 degrees of freedom
+// — σ_i measures the model's scatter plus its curvature over the runs, both of which limit what a
+// target can resolve. `model_noise` σ_i then enters every target scale in quadrature,
+//   s_i' = √(s_i² + σ_i²),
+// in S, the posterior and the acceptance test, so a parameter whose effect is below the model's
+// own scatter is reported as not identifiable however precise the measurement.
 #ifndef SOILBIN_CALIB_IDENTIFIABILITY_H_
 #define SOILBIN_CALIB_IDENTIFIABILITY_H_
 
@@ -46,6 +58,8 @@ struct IdentifiabilityOptions {
   double acceptance_sigma = 2.0;
   int samples = 200000;
   std::uint64_t seed = 7;
+  // Per target: sd of the model response at fixed parameters (empty or 0: a noiseless model).
+  std::vector<double> model_noise;
 
   bool IsValid(std::string* error) const;
 };
@@ -64,6 +78,7 @@ struct ParameterVerdict {
 struct IdentifiabilitySummary {
   std::vector<std::string> parameters;  // Free parameter names.
   std::vector<std::string> targets;
+  std::vector<double> target_scale;        // s_i' (with the model noise), per target.
   Eigen::MatrixXd scaled_sensitivity;      // S, m × k.
   Eigen::MatrixXd normalised_sensitivity;  // J, m × k.
   Eigen::MatrixXd correlation;             // k × k.
@@ -80,6 +95,19 @@ struct IdentifiabilitySummary {
   std::vector<std::string> IdentifiableNames() const;
   std::vector<std::string> FreeNames() const;
 };
+
+// Least-squares planes through the model runs, per target (see "Noisy models" above).
+struct RunRegression {
+  Eigen::VectorXd intercept;    // a_i, m.
+  Eigen::MatrixXd slope;        // b_ij, m × k: response change per coded unit (half range).
+  Eigen::MatrixXd slope_se;     // Standard errors of b_ij.
+  Eigen::VectorXd residual_sd;  // σ_i, m.
+  int dof = 0;                  // n − k − 1.
+  std::vector<double> Predict(const Eigen::VectorXd& coded) const;
+};
+// `x`: n × k coded points, `y`: n × m responses; needs n ≥ k + 3 (two residual degrees of
+// freedom) and affinely independent points.
+Result<RunRegression> RegressRuns(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y);
 
 // `solution_full`: the full natural parameter vector of the solution.
 Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& problem,
