@@ -450,6 +450,19 @@ TEST(SweepFlagsCliTest, BadInputIsRefusedBeforeAnyDemWork) {
     EXPECT_TRUE(Has(output, c.message)) << c.args << "\n" << output;
   }
   EXPECT_FALSE(fs::exists(dir / "out"));
+  // `bin` takes the same model flags and checks them first too.
+  std::string output;
+  EXPECT_EQ(
+      testing::RunCommand(
+          tool + " bin " + bin + " --speed 450 --depth 25 --effect-override " + ovr.string() + out,
+          &output),
+      1);
+  EXPECT_TRUE(Has(output, ovr.string() + ": effects[0].value")) << output;
+  EXPECT_EQ(
+      testing::RunCommand(tool + " bin " + bin + " --speed 450 --depth 25 --seed x" + out, &output),
+      2);
+  EXPECT_TRUE(Has(output, "--seed: expected")) << output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace
