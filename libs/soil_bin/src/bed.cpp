@@ -1,11 +1,13 @@
 // Bed preparation: fill, settle, compact, measure, cache (soil_bin.h, docs/soil-bin.md).
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <thread>
 
 #include "internal.h"
 #include "soilbin/core/file_util.h"
@@ -201,6 +203,12 @@ Result<BedSummary> PrepareBed(const BinSettings& s, const fs::path& cache_dir, b
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
+  // The stage checkpoints are this preparation's own: several processes (ctest -j, parallel
+  // planned runs) may prepare the same bed into one cache at once, and one must not read or
+  // remove another's intermediate file. The finished bed is written atomically; every writer
+  // writes the same bytes.
+  const std::string owner = fmt::format(
+      "{}-{:x}", ::getpid(), std::hash<std::thread::id>{}(std::this_thread::get_id()) & 0xffffff);
   // Stage 1: fill and settle.
   dem::Scenario settle = SettleScenario(s, rho_s);
   SOILBIN_ASSIGN_OR_RETURN(auto sim, dem::BuildSimulation(settle));
@@ -233,7 +241,7 @@ Result<BedSummary> PrepareBed(const BinSettings& s, const fs::path& cache_dir, b
         for (std::size_t i = 0; i < p.size(); ++i) z = std::max(z, p.z[i] + p.radius[i]);
         return z + 0.2 * s.particle_diameter;
       }();
-      const fs::path tmp = cache_dir / fmt::format("{}.stage{}.ckpt", stem, presses);
+      const fs::path tmp = cache_dir / fmt::format("{}.{}.stage{}.ckpt", stem, owner, presses);
       SOILBIN_RETURN_IF_ERROR(sim->SaveCheckpoint(tmp, settle.Hash()));
       // The tamper works on the soil with its own friction (which locks the compacted packing
       // in); only the settling uses the preparation friction.
@@ -276,7 +284,7 @@ Result<BedSummary> PrepareBed(const BinSettings& s, const fs::path& cache_dir, b
     // Stage 3: the runs import the particles without their contact histories (the shank's
     // geometry differs), so the bed is let settle once more from a history-free start with the
     // model's friction; the runs then start from a bed that is at rest without it.
-    const fs::path tmp = cache_dir / (stem + ".final.ckpt");
+    const fs::path tmp = cache_dir / fmt::format("{}.{}.final.ckpt", stem, owner);
     SOILBIN_RETURN_IF_ERROR(sim->SaveCheckpoint(tmp, settle.Hash()));
     dem::Scenario rest = settle;
     rest.name = s.name + "_bed_rest";
