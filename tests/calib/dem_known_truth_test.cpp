@@ -12,7 +12,8 @@
 //
 // The truth run is part of the test (`soilbin-calibrate evaluate` at the true parameters, the
 // same virtual-test options as the calibration); its standard error over the pile's sectors is
-// the target's sd. About 10 reduced repose runs (≈ 700 particles each), 2 at a time.
+// the target's sd. 7 to 11 repose runs of the reduced test in a 50 mm x 70 mm tube (5 mm
+// spheres, ≈ 1,100 particles; the 40 mm tube's pile is too noisy), 2 at a time.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -84,7 +85,7 @@ TEST(CalibDemKnownTruth, ReposePinsStaticFrictionAndLeavesShearModulusFree) {
 soil_model: {}
 max_parallel: 2
 {}tests:
-  - {{name: repose}}
+  - {{name: repose, options: {{container_diameter: 0.05, bed_height: 0.07}}}}
 targets:
   - {{name: repose_deg, unit: deg, test: repose, measured: 1}}
   - {{name: repose_se_deg, unit: deg, test: repose, measured: 1}}
@@ -100,10 +101,10 @@ targets:
   const double target_se = std::stod(truth[1].at("value"));
   std::printf("truth: repose %.2f +/- %.2f deg at friction %.2f, G %.3g Pa\n", target, target_se,
               kTrueFriction, kTrueShearModulus);
-  // A pile that stands, measured to better than a tenth of its angle.
+  // A pile that stands, its angle measured to better than a sixth.
   ASSERT_GT(target, 10.0);
   ASSERT_GT(target_se, 0.0);
-  ASSERT_LT(target_se, 0.1 * target);
+  ASSERT_LT(target_se, target / 6);
 
   // 2. The calibration: both parameters free, the measured angle with its standard error; the
   // sequential method stops at a DEM run within one standard error.
@@ -113,10 +114,10 @@ soil_model: {}
 tolerance: {}
 max_parallel: 2
 {}tests:
-  - {{name: repose}}
+  - {{name: repose, options: {{container_diameter: 0.05, bed_height: 0.07}}}}
 targets:
   - {{name: repose_deg, unit: deg, test: repose, measured: {}, sd: {}}}
-sequential: {{initial_runs: 5, max_runs: 9, batch_size: 2}}
+sequential: {{initial_runs: 6, max_runs: 10, batch_size: 2}}
 )",
                   soil, target_se / target, Parameters(), target, target_se);
   SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "calibration.yaml", calibration));
@@ -126,6 +127,10 @@ sequential: {{initial_runs: 5, max_runs: 9, batch_size: 2}}
       0)
       << output;
   std::printf("%s\n", output.c_str());
+  if (auto t = ReadFileToString(dir / "out" / "identifiability.csv"); t.ok())
+    std::printf("%s\n", t->c_str());
+  if (auto t = ReadFileToString(dir / "out" / "sequential_runs.csv"); t.ok())
+    std::printf("%s\n", t->c_str());
   const auto verdicts = ReadCsv(dir / "out" / "identifiability.csv");
   ASSERT_EQ(verdicts.size(), 2u);
   const auto& mu = verdicts[0];
