@@ -1,0 +1,412 @@
+// The whole diagnosis loop on data with a hidden effect (issue 10), driven through the real tools:
+//
+//   soilbin-dem sweep (the reduced bin WITH the hidden effect)  -> the truth table
+//   soilbin-synth session (Dewesoft exports + profile-board frames, replicate CV kDraftCv)
+//   soilbin-session process -> soilbin-archive add -> soilbin-validate (the baseline misses)
+//   manifest -> soilbin-diagnose plan --execute (baseline, 1 extra seed, 3 fingerprints)
+//   soilbin-diagnose analyze --experiment-archive -> the confirmation rerun from
+//   effect_override.json -> analyze again
+//
+// and a null session (truth = the baseline table itself) through the same pipeline, which must
+// end in "no effect needed". Both share the DEM runs, so they are one TEST (ctest -j2 never runs
+// the same sweep twice at once).
+//
+// The truth is run on the baseline's own bed (seed 1, the seed of the baseline and of every
+// fingerprint): the "lab" is the same virtual soil bed, so the residual between the
+// measurements and the baseline is the hidden effect plus measurement noise, as in a lab whose
+// model is right except for the missing physics. On another seed the reduced bin's packing
+// scatter (several % of the draft, measured by the seed-2 run) would be part of the residual and
+// no model could meet the issue's criterion "AARE down to the measurement noise". The seed-2
+// run still measures that scatter and widens every standard error (docs/diagnose.md), so the
+// test does not rest on the common random numbers being perfect.
+//
+// DEM runs: truth 6 + baseline 6 + seed 6 + 3 fingerprints x 6 + confirmation 6 = 42 runs of
+// bin_e2e (2 speeds x 3 depths), + 6 if the secant step asks for a correction rerun; 2 beds
+// (seeds 1 and 2); the null session needs none.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "soilbin/core/file_util.h"
+#include "soilbin/io/csv_table.h"
+#include "test_util.h"
+
+namespace soilbin {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- What the test hides, and the lab it pretends to be -----------------------------------
+
+struct CandidateSpec {
+  const char* name;
+  const char* pair;
+  const char* parameter;
+  const char* unit;
+  double reference_value;  // The fingerprint run's strength (baseline value 0: the effect off).
+};
+
+// Three candidates from docs/dem-effects.md whose strength 0 is "absent" (hysteretic_spring is
+// not: at plasticity 0 it is a linear spring). liquid_bridge's strength is the surface tension
+// (at moisture content 0 the contact force 2πRγ would remain); the bridges hold the catalogue
+// default of 0.1 kg/kg of water.
+const CandidateSpec kCandidates[] = {
+    {"tool_adhesion", "particle-tool", "adhesion_stress", "Pa", 5.0e5},
+    {"liquid_bridge", "particle-particle", "surface_tension", "N/m", 1.0},
+    {"rate_damping", "particle-particle", "coefficient", "Pa", 2.0e6},
+};
+// The hidden effect: moist soil, water bridges between the particles at γ = 0.8 N/m, 80 % of
+// the fingerprint's strength (θ = 0.8). A bridge pulls 2π r γ = 0.030 N at contact, 1.6 times a
+// 12 mm particle's weight: a cohesive bed (granular Bond number ≈ 1.6), whose cohesion adds a
+// draft term ∝ depth on top of the frictional ∝ depth², so the draft rises most at shallow
+// depth, well beyond the measurement noise and the reduced bin's run-to-run scatter (about 8 %
+// of the draft; docs/diagnose-walkthrough.md gives the numbers). (tool_adhesion at 2.5e5 Pa
+// moved this bin's draft by less than that scatter.)
+constexpr int kHidden = 1;
+constexpr double kHiddenTheta = 0.8;
+constexpr double kHiddenValue = kHiddenTheta * 1.0;
+// The synthetic lab: 3 replicates per condition at a 4 % replicate CV of the draft and 5 % of
+// the rupture area (the article's Tables 6-7 have 1-8 %).
+constexpr int kReplicates = 3;
+constexpr double kDraftCv = 0.04;
+constexpr double kRuptureCv = 0.05;
+const int kSpeeds[] = {350, 450};
+const int kDepths[] = {30, 40, 50};
+
+// ---- Helpers -----------------------------------------------------------------------------
+
+std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string Tool(const char* name) { return Q(testing::BinaryPath(name)); }
+
+// Runs `command` in `cwd`; a failure carries the command and its output.
+::testing::AssertionResult Sh(const fs::path& cwd, const std::string& command,
+                              std::string* output = nullptr) {
+  std::string out;
+  const int rc = testing::RunCommand("cd " + Q(cwd) + " && " + command, &out);
+  if (output) *output = out;
+  if (rc == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "exit " << rc << ": " << command << "\n" << out;
+}
+
+::testing::AssertionResult Write(const fs::path& p, const std::string& text) {
+  const Status s = WriteFileAtomically(p, text);
+  if (s.ok()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << s.ToString();
+}
+
+// One CSV row as a map column -> cell (the rows of a small table).
+using Row = std::map<std::string, std::string>;
+std::vector<Row> ReadRows(const fs::path& p) {
+  std::vector<Row> rows;
+  auto t = io::ReadCsvFile(p);
+  EXPECT_TRUE(t.ok()) << t.status().ToString();
+  if (!t.ok()) return rows;
+  for (std::size_t r = 0; r < t->num_rows(); ++r) {
+    Row row;
+    for (std::size_t c = 0; c < t->num_columns(); ++c) row[t->header()[c]] = t->cell(r, c);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+double Num(const Row& r, const std::string& key) {
+  auto it = r.find(key);
+  if (it == r.end() || it->second.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return std::strtod(it->second.c_str(), nullptr);
+}
+const Row* Find(const std::vector<Row>& rows, const std::string& key, const std::string& value,
+                const std::string& key2 = "", const std::string& value2 = "") {
+  for (const auto& r : rows)
+    if (r.at(key) == value && (key2.empty() || r.at(key2) == value2)) return &r;
+  return nullptr;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string OverrideJson(const CandidateSpec& c, double value, const fs::path& bin) {
+  return "{\n  \"format\": \"soilbin-effect-override/1\",\n  \"baseline_scenario\": \"" +
+         bin.string() + "\",\n  \"status\": \"hidden-truth\",\n  \"effects\": [{\"name\": \"" +
+         c.name + "\", \"effect\": \"" + c.name + "\", \"pair\": \"" + c.pair +
+         "\", \"parameter\": \"" + c.parameter + "\", \"unit\": \"" + c.unit +
+         "\", \"value\": " + std::to_string(value) + "}]\n}\n";
+}
+
+// The manifest (docs/diagnose.md); tables relative to it, the command template with absolute
+// paths (plan --execute runs it in the work folder).
+std::string ManifestJson(const fs::path& bin, const std::string& command_template,
+                         const std::string& confirmation) {
+  std::string j =
+      "{\n  \"description\": \"issue 10 end-to-end test: tool_adhesion hidden in the reduced "
+      "bin\",\n"
+      "  \"factors\": [\"speed_mm_s\", \"depth_mm\"],\n"
+      "  \"outputs\": [\"draft_N\", \"rupture_mm2\"],\n"
+      "  \"baseline\": \"plan/baseline.csv\",\n"
+      "  \"baseline_scenario\": \"" +
+      bin.string() +
+      "\",\n"
+      "  \"baseline_seeds\": [\"plan/baseline_seed2.csv\"],\n"
+      "  \"candidates\": [\n";
+  bool first = true;
+  for (const auto& c : kCandidates) {
+    if (!first) j += ",\n";
+    first = false;
+    j += std::string("    {\"name\": \"") + c.name + "\", \"effect\": \"" + c.name +
+         "\", \"pair\": \"" + c.pair + "\", \"parameter\": \"" + c.parameter + "\", \"unit\": \"" +
+         c.unit +
+         "\", \"baseline_value\": 0, \"reference_value\": " + std::to_string(c.reference_value) +
+         ", \"table\": \"plan/fp_" + c.name + ".csv\"}";
+  }
+  j += "\n  ],\n";
+  if (!confirmation.empty()) j += "  \"confirmation\": " + confirmation + ",\n";
+  j += "  \"command_template\": \"" + command_template + "\"\n}\n";
+  return j;
+}
+
+// The noise AARE of docs/diagnose.md, √(2/π)·CV_pool/√n̄, with CV_pool the replicate CV pooled
+// over the conditions (weighted by n − 1), from the processed session's condition table: the
+// AARE a perfect model would show against these measurements. With dem_cv > 0, the scatter of
+// one DEM run is added: √(2/π)·√(CV²_pool/n̄ + CV²_DEM).
+double NoiseAarePct(const std::vector<Row>& conditions, const std::string& response,
+                    double dem_cv) {
+  double num = 0, den = 0, n_sum = 0;
+  for (const auto& r : conditions) {
+    const double n = Num(r, response + "_n");
+    const double cv = Num(r, response + "_sd") / Num(r, response + "_mean");
+    num += (n - 1) * cv * cv;
+    den += n - 1;
+    n_sum += n;
+  }
+  const double n_mean = n_sum / static_cast<double>(conditions.size());
+  return 100.0 * std::sqrt(2.0 / M_PI) * std::sqrt(num / den / n_mean + dem_cv * dem_cv);
+}
+
+// The synthetic session of one truth table, processed and filed in the archive.
+::testing::AssertionResult MakeLabSession(const fs::path& work, const fs::path& truth,
+                                          const std::string& id, std::uint64_t seed) {
+  const fs::path session = work / ("session_" + id);
+  const std::string synth =
+      Tool("soilbin-synth") + " session --conditions " + Q(truth) + " --out " + Q(session) +
+      " --replicates " + std::to_string(kReplicates) + " --draft-cv " + std::to_string(kDraftCv) +
+      " --rupture-cv " + std::to_string(kRuptureCv) + " --session-id " + id + " --seed " +
+      std::to_string(seed) + " -q";
+  if (auto r = Sh(work, synth); !r) return r;
+  // The frames are 800 px wide, about 1 px per board mm (docs/soilbin-session.md).
+  if (auto r = Sh(work, Tool("soilbin-session") + " process " + Q(session) + " --out-dir " +
+                            Q(work / ("processed_" + id)) +
+                            " --jobs 2 --px-per-mm 1 --no-figures --no-overlays --no-report -q");
+      !r)
+    return r;
+  return Sh(work, Tool("soilbin-archive") + " add " + Q(work / ("processed_" + id)) +
+                      " --archive " + Q(work / "lab.sqlite") + " -q");
+}
+
+// ---- The test ------------------------------------------------------------------------------
+
+TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
+  // SOILBIN_PIPELINE_KEEP=DIR keeps every file there (the walkthrough's outputs).
+  std::unique_ptr<testing::ScratchDir> scratch;
+  fs::path work;
+  if (const char* keep = std::getenv("SOILBIN_PIPELINE_KEEP"); keep && *keep) {
+    work = fs::absolute(keep);
+    fs::create_directories(work);
+    // A rerun keeps the DEM tables (the sweeps and the plan resume) and redoes the rest.
+    for (const char* d : {"session_e2e-hidden", "processed_e2e-hidden", "session_e2e-null",
+                          "processed_e2e-null", "lab.sqlite", "validation", "diagnosis",
+                          "diagnosis_confirm", "diagnosis_correct", "diagnosis_null"})
+      fs::remove_all(work / d);
+  } else {
+    scratch = std::make_unique<testing::ScratchDir>();
+    work = scratch->path();
+  }
+  const fs::path bin = testing::TestDataPath("pipeline/bin_e2e.yaml");
+  // The diagnosis' command template (soilbin-dem sweep with the hand-over flags).
+  const std::string tmpl = testing::BinaryPath("soilbin-dem").string() + " sweep " + bin.string() +
+                           " --conditions {conditions} --seed {seed} --effect-override "
+                           "{override} --table {table} --output-dir " +
+                           (work / "dem").string() + "/{name} --bed-cache " +
+                           (work / "beds").string() + " --max-parallel 2 --threads 1 -q";
+  auto expand = [&](const std::string& conditions, int seed, const fs::path& ovr,
+                    const fs::path& table, const std::string& name) {
+    std::string s = tmpl;
+    auto put = [&](const std::string& key, const std::string& v) {
+      for (std::size_t i; (i = s.find(key)) != std::string::npos;) s.replace(i, key.size(), v);
+    };
+    put("{conditions}", conditions);
+    put("{seed}", std::to_string(seed));
+    put("{override}", ovr.string());
+    put("{table}", table.string());
+    put("{name}", name);
+    return s;
+  };
+
+  // 1. The truth: the reduced bin with the hidden effect, on the baseline's bed.
+  std::string conditions = "speed_mm_s,depth_mm\n";
+  for (int v : kSpeeds)
+    for (int d : kDepths) conditions += std::to_string(v) + "," + std::to_string(d) + "\n";
+  ASSERT_TRUE(Write(work / "conditions.csv", conditions));
+  ASSERT_TRUE(
+      Write(work / "truth_override.json", OverrideJson(kCandidates[kHidden], kHiddenValue, bin)));
+  ASSERT_TRUE(Sh(work, expand((work / "conditions.csv").string(), 1, work / "truth_override.json",
+                              work / "dem_truth.csv", "truth")));
+  const std::vector<Row> truth = ReadRows(work / "dem_truth.csv");
+  ASSERT_EQ(truth.size(), 6u);
+  for (const auto& r : truth) {
+    // synth needs a draft and a rupture area for every condition.
+    ASSERT_GT(Num(r, "draft_N"), 0) << "no steady draft in the truth run";
+    ASSERT_GT(Num(r, "rupture_mm2"), 0) << "no rupture in the truth run";
+  }
+
+  // 2. The lab session made from it: exports, frames, processing, the archive.
+  ASSERT_TRUE(MakeLabSession(work, work / "dem_truth.csv", "e2e-hidden", 1010));
+  const std::vector<Row> measured = ReadRows(work / "processed_e2e-hidden" / "conditions.csv");
+  ASSERT_EQ(measured.size(), 6u);
+  for (const auto& r : measured) ASSERT_EQ(Num(r, "draft_N_n"), kReplicates);
+
+  // 3. The plan and its DEM runs (baseline, one extra seed, three fingerprints).
+  ASSERT_TRUE(Write(work / "manifest.json", ManifestJson(bin, tmpl, "")));
+  const std::string archive_flags =
+      " --experiment-archive " + Q(work / "lab.sqlite") + " --archive-session ";
+  std::string out;
+  ASSERT_TRUE(Sh(work,
+                 Tool("soilbin-diagnose") + " plan --manifest manifest.json" + archive_flags +
+                     "e2e-hidden --seeds 1 --out-dir plan --execute -q",
+                 &out));
+  EXPECT_NE(out.find("total                  36 runs"), std::string::npos) << out;
+  EXPECT_EQ(ReadRows(work / "plan" / "runs.csv").size(), 1u + 1u + 3u);
+
+  // 4. The baseline against the measurements: it misses them (the effect matters).
+  ASSERT_TRUE(Sh(work, Tool("soilbin-validate") + archive_flags +
+                           "e2e-hidden --simulation plan/baseline.csv --factors "
+                           "speed_mm_s,depth_mm --responses draft_N,rupture_mm2 -o validation "
+                           "--formats csv,md -q"));
+  const std::vector<Row> before = ReadRows(work / "validation" / "validation_summary.csv");
+  const Row* draft_before = Find(before, "response", "draft_N");
+  ASSERT_NE(draft_before, nullptr);
+  EXPECT_LT(Num(*draft_before, "chi_square_p"), 1e-3)
+      << "the hidden effect does not matter against the noise";
+
+  // 5. The diagnosis.
+  ASSERT_TRUE(Sh(work,
+                 Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
+                     "e2e-hidden --no-report -o diagnosis -q",
+                 &out));
+  EXPECT_TRUE(out.find("verdict: effect") != std::string::npos ||
+              out.find("verdict: group") != std::string::npos)
+      << out;
+  const std::vector<Row> cand = ReadRows(work / "diagnosis" / "candidates.csv");
+  ASSERT_EQ(cand.size(), 4u);  // Three candidates and "none".
+  const Row* hidden = Find(cand, "candidate", kCandidates[kHidden].name);
+  ASSERT_NE(hidden, nullptr);
+  // The hidden effect's group has the highest posterior, above every other group and "none".
+  for (const auto& r : cand) {
+    if (r.at("group") != hidden->at("group")) {
+      EXPECT_GT(Num(*hidden, "group_posterior"), Num(r, "group_posterior")) << r.at("candidate");
+    }
+  }
+  EXPECT_GT(Num(*hidden, "group_posterior"), 0.5);
+  ASSERT_TRUE(fs::exists(work / "diagnosis" / "effect_override.json"));
+  const std::string ovr = ReadText(work / "diagnosis" / "effect_override.json");
+  EXPECT_NE(ovr.find("\"status\": \"predicted\""), std::string::npos) << ovr;
+  // next_runs.csv lists the confirmation at the chosen strength on every condition.
+  const std::vector<Row> next = ReadRows(work / "diagnosis" / "next_runs.csv");
+  ASSERT_EQ(next.size(), 6u);
+  EXPECT_EQ(next[0].at("action"), "confirmation");
+  EXPECT_EQ(next[0].at("candidate"), kCandidates[kHidden].name);
+  std::cout << "[ pipeline ] diagnosis: " << out;
+
+  // 6. The confirmation rerun from effect_override.json, then the diagnosis again; if the rerun
+  // disagrees with the linear prediction and the secant step asks for it (next_runs.csv), one
+  // correction rerun at the corrected strength, and the diagnosis once more.
+  std::string stage_dir = "diagnosis";
+  std::string final_dir;
+  for (int round = 1; round <= 2; ++round) {
+    const std::vector<Row> todo = ReadRows(work / stage_dir / "next_runs.csv");
+    if (todo.empty()) break;
+    ASSERT_EQ(todo.size(), 6u);
+    const std::string name = round == 1 ? "confirm" : "correct";
+    ASSERT_TRUE(
+        Sh(work, expand((work / "plan" / "conditions_all.csv").string(), 1,
+                        work / stage_dir / "effect_override.json", work / (name + ".csv"), name)));
+    ASSERT_TRUE(Write(work / ("manifest_" + name + ".json"),
+                      ManifestJson(bin, tmpl,
+                                   "{\"candidate\": \"" + todo[0].at("candidate") +
+                                       "\", \"value\": " + todo[0].at("value") + ", \"table\": \"" +
+                                       name + ".csv\"}")));
+    final_dir = "diagnosis_" + name;
+    ASSERT_TRUE(Sh(work,
+                   Tool("soilbin-diagnose") + " analyze --manifest manifest_" + name + ".json" +
+                       archive_flags + "e2e-hidden --no-report -o " + final_dir + " -q",
+                   &out));
+    std::cout << "[ pipeline ] " << final_dir << ": " << out;
+    stage_dir = final_dir;
+  }
+  ASSERT_FALSE(final_dir.empty()) << "no confirmation run was asked for";
+  const std::vector<Row> stages = ReadRows(work / final_dir / "stages.csv");
+  const Row* base = Find(stages, "stage", "baseline", "output", "draft_N");
+  const Row* conf = Find(stages, "stage", "confirmed", "output", "draft_N");
+  ASSERT_TRUE(base && conf);
+  const double noise = NoiseAarePct(measured, "draft_N", 0.0);
+  const std::string dj = ReadText(work / final_dir / "diagnosis.json");
+  const auto j = nlohmann::json::parse(dj);
+  double dem_cv = 0;
+  for (const auto& u : j["uncertainty"])
+    if (u["output"] == "draft_N") dem_cv = u["dem_cv"].get<double>();
+  const double noise_with_dem = NoiseAarePct(measured, "draft_N", dem_cv);
+  std::cout << "[ pipeline ] draft AARE: baseline " << Num(*base, "aare_pct") << " %, confirmed "
+            << Num(*conf, "aare_pct") << " %, measurement noise " << noise
+            << " %, with one DEM run's scatter (CV " << dem_cv << ") " << noise_with_dem << " %\n";
+  // The error falls to the noise. The confirmed rerun is one DEM run: in this coarse bin any
+  // change of the model (even at the same seed: the trajectories diverge) moves the steady draft
+  // by about the seed-to-seed CV of 8 %, which is larger than the measurement noise of the mean
+  // of three replicates (CV 4 %/√3). So "the noise" is that of the comparison, measurement and
+  // one DEM run: √(2/π)·√(CV²_pool/n̄ + CV²_DEM). Tolerance 1.5x: the AARE of six cells of pure
+  // noise scatters by about ±30 % around its mean (|N(0,1)| has CV 0.76, over 6 cells 0.31).
+  EXPECT_GT(Num(*base, "aare_pct"), 2.0 * noise_with_dem);
+  EXPECT_LE(Num(*conf, "aare_pct"), 1.5 * noise_with_dem);
+  // The strength: the truth lies in the final 95 % interval (the linear one when the rerun
+  // agreed, the secant step's when it did not).
+  ASSERT_TRUE(j.contains("confirmation"));
+  const auto& cj = j["confirmation"];
+  double lo = Num(*hidden, "theta_ci_low"), hi = Num(*hidden, "theta_ci_high");
+  if (!cj["agrees"].get<bool>()) {
+    lo = cj["theta_corrected_ci95"][0].get<double>();
+    hi = cj["theta_corrected_ci95"][1].get<double>();
+  }
+  std::cout << "[ pipeline ] theta: linear " << Num(*hidden, "theta") << " ["
+            << Num(*hidden, "theta_ci_low") << ", " << Num(*hidden, "theta_ci_high")
+            << "], rerun agrees " << cj["agrees"] << ", corrected " << cj["theta_corrected"] << " "
+            << cj["theta_corrected_ci95"] << ", true " << kHiddenTheta << "\n";
+  EXPECT_LE(lo, kHiddenTheta);
+  EXPECT_GE(hi, kHiddenTheta);
+  const std::string ovr2 = ReadText(work / final_dir / "effect_override.json");
+  EXPECT_EQ(ovr2.find("\"status\": \"predicted\""), std::string::npos) << ovr2;
+
+  // 7. The null session: truth = the baseline table itself, same pipeline, no new DEM runs.
+  ASSERT_TRUE(MakeLabSession(work, work / "plan" / "baseline.csv", "e2e-null", 2020));
+  ASSERT_TRUE(Sh(work,
+                 Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
+                     "e2e-null --no-report -o diagnosis_null -q",
+                 &out));
+  EXPECT_NE(out.find("verdict: agrees"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(work / "diagnosis_null" / "effect_override.json"));
+  EXPECT_EQ(ReadRows(work / "diagnosis_null" / "next_runs.csv").size(), 0u);
+}
+
+}  // namespace
+}  // namespace soilbin
