@@ -3,16 +3,19 @@
 # speeds, a 40 mm x 60 mm repose tube). The five Table 2 parameters, three tests, three targets,
 # a face-centred CCD and the sequential Ceres method. Three of the five are free (shear modulus,
 # static and rolling friction) and the two EEPA parameters are fixed at Table 4: the 28-run CCD of
-# five parameters with three tests costs about 3 h on this loaded 2-core machine, the 15-run
-# face-centred CCD of three about 1 h (docs/soilbin-calibrate.md). Remove the two `fixed:` keys
-# (and set design generators: ["E=-ABCD"]) for the article's five-parameter design.
+# five parameters with three tests would cost about 3 h on this loaded 2-core machine; the CCD
+# here is the 11-run face-centred one with the half-fraction core C = AB (Hartley's small
+# composite design, the three-factor analogue of the article's E = -ABCD), + 1 verification
+# (docs/soilbin-calibrate.md has the measured wall). Remove the two `fixed:` keys and set
+# generators: ["E=-ABCD"], centre_points: 2 for the article's five-parameter design.
 #   soilbin-calibrate compare -c sample_data/calibration/calibration_article_reduced.yaml -o OUT
-# The lab's 5.2 J, 845.3 kPa and 34.4 deg are out of reach of the reduced beds (they give about
-# 0.03 J, 29 kPa and 40 deg with the article's Table 4 soil). The targets below are therefore the
+# The lab's 5.2 J, 845.3 kPa and 34.4 deg are out of reach of the reduced beds (solid fraction
+# 0.49-0.51 against the article's 0.62; 5 mm spheres in 50 mm columns). The targets below are the
 # reduced tests' own responses at the Table 4 parameters (G 5.63e6 Pa, mu 0.21, mu_r 0.41, f0
 # 0.005 N, dgamma 0.43 J/m2), measured by `soilbin-calibrate evaluate` with this file
 # (sample_data/calibration/run_article_reduced.sh): a second known-truth case, in which the tool
-# has to find Table 4 (or report that it cannot).
+# has to find Table 4 (or report that it cannot). Measured 2026-12-14 with this engine: repose
+# 44.83 +/- 0.81 deg (SE), compaction energy 0.0341 J, max cone index 36.97 kPa.
 name: article_calibration_reduced
 description: Bayer sandy loam (Table 4) at the reduced virtual-test size; targets from the DEM.
 soil_model: soil_model.yaml
@@ -35,8 +38,8 @@ tests:
   - {name: compression}
   - {name: cone}
 targets:
-  - {name: repose_deg, unit: deg, test: repose, measured: 40.4}
-  - {name: compaction_energy_J, unit: J, test: compression, measured: 0.030}
-  - {name: max_cone_index_kPa, unit: kPa, test: cone, measured: 29.4}
+  - {name: repose_deg, unit: deg, test: repose, measured: 44.83417992}
+  - {name: compaction_energy_J, unit: J, test: compression, measured: 0.03406638253}
+  - {name: max_cone_index_kPa, unit: kPa, test: cone, measured: 36.97024289}
 design: {kind: ccd, axial: face, centre_points: 1, generators: ["C=AB"], model: quadratic}
 sequential: {initial_runs: 4, max_runs: 6, batch_size: 2}
