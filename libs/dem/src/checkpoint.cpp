@@ -17,7 +17,7 @@ namespace soilbin::dem {
 namespace {
 
 constexpr char kMagic[17] = "SOILBIN-DEM-CKPT";
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 
 class Writer {
  public:
@@ -108,6 +108,7 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
   w.Block("nl_j", m.nl_j);
   w.Block("nl_jid", m.nl_jid);
   w.Block("nl_state", m.nl_state);
+  w.Block("nl_effect", m.nl_eff);
   w.Block("nl_touch", m.nl_touch);
   w.Block("rev_offset", m.rev_offset);
   w.Block("rev_pos", m.rev_pos);
@@ -115,6 +116,7 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
   w.Block("tri_offset", m.tri_offset);
   w.Block("tri_entry", m.tri_entry);
   w.Block("wall", m.wall);
+  w.Block("wall_effect", m.wall_eff);
   w.Block("wall_count", m.wall_count);
   w.Block("wall_energy", m.wall_energy);
   std::vector<double> mesh_disp;
@@ -221,6 +223,7 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   get("nl_j", &m.nl_j);
   get("nl_jid", &m.nl_jid);
   get("nl_state", &m.nl_state);
+  get("nl_effect", &m.nl_eff);
   get("nl_touch", &m.nl_touch);
   get("rev_offset", &m.rev_offset);
   get("rev_pos", &m.rev_pos);
@@ -228,6 +231,7 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   get("tri_offset", &m.tri_offset);
   get("tri_entry", &m.tri_entry);
   get("wall", &m.wall);
+  get("wall_effect", &m.wall_eff);
   get("wall_count", &m.wall_count);
   get("wall_energy", &m.wall_energy);
   std::vector<double> mesh_disp;
@@ -244,6 +248,8 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   if (p_.x.size() != n || m.nl_offset.size() != n + 1 || m.wall.size() != n * kMaxWallContacts ||
       m.acc_eff.size() != n * kMaxActiveEffects || mesh_disp.size() != 3 * geometries_.size() ||
       m.nl_j.size() != m.nl_offset[n] || m.rev_pos.size() != m.nl_j.size() ||
+      m.nl_state.size() != m.nl_j.size() || m.nl_eff.size() != m.nl_j.size() * static_cast<std::size_t>(m.eff_stride) ||
+      m.wall_eff.size() != m.wall.size() * static_cast<std::size_t>(m.eff_stride) ||
       (!m.nl_energy.empty() && m.nl_energy.size() != m.nl_j.size()) || st.size() != 3) {
     return ParseError(where + ": inconsistent block sizes");
   }

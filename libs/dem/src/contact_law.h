@@ -30,10 +30,11 @@
 
 namespace soilbin::dem::internal {
 
-// Persistent per-contact history.
+// Persistent per-contact history of the base law: the tangential spring force (N). The effects'
+// state (EffectInfo::state_size doubles per effect) lives in a separate array sized by the table
+// (Simulation::Impl::eff_stride), so pairs without effects carry 24 bytes of history.
 struct ContactState {
   double shear[3];
-  double effect[kMaxEffectState];
   void Clear() { std::memset(this, 0, sizeof(*this)); }
 };
 
@@ -72,18 +73,21 @@ struct ContactOut {
   Eigen::Vector3d torque_j;  // On j.
 };
 
-// Returns false (and clears `state`) when the bodies do not interact; otherwise fills `out`.
-// kEffects = false is the path for pairs without effects (pm.num_effects == 0): the same
-// arithmetic with the effect hooks compiled out, so such a pair pays nothing for the catalogue.
+// Returns false when the bodies do not interact (the caller clears the history); otherwise fills
+// `out`. `effect_state` holds the pair's effect state (PairModel::effects[k].state_offset indexes
+// it; unused when pm.num_effects == 0). kEffects = false is the path for pairs without effects
+// (pm.num_effects == 0): the same arithmetic with the effect hooks compiled out, so such a pair
+// pays nothing for the catalogue.
 template <bool kEnergy, bool kEffects>
 [[gnu::always_inline]] inline bool ComputeContactImpl(const ContactInput& in, const PairModel& pm,
-                                                      ContactState* state, ContactEnergyState* es,
-                                                      ContactOut* out, ContactEnergyOut* energy) {
+                                                      ContactState* state, double* effect_state,
+                                                      ContactEnergyState* es, ContactOut* out,
+                                                      ContactEnergyOut* energy) {
   const int num_effects = kEffects ? pm.num_effects : 0;
   const bool has_normal_law = kEffects && pm.has_normal_law;
   const double delta = in.r_i + in.r_j - in.dist;
   if (delta <= 0.0 && num_effects == 0) return false;
-  const Eigen::Vector3d n = in.d / in.dist;
+  const Eigen::Vector3d n = in.d * (1.0 / in.dist);
   ContactFrame frame;
   bool any_range = false;
   if (num_effects > 0) {
@@ -114,8 +118,9 @@ template <bool kEnergy, bool kEffects>
 
   ContactTerms terms;
   terms.torque_i.setZero();
+  double sqrt_rd = 0.0;
   if (touching) {
-    const double sqrt_rd = std::sqrt(in.r_eff * delta);
+    sqrt_rd = std::sqrt(in.r_eff * delta);
     terms.sn = 2.0 * pm.e_star * sqrt_rd;
     terms.fn_elastic = (2.0 / 3.0) * terms.sn * delta;
     terms.st = 8.0 * pm.g_star * sqrt_rd;
@@ -130,7 +135,7 @@ template <bool kEnergy, bool kEffects>
     frame.omega_rel = in.w_i - in.w_j;
     if (has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.
-      b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
+      b.effect->Apply(frame, b.params.data(), effect_state + b.state_offset, &terms,
                       &eff_energy[0]);
     }
     if constexpr (kEnergy) {
@@ -145,8 +150,18 @@ template <bool kEnergy, bool kEffects>
   Eigen::Vector3d ft = Eigen::Vector3d::Zero();
   double fn = 0.0;
   if (touching) {
-    const double gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
-    const double gt = pm.damping * std::sqrt(terms.st * in.m_eff);
+    // Dashpots c sqrt(S m*): with the Hertz-Mindlin stiffnesses both share sqrt(sqrt(R* delta) m*)
+    // (PairModel::damping_normal = c sqrt(2 E*), damping_tangential = c sqrt(8 G*)); a normal-law
+    // effect sets its own stiffnesses.
+    double gn, gt;
+    if (has_normal_law) {
+      gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
+      gt = pm.damping * std::sqrt(terms.st * in.m_eff);
+    } else {
+      const double q = std::sqrt(sqrt_rd * in.m_eff);
+      gn = pm.damping_normal * q;
+      gt = pm.damping_tangential * q;
+    }
     const double fn_damp = -gn * vn;
     fn = terms.fn_elastic + fn_damp;
     // Incremental tangential spring: last step's spring force, rotated into the current tangent
@@ -210,7 +225,7 @@ template <bool kEnergy, bool kEffects>
       terms.coulomb_normal = std::fabs(fn);
       const double fn_before = terms.fn_extra;
       const Eigen::Vector3d t_before = terms.torque_i;
-      b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
+      b.effect->Apply(frame, b.params.data(), effect_state + b.state_offset, &terms,
                       &eff_energy[k]);
       if constexpr (kEnergy) {
         // The work done on the effect by the particles, from the force and torque it added:
@@ -248,12 +263,13 @@ template <bool kEnergy, bool kEffects>
 
 template <bool kEnergy>
 [[gnu::always_inline]] inline bool ComputeContact(const ContactInput& in, const PairModel& pm,
-                                                  ContactState* state, ContactEnergyState* es,
-                                                  ContactOut* out, ContactEnergyOut* energy) {
+                                                  ContactState* state, double* effect_state,
+                                                  ContactEnergyState* es, ContactOut* out,
+                                                  ContactEnergyOut* energy) {
   if (pm.num_effects == 0) {
-    return ComputeContactImpl<kEnergy, false>(in, pm, state, es, out, energy);
+    return ComputeContactImpl<kEnergy, false>(in, pm, state, effect_state, es, out, energy);
   }
-  return ComputeContactImpl<kEnergy, true>(in, pm, state, es, out, energy);
+  return ComputeContactImpl<kEnergy, true>(in, pm, state, effect_state, es, out, energy);
 }
 
 }  // namespace soilbin::dem::internal

@@ -99,7 +99,22 @@ Status Simulation::Impl::Setup(Simulation* s) {
     (s->geometries_[g].kind == Geometry::Kind::kPlane ? plane_ids : mesh_ids)
         .push_back(static_cast<int>(g));
   }
+  // Effect state: the most doubles any pair model of the table needs.
+  eff_stride = 0;
+  {
+    const MaterialTable& mt = s->materials_;
+    for (int a = 0; a < mt.num_materials(); ++a) {
+      for (int b = 0; b < mt.num_materials(); ++b) {
+        const PairModel& pm = mt.model(a, b);
+        for (int k = 0; k < pm.num_effects; ++k) {
+          eff_stride = std::max(eff_stride, pm.effects[k].state_offset +
+                                                pm.effects[k].effect->info().state_size);
+        }
+      }
+    }
+  }
   wall.assign(n * kMaxWallContacts, WallSlot{});
+  wall_eff.assign(n * kMaxWallContacts * eff_stride, 0.0);
   wall_count.assign(n, 0);
   wall_energy.assign(s->options_.track_energy ? n * kMaxWallContacts : 0,
                      internal::ContactEnergyState{});
@@ -125,6 +140,7 @@ void Simulation::Impl::Permute(Simulation* s, const std::vector<std::uint32_t>& 
   ApplyOrder(acc_eff, order, kMaxActiveEffects);
   ApplyOrder(st_eff, order, kMaxActiveEffects);
   ApplyOrder(wall, order, kMaxWallContacts);
+  if (eff_stride > 0) ApplyOrder(wall_eff, order, kMaxWallContacts * eff_stride);
   ApplyOrder(wall_count, order, 1);
   if (!wall_energy.empty()) ApplyOrder(wall_energy, order, kMaxWallContacts);
 }
@@ -187,6 +203,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   std::vector<std::uint32_t> old_offset;
   std::vector<std::int64_t> old_jid;
   std::vector<ContactState> old_state;
+  std::vector<double> old_eff;
   std::vector<std::uint8_t> old_touch;
   std::vector<internal::ContactEnergyState> old_energy;
   const bool energy = s->options_.track_energy;
@@ -194,6 +211,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   old_offset.swap(nl_offset);
   old_jid.swap(nl_jid);
   old_state.swap(nl_state);
+  old_eff.swap(nl_eff);
   old_touch.swap(nl_touch);
   if (old_offset.size() != n + 1) old_offset.assign(n + 1, 0);
   perm.resize(n);
@@ -247,6 +265,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   nl_j.resize(m);
   nl_jid.resize(m);
   nl_state.resize(m);
+  nl_eff.resize(m * eff_stride);
   nl_touch.resize(m);
   nl_energy.resize(energy ? m : 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -260,11 +279,15 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
       const std::int64_t jid = p.id[nl_j[s2]];
       nl_jid[s2] = jid;
       nl_touch[s2] = 0;
-      nl_state[s2].Clear();
+      ClearPair(s2);
       if (energy) nl_energy[s2].Clear();
       for (std::uint32_t o = ob; o < oe; ++o) {
         if (old_jid[o] == jid) {
           nl_state[s2] = old_state[o];
+          if (eff_stride > 0) {
+            std::copy_n(old_eff.begin() + static_cast<std::ptrdiff_t>(o) * eff_stride, eff_stride,
+                        nl_eff.begin() + static_cast<std::ptrdiff_t>(s2) * eff_stride);
+          }
           nl_touch[s2] = old_touch[o];
           if (energy && o < old_energy.size()) nl_energy[s2] = old_energy[o];
           break;
@@ -389,7 +412,8 @@ void Simulation::Impl::PairForces(Simulation* s) {
         continue;
       }
       const std::uint32_t rp = rev_pos[k];
-      const PairModel& pm = mt.model(mi, p.material[j]);
+      // One material (the usual bed): no per-pair lookup of j's material.
+      const PairModel& pm = nm == 1 ? mt.model(0, 0) : mt.model(mi, p.material[j]);
       ContactInput in;
       in.d = Eigen::Vector3d(dx, dy, dz);
       in.dist = std::sqrt(d2);
@@ -404,10 +428,10 @@ void Simulation::Impl::PairForces(Simulation* s) {
       in.dt = dt;
       ContactOut o;
       ContactEnergyOut eo;
-      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], EnergySlot<kEnergy>(k), &o,
-                                             &eo)) {
+      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], EffectState(k),
+                                             EnergySlot<kEnergy>(k), &o, &eo)) {
         if (nl_touch[k]) ReleasePair<kEnergy>(k, &e_fric);
-        nl_state[k].Clear();
+        ClearPair(k);
         nl_touch[k] = 0;
         rev_touch[rp] = 0;
         continue;
@@ -540,6 +564,8 @@ void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
   };
   Accepted acc[kMaxWallContacts];
   WallSlot new_slots[kMaxWallContacts];
+  double new_eff[kMaxWallContacts * kMaxEffectState];
+  const int es = eff_stride;
   internal::ContactEnergyState new_energy[kMaxWallContacts];
   {
     {
@@ -624,6 +650,7 @@ void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
       const int old_n = wall_count[i];
       if (na == 0 && old_n == 0) return;  // Most particles touch no geometry.
       WallSlot* old = &wall[i * kMaxWallContacts];
+      double* old_eff = es > 0 ? &wall_eff[i * kMaxWallContacts * es] : nullptr;
       internal::ContactEnergyState* old_e = kEnergy ? &wall_energy[i * kMaxWallContacts] : nullptr;
       bool matched[kMaxWallContacts] = {false, false, false, false, false, false, false, false};
       Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), t_sum = Eigen::Vector3d::Zero();
@@ -635,13 +662,16 @@ void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
         const Geometry& geo = s->geometries_[acc[a].g];
         WallSlot& ns = new_slots[nn];
         internal::ContactEnergyState* ne = kEnergy ? &new_energy[nn] : nullptr;
+        double* neff = es > 0 ? &new_eff[nn * es] : nullptr;
         ns.key = acc[a].key;
         ns.state.Clear();
+        if (es > 0) std::fill_n(neff, es, 0.0);
         if constexpr (kEnergy) ne->Clear();
         int from = -1;
         for (int q = 0; q < old_n; ++q) {
           if (old[q].key == ns.key) {
             ns.state = old[q].state;
+            if (es > 0) std::copy_n(old_eff + q * es, es, neff);
             if constexpr (kEnergy) *ne = old_e[q];
             from = q;
             break;
@@ -665,7 +695,7 @@ void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
         const PairModel& pm = mt.model(p.material[i], geo.material);
         ContactOut o;
         ContactEnergyOut eo;
-        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, ne, &o, &eo)) continue;
+        if (!internal::ComputeContact<kEnergy>(in, pm, &ns.state, neff, ne, &o, &eo)) continue;
         if (from >= 0) matched[from] = true;
         ++nn;
         if (in.dist < r) ++touching;
@@ -712,6 +742,7 @@ void Simulation::Impl::GeometryContacts(Simulation* s, std::size_t i,
         for (int q = 0; q < nn; ++q) old_e[q] = new_energy[q];
       }
       for (int q = 0; q < nn; ++q) old[q] = new_slots[q];
+      if (es > 0) std::copy_n(new_eff, nn * es, old_eff);
       wall_count[i] = static_cast<std::uint8_t>(nn);
       p.fx[i] += f_sum.x();
       p.fy[i] += f_sum.y();
@@ -876,11 +907,11 @@ std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
   const ParticleArrays& p = s->p_;
   std::size_t b = p.size() * (sizeof(std::int64_t) + 2 * sizeof(int) + 21 * sizeof(double));
   b += nl_offset.capacity() * 4 + nl_j.capacity() * 4 + nl_jid.capacity() * 8 +
-       nl_state.capacity() * sizeof(ContactState) + nl_touch.capacity() +
+       nl_state.capacity() * sizeof(ContactState) + nl_eff.capacity() * 8 + nl_touch.capacity() +
        nl_energy.capacity() * sizeof(internal::ContactEnergyState) + rev_offset.capacity() * 4 +
        rev_pos.capacity() * 4 + rev_buf.capacity() * 8 + rev_touch.capacity();
   b += (xr.capacity() + yr.capacity() + zr.capacity()) * 8;
-  b += wall.capacity() * sizeof(WallSlot) + wall_count.capacity() +
+  b += wall.capacity() * sizeof(WallSlot) + wall_eff.capacity() * 8 + wall_count.capacity() +
        wall_energy.capacity() * sizeof(internal::ContactEnergyState);
   b += (acc_damp.capacity() + acc_fric.capacity() + acc_wgeom.capacity() + acc_eff.capacity() +
         st_norm.capacity() + st_tang.capacity() + st_eff.capacity()) *

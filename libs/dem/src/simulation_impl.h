@@ -3,6 +3,8 @@
 #ifndef SOILBIN_DEM_SRC_SIMULATION_IMPL_H_
 #define SOILBIN_DEM_SRC_SIMULATION_IMPL_H_
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +29,10 @@ struct Simulation::Impl {
   std::vector<std::uint32_t> nl_j;
   std::vector<std::int64_t> nl_jid;
   std::vector<internal::ContactState> nl_state;
+  // Effect state per pair, eff_stride doubles per slot (the most any pair model of the table
+  // needs; 0 without effects, then empty): nl_eff[eff_stride k ...].
+  int eff_stride = 0;
+  std::vector<double> nl_eff;
   std::vector<std::uint8_t> nl_touch;  // 0: none, 1: interacting, 2: overlapping.
   // Energy history per pair (empty without track_energy).
   std::vector<internal::ContactEnergyState> nl_energy;
@@ -46,6 +52,7 @@ struct Simulation::Impl {
   std::vector<std::uint8_t> near_geom;
   // Geometry contacts (history) per particle.
   std::vector<WallSlot> wall;
+  std::vector<double> wall_eff;  // Effect state parallel to wall, eff_stride doubles per slot.
   std::vector<std::uint8_t> wall_count;
   std::vector<internal::ContactEnergyState> wall_energy;  // Parallel to wall (track_energy only).
   // Energy accumulators per particle.
@@ -84,11 +91,22 @@ struct Simulation::Impl {
       return nullptr;
     }
   }
+  // The effect state of pair slot k (nullptr without effects in the table).
+  double* EffectState(std::size_t k) {
+    return eff_stride > 0 ? &nl_eff[k * static_cast<std::size_t>(eff_stride)] : nullptr;
+  }
+  // Clears the history (spring and effect state) of pair slot k.
+  void ClearPair(std::size_t k) {
+    nl_state[k].Clear();
+    if (eff_stride > 0) {
+      std::fill_n(nl_eff.begin() + static_cast<std::ptrdiff_t>(k * eff_stride), eff_stride, 0.0);
+    }
+  }
   // A pair stops interacting: the energy left in its tangential spring is released (booked as
   // friction loss) and its history cleared.
   template <bool kEnergy>
   void ReleasePair(std::size_t k, double* friction_loss) {
-    nl_state[k].Clear();
+    ClearPair(k);
     if constexpr (kEnergy) {
       *friction_loss += nl_energy[k].e_tang;
       nl_energy[k].Clear();
