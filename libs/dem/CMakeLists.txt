@@ -6,3 +6,8 @@ target_sources(soilbin_dem PRIVATE ${_effect_srcs})
 if(OpenMP_CXX_FOUND)
   target_link_libraries(soilbin_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# The inner loops take many square roots; without errno they compile to the bare instruction
+# (same, correctly rounded result). Portable: no -march, no fast-math.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/simulation_impl.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+endif()

@@ -248,7 +248,8 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   if (p_.x.size() != n || m.nl_offset.size() != n + 1 || m.wall.size() != n * kMaxWallContacts ||
       m.acc_eff.size() != n * kMaxActiveEffects || mesh_disp.size() != 3 * geometries_.size() ||
       m.nl_j.size() != m.nl_offset[n] || m.rev_pos.size() != m.nl_j.size() ||
-      m.nl_state.size() != m.nl_j.size() || m.nl_eff.size() != m.nl_j.size() * static_cast<std::size_t>(m.eff_stride) ||
+      m.nl_state.size() != m.nl_j.size() ||
+      m.nl_eff.size() != m.nl_j.size() * static_cast<std::size_t>(m.eff_stride) ||
       m.wall_eff.size() != m.wall.size() * static_cast<std::size_t>(m.eff_stride) ||
       (!m.nl_energy.empty() && m.nl_energy.size() != m.nl_j.size()) || st.size() != 3) {
     return ParseError(where + ": inconsistent block sizes");
@@ -275,6 +276,9 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
     }
   }
   m.near_geom.assign(n, 1);  // Until the next build every particle checks its geometry.
+  m.pk_pos.resize(n);
+  m.pk_vel.resize(n);
+  for (std::size_t i = 0; i < n; ++i) m.Pack(p_, i);
   m.rev_buf.assign(6 * m.nl_j.size(), 0.0);
   m.rev_touch.assign(m.nl_j.size(), 0);
   m.r_max = 0;

@@ -107,8 +107,8 @@ Status Simulation::Impl::Setup(Simulation* s) {
       for (int b = 0; b < mt.num_materials(); ++b) {
         const PairModel& pm = mt.model(a, b);
         for (int k = 0; k < pm.num_effects; ++k) {
-          eff_stride = std::max(eff_stride, pm.effects[k].state_offset +
-                                                pm.effects[k].effect->info().state_size);
+          eff_stride = std::max(
+              eff_stride, pm.effects[k].state_offset + pm.effects[k].effect->info().state_size);
         }
       }
     }
@@ -361,6 +361,10 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   xr = p.x;
   yr = p.y;
   zr = p.z;
+  pk_pos.resize(n);
+  pk_vel.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t i = 0; i < n; ++i) Pack(p, i);
   s->stats_.neighbor_rebuilds++;
   s->stats_.neighbor_pairs = m;
   return Status::Ok();
@@ -377,69 +381,89 @@ void Simulation::Impl::PairForces(Simulation* s) {
   // Without any effect in the table no pair acts before touching: the distance decides alone and
   // the pair model is looked up only for touching pairs.
   const bool any_effects = num_active > 0;
-  const double* const px = p.x.data();
-  const double* const py = p.y.data();
-  const double* const pz = p.z.data();
-  const double* const pr = p.radius.data();
+  const PackedPosition* const pos = pk_pos.data();
+  const PackedVelocity* const vel = pk_vel.data();
+  // Every array the loop reads or writes, hoisted: the stores to the histories and buffers would
+  // otherwise make the compiler reload each vector's data pointer per pair.
+  const int* const pmat = p.material.data();
+  double* const pfx = p.fx.data();
+  double* const pfy = p.fy.data();
+  double* const pfz = p.fz.data();
+  double* const ptx = p.tx.data();
+  double* const pty = p.ty.data();
+  double* const ptz = p.tz.data();
+  int* const pcon = p.contacts.data();
+  const std::uint32_t* const noff = nl_offset.data();
+  const std::uint32_t* const nj = nl_j.data();
+  const std::uint32_t* const rpos = rev_pos.data();
+  std::uint8_t* const ntouch = nl_touch.data();
+  std::uint8_t* const rtouch = rev_touch.data();
+  double* const rbuf = rev_buf.data();
+  ContactState* const nstate = nl_state.data();
+  const PairModel& pm0 = mt.model(0, 0);
   std::size_t touching = 0;
   // Pass 1, each pair once (by the particle with the smaller id): the force and torque on i are
   // summed in list order right away; what j receives is written to j's reverse buffer.
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : touching)
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi = px[i], yi = py[i], zi = pz[i], ri = pr[i];
-    const int mi = p.material[i];
-    const double imi = p.inv_mass[i];
-    const Eigen::Vector3d v_i(p.vx[i], p.vy[i], p.vz[i]);
-    const Eigen::Vector3d w_i(p.wx[i], p.wy[i], p.wz[i]);
+    const PackedPosition& qi = pos[i];
+    const double xi = qi.x, yi = qi.y, zi = qi.z, ri = qi.r;
+    const int mi = pmat[i];
+    const PackedVelocity& ui = vel[i];
+    const double imi = ui.inv_mass;
+    const Eigen::Vector3d v_i(ui.vx, ui.vy, ui.vz);
+    const Eigen::Vector3d w_i(ui.wx, ui.wy, ui.wz);
     double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
     int c = 0;
     double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
     double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
-    const std::uint32_t kb = nl_offset[i], ke = nl_offset[i + 1];
+    const std::uint32_t kb = noff[i], ke = noff[i + 1];
     for (std::uint32_t k = kb; k < ke; ++k) {
-      const std::uint32_t j = nl_j[k];
-      const double dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
+      const std::uint32_t j = nj[k];
+      const PackedPosition& qj = pos[j];
+      const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
       const double d2 = dx * dx + dy * dy + dz * dz;
-      const double rj = pr[j];
+      const double rj = qj.r;
       const double cut = ri + rj;
-      if (d2 >= cut * cut && (!any_effects || mt.model(mi, p.material[j]).num_effects == 0)) {
+      if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {
         // rev_touch mirrors nl_touch, so a pair that stays apart writes nothing.
-        if (nl_touch[k]) {
+        if (ntouch[k]) {
           ReleasePair<kEnergy>(k, &e_fric);
-          nl_touch[k] = 0;
-          rev_touch[rev_pos[k]] = 0;
+          ntouch[k] = 0;
+          rtouch[rpos[k]] = 0;
         }
         continue;
       }
-      const std::uint32_t rp = rev_pos[k];
+      const std::uint32_t rp = rpos[k];
       // One material (the usual bed): no per-pair lookup of j's material.
-      const PairModel& pm = nm == 1 ? mt.model(0, 0) : mt.model(mi, p.material[j]);
+      const PairModel& pm = nm == 1 ? pm0 : mt.model(mi, pmat[j]);
       ContactInput in;
       in.d = Eigen::Vector3d(dx, dy, dz);
       in.dist = std::sqrt(d2);
       in.r_i = ri;
       in.r_j = rj;
-      in.m_eff = 1.0 / (imi + p.inv_mass[j]);
+      const PackedVelocity& uj = vel[j];
+      in.m_eff = 1.0 / (imi + uj.inv_mass);
       in.r_eff = ri * rj / cut;
       in.v_i = v_i;
-      in.v_j = Eigen::Vector3d(p.vx[j], p.vy[j], p.vz[j]);
+      in.v_j = Eigen::Vector3d(uj.vx, uj.vy, uj.vz);
       in.w_i = w_i;
-      in.w_j = Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]);
+      in.w_j = Eigen::Vector3d(uj.wx, uj.wy, uj.wz);
       in.dt = dt;
       ContactOut o;
       ContactEnergyOut eo;
-      if (!internal::ComputeContact<kEnergy>(in, pm, &nl_state[k], EffectState(k),
+      if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], EffectState(k),
                                              EnergySlot<kEnergy>(k), &o, &eo)) {
-        if (nl_touch[k]) ReleasePair<kEnergy>(k, &e_fric);
+        if (ntouch[k]) ReleasePair<kEnergy>(k, &e_fric);
         ClearPair(k);
-        nl_touch[k] = 0;
-        rev_touch[rp] = 0;
+        ntouch[k] = 0;
+        rtouch[rp] = 0;
         continue;
       }
       const bool over = d2 < cut * cut;
       const std::uint8_t t = over ? 2 : 1;
-      nl_touch[k] = t;
-      rev_touch[rp] = t;
+      ntouch[k] = t;
+      rtouch[rp] = t;
       touching += over ? 1 : 0;
       c += over ? 1 : 0;
       fx += o.force_i.x();
@@ -448,7 +472,7 @@ void Simulation::Impl::PairForces(Simulation* s) {
       tx += o.torque_i.x();
       ty += o.torque_i.y();
       tz += o.torque_i.z();
-      double* rb = &rev_buf[6 * static_cast<std::size_t>(rp)];
+      double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
       rb[0] = -o.force_i.x();
       rb[1] = -o.force_i.y();
       rb[2] = -o.force_i.z();
@@ -467,13 +491,13 @@ void Simulation::Impl::PairForces(Simulation* s) {
         }
       }
     }
-    p.fx[i] = fx;
-    p.fy[i] = fy;
-    p.fz[i] = fz;
-    p.tx[i] = tx;
-    p.ty[i] = ty;
-    p.tz[i] = tz;
-    p.contacts[i] = c;
+    pfx[i] = fx;
+    pfy[i] = fy;
+    pfz[i] = fz;
+    ptx[i] = tx;
+    pty[i] = ty;
+    ptz[i] = tz;
+    pcon[i] = c;
     if constexpr (kEnergy) {
       st_norm[i] = e_norm;
       st_tang[i] = e_tang;
@@ -802,6 +826,7 @@ Status Simulation::Impl::Advance(Simulation* s) {
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];
     p.z[i] += dt * p.vz[i];
+    Pack(p, i);
     const double dx = p.x[i] - xr[i], dy = p.y[i] - yr[i], dz = p.z[i] - zr[i];
     max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
   }
@@ -910,6 +935,7 @@ std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
        nl_state.capacity() * sizeof(ContactState) + nl_eff.capacity() * 8 + nl_touch.capacity() +
        nl_energy.capacity() * sizeof(internal::ContactEnergyState) + rev_offset.capacity() * 4 +
        rev_pos.capacity() * 4 + rev_buf.capacity() * 8 + rev_touch.capacity();
+  b += pk_pos.capacity() * sizeof(PackedPosition) + pk_vel.capacity() * sizeof(PackedVelocity);
   b += (xr.capacity() + yr.capacity() + zr.capacity()) * 8;
   b += wall.capacity() * sizeof(WallSlot) + wall_eff.capacity() * 8 + wall_count.capacity() +
        wall_energy.capacity() * sizeof(internal::ContactEnergyState);

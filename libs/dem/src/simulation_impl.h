@@ -23,7 +23,25 @@ struct WallSlot {
   internal::ContactState state;
 };
 
+// What the pair loop reads of a neighbour j, packed (one or two cache lines instead of eleven
+// arrays): position and radius for every listed pair, velocities and inverse mass for the
+// touching ones. Copies of ParticleArrays, refreshed by the drift (Advance) and at each
+// neighbour build (after a re-sort).
+struct alignas(32) PackedPosition {
+  double x, y, z, r;
+};
+struct alignas(64) PackedVelocity {
+  double vx, vy, vz, wx, wy, wz, inv_mass, unused;
+};
+
 struct Simulation::Impl {
+  std::vector<PackedPosition> pk_pos;
+  std::vector<PackedVelocity> pk_vel;
+  // Refreshes particle i's packed copies from the arrays.
+  void Pack(const ParticleArrays& p, std::size_t i) {
+    pk_pos[i] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
+    pk_vel[i] = {p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.inv_mass[i], 0.0};
+  }
   // Verlet half list: pairs (i, j) with id[i] < id[j], listed under i, within r_i + r_j + cut.
   std::vector<std::uint32_t> nl_offset;
   std::vector<std::uint32_t> nl_j;
