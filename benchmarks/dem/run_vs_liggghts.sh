@@ -4,6 +4,7 @@
 #   benchmarks/dem/run_vs_liggghts.sh [BUILD_DIR] [WORKDIR]
 #   STEPS=1000 benchmarks/dem/run_vs_liggghts.sh        shorter timed runs
 #   WORKLOADS="W1:20k:0 W2:20k:0" benchmarks/dem/run_vs_liggghts.sh   a subset
+#   BASELINE=build/old benchmarks/dem/run_vs_liggghts.sh build/ci   also an older build, same run
 #
 # Workloads (../shared/bench/README.md): W1 = the settled bed (20k or 100k spheres), W2 = a 45 deg
 # plate pulled through the 20k bed at 0.45 m/s; roll 0 = Hertz-Mindlin, 1 = + EPSD rolling
@@ -12,6 +13,8 @@
 # once, ~10 min) and then soilbin-dem (1 and 2 threads), interleaved, and prints
 # particle-steps per second = N x steps / loop time (setup excluded) for both and the ratio.
 # soilbin-dem runs with track_energy off, like LIGGGHTS (which computes no energy budget).
+# With BASELINE (another build dir) its soilbin-dem runs right after each of ours (same workload,
+# same thread count) and the columns before/ratio_before/speedup compare the two builds.
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$HERE/../.." && pwd)"
@@ -20,6 +23,11 @@ WORK="${2:-${TMPDIR:-/tmp}/soilbin-dem-bench}"
 PEER="$ROOT/../shared/bench/liggghts"
 DEM="$BUILD/bin/soilbin-dem"
 [ -x "$DEM" ] || { echo "no $DEM: build the soilbin-dem target first" >&2; exit 2; }
+BASE_DEM=""
+if [ -n "${BASELINE:-}" ]; then
+  BASE_DEM="$(cd "$BASELINE" && pwd)/bin/soilbin-dem"
+  [ -x "$BASE_DEM" ] || { echo "no $BASE_DEM: build the baseline's soilbin-dem first" >&2; exit 2; }
+fi
 command -v liggghts >/dev/null && command -v mpirun >/dev/null || {
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq liggghts openmpi-bin >/dev/null; }
 mkdir -p "$WORK/dem" "$WORK/liggghts"
@@ -64,10 +72,11 @@ output: {vtk: false, force_interval: 100}
 YAML
 }
 
-ours() {  # ours WL BED ROLL THREADS STEPS -> "pss N bytes fx_mean"
-  local wl=$1 bed=$2 roll=$3 th=$4 steps=$5 tag="${1}_${2}_r${3}_t${4}"
+ours() {  # ours WL BED ROLL THREADS STEPS [BINARY] -> "pss N bytes fx_mean"
+  local wl=$1 bed=$2 roll=$3 th=$4 steps=$5 tag="${1}_${2}_r${3}_t${4}" bin="${6:-$DEM}"
+  [ "$bin" = "$DEM" ] || tag="${tag}_base"
   scenario "$wl" "$bed" "$roll" "$steps" > "$WORK/dem/$tag.yaml"
-  (cd "$WORK/dem" && OMP_PROC_BIND=true "$DEM" run "$tag.yaml" -q --threads "$th" \
+  (cd "$WORK/dem" && OMP_PROC_BIND=true "$bin" run "$tag.yaml" -q --threads "$th" \
      --output-dir "out_$tag" --summary-json "out_$tag.json")
   python3 - "$WORK/dem/out_$tag.json" "$WORK/dem/out_$tag/geometry_forces.csv" "$wl" <<'PY'
 import json, sys, csv
@@ -82,8 +91,10 @@ PY
 }
 
 echo "# $(date -u +%FT%TZ) $(nproc) cores; $(liggghts -h 2>/dev/null | grep -m1 -o 'LIGGGHTS[^,]*' || echo LIGGGHTS)"
-printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %s\n" workload bed roll np N steps \
+printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" workload bed roll np N steps \
   liggghts soilbin ratio B/part tool_fx_N
+[ -n "$BASE_DEM" ] && printf " %11s %12s %7s %9s" before ratio_before speedup B/p_before
+echo
 for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
   IFS=: read -r wl bed roll <<< "$w"
   steps=${STEPS:-5000}; [ "$bed" = 100k ] && [ -z "${STEPS:-}" ] && steps=2000
@@ -92,7 +103,14 @@ for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
     l=$(echo "$lig" | awk -v np=$np '$4 == np {print $8}')
     read -r pss n bytes fx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps")"
     ratio=$(python3 -c "print('%.2f' % ($pss / $l))" 2>/dev/null || echo "?")
-    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %s\n" "$wl" "$bed" "$roll" "$np" "$n" \
+    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" "$wl" "$bed" "$roll" "$np" "$n" \
       "$steps" "$l" "$pss" "$ratio" "$bytes" "$fx"
+    if [ -n "$BASE_DEM" ]; then
+      read -r bpss bn bbytes bfx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps" "$BASE_DEM")"
+      printf " %11s %12s %7s %9s" "$bpss" \
+        "$(python3 -c "print('%.2f' % ($bpss / $l))" 2>/dev/null || echo "?")" \
+        "$(python3 -c "print('%.2f' % ($pss / $bpss))" 2>/dev/null || echo "?")" "$bbytes"
+    fi
+    echo
   done
 done
