@@ -87,7 +87,7 @@ template <bool kEnergy, bool kEffects>
   const bool has_normal_law = kEffects && pm.has_normal_law;
   const double delta = in.r_i + in.r_j - in.dist;
   if (delta <= 0.0 && num_effects == 0) return false;
-  const Eigen::Vector3d n = in.d * (1.0 / in.dist);
+  const Eigen::Vector3d n = in.d / in.dist;
   ContactFrame frame;
   bool any_range = false;
   if (num_effects > 0) {
@@ -118,9 +118,8 @@ template <bool kEnergy, bool kEffects>
 
   ContactTerms terms;
   terms.torque_i.setZero();
-  double sqrt_rd = 0.0;
   if (touching) {
-    sqrt_rd = std::sqrt(in.r_eff * delta);
+    const double sqrt_rd = std::sqrt(in.r_eff * delta);
     terms.sn = 2.0 * pm.e_star * sqrt_rd;
     terms.fn_elastic = (2.0 / 3.0) * terms.sn * delta;
     terms.st = 8.0 * pm.g_star * sqrt_rd;
@@ -150,18 +149,11 @@ template <bool kEnergy, bool kEffects>
   Eigen::Vector3d ft = Eigen::Vector3d::Zero();
   double fn = 0.0;
   if (touching) {
-    // Dashpots c sqrt(S m*): with the Hertz-Mindlin stiffnesses both share sqrt(sqrt(R* delta) m*)
-    // (PairModel::damping_normal = c sqrt(2 E*), damping_tangential = c sqrt(8 G*)); a normal-law
-    // effect sets its own stiffnesses.
-    double gn, gt;
-    if (has_normal_law) {
-      gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
-      gt = pm.damping * std::sqrt(terms.st * in.m_eff);
-    } else {
-      const double q = std::sqrt(sqrt_rd * in.m_eff);
-      gn = pm.damping_normal * q;
-      gt = pm.damping_tangential * q;
-    }
+    // Dashpots c sqrt(S m*). (Sharing sqrt(sqrt(R* delta) m*) between the two, with
+    // PairModel::damping_normal/_tangential, saves a root but changes results in the last bits;
+    // kept bit-identical to the reference arithmetic, see docs/dem-engine.md "Speed".)
+    const double gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
+    const double gt = pm.damping * std::sqrt(terms.st * in.m_eff);
     const double fn_damp = -gn * vn;
     fn = terms.fn_elastic + fn_damp;
     // Incremental tangential spring: last step's spring force, rotated into the current tangent
