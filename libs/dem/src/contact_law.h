@@ -30,10 +30,11 @@
 
 namespace soilbin::dem::internal {
 
-// Persistent per-contact history.
+// Persistent per-contact history of the base law: the tangential spring force (N). The effects'
+// state (EffectInfo::state_size doubles per effect) lives in a separate array sized by the table
+// (Simulation::Impl::eff_stride), so pairs without effects carry 24 bytes of history.
 struct ContactState {
   double shear[3];
-  double effect[kMaxEffectState];
   void Clear() { std::memset(this, 0, sizeof(*this)); }
 };
 
@@ -72,13 +73,16 @@ struct ContactOut {
   Eigen::Vector3d torque_j;  // On j.
 };
 
-// Returns false (and clears `state`) when the bodies do not interact; otherwise fills `out`.
-// kEffects = false is the path for pairs without effects (pm.num_effects == 0): the same
-// arithmetic with the effect hooks compiled out, so such a pair pays nothing for the catalogue.
+// Returns false when the bodies do not interact (the caller clears the history); otherwise fills
+// `out`. `effect_state` holds the pair's effect state (PairModel::effects[k].state_offset indexes
+// it; unused when pm.num_effects == 0). kEffects = false is the path for pairs without effects
+// (pm.num_effects == 0): the same arithmetic with the effect hooks compiled out, so such a pair
+// pays nothing for the catalogue.
 template <bool kEnergy, bool kEffects>
 [[gnu::always_inline]] inline bool ComputeContactImpl(const ContactInput& in, const PairModel& pm,
-                                                      ContactState* state, ContactEnergyState* es,
-                                                      ContactOut* out, ContactEnergyOut* energy) {
+                                                      ContactState* state, double* effect_state,
+                                                      ContactEnergyState* es, ContactOut* out,
+                                                      ContactEnergyOut* energy) {
   const int num_effects = kEffects ? pm.num_effects : 0;
   const bool has_normal_law = kEffects && pm.has_normal_law;
   const double delta = in.r_i + in.r_j - in.dist;
@@ -130,7 +134,7 @@ template <bool kEnergy, bool kEffects>
     frame.omega_rel = in.w_i - in.w_j;
     if (has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.
-      b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
+      b.effect->Apply(frame, b.params.data(), effect_state + b.state_offset, &terms,
                       &eff_energy[0]);
     }
     if constexpr (kEnergy) {
@@ -145,6 +149,9 @@ template <bool kEnergy, bool kEffects>
   Eigen::Vector3d ft = Eigen::Vector3d::Zero();
   double fn = 0.0;
   if (touching) {
+    // Dashpots c sqrt(S m*). (Sharing sqrt(sqrt(R* delta) m*) between the two, with
+    // PairModel::damping_normal/_tangential, saves a root but changes results in the last bits;
+    // kept bit-identical to the reference arithmetic, see docs/dem-engine.md "Speed".)
     const double gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
     const double gt = pm.damping * std::sqrt(terms.st * in.m_eff);
     const double fn_damp = -gn * vn;
@@ -210,7 +217,7 @@ template <bool kEnergy, bool kEffects>
       terms.coulomb_normal = std::fabs(fn);
       const double fn_before = terms.fn_extra;
       const Eigen::Vector3d t_before = terms.torque_i;
-      b.effect->Apply(frame, b.params.data(), state->effect + b.state_offset, &terms,
+      b.effect->Apply(frame, b.params.data(), effect_state + b.state_offset, &terms,
                       &eff_energy[k]);
       if constexpr (kEnergy) {
         // The work done on the effect by the particles, from the force and torque it added:
@@ -248,12 +255,13 @@ template <bool kEnergy, bool kEffects>
 
 template <bool kEnergy>
 [[gnu::always_inline]] inline bool ComputeContact(const ContactInput& in, const PairModel& pm,
-                                                  ContactState* state, ContactEnergyState* es,
-                                                  ContactOut* out, ContactEnergyOut* energy) {
+                                                  ContactState* state, double* effect_state,
+                                                  ContactEnergyState* es, ContactOut* out,
+                                                  ContactEnergyOut* energy) {
   if (pm.num_effects == 0) {
-    return ComputeContactImpl<kEnergy, false>(in, pm, state, es, out, energy);
+    return ComputeContactImpl<kEnergy, false>(in, pm, state, effect_state, es, out, energy);
   }
-  return ComputeContactImpl<kEnergy, true>(in, pm, state, es, out, energy);
+  return ComputeContactImpl<kEnergy, true>(in, pm, state, effect_state, es, out, energy);
 }
 
 }  // namespace soilbin::dem::internal
