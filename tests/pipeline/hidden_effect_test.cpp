@@ -379,21 +379,25 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   // noise scatters by about ±30 % around its mean (|N(0,1)| has CV 0.76, over 6 cells 0.31).
   EXPECT_GT(Num(*base, "aare_pct"), 2.0 * noise_with_dem);
   EXPECT_LE(Num(*conf, "aare_pct"), 1.5 * noise_with_dem);
-  // The strength: the truth lies in the final 95 % interval (the linear one when the rerun
-  // agreed, the secant step's when it did not).
+  // The strength. The reported 95 % interval counts one DEM run's scatter, the baseline's. Here
+  // the "lab" is one DEM run too (the truth table, shared by its three replicates), so r − θ f
+  // carries, per cell, SE²_meas + s²_DEM (1 + (1 − θ)² + θ²) instead of SE²_meas + s²_DEM: at
+  // most twice the variance for 0 ≤ θ ≤ 1. The truth must lie in the interval widened by √2
+  // about θ̂, for the linear estimate and for the secant step through the rerun.
   ASSERT_TRUE(j.contains("confirmation"));
   const auto& cj = j["confirmation"];
-  double lo = Num(*hidden, "theta_ci_low"), hi = Num(*hidden, "theta_ci_high");
-  if (!cj["agrees"].get<bool>()) {
-    lo = cj["theta_corrected_ci95"][0].get<double>();
-    hi = cj["theta_corrected_ci95"][1].get<double>();
-  }
-  std::cout << "[ pipeline ] theta: linear " << Num(*hidden, "theta") << " ["
-            << Num(*hidden, "theta_ci_low") << ", " << Num(*hidden, "theta_ci_high")
-            << "], rerun agrees " << cj["agrees"] << ", corrected " << cj["theta_corrected"] << " "
-            << cj["theta_corrected_ci95"] << ", true " << kHiddenTheta << "\n";
-  EXPECT_LE(lo, kHiddenTheta);
-  EXPECT_GE(hi, kHiddenTheta);
+  const double th = Num(*hidden, "theta");
+  const double lo = Num(*hidden, "theta_ci_low"), hi = Num(*hidden, "theta_ci_high");
+  const double th2 = cj["theta_corrected"].get<double>();
+  const double lo2 = cj["theta_corrected_ci95"][0].get<double>();
+  const double hi2 = cj["theta_corrected_ci95"][1].get<double>();
+  std::cout << "[ pipeline ] theta: linear " << th << " [" << lo << ", " << hi << "], rerun agrees "
+            << cj["agrees"] << ", secant " << th2 << " [" << lo2 << ", " << hi2 << "], true "
+            << kHiddenTheta << "\n";
+  EXPECT_LE(th - std::sqrt(2.0) * (th - lo), kHiddenTheta);
+  EXPECT_GE(th + std::sqrt(2.0) * (hi - th), kHiddenTheta);
+  EXPECT_LE(th2 - std::sqrt(2.0) * (th2 - lo2), kHiddenTheta);
+  EXPECT_GE(th2 + std::sqrt(2.0) * (hi2 - th2), kHiddenTheta);
   const std::string ovr2 = ReadText(work / final_dir / "effect_override.json");
   EXPECT_EQ(ovr2.find("\"status\": \"predicted\""), std::string::npos) << ovr2;
 
