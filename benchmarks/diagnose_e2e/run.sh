@@ -165,13 +165,16 @@ timed "analyze the null session" "$bin_dir/soilbin-diagnose" analyze --manifest 
 
 echo
 echo "== diagnose_e2e: $n conditions x $REPLICATES replicates, bin $(basename "$BIN")"
-reruns=$(ls confirm.csv correct.csv 2>/dev/null | wc -l)
+reruns=0
+for f in confirm.csv correct.csv; do if [[ -f $f ]]; then reruns=$((reruns + 1)); fi; done
 runs=$(( n * (1 + 1 + SEEDS + 3 + reruns) ))
 echo "DEM runs: $runs (truth $n, baseline $n, seeds $((SEEDS * n)), fingerprints $((3 * n)), confirmation/correction $((reruns * n)))"
 for i in "${!stage_names[@]}"; do printf '  %-70s %8s s\n' "${stage_names[$i]}" "${stage_secs[$i]}"; done
 if [[ -f dem/truth/sweep_summary.json ]]; then
   echo "DEM seconds per condition (sweep_summary.json):"
-  grep -ho '"mean_seconds[^,}]*' dem/*/sweep_summary.json | sed 's/^/  /' || true
+  for d in dem/*/; do
+    printf '  %-20s %s\n' "$(basename "$d")" "$(grep -ho '"mean_seconds_per_condition[^,}]*' "$d/sweep_summary.json" || true)"
+  done
 fi
 echo "candidates: diagnosis/candidates.csv; stages: $last/stages.csv"
 column -s, -t < "$last/stages.csv" 2>/dev/null || cat "$last/stages.csv"

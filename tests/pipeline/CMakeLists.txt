@@ -5,9 +5,9 @@ soilbin_test(NAME pipeline_test SOURCES hidden_effect_test.cpp
 if(TARGET pipeline_test)
   add_dependencies(pipeline_test soilbin-dem soilbin-synth soilbin-session soilbin-archive
                    soilbin-validate soilbin-diagnose)
-  # One test case runs 42 DEM runs (about 3 minutes on 2 idle cores): more than the test
-  # presets' default timeout of 300 s leaves when ctest -j2 runs another test beside it. The
-  # include file runs after gtest_discover_tests has defined the case.
+  # One test case runs 42 DEM runs (632 s measured on the shared 2-core machine at load ~10;
+  # less on idle cores): more than the test presets' default timeout of 300 s. The include file
+  # runs after gtest_discover_tests has defined the case.
   set(_timeout "${CMAKE_CURRENT_BINARY_DIR}/pipeline_timeout.cmake")
   # pipeline_test_TESTS (the discovered names) is empty until the test is built.
   file(WRITE "${_timeout}"

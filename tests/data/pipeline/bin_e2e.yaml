@@ -1,8 +1,9 @@
 # The virtual soil bin of the end-to-end diagnosis test (tests/pipeline/hidden_effect_test.cpp):
-# bin_tiny's particles (12 mm) and model in a smaller box, about 2,000 particles in a 75 mm bed,
-# 110 mm of travel, so that the test's 42 runs fit a CI budget (about 3 s of CPU per condition).
-# Deliberately tight (the loosened zone reaches the side walls) and coarse (the draft cycles by
-# ±30 % as the bed fails in wedges): the test is about the diagnosis loop, not about the bin.
+# bin_tiny's particles (12 mm) and model in a smaller box, about 1,950 particles in a 75 mm bed,
+# 110 mm of travel (measured on the shared 2-core machine at load ~10, two runs at once: 14-15 s
+# wall per condition, 42-48 s with liquid bridges, whose 4 mm range widens the neighbour lists).
+# Deliberately tight (the loosened zone reaches the side walls) and coarse (the steady draft moves
+# by ~13 % from run to run): the test is about the diagnosis loop, not about the bin.
 name: bin_e2e
 physics: ../../../sample_data/dem/soil_bin_physics.yaml
 bin: {length: 0.26, width: 0.15, height: 0.11}
