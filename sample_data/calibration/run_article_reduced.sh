@@ -21,7 +21,7 @@ sed -e "$abs_soil" "$template" \
     | sed -e '/^targets:/a\  - {name: repose_se_deg, unit: deg, test: repose, measured: 1}' \
     > "$out/truth.yaml"
 start=$(date +%s)
-nice -n 19 "$tool" evaluate -c "$out/truth.yaml" -o "$out/truth" --state-dir "$out/dem_runs" \
+nice -n 10 "$tool" evaluate -c "$out/truth.yaml" -o "$out/truth" --state-dir "$out/dem_runs" \
   --fix shear_modulus=5.63e6 --fix static_friction=0.21 --fix rolling_friction=0.41 \
   --fix pull_off_force=0.005 --fix surface_energy=0.43
 value() { awk -F, -v t="$1" '$1 == t {print $3}' "$out/truth/evaluate.csv"; }
@@ -32,5 +32,5 @@ sed -e "$abs_soil" "$template" \
     | set_target compaction_energy_J "$(value compaction_energy_J)" \
     | set_target max_cone_index_kPa "$(value max_cone_index_kPa)" > "$out/calibration.yaml"
 echo "truth run: $(( $(date +%s) - start )) s" | tee "$out/timing.txt"
-nice -n 19 "$tool" compare -c "$out/calibration.yaml" -o "$out" --state-dir "$out/dem_runs"
+nice -n 10 "$tool" compare -c "$out/calibration.yaml" -o "$out" --state-dir "$out/dem_runs"
 echo "total: $(( $(date +%s) - start )) s" | tee -a "$out/timing.txt"
