@@ -378,9 +378,11 @@ void Simulation::Impl::PairForces(Simulation* s) {
   const int threads = Threads(s->options_, s->p_.size());
   const MaterialTable& mt = s->materials_;
   const int nm = mt.num_materials();
-  // Without any effect in the table no pair acts before touching: the distance decides alone and
-  // the pair model is looked up only for touching pairs.
-  const bool any_effects = num_active > 0;
+  // Without an effect that acts before touching (range_pad = 0: rolling resistance, EEPA,
+  // cohesion ... act only in contact) no pair interacts apart: the distance decides alone and the
+  // pair model is looked up only for touching pairs. A pair that stays apart has a cleared history
+  // already, so this skips only work whose result is discarded (bit-identical).
+  const bool any_effects = num_active > 0 && range_pad > 0.0;
   const PackedPosition* const pos = pk_pos.data();
   const PackedVelocity* const vel = pk_vel.data();
   // Every array the loop reads or writes, hoisted: the stores to the histories and buffers would
@@ -537,7 +539,7 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
   chunk_loads.assign(nchunks * ng * 8, 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
-    double* loads = &chunk_loads[ch * ng * 8];
+    double* loads = chunk_loads.data() + ch * ng * 8;  // Empty without geometry.
     const std::size_t end = std::min(n, (ch + 1) * kChunk);
     for (std::size_t i = ch * kChunk; i < end; ++i) {
       GatherReverse(p, i);
