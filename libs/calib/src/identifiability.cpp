@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+#include "affine_design.h"
+
 namespace soilbin::calib {
 
 bool IdentifiabilityOptions::IsValid(std::string* error) const {
@@ -193,14 +195,9 @@ Result<RunRegression> RegressRuns(const Eigen::MatrixXd& x, const Eigen::MatrixX
         "parameters (need {})",
         n, k, k + 3));
   if (!x.allFinite() || !y.allFinite()) return DataError("RegressRuns: a value is not finite");
-  Eigen::MatrixXd p(n, k + 1);
-  p.col(0).setOnes();
-  p.rightCols(k) = x;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p);
-  qr.setThreshold(1e-10);
-  if (qr.rank() < k + 1)
-    return FailedPreconditionError(
-        "RegressRuns: the runs lie in a lower-dimensional plane (affinely dependent)");
+  // Affine independence: [1 X] must have full column rank.
+  SOILBIN_ASSIGN_OR_RETURN(const Eigen::MatrixXd p, internal::AffineDesign(x, "RegressRuns"));
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p);
   const Eigen::MatrixXd pinv = (p.transpose() * p).inverse();
   RunRegression r;
   r.dof = n - k - 1;

@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "affine_design.h"
+
 namespace soilbin::calib {
 
 Result<RbfSurrogate> RbfSurrogate::Fit(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
@@ -18,14 +20,7 @@ Result<RbfSurrogate> RbfSurrogate::Fit(const Eigen::MatrixXd& x, const Eigen::Ve
         k + 1));
   if (!y.allFinite()) return DataError("RbfSurrogate: a response is not finite");
   // Affine independence: [1 X] must have full column rank.
-  Eigen::MatrixXd p(n, k + 1);
-  p.col(0).setOnes();
-  p.rightCols(k) = x;
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p);
-  qr.setThreshold(1e-10);
-  if (qr.rank() < k + 1)
-    return FailedPreconditionError(
-        "RbfSurrogate: the points lie in a lower-dimensional plane (affinely dependent)");
+  SOILBIN_ASSIGN_OR_RETURN(const Eigen::MatrixXd p, internal::AffineDesign(x, "RbfSurrogate"));
   Eigen::MatrixXd phi(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) phi(i, j) = std::pow((x.row(i) - x.row(j)).norm(), 3);
