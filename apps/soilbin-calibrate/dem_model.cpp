@@ -89,6 +89,9 @@ bool FullSize(const std::vector<std::pair<std::string, double>>& given) {
   return false;
 }
 
+// The sweep value naming a replicate of a point already in the batch (see EvaluateBatch).
+constexpr char kReplicate[] = "replicate";
+
 class SweepDemModel : public calib::ResponseModel {
  public:
   SweepDemModel(calib::CalibrationFile file, dem::Scenario soil, DemModelOptions options)
@@ -111,13 +114,24 @@ class SweepDemModel : public calib::ResponseModel {
 
   Result<std::vector<std::vector<double>>> EvaluateBatch(
       const std::vector<std::vector<double>>& points) override {
+    // A point that appears again in the batch (a design's replicated centre runs) is a
+    // replicate: the same parameters on a bed packed from another seed (the seed of every test
+    // plus the replicate number), so replicates measure the DEM's packing scatter (the pure
+    // error of the response surfaces) instead of repeating one deterministic run. The first
+    // occurrence keeps the plain id, so a later single run of the same point reuses it.
     std::vector<sweep::Unit> units;
+    std::map<std::string, int> seen;
     for (const auto& p : points) {
       sweep::Unit u;
       std::string key;
       for (std::size_t j = 0; j < p.size(); ++j) {
         u.values.emplace_back(file_.problem.parameters[j].name, p[j]);
         key += fmt::format("{}={:.17g};", file_.problem.parameters[j].name, p[j]);
+      }
+      const int replicate = seen[key]++;
+      if (replicate > 0) {
+        u.values.emplace_back(kReplicate, replicate);
+        key += fmt::format("{}={};", kReplicate, replicate);
       }
       u.id = "p" + Sha256Hex(key).substr(0, 16);
       units.push_back(u);
@@ -181,6 +195,9 @@ class SweepDemModel : public calib::ResponseModel {
     for (const auto& p : file_.problem.parameters)
       values.push_back(sweep::Get(unit.values, p.name));
     SOILBIN_RETURN_IF_ERROR(calib::ApplyParameters(file_.problem.parameters, values, &s));
+    std::uint64_t replicate = 0;
+    for (const auto& [k, v] : unit.values)
+      if (k == kReplicate) replicate = static_cast<std::uint64_t>(v);
     sweep::UnitResult r;
     r.id = unit.id;
     r.values = unit.values;
@@ -193,6 +210,7 @@ class SweepDemModel : public calib::ResponseModel {
             FullSize(given) ? ct::CompressionOptions() : ct::CompressionOptions::Reduced();
         SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+        o.bed.seed += replicate;
         o.output_directory = dir / "compression";
         o.write_figure = false;
         SOILBIN_ASSIGN_OR_RETURN(const ct::CompressionSummary c, ct::RunConfinedCompression(s, o));
@@ -204,6 +222,7 @@ class SweepDemModel : public calib::ResponseModel {
         ct::ReposeOptions o = FullSize(given) ? ct::ReposeOptions() : ct::ReposeOptions::Reduced();
         SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+        o.bed.seed += replicate;
         o.output_directory = dir / "repose";
         o.write_figure = false;
         SOILBIN_ASSIGN_OR_RETURN(const ct::ReposeSummary c, ct::RunAngleOfRepose(s, o));
@@ -214,6 +233,7 @@ class SweepDemModel : public calib::ResponseModel {
         ct::ConeOptions o = FullSize(given) ? ct::ConeOptions() : ct::ConeOptions::Reduced();
         SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+        o.bed.seed += replicate;
         o.output_directory = dir / "cone";
         o.write_figure = false;
         SOILBIN_ASSIGN_OR_RETURN(const ct::ConeSummary c, ct::RunConePenetrometer(s, o));

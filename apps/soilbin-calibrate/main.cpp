@@ -55,6 +55,7 @@ struct Flags {
   double tolerance = 0.0;  // > 0 overrides the file.
   int max_runs = 0;        // > 0 overrides the file.
   std::string sensitivity = "auto";
+  bool identify = false;  // design: identifiability from the CCD's surfaces afterwards.
 };
 
 void AddCommon(po::options_description& d, Flags* f) {
@@ -74,11 +75,16 @@ void AddCommon(po::options_description& d, Flags* f) {
       "samples", po::value(&f->samples)->default_value(f->samples),
       "identify: surrogate samples for the set that fits equally well")(
       "sensitivity", po::value(&f->sensitivity)->default_value(f->sensitivity),
-      "identify: regression (planes through the model runs, their scatter added to the target "
-      "scales: for the noisy DEM), surrogate (derivatives of the RBF interpolant: smooth models), "
-      "auto (regression for the DEM, surrogate for the synthetic model)")(
-      "no-figures", po::bool_switch()->notifier([f](bool b) { f->figures = !b; }),
-      "skip the PNG/SVG figures");
+      "identify: quadratic (local derivatives of the CCD's quadratic response surfaces at the "
+      "CCD's optimum, their residual sd added to the target scales; needs a CCD: compare, "
+      "design --identify), regression (planes through the model runs, their scatter added to the "
+      "target scales: the noisy DEM without a CCD), surrogate (derivatives of the RBF "
+      "interpolant: smooth models), auto (quadratic after a CCD, else regression for the DEM and "
+      "surrogate for the synthetic model)")(
+      "identify", po::bool_switch(&f->identify),
+      "design: then identifiability from the CCD's surfaces (as compare does after both "
+      "methods)")("no-figures", po::bool_switch()->notifier([f](bool b) { f->figures = !b; }),
+                  "skip the PNG/SVG figures");
 }
 
 struct Context {
@@ -327,21 +333,30 @@ Result<calib::SequentialSummary> DoSequential(const Context& c,
 }
 
 // `points`, `responses`: every model run of the calibration (all methods); `chosen`: the solution.
+// `design`: the CCD with its fitted surfaces when one was run (compare, design --identify), else
+// null. With quadratic sensitivities the point is the CCD's optimum, where the surfaces meet the
+// targets, and the cheap model is the surfaces (fitted on the design runs).
 Status DoIdentify(const Context& c, const Flags& f, const std::vector<std::vector<double>>& points,
-                  const Eigen::MatrixXd& responses, const std::vector<double>& chosen) {
+                  const Eigen::MatrixXd& responses, std::vector<double> chosen,
+                  const calib::DesignCalibrationSummary* design) {
   const calib::CalibrationProblem& p = c.file.problem;
   const int k = p.num_free();
-  const int n = static_cast<int>(points.size());
+  int n = static_cast<int>(points.size());
   Eigen::MatrixXd x(n, k);
   for (int r = 0; r < n; ++r) {
     const auto cr = p.FreeCodedFromFull(points[r]);
     for (int j = 0; j < k; ++j) x(r, j) = cr[j];
   }
-  std::string mode = f.sensitivity;
-  if (mode == "auto") mode = f.model == "dem" ? "regression" : "surrogate";
-  if (mode != "regression" && mode != "surrogate")
+  SOILBIN_ASSIGN_OR_RETURN(const calib::SensitivitySource requested,
+                           calib::SensitivitySourceFromString(f.sensitivity));
+  const calib::SensitivitySource source = calib::ResolveSensitivitySource(
+      requested, design != nullptr && !design->surfaces.empty(), f.model == "dem");
+  if (source == calib::SensitivitySource::kQuadratic &&
+      (design == nullptr || design->surfaces.empty()))
     return InvalidArgumentError(
-        fmt::format("--sensitivity '{}': expected auto, regression or surrogate", f.sensitivity));
+        "--sensitivity quadratic needs the CCD's response surfaces: use compare or design "
+        "--identify");
+  std::string mode = calib::ToString(source);
   if (mode == "regression" && n < k + 3) {
     LogWarning(
         "identify: {} model runs are too few for planes in {} parameters (need {}); "
@@ -354,7 +369,15 @@ Status DoIdentify(const Context& c, const Flags& f, const std::vector<std::vecto
   calib::CodedModel cm;
   std::optional<calib::RunRegression> reg;
   std::optional<calib::MultiSurrogate> sur;
-  if (mode == "regression") {
+  std::optional<calib::SurfaceSensitivity> quad;
+  if (mode == "quadratic") {
+    SOILBIN_ASSIGN_OR_RETURN(quad, calib::MakeSurfaceSensitivity(design->surfaces, k));
+    o.model_noise.assign(quad->residual_sd.data(),
+                         quad->residual_sd.data() + quad->residual_sd.size());
+    cm = [&quad](const Eigen::VectorXd& xc) { return quad->Predict(xc); };
+    chosen = design->chosen;
+    n = design->design.num_runs();
+  } else if (mode == "regression") {
     SOILBIN_ASSIGN_OR_RETURN(reg, calib::RegressRuns(x, responses));
     o.model_noise.assign(reg->residual_sd.data(),
                          reg->residual_sd.data() + reg->residual_sd.size());
@@ -368,6 +391,22 @@ Status DoIdentify(const Context& c, const Flags& f, const std::vector<std::vecto
   json j;
   j["sensitivity_source"] = mode;
   j["model_runs"] = n;
+  for (std::size_t q = 0; q < chosen.size(); ++q) j["point"][p.parameters[q].name] = chosen[q];
+  if (quad) {
+    const auto xs = p.FreeCodedFromFull(chosen);
+    const Eigen::MatrixXd g = quad->Gradient(Eigen::Map<const Eigen::VectorXd>(xs.data(), k));
+    for (int i = 0; i < g.rows(); ++i) {
+      std::vector<double> row;
+      for (int q = 0; q < k; ++q) row.push_back(g(i, q));
+      const auto& sf = quad->surfaces[i];
+      json t = {{"target", p.targets[i].name},
+                {"slope_per_half_range", row},
+                {"residual_sd", quad->residual_sd(i)},
+                {"residual_df", sf.residual.df}};
+      if (sf.lack_of_fit && sf.lack_of_fit->p_value) t["lack_of_fit_p"] = *sf.lack_of_fit->p_value;
+      j["quadratic"].push_back(t);
+    }
+  }
   j["parameters"] = id.parameters;
   j["targets"] = id.targets;
   j["target_scale"] = id.target_scale;
@@ -434,11 +473,11 @@ Status DoIdentify(const Context& c, const Flags& f, const std::vector<std::vecto
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "identifiability.csv", csv));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "sensitivity.csv", sens));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(c.out / "identifiability.json", j.dump(2)));
-  if (reg)
-    for (int i = 0; i < reg->slope.rows(); ++i)
+  if (reg || quad)
+    for (int i = 0; i < static_cast<int>(p.targets.size()); ++i)
       std::cout << fmt::format("  {}: model scatter {:.4g}, scale with it {:.4g} {}\n",
-                               p.targets[i].name, reg->residual_sd(i), id.target_scale[i],
-                               p.targets[i].unit);
+                               p.targets[i].name, reg ? reg->residual_sd(i) : quad->residual_sd(i),
+                               id.target_scale[i], p.targets[i].unit);
   std::cout << fmt::format("identifiability ({} model runs, {}): pinned: {}; free: {}\n", n, mode,
                            fmt::join(id.IdentifiableNames(), ", "),
                            fmt::join(id.FreeNames(), ", "));
@@ -554,7 +593,17 @@ int main(int argc, char** argv) {
        [](int ac, char** av) {
          return SubMain("design", ac, av, [](const Flags& f) -> Status {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
-           return DoDesign(c, f).status();
+           SOILBIN_ASSIGN_OR_RETURN(const auto d, DoDesign(c, f));
+           if (!f.identify) return Status::Ok();
+           std::vector<std::vector<double>> points = d.points;
+           Eigen::MatrixXd y = d.responses;
+           if (!d.verified.empty()) {
+             points.push_back(d.chosen);
+             y.conservativeResize(y.rows() + 1, Eigen::NoChange);
+             for (std::size_t i = 0; i < d.verified.size(); ++i)
+               y(y.rows() - 1, static_cast<Eigen::Index>(i)) = d.verified[i];
+           }
+           return DoIdentify(c, f, points, y, d.chosen, &d);
          });
        }},
       {"sequential", "Ceres bounded least squares on a surrogate refined by new model runs",
@@ -569,7 +618,7 @@ int main(int argc, char** argv) {
          return SubMain("identify", ac, av, [](const Flags& f) -> Status {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, c.file.problem));
-           return DoIdentify(c, f, s.points, s.responses, s.chosen);
+           return DoIdentify(c, f, s.points, s.responses, s.chosen, nullptr);
          });
        }},
       {"compare", "design and sequential side by side (runs, wall time, errors), then identify",
@@ -598,7 +647,7 @@ int main(int argc, char** argv) {
            Eigen::MatrixXd all(y.rows() + s.responses.rows(), y.cols());
            all << y, s.responses;
            y = all;
-           return DoIdentify(c, f, points, y, s.chosen);
+           return DoIdentify(c, f, points, y, s.chosen, &d);
          });
        }},
       {"evaluate",

@@ -2,7 +2,7 @@
 # mapping; the end-to-end DEM calibration runs the tool and is labelled long.
 soilbin_test(NAME calib_test
              SOURCES synthetic_calibration_test.cpp problem_test.cpp surrogate_test.cpp
-                     regression_test.cpp
+                     regression_test.cpp quadratic_identify_test.cpp
              DEPS soilbin::calib soilbin::dem_scenario)
 if(TARGET soilbin::calibration_tests AND TARGET soilbin::sweep)
   soilbin_test(NAME calib_dem_test SOURCES dem_calibration_test.cpp

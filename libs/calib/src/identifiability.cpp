@@ -179,6 +179,87 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
   return s;
 }
 
+const char* ToString(SensitivitySource s) {
+  switch (s) {
+    case SensitivitySource::kAuto:
+      return "auto";
+    case SensitivitySource::kRegression:
+      return "regression";
+    case SensitivitySource::kSurrogate:
+      return "surrogate";
+    case SensitivitySource::kQuadratic:
+      return "quadratic";
+  }
+  return "auto";
+}
+
+Result<SensitivitySource> SensitivitySourceFromString(std::string_view s) {
+  for (SensitivitySource v : {SensitivitySource::kAuto, SensitivitySource::kRegression,
+                              SensitivitySource::kSurrogate, SensitivitySource::kQuadratic})
+    if (s == ToString(v)) return v;
+  return InvalidArgumentError(
+      fmt::format("sensitivity source '{}': expected auto, regression, surrogate or quadratic", s));
+}
+
+SensitivitySource ResolveSensitivitySource(SensitivitySource requested, bool have_surfaces,
+                                           bool noisy_model) {
+  if (requested != SensitivitySource::kAuto) return requested;
+  if (have_surfaces) return SensitivitySource::kQuadratic;
+  return noisy_model ? SensitivitySource::kRegression : SensitivitySource::kSurrogate;
+}
+
+std::vector<double> SurfaceSensitivity::Predict(const Eigen::VectorXd& coded) const {
+  const std::vector<double> x(coded.data(), coded.data() + coded.size());
+  std::vector<double> y;
+  y.reserve(surfaces.size());
+  for (const auto& f : surfaces) y.push_back(f.PredictCoded(x));
+  return y;
+}
+
+Eigen::MatrixXd SurfaceSensitivity::Gradient(const Eigen::VectorXd& coded) const {
+  const int k = static_cast<int>(coded.size());
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(surfaces.size()), k);
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const auto& f = surfaces[i];
+    for (std::size_t t = 0; t < f.terms.size(); ++t) {
+      const auto& pw = f.terms[t].powers;
+      // ∂/∂x_j Π_l x_l^{p_l} = p_j x_j^{p_j − 1} Π_{l≠j} x_l^{p_l}.
+      for (int j = 0; j < k; ++j) {
+        if (pw[j] == 0) continue;
+        double d = pw[j] * std::pow(coded(j), pw[j] - 1);
+        for (int l = 0; l < k; ++l)
+          if (l != j) d *= std::pow(coded(l), pw[l]);
+        g(static_cast<Eigen::Index>(i), j) += f.coefficients(static_cast<Eigen::Index>(t)) * d;
+      }
+    }
+  }
+  return g;
+}
+
+Result<SurfaceSensitivity> MakeSurfaceSensitivity(std::vector<stats::ResponseSurface> surfaces,
+                                                  int num_free) {
+  if (surfaces.empty())
+    return FailedPreconditionError("quadratic sensitivities: no fitted response surfaces");
+  SurfaceSensitivity s;
+  s.residual_sd.resize(static_cast<Eigen::Index>(surfaces.size()));
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const auto& f = surfaces[i];
+    if (static_cast<int>(f.factors.size()) != num_free)
+      return InvalidArgumentError(
+          fmt::format("quadratic sensitivities: surface '{}' has {} factors, the problem {} free "
+                      "parameters",
+                      f.response, f.factors.size(), num_free));
+    if (f.residual.df < 1 || !std::isfinite(f.sigma))
+      return FailedPreconditionError(fmt::format(
+          "quadratic sensitivities: surface '{}' has no residual degree of freedom ({} runs, {} "
+          "terms): its scatter is unknown",
+          f.response, f.num_runs, f.num_terms));
+    s.residual_sd(static_cast<Eigen::Index>(i)) = f.sigma;
+  }
+  s.surfaces = std::move(surfaces);
+  return s;
+}
+
 std::vector<double> RunRegression::Predict(const Eigen::VectorXd& coded) const {
   const Eigen::VectorXd y = intercept + slope * coded;
   return std::vector<double>(y.data(), y.data() + y.size());

@@ -35,6 +35,18 @@
 //   s_i' = √(s_i² + σ_i²),
 // in S, the posterior and the acceptance test, so a parameter whose effect is below the model's
 // own scatter is reported as not identifiable however precise the measurement.
+//
+// Curved responses (a CCD's quadratic surfaces). A plane through the runs of a wide design is
+// the average slope over the box; where a response curves (a square term, an interaction such as
+// static × rolling friction) the slope at the solution can differ from it in size and sign, and
+// the curvature lands in σ_i as if it were scatter. When the article's workflow has fitted a
+// quadratic response surface per target (stats::FitResponseSurface on a CCD),
+//   ŷ_i(x) = b_0 + Σ_j b_j x_j + Σ_j b_jj x_j² + Σ_{j<l} b_jl x_j x_l,
+// SurfaceSensitivity makes it the cheap model instead: the central differences of S are then the
+// surfaces' local derivatives at x* (exact for a quadratic: ∂ŷ_i/∂x_j = b_j + 2 b_jj x_j +
+// Σ_l b_jl x_l), the set that fits equally well follows the curved valleys, and `model_noise` is
+// the surfaces' residual standard error (√(RSS/(n − p)): the DEM's scatter plus the lack of fit
+// of the quadratic), added to the target scales as the regression's σ_i is.
 #ifndef SOILBIN_CALIB_IDENTIFIABILITY_H_
 #define SOILBIN_CALIB_IDENTIFIABILITY_H_
 
@@ -42,10 +54,12 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "soilbin/calib/problem.h"
 #include "soilbin/core/status.h"
+#include "soilbin/stats/response_surface.h"
 
 namespace soilbin::calib {
 
@@ -108,6 +122,34 @@ struct RunRegression {
 // `x`: n × k coded points, `y`: n × m responses; needs n ≥ k + 3 (two residual degrees of
 // freedom) and affinely independent points.
 Result<RunRegression> RegressRuns(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y);
+
+// Where the sensitivities (and the cheap model of the equally-good set) come from.
+enum class SensitivitySource {
+  kAuto,        // kQuadratic when surfaces are available, else kRegression (noisy) / kSurrogate.
+  kRegression,  // Planes through the runs, their residual sd in the target scales (RegressRuns).
+  kSurrogate,   // The RBF interpolant of the runs (smooth, noiseless models).
+  kQuadratic,   // The CCD's quadratic response surfaces, their residual sd in the scales.
+};
+const char* ToString(SensitivitySource s);  // "auto", "regression", "surrogate", "quadratic"
+Result<SensitivitySource> SensitivitySourceFromString(std::string_view s);
+// kAuto's choice: kQuadratic when fitted surfaces are available, else kRegression for a noisy
+// model and kSurrogate for a smooth one. An explicit source is returned unchanged.
+SensitivitySource ResolveSensitivitySource(SensitivitySource requested, bool have_surfaces,
+                                           bool noisy_model);
+
+// The fitted response surfaces (one per target, target order, all over the same k free
+// parameters in the problem's coding) as identify's cheap model ("Curved responses" above).
+struct SurfaceSensitivity {
+  std::vector<stats::ResponseSurface> surfaces;
+  Eigen::VectorXd residual_sd;  // σ_i: each surface's residual standard error (m).
+  std::vector<double> Predict(const Eigen::VectorXd& coded) const;
+  // ∂ŷ_i/∂x_j at a coded point, analytic (m × k): the surfaces' local slopes.
+  Eigen::MatrixXd Gradient(const Eigen::VectorXd& coded) const;
+};
+// Fails when `surfaces` is empty, their factor counts differ from `num_free`, or a surface has
+// no residual degree of freedom (σ undefined: a saturated fit).
+Result<SurfaceSensitivity> MakeSurfaceSensitivity(std::vector<stats::ResponseSurface> surfaces,
+                                                  int num_free);
 
 // `solution_full`: the full natural parameter vector of the solution.
 Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& problem,
