@@ -446,17 +446,18 @@ Status DoIdentify(const Context& c, const Flags& f, const std::vector<std::vecto
   j["accepted"] = id.accepted;
   std::string csv =
       "parameter,unit,value,identifiable,posterior_ratio,sd,accepted_min,accepted_q05,"
-      "accepted_q95,accepted_max,fraction_of_range\n";
+      "accepted_q95,accepted_max,fraction_of_range,locally_identifiable\n";
   const auto free = p.FreeIndices();
   for (std::size_t q = 0; q < id.verdicts.size(); ++q) {
     const auto& v = id.verdicts[q];
-    csv +=
-        fmt::format("{},{},{},{},{:.3f},{},{},{},{},{},{:.3f}\n", v.name,
-                    p.parameters[free[q]].unit, Csv(v.value), v.identifiable ? "yes" : "no",
-                    v.posterior_ratio, Csv(v.sd_natural), Csv(v.accepted_min), Csv(v.accepted_q05),
-                    Csv(v.accepted_q95), Csv(v.accepted_max), v.accepted_fraction_of_range);
+    csv += fmt::format("{},{},{},{},{:.3f},{},{},{},{},{},{:.3f},{}\n", v.name,
+                       p.parameters[free[q]].unit, Csv(v.value), v.identifiable ? "yes" : "no",
+                       v.posterior_ratio, Csv(v.sd_natural), Csv(v.accepted_min),
+                       Csv(v.accepted_q05), Csv(v.accepted_q95), Csv(v.accepted_max),
+                       v.accepted_fraction_of_range, v.locally_identifiable ? "yes" : "no");
     j["verdicts"].push_back({{"name", v.name},
                              {"identifiable", v.identifiable},
+                             {"locally_identifiable", v.locally_identifiable},
                              {"posterior_ratio", v.posterior_ratio},
                              {"sd", v.sd_natural},
                              {"accepted_q05", v.accepted_q05},

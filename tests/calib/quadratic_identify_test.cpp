@@ -159,5 +159,37 @@ TEST(CalibQuadraticIdentify, ScatterOfTheSurfacesEntersTheScales) {
   }
 }
 
+TEST(CalibQuadraticIdentify, ASteepLocalSlopeInAWideEquallyGoodSetIsNotPinned) {
+  // y = 10 a², target at a = 0.7 with sd 0.1: the slope there (14 per half range) is 140 target
+  // sds, so a is pinned locally; but a = −0.7 fits as well, and the set that fits spans 0.7 of
+  // the range. The verdict needs both.
+  CalibrationProblem p;
+  Parameter q;
+  q.name = "a";
+  q.low = -1.0;
+  q.high = 1.0;
+  p.parameters.push_back(q);
+  Target t;
+  t.name = "y";
+  t.measured = 10.0 * 0.49;
+  t.sd = 0.1;
+  p.targets.push_back(t);
+  const CodedModel model = [](const Eigen::VectorXd& c) {
+    return std::vector<double>{10.0 * c(0) * c(0)};
+  };
+  IdentifiabilityOptions o;
+  o.samples = 20000;
+  auto id = AnalyseIdentifiability(p, model, {0.7}, o);
+  ASSERT_TRUE(id.ok()) << id.status().ToString();
+  EXPECT_TRUE(id->verdicts[0].locally_identifiable);
+  EXPECT_GT(id->verdicts[0].accepted_fraction_of_range, 0.6);
+  EXPECT_FALSE(id->verdicts[0].identifiable);
+  // Without samples only the local verdict is available.
+  o.samples = 0;
+  auto local = AnalyseIdentifiability(p, model, {0.7}, o);
+  ASSERT_TRUE(local.ok());
+  EXPECT_TRUE(local->verdicts[0].identifiable);
+}
+
 }  // namespace
 }  // namespace soilbin::calib

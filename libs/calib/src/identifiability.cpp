@@ -21,6 +21,8 @@ bool IdentifiabilityOptions::IsValid(std::string* error) const {
   if (!(identifiable_ratio > 0 && identifiable_ratio < 1))
     return fail("identifiable_ratio must be in (0, 1)");
   if (!(acceptance_sigma > 0)) return fail("acceptance_sigma must be > 0");
+  if (!(max_accepted_fraction > 0 && max_accepted_fraction <= 1))
+    return fail("max_accepted_fraction must be in (0, 1]");
   if (samples < 0) return fail("samples must be >= 0");
   for (double n : model_noise)
     if (!(n >= 0) || !std::isfinite(n)) return fail("model_noise must be finite and >= 0");
@@ -146,7 +148,8 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
     v.value = solution_full[free[j]];
     v.posterior_ratio = std::sqrt(C(j, j));
     v.sd_natural = v.posterior_ratio * f.half_range();
-    v.identifiable = v.posterior_ratio < options.identifiable_ratio;
+    v.locally_identifiable = v.posterior_ratio < options.identifiable_ratio;
+    v.identifiable = v.locally_identifiable;
     if (accepted.empty()) {
       v.accepted_min = v.accepted_max = v.accepted_q05 = v.accepted_q95 =
           std::numeric_limits<double>::quiet_NaN();
@@ -166,6 +169,8 @@ Result<IdentifiabilitySummary> AnalyseIdentifiability(const CalibrationProblem& 
       v.accepted_q05 = q(0.05);
       v.accepted_q95 = q(0.95);
       v.accepted_fraction_of_range = (v.accepted_q95 - v.accepted_q05) / (f.high - f.low);
+      v.identifiable =
+          v.locally_identifiable && v.accepted_fraction_of_range <= options.max_accepted_fraction;
     }
     s.verdicts.push_back(v);
   }

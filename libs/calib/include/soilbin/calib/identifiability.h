@@ -22,7 +22,11 @@
 // the box are evaluated with a cheap model (the surrogate or an analytic model) and kept when
 // every |y_i − T_i| ≤ k·s_i (k = `acceptance_sigma`, default 2); per-parameter minimum, maximum and
 // 5 %–95 % quantiles of the kept points are reported. A parameter whose kept range covers most of
-// its box is not pinned down, whatever the point estimate says.
+// its box is not pinned down, whatever the point estimate says: the verdict `identifiable` needs
+// both √C_jj < `identifiable_ratio` (locally) and, when some samples were kept, a 5–95 % span of
+// at most `max_accepted_fraction` (default 0.5) of the range (globally). The two disagree where a
+// response curves: at a point of a curved valley the local slopes can be steep while the valley
+// runs across the whole box.
 //
 // Noisy models (the DEM). A DEM response scatters at fixed parameters (the packing of a small
 // bed changes chaotically with every parameter), and an interpolating surrogate turns that
@@ -69,6 +73,7 @@ using CodedModel = std::function<std::vector<double>(const Eigen::VectorXd& code
 struct IdentifiabilityOptions {
   double step = 0.02;  // Central-difference step (coded).
   double identifiable_ratio = 0.5;
+  double max_accepted_fraction = 0.5;  // Of the range, for the 5–95 % span of the kept samples.
   double acceptance_sigma = 2.0;
   int samples = 200000;
   std::uint64_t seed = 7;
@@ -80,10 +85,11 @@ struct IdentifiabilityOptions {
 
 struct ParameterVerdict {
   std::string name;
-  double value = 0.0;            // Natural units at x*.
-  double posterior_ratio = 1.0;  // √C_jj.
-  double sd_natural = 0.0;       // √C_jj · half range.
-  bool identifiable = false;
+  double value = 0.0;                 // Natural units at x*.
+  double posterior_ratio = 1.0;       // √C_jj.
+  double sd_natural = 0.0;            // √C_jj · half range.
+  bool locally_identifiable = false;  // √C_jj < identifiable_ratio.
+  bool identifiable = false;          // Locally, and the kept span within max_accepted_fraction.
   // Acceptance set (natural units); NaN when no sample was accepted.
   double accepted_min = 0.0, accepted_max = 0.0, accepted_q05 = 0.0, accepted_q95 = 0.0;
   double accepted_fraction_of_range = 0.0;  // (q95 − q05) / (high − low).
