@@ -215,6 +215,8 @@ struct AnalyzeFlags {
   double prior_scale = 1.0;
   double gate_alpha = 0.05;
   double similarity = 0.9;
+  double fingerprint_correlation = 0.0;
+  bool reference_is_dem = false;
   bool no_pool_cv = false;
   bool no_dem_scatter = false;
   bool no_report = false;
@@ -229,6 +231,8 @@ Status RunAnalyze(const AnalyzeFlags& flags) {
   options.prior_scale = flags.prior_scale;
   options.gate_alpha = flags.gate_alpha;
   options.similarity_threshold = flags.similarity;
+  options.fingerprint_correlation = flags.fingerprint_correlation;
+  options.uncertainty.reference_is_dem = flags.reference_is_dem;
   options.uncertainty.pool_cv = !flags.no_pool_cv;
   options.uncertainty.include_dem_scatter = !flags.no_dem_scatter;
   options.leave_one_out = !flags.no_loo;
@@ -320,6 +324,14 @@ int AnalyzeMain(int argc, char** argv) {
        "the baseline 'agrees' (no effect proposed) when P(χ² ≥ observed) > this")
       ("similarity", po::value(&flags.similarity)->default_value(flags.similarity),
        "fingerprints with a cosine similarity above this form one group")
+      ("fingerprint-correlation",
+       po::value(&flags.fingerprint_correlation)->default_value(flags.fingerprint_correlation),
+       "correlation ρ in [0, 1] of a fingerprint run's DEM noise with the baseline's: 0 = it "
+       "diverges like another seed (the fit then corrects for the fingerprints' noise), 1 = "
+       "exact fingerprints (the linear fit)")
+      ("reference-is-dem", po::bool_switch(&flags.reference_is_dem),
+       "the measurements are themselves one DEM realization (a soilbin-synth session, a DEM "
+       "reference): add the seed runs' DEM scatter to their uncertainty")
       ("no-pool-cv", po::bool_switch(&flags.no_pool_cv),
        "use each condition's own SD instead of the CV pooled over conditions")
       ("no-dem-scatter", po::bool_switch(&flags.no_dem_scatter),

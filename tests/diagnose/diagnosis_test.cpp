@@ -107,6 +107,94 @@ TEST(DiagnoseHiddenEffect, NamesToolAdhesion) {
   EXPECT_GE(t.aare_ok, 38);
 }
 
+// Noisy fingerprints (errors in variables). Every table is one DEM run with 6 % scatter, about
+// the size of the effect's change per cell, so the linear fit (exact fingerprints, ρ = 1) is
+// attenuated towards 0 and its interval too narrow; the deviance with the fingerprints' noise
+// (ρ = 0, the default) recovers the strength and covers it.
+struct NoisyTally {
+  int named = 0, covered = 0, trials = 0;
+  double theta_sum = 0.0;
+};
+
+NoisyTally RunNoisy(double rho, int trials) {
+  NoisyTally t;
+  for (int s = 0; s < trials; ++s) {
+    SyntheticSpec spec;
+    spec.hidden = "rate_damping";
+    spec.hidden_theta = 1.0;
+    spec.dem_cv = 0.06;
+    spec.seed_runs = 2;
+    spec.seed = 500 + s;
+    const auto syn = MakeSynthetic(spec);
+    DiagnosisOptions options;
+    options.fingerprint_correlation = rho;
+    options.leave_one_out = false;
+    auto d = Diagnose(syn.dataset, options);
+    EXPECT_TRUE(d.ok()) << d.status().ToString();
+    if (!d.ok()) continue;
+    const int k = IndexOf(syn.dataset, spec.hidden);
+    const CandidateScore& sc = d.value().candidates[k];
+    ++t.trials;
+    if (d.value().chosen_group == sc.group && d.value().verdict != Verdict::kAgrees) ++t.named;
+    if (spec.hidden_theta >= sc.theta_ci_low && spec.hidden_theta <= sc.theta_ci_high) ++t.covered;
+    t.theta_sum += sc.theta;
+  }
+  return t;
+}
+
+TEST(DiagnoseHiddenEffect, NoisyFingerprintsErrorsInVariablesRecoverTheStrength) {
+  const int trials = 40;
+  const NoisyTally eiv = RunNoisy(0.0, trials), linear = RunNoisy(1.0, trials);
+  std::printf(
+      "noisy fingerprints, rate_damping theta=1: errors-in-variables mean theta %.3f, covers "
+      "%d/%d, named %d; linear mean theta %.3f, covers %d/%d, named %d\n",
+      eiv.theta_sum / eiv.trials, eiv.covered, eiv.trials, eiv.named,
+      linear.theta_sum / linear.trials, linear.covered, linear.trials, linear.named);
+  ASSERT_EQ(eiv.trials, trials);
+  EXPECT_NEAR(eiv.theta_sum / trials, 1.0, 0.08);
+  EXPECT_GE(eiv.covered, 34);  // 95 % intervals: ≥ 34 of 40 at the 1 % level.
+  EXPECT_GE(eiv.named, 36);
+  // The linear fit is attenuated and over-confident on the same data.
+  EXPECT_LT(linear.theta_sum / trials, 0.9);
+  EXPECT_LT(linear.covered, eiv.covered);
+}
+
+TEST(DiagnosePrimitives, MisfitProfileWithFingerprintNoise) {
+  // V = 1 + v·u(u − 1): 1 at the two runs (θ = 0 and θ = θ_unit), below between, above beyond.
+  const std::vector<double> r{2.0, -1.0}, f{1.0, 0.5}, v{0.8, 0.0};
+  EXPECT_DOUBLE_EQ(MisfitProfile(r, f, v, 0.0), 5.0);
+  EXPECT_DOUBLE_EQ(MisfitProfile(r, f, v, 1.0), 1.0 + 2.25);
+  const double vh = 1.0 - 0.8 * 0.25;  // θ = ½.
+  EXPECT_NEAR(MisfitProfile(r, f, v, 0.5), 2.25 / vh + 1.5625, 1e-12);
+  const double v3 = 1.0 + 0.8 * 6.0;  // θ = 3.
+  EXPECT_NEAR(MisfitProfile(r, f, v, 3.0), 1.0 / v3 + 6.25, 1e-12);
+  // The likelihood adds ln V (0 at the runs).
+  EXPECT_NEAR(Deviance(r, f, v, 3.0, 1.0, {}, true), 1.0 / v3 + std::log(v3) + 6.25, 1e-12);
+  EXPECT_DOUBLE_EQ(Deviance(r, f, v, 1.0, 1.0, {}, true), 1.0 + 2.25);
+  // θ_unit rescales the noise term (the secant chord through a rerun at θ_run = 2).
+  EXPECT_NEAR(MisfitProfile(r, f, v, 1.0, 2.0), 1.0 / vh + 2.25, 1e-12);
+  // The mask drops cells; without noise it is the plain Σ(r − θf)².
+  EXPECT_DOUBLE_EQ(MisfitProfile(r, f, {}, 1.0, 1.0, {0, 1}), 2.25);
+}
+
+TEST(DiagnoseUncertainty, ReferenceIsDemAddsItsScatter) {
+  SyntheticSpec spec;
+  spec.dem_cv = 0.05;
+  spec.seed_runs = 1;
+  const auto syn = MakeSynthetic(spec);
+  UncertaintyOptions plain, ref;
+  ref.reference_is_dem = true;
+  auto a = ComputeUncertainty(syn.dataset, plain), b = ComputeUncertainty(syn.dataset, ref);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (int o = 0; o < 2; ++o)
+    for (int c = 0; c < syn.dataset.num_conditions(); ++c) {
+      const double s_ref = b.value()[o].dem_cv * syn.dataset.measured_mean[o][c];
+      EXPECT_DOUBLE_EQ(a.value()[o].s_reference[c], 0.0);
+      EXPECT_NEAR(b.value()[o].s_reference[c], s_ref, 1e-9 * s_ref);
+      EXPECT_NEAR(b.value()[o].se[c], std::hypot(a.value()[o].se[c], s_ref), 1e-9 * s_ref);
+    }
+}
+
 TEST(DiagnoseHiddenEffect, CollinearFingerprintsAreReportedAsOneGroup) {
   SyntheticSpec spec;
   spec.hidden = "liquid_bridge";

@@ -61,6 +61,12 @@ struct SyntheticSpec {
   int replicates = 3;
   std::vector<std::string> candidates = CandidateNames();
   unsigned seed = 1;
+  // DEM run-to-run scatter: every simulated table (baseline, seed runs, fingerprints) is one DEM
+  // run, its model value times (1 + dem_cv·N(0, 1)), independently (a run with an effect
+  // diverges from the baseline like a run on another seed). The measurement has none: it is the
+  // lab's, around the noise-free truth.
+  double dem_cv = 0.0;
+  int seed_runs = 0;
 };
 
 struct Synthetic {
@@ -117,6 +123,16 @@ inline Synthetic MakeSynthetic(const SyntheticSpec& spec) {
       Fingerprint(d.candidates[k].name, v, z, draft, rupture, &dd, &dr);
       d.candidates[k].simulated[0][c] = draft + dd;
       d.candidates[k].simulated[1][c] = rupture + dr;
+    }
+    if (spec.dem_cv > 0.0) {
+      const auto run = [&](double x) { return x * (1.0 + spec.dem_cv * normal(rng)); };
+      d.baseline_seeds.resize(spec.seed_runs, Grid(2, std::vector<double>(nc)));
+      for (int o = 0; o < 2; ++o) {
+        const double model = d.baseline[o][c];
+        d.baseline[o][c] = run(model);
+        for (auto& g : d.baseline_seeds) g[o][c] = run(model);
+        for (auto& cand : d.candidates) cand.simulated[o][c] = run(cand.simulated[o][c]);
+      }
     }
     for (int o = 0; o < 2; ++o) {
       s.truth[o][c] = truth[o];

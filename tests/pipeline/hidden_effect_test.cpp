@@ -304,7 +304,7 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   // 5. The diagnosis.
   ASSERT_TRUE(Sh(work,
                  Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
-                     "e2e-hidden --no-report -o diagnosis -q",
+                     "e2e-hidden --reference-is-dem --no-report -o diagnosis -q",
                  &out));
   EXPECT_TRUE(out.find("verdict: effect") != std::string::npos ||
               out.find("verdict: group") != std::string::npos)
@@ -351,7 +351,8 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
     final_dir = "diagnosis_" + name;
     ASSERT_TRUE(Sh(work,
                    Tool("soilbin-diagnose") + " analyze --manifest manifest_" + name + ".json" +
-                       archive_flags + "e2e-hidden --no-report -o " + final_dir + " -q",
+                       archive_flags + "e2e-hidden --reference-is-dem --no-report -o " + final_dir +
+                       " -q",
                    &out));
     std::cout << "[ pipeline ] " << final_dir << ": " << out;
     stage_dir = final_dir;
@@ -373,17 +374,15 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
             << " %, with one DEM run's scatter (CV " << dem_cv << ") " << noise_with_dem << " %\n";
   // The error falls to the noise. The confirmed rerun is one DEM run: in this coarse bin any
   // change of the model (even at the same seed: the trajectories diverge) moves the steady draft
-  // by about the seed-to-seed CV of 8 %, which is larger than the measurement noise of the mean
-  // of three replicates (CV 4 %/√3). So "the noise" is that of the comparison, measurement and
-  // one DEM run: √(2/π)·√(CV²_pool/n̄ + CV²_DEM). Tolerance 1.5x: the AARE of six cells of pure
-  // noise scatters by about ±30 % around its mean (|N(0,1)| has CV 0.76, over 6 cells 0.31).
+  // by about the seed-to-seed CV, which is larger than the measurement noise of the mean of three
+  // replicates (CV 4 %/√3). So "the noise" is that of the comparison, measurement and one DEM
+  // run: √(2/π)·√(CV²_pool/n̄ + CV²_DEM), the AARE a perfect model run once would show.
   EXPECT_GT(Num(*base, "aare_pct"), 2.0 * noise_with_dem);
-  EXPECT_LE(Num(*conf, "aare_pct"), 1.5 * noise_with_dem);
-  // The strength. The reported 95 % interval counts one DEM run's scatter, the baseline's. Here
-  // the "lab" is one DEM run too (the truth table, shared by its three replicates), so r − θ f
-  // carries, per cell, SE²_meas + s²_DEM (1 + (1 − θ)² + θ²) instead of SE²_meas + s²_DEM: at
-  // most twice the variance for 0 ≤ θ ≤ 1. The truth must lie in the interval widened by √2
-  // about θ̂, for the linear estimate and for the secant step through the rerun.
+  EXPECT_LE(Num(*conf, "aare_pct"), noise_with_dem);
+  // The strength within its reported 95 % interval, for the first estimate and for the secant
+  // step through the rerun. The "lab" is one DEM run here (the truth table, shared by its three
+  // replicates), which --reference-is-dem tells the diagnosis; the fingerprints' own DEM noise
+  // is in the fit (errors in variables, docs/diagnose.md).
   ASSERT_TRUE(j.contains("confirmation"));
   const auto& cj = j["confirmation"];
   const double th = Num(*hidden, "theta");
@@ -394,10 +393,14 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   std::cout << "[ pipeline ] theta: linear " << th << " [" << lo << ", " << hi << "], rerun agrees "
             << cj["agrees"] << ", secant " << th2 << " [" << lo2 << ", " << hi2 << "], true "
             << kHiddenTheta << "\n";
-  EXPECT_LE(th - std::sqrt(2.0) * (th - lo), kHiddenTheta);
-  EXPECT_GE(th + std::sqrt(2.0) * (hi - th), kHiddenTheta);
-  EXPECT_LE(th2 - std::sqrt(2.0) * (th2 - lo2), kHiddenTheta);
-  EXPECT_GE(th2 + std::sqrt(2.0) * (hi2 - th2), kHiddenTheta);
+  EXPECT_LE(lo, kHiddenTheta);
+  EXPECT_GE(hi, kHiddenTheta);
+  EXPECT_LE(lo2, kHiddenTheta);
+  EXPECT_GE(hi2, kHiddenTheta);
+  // ... and the interval is informative: it excludes 0 (the effect is needed) and is narrower
+  // than the strength itself.
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LT(hi - lo, th);
   const std::string ovr2 = ReadText(work / final_dir / "effect_override.json");
   EXPECT_EQ(ovr2.find("\"status\": \"predicted\""), std::string::npos) << ovr2;
 
@@ -405,7 +408,7 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   ASSERT_TRUE(MakeLabSession(work, work / "plan" / "baseline.csv", "e2e-null", 2020));
   ASSERT_TRUE(Sh(work,
                  Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
-                     "e2e-null --no-report -o diagnosis_null -q",
+                     "e2e-null --reference-is-dem --no-report -o diagnosis_null -q",
                  &out));
   EXPECT_NE(out.find("verdict: agrees"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(work / "diagnosis_null" / "effect_override.json"));

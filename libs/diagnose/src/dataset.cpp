@@ -222,7 +222,10 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
       const double s_dem = u.dem_cv * std::abs(d.baseline[o][c]);
       u.se_measured.push_back(se_m);
       u.s_dem.push_back(s_dem);
-      const double se = std::sqrt(se_m * se_m + s_dem * s_dem);
+      const double s_ref =
+          options.reference_is_dem ? u.dem_cv * std::abs(d.measured_mean[o][c]) : 0.0;
+      u.s_reference.push_back(s_ref);
+      const double se = std::sqrt(se_m * se_m + s_dem * s_dem + s_ref * s_ref);
       if (!(se > 0.0))
         return DataError(
             fmt::format("{} at {}: the standard error is 0", d.outputs[o], d.conditions[c].label));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -16,29 +17,174 @@ namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kLogHalf = -0.6931471805599453;
 
-// The fit of one fingerprint to the residual over the cells where mask is true.
+// The fit of one fingerprint to the residual over the cells where mask is true. v: the
+// fingerprint noise v_i (diagnosis.h); unit: the strength of the run behind f (1 for a
+// fingerprint, θ_run for the secant chord).
 struct Fit {
   double F = 0.0, b = 0.0;
   double theta_u = 0.0, theta = 0.0, se = 0.0, dchi2 = 0.0, log_bf = 0.0;
+  double ci_low = 0.0, ci_high = 0.0;
+  double profile_min = 0.0;  // χ²_k(θ̂) of the misfit profile.
 };
 
+bool AllZero(const std::vector<double>& v, const std::vector<char>& mask) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (mask[i] && v[i] != 0.0) return false;
+  return true;
+}
+
+// Golden-section refinement of a minimum bracketed by [a, c] around the grid point b.
+double GoldenMinimum(const std::function<double(double)>& fn, double a, double c) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double x1 = c - kInvPhi * (c - a), x2 = a + kInvPhi * (c - a);
+  double f1 = fn(x1), f2 = fn(x2);
+  for (int it = 0; it < 200 && c - a > 1e-12 * (1.0 + std::abs(a) + std::abs(c)); ++it) {
+    if (f1 < f2) {
+      c = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = c - kInvPhi * (c - a);
+      f1 = fn(x1);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kInvPhi * (c - a);
+      f2 = fn(x2);
+    }
+  }
+  return 0.5 * (a + c);
+}
+
+// The minimum of fn over [lo, hi]: a grid of 400 intervals, then golden section around the best
+// grid point (the effective-variance misfit is smooth and, over the range that matters,
+// unimodal; the grid guards against a second, shallower dip beyond the runs).
+double MinimizeOnInterval(const std::function<double(double)>& fn, double lo, double hi) {
+  constexpr int kGrid = 400;
+  int best = 0;
+  double best_f = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kGrid; ++i) {
+    const double f = fn(lo + (hi - lo) * i / kGrid);
+    if (f < best_f) {
+      best_f = f;
+      best = i;
+    }
+  }
+  const double a = lo + (hi - lo) * std::max(0, best - 1) / kGrid;
+  const double c = lo + (hi - lo) * std::min(kGrid, best + 1) / kGrid;
+  const double x = GoldenMinimum(fn, a, c);
+  return fn(x) <= best_f ? x : lo + (hi - lo) * best / kGrid;
+}
+
+// The θ ≥ 0 where fn crosses `target` between `inside` (fn ≤ target) and `outside`.
+double Crossing(const std::function<double(double)>& fn, double target, double inside,
+                double outside) {
+  for (int it = 0; it < 200 && std::abs(outside - inside) > 1e-12 * (1.0 + std::abs(inside));
+       ++it) {
+    const double mid = 0.5 * (inside + outside);
+    (fn(mid) <= target ? inside : outside) = mid;
+  }
+  return 0.5 * (inside + outside);
+}
+
+// ln BF_k0 = ln ∫ exp(−(χ²(θ) − χ²(0))/2)·π(θ) dθ over θ ≥ 0 by Simpson's rule, for the
+// non-Gaussian likelihood of noisy fingerprints (the prior as in LogBayesFactor). The range
+// covers the prior's mass (8τ, or T) and the likelihood's peak (θ̂ + 12σ), with steps of at
+// most σ/8 so that a sharp peak is resolved.
+double LogBayesFactorNumeric(const std::function<double(double)>& chi2, double chi2_0,
+                             double theta_hat, double sigma, const DiagnosisOptions& o) {
+  const bool half_normal = o.prior == ThetaPrior::kHalfNormal;
+  const double tau = o.prior_scale;
+  double hi = half_normal ? 8.0 * tau : tau;
+  if (half_normal && std::isfinite(sigma)) hi = std::max(hi, theta_hat + 12.0 * sigma);
+  const double step_max = std::isfinite(sigma) && sigma > 0.0 ? sigma / 8.0 : hi / 2000.0;
+  int n = static_cast<int>(std::ceil(hi / step_max));
+  n = std::clamp(n, 2000, 200000);
+  if (n % 2) ++n;
+  const double h = hi / n;
+  std::vector<double> l(n + 1);
+  double lmax = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i) {
+    const double th = h * i;
+    const double log_prior =
+        half_normal ? std::log(2.0 / (tau * std::sqrt(2.0 * M_PI))) - th * th / (2.0 * tau * tau)
+                    : -std::log(tau);
+    l[i] = -0.5 * (chi2(th) - chi2_0) + log_prior;
+    lmax = std::max(lmax, l[i]);
+  }
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    sum += w * std::exp(l[i] - lmax);
+  }
+  return lmax + std::log(sum * h / 3.0);
+}
+
 Fit FitOne(const std::vector<double>& f, const std::vector<double>& r,
-           const std::vector<char>& mask, const DiagnosisOptions& o) {
+           const std::vector<char>& mask, const std::vector<double>& v, double unit,
+           const DiagnosisOptions& o) {
   Fit fit;
+  double chi2_0 = 0.0;
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (!mask[i]) continue;
     fit.F += f[i] * f[i];
     fit.b += f[i] * r[i];
+    chi2_0 += r[i] * r[i];
   }
   if (!(fit.F > 0.0)) {  // The effect changes nothing: no evidence either way.
     fit.se = std::numeric_limits<double>::infinity();
+    fit.ci_high = std::numeric_limits<double>::infinity();
     return fit;
   }
-  fit.theta_u = fit.b / fit.F;
-  fit.theta = std::max(0.0, fit.theta_u);
-  fit.se = 1.0 / std::sqrt(fit.F);
-  fit.dchi2 = fit.F * fit.theta * fit.theta;
-  fit.log_bf = LogBayesFactor(fit.theta_u, fit.se, o.prior, o.prior_scale);
+  const double theta_ls = fit.b / fit.F, se_ls = 1.0 / std::sqrt(fit.F);
+  if (AllZero(v, mask)) {  // Exact fingerprints: the linear least-squares fit, closed form.
+    fit.theta_u = theta_ls;
+    fit.theta = std::max(0.0, fit.theta_u);
+    fit.se = se_ls;
+    fit.dchi2 = fit.F * fit.theta * fit.theta;
+    const double half =
+        std::sqrt((fit.theta - fit.theta_u) * (fit.theta - fit.theta_u) + o.profile_delta / fit.F);
+    fit.ci_low = std::max(0.0, fit.theta_u - half);
+    fit.ci_high = fit.theta_u + half;
+    fit.profile_min = chi2_0 - fit.dchi2;
+  } else {  // Noisy fingerprints: the effective-variance misfit, numerically.
+    const auto chi2 = [&](double th) { return MisfitProfile(r, f, v, th, unit, mask); };
+    // The search range: generously around the least-squares estimate (the correction for
+    // attenuation moves θ by a fraction of itself) and always over [0, 2·unit].
+    const double span = 20.0 * se_ls + 2.0 * std::abs(theta_ls) + 2.0 * unit;
+    const double lo = std::min(0.0, theta_ls) - span, hi = std::max(0.0, theta_ls) + span;
+    fit.theta_u = MinimizeOnInterval(chi2, lo, hi);
+    fit.theta = fit.theta_u >= 0.0 ? fit.theta_u : MinimizeOnInterval(chi2, 0.0, hi);
+    if (fit.theta > 0.0 && chi2(0.0) <= chi2(fit.theta)) fit.theta = 0.0;
+    const double chi2_min = chi2(fit.theta);
+    fit.profile_min = chi2_min;
+    // The misfit the prediction at θ̂ removes, in plain Σ e² (what a rerun there would show on
+    // average, less its own scatter): a weak, noisy fingerprint whose θ̂ is large removes
+    // little or nothing, however much its inflated V lowers the profile.
+    fit.dchi2 = chi2_0 - MisfitProfile(r, f, {}, fit.theta, unit, mask);
+    // SE from the curvature at the unconstrained minimum.
+    const double h = 1e-3 * se_ls;
+    const double c0 = chi2(fit.theta_u);
+    const double curv = (chi2(fit.theta_u + h) - 2.0 * c0 + chi2(fit.theta_u - h)) / (h * h);
+    fit.se = curv > 0.0 ? std::sqrt(2.0 / curv) : std::numeric_limits<double>::infinity();
+    // The profile interval over θ ≥ 0.
+    const double target = chi2_min + o.profile_delta;
+    fit.ci_low = chi2(0.0) <= target ? 0.0 : Crossing(chi2, target, fit.theta, 0.0);
+    double step = std::max(se_ls, 1e-3 * (1.0 + fit.theta));
+    double out = fit.theta + step;
+    fit.ci_high = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < 60; ++it, step *= 2.0, out = fit.theta + step) {
+      if (chi2(out) > target) {
+        fit.ci_high = Crossing(chi2, target, fit.theta, out);
+        break;
+      }
+    }
+  }
+  fit.log_bf = AllZero(v, mask)
+                   ? LogBayesFactor(fit.theta_u, fit.se, o.prior, o.prior_scale)
+                   : LogBayesFactorNumeric(
+                         [&](double th) { return Deviance(r, f, v, th, unit, mask, true); }, chi2_0,
+                         fit.theta, fit.se, o);
   return fit;
 }
 
@@ -70,17 +216,6 @@ int WinningGroup(double none, const std::vector<double>& post,
   }
   if (group_post) *group_post = best_p;
   return best;
-}
-
-void ProfileInterval(double theta_u, double theta, double F, double delta, double* lo, double* hi) {
-  if (!(F > 0.0)) {
-    *lo = 0.0;
-    *hi = std::numeric_limits<double>::infinity();
-    return;
-  }
-  const double half = std::sqrt((theta - theta_u) * (theta - theta_u) + delta / F);
-  *lo = std::max(0.0, theta_u - half);
-  *hi = theta_u + half;
 }
 
 }  // namespace
@@ -122,6 +257,8 @@ bool DiagnosisOptions::IsValid(std::string* error) const {
   if (!(confirm_tolerance_rel >= 0.0 && confirm_tolerance_abs >= 0.0))
     return fail("confirmation tolerances must be ≥ 0");
   if (!(profile_delta > 0.0)) return fail("the profile Δχ² must be positive");
+  if (!(fingerprint_correlation >= 0.0 && fingerprint_correlation <= 1.0))
+    return fail("the fingerprint correlation ρ must be in [0, 1]");
   return uncertainty.IsValid(error);
 }
 
@@ -187,6 +324,27 @@ std::vector<double> FingerprintVector(const Dataset& ds, const Diagnosis& d, int
   return f;
 }
 
+double MisfitProfile(const std::vector<double>& r, const std::vector<double>& f,
+                     const std::vector<double>& v, double theta, double theta_unit,
+                     const std::vector<char>& mask) {
+  return Deviance(r, f, v, theta, theta_unit, mask, /*log_det=*/false);
+}
+
+double Deviance(const std::vector<double>& r, const std::vector<double>& f,
+                const std::vector<double>& v, double theta, double theta_unit,
+                const std::vector<char>& mask, bool log_det) {
+  double chi2 = 0.0;
+  const double u = theta / theta_unit;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!mask.empty() && !mask[i]) continue;
+    const double e = r[i] - theta * f[i];
+    const double var = 1.0 + (i < v.size() ? v[i] : 0.0) * u * (u - 1.0);
+    chi2 += e * e / var;
+    if (log_det && var != 1.0) chi2 += std::log(var);
+  }
+  return chi2;
+}
+
 Grid PredictedSimulation(const Dataset& ds, int k, double theta) {
   Grid g = ds.baseline;
   for (int o = 0; o < ds.num_outputs(); ++o)
@@ -235,6 +393,12 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
 
   const std::vector<double> r = ResidualVector(d);
   for (double v : r) d.chi2_scoring += v * v;
+  for (int i : d.scoring_cells) {
+    const ResidualCell& c = d.cells[i];
+    d.fingerprint_noise.push_back(2.0 * (1.0 - options.fingerprint_correlation) * c.s_dem *
+                                  c.s_dem / (c.se * c.se));
+  }
+  const std::vector<double>& v = d.fingerprint_noise;
   d.aicc_none = Aicc(d.chi2_scoring, 0, d.num_cells);
   std::vector<std::vector<double>> f(K);
   for (int k = 0; k < K; ++k) f[k] = FingerprintVector(ds, d, k);
@@ -243,17 +407,19 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
   const std::vector<char> all_mask(d.num_cells, 1);
   std::vector<double> log_bf;
   for (int k = 0; k < K; ++k) {
-    const Fit fit = FitOne(f[k], r, all_mask, options);
+    const Fit fit = FitOne(f[k], r, all_mask, v, 1.0, options);
     const Candidate& cand = ds.candidates[k];
     CandidateScore s;
     s.name = cand.name;
     s.num_cells = d.num_cells;
     s.fingerprint_norm = std::sqrt(fit.F);
+    s.fingerprint_noise_norm = std::sqrt(std::accumulate(v.begin(), v.end(), 0.0));
     s.theta_unclipped = fit.theta_u;
     s.theta = fit.theta;
     s.theta_se = fit.se;
-    ProfileInterval(fit.theta_u, fit.theta, fit.F, options.profile_delta, &s.theta_ci_low,
-                    &s.theta_ci_high);
+    s.profile_min = fit.profile_min;
+    s.theta_ci_low = fit.ci_low;
+    s.theta_ci_high = fit.ci_high;
     s.value = cand.StrengthToValue(s.theta);
     s.value_se = s.theta_se * std::abs(cand.ValuePerTheta());
     const double v1 = cand.StrengthToValue(s.theta_ci_low),
@@ -340,7 +506,7 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
       l.condition = c;
       std::vector<double> lbf;
       for (int k = 0; k < K; ++k) {
-        const Fit fit = FitOne(f[k], r, mask, options);
+        const Fit fit = FitOne(f[k], r, mask, v, 1.0, options);
         l.theta.push_back(fit.theta);
         lbf.push_back(fit.log_bf);
         for (int i = 0; i < d.num_cells; ++i)
@@ -390,6 +556,8 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
       s.verdict = "chosen";
     } else if (group_of[k] == d.chosen_group) {
       s.verdict = "indistinguishable";
+    } else if (s.fingerprint_noise_norm > 0.0 && s.fingerprint_norm <= s.fingerprint_noise_norm) {
+      s.verdict = "below DEM noise";
     } else if (s.theta <= 0.0) {
       s.verdict = "wrong sign";
     } else if (s.posterior < d.posterior_none) {
@@ -427,12 +595,13 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
     cc.agrees =
         std::abs(cc.chi2_actual - cc.chi2_predicted) <=
         std::max(options.confirm_tolerance_abs, options.confirm_tolerance_rel * cc.chi2_predicted);
-    const Fit secant = FitOne(g, r, mask, options);
+    const Fit secant = FitOne(g, r, mask, v, cc.theta_run, options);
     cc.theta_corrected = secant.theta;
     cc.theta_corrected_se = secant.se;
-    ProfileInterval(secant.theta_u, secant.theta, secant.F, options.profile_delta,
-                    &cc.theta_corrected_ci_low, &cc.theta_corrected_ci_high);
+    cc.theta_corrected_ci_low = secant.ci_low;
+    cc.theta_corrected_ci_high = secant.ci_high;
     cc.value_corrected = cand.StrengthToValue(cc.theta_corrected);
+    // Plain Σ e², comparable with chi2_actual of a rerun (one DEM run, whose scatter SE holds).
     for (int i = 0; i < d.num_cells; ++i)
       if (mask[i]) {
         const double e = r[i] - cc.theta_corrected * g[i];
@@ -488,6 +657,19 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
       break;
     }
   }
+  std::vector<std::string> weak;
+  for (const auto& s : d.candidates)
+    if (s.verdict == "below DEM noise") weak.push_back(s.name);
+  if (!weak.empty())
+    d.summary += weak.size() == 1
+                     ? fmt::format(
+                           " The fingerprint of {} is no larger than its own DEM noise: rerun it "
+                           "at a higher reference strength before ruling it out.",
+                           weak[0])
+                     : fmt::format(
+                           " The fingerprints of {} are no larger than their own DEM noise: rerun "
+                           "them at a higher reference strength before ruling them out.",
+                           fmt::join(weak, ", "));
   if (d.screening)
     d.summary += fmt::format(" Screening: scored on {} of {} cells.", d.num_cells, n_all);
   return d;

@@ -216,7 +216,8 @@ std::string FormatCandidatesCsv(const Dataset& ds, const Diagnosis& d) {
                                         "group_posterior",
                                         "loo_rms",
                                         "loo_wins",
-                                        "verdict"};
+                                        "verdict",
+                                        "fingerprint_noise_norm"};
   std::vector<std::vector<std::string>> rows;
   for (std::size_t k = 0; k < d.candidates.size(); ++k) {
     const CandidateScore& s = d.candidates[k];
@@ -246,7 +247,8 @@ std::string FormatCandidatesCsv(const Dataset& ds, const Diagnosis& d) {
                     Num(d.groups[s.group].posterior),
                     Num(s.loo_rms),
                     std::to_string(s.loo_wins),
-                    s.verdict});
+                    s.verdict,
+                    Num(s.fingerprint_noise_norm)});
   }
   std::vector<std::string> none(header.size(), "");
   none[0] = "none";
@@ -434,7 +436,9 @@ std::string FormatDiagnosisJson(const Dataset& ds, const Diagnosis& d,
                   {"include_dem_scatter", d.options.uncertainty.include_dem_scatter},
                   {"confirm_tolerance_rel", d.options.confirm_tolerance_rel},
                   {"confirm_tolerance_abs", d.options.confirm_tolerance_abs},
-                  {"profile_delta_chi2", d.options.profile_delta}};
+                  {"profile_delta_chi2", d.options.profile_delta},
+                  {"reference_is_dem", d.options.uncertainty.reference_is_dem},
+                  {"fingerprint_correlation", d.options.fingerprint_correlation}};
   ordered_json unc = ordered_json::array();
   for (int o = 0; o < ds.num_outputs(); ++o)
     unc.push_back({{"output", ds.outputs[o]},
@@ -460,6 +464,7 @@ std::string FormatDiagnosisJson(const Dataset& ds, const Diagnosis& d,
                   {"value_ci95", {JNum(s.value_ci_low), JNum(s.value_ci_high)}},
                   {"unit", ds.candidates[k].unit},
                   {"fingerprint_norm", s.fingerprint_norm},
+                  {"fingerprint_noise_norm", s.fingerprint_noise_norm},
                   {"chi2", s.chi2},
                   {"chi2_p", s.chi2_p},
                   {"delta_chi2", s.delta_chi2},
@@ -595,19 +600,30 @@ figure::Figure ProfileFigure(const Dataset& ds, const Diagnosis& d) {
   p.title = "Misfit profile of " + s.name;
   p.x_label = "θ (strength relative to the reference run)";
   p.y_label = "χ²";
-  figure::Series lin{"linear model χ²(θ) = Σ(r − θf)²", {},        {},
-                     figure::SeriesStyle::kLine,        "#1f4e9a", 2.0};
+  const std::vector<double>& v = d.fingerprint_noise;
+  const bool noisy = std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; });
+  figure::Series lin{noisy ? "χ²(θ) = Σ(r − θf)²/(1 + vθ(θ − 1)), with the fingerprint's DEM noise"
+                           : "linear model χ²(θ) = Σ(r − θf)²",
+                     {},
+                     {},
+                     figure::SeriesStyle::kLine,
+                     "#1f4e9a",
+                     2.0};
+  figure::Series plain{"exact-fingerprint model Σ(r − θf)²", {},        {},
+                       figure::SeriesStyle::kLine,           "#888888", 1.2};
+  plain.dashed = true;
   for (int i = 0; i <= 200; ++i) {
     const double th = hi * i / 200.0;
-    double chi2 = 0.0;
-    for (std::size_t c = 0; c < r.size(); ++c) chi2 += (r[c] - th * f[c]) * (r[c] - th * f[c]);
     lin.x.push_back(th);
-    lin.y.push_back(chi2);
+    lin.y.push_back(MisfitProfile(r, f, v, th));
+    plain.x.push_back(th);
+    plain.y.push_back(MisfitProfile(r, f, {}, th));
   }
   p.series.push_back(lin);
+  if (noisy) p.series.push_back(plain);
   p.x_intervals.push_back(
       {s.theta_ci_low, std::min(s.theta_ci_high, hi), "95 % interval", "#1f4e9a", 0.12});
-  p.y_lines.push_back({s.chi2 + d.options.profile_delta, "minimum + 3.84", "#555555", true});
+  p.y_lines.push_back({s.profile_min + d.options.profile_delta, "minimum + 3.84", "#555555", true});
   // The two DEM runs behind the linear model: the baseline (θ = 0) and the reference (θ = 1).
   double chi2_ref = 0.0;
   for (std::size_t c = 0; c < r.size(); ++c) chi2_ref += (r[c] - f[c]) * (r[c] - f[c]);
@@ -937,8 +953,8 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
     SOILBIN_ASSIGN_OR_RETURN(
         std::string psvg, RenderFigure(ProfileFigure(ds, d), figs / "diagnose_profile", &summary));
     html.AddSvg(psvg,
-                "Misfit profile of the chosen effect: the linear model, the 95 % interval "
-                "(Δχ² = 3.84), and the DEM runs.");
+                "Misfit profile of the chosen effect (with the fingerprint's own DEM noise where "
+                "seed runs measure it), the 95 % interval (Δχ² = 3.84), and the DEM runs.");
     if (d.confirmation) {
       const auto& cc = *d.confirmation;
       html.AddDefinitionList(

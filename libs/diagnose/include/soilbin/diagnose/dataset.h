@@ -115,6 +115,11 @@ Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experim
 struct UncertaintyOptions {
   bool pool_cv = true;              // Pool the replicate CV over conditions (recommended, n = 3).
   bool include_dem_scatter = true;  // Add s_DEM² from the seed runs where there are any.
+  // The measurement is itself one DEM realization: a session that soilbin-synth made from one DEM
+  // run, or a DEM result used as the reference. Its packing noise is common to all of its
+  // replicates, so their SD does not contain it; this adds s_ref = CV_DEM·|measured mean| (the
+  // seed runs' CV) to the combined SE. Without seed runs it adds nothing.
+  bool reference_is_dem = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -125,7 +130,8 @@ struct OutputUncertainty {
   int dem_dof = 0;                  // Σ (m − 1) over conditions with ≥ 2 runs.
   std::vector<double> se_measured;  // Per condition.
   std::vector<double> s_dem;
-  std::vector<double> se;  // Combined.
+  std::vector<double> s_reference;  // The reference's own DEM scatter (reference_is_dem), else 0.
+  std::vector<double> se;           // Combined: √(SE²_meas + s²_DEM + s²_ref).
 };
 
 // Fails when an output has no replicate scatter at all (every n = 1) or a zero mean where the

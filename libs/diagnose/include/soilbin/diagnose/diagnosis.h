@@ -21,6 +21,27 @@
 //     uniform π(θ) = 1/T on [0, T]:
 //       BF = σ√2π/T · [Φ((T − θ̃)/σ) − Φ(−θ̃/σ)] · exp(θ̃²/2σ²)
 //   posterior: P(none) ∝ ½, P(k) ∝ ½/K · BF_k0, normalised over none and the K candidates.
+//
+// The fingerprints' own DEM noise (errors in variables). A DEM run with an effect switched on
+// diverges from the baseline's trajectory even on the same bed, so f_k carries DEM noise, and
+// the prediction ŷ + θ(ŷ_k − ŷ) = (1 − θ)ŷ + θŷ_k mixes the noise of two runs. With ε₀, ε₁ the
+// two runs' DEM errors (variance s²_DEM each, correlation ρ: options.fingerprint_correlation),
+//   Var(r_i − θ f_i) = SE_i² + s²_DEM,i·[(1 − θ)² + θ² + 2ρθ(1 − θ) − 1]
+//                    = SE_i²·(1 + v_i·θ(θ − 1)),   v_i = 2(1 − ρ)·s²_DEM,i / SE_i²
+// (below 1 between the two runs, which average their noise; above 1 beyond them). The strength
+// is fitted by the effective-variance (Deming) misfit, with the covariance of r's and f's noise
+// through the shared baseline,
+//   χ²_k(θ) = Σ (r_i − θ f_i)² / V_i(θ),   V_i(θ) = 1 + v_i·θ(θ − 1),
+// which corrects the attenuation of θ by noisy fingerprints (least squares on a noisy f is
+// biased towards 0) and is consistent: θ̃_k is its minimum over all θ, θ̂_k its minimum over
+// θ ≥ 0, SE(θ_k) = √(2/χ²_k''(θ̃_k)), and the 95 % interval the profile
+// {θ ≥ 0: χ²_k(θ) ≤ χ²_k(θ̂_k) + 3.84}. The evidence uses the likelihood of r given the observed
+// f (flat prior on the true fingerprint), −2 ln L_k(θ) = Σ [(r_i − θ f_i)²/V_i + ln V_i] + const,
+// integrated against the prior by quadrature: ln BF_k0 = ln ∫₀^∞ exp(−(−2 ln L_k(θ) − χ²_0)/2)
+// π(θ) dθ (the ln V term charges a weak, noisy fingerprint for "explaining" the residual by a
+// large θ whose prediction is mostly noise). Δχ²_k = χ²_0 − Σ (r_i − θ̂_k f_i)²: the plain misfit
+// the prediction at θ̂ removes (χ²_k, share, p and AICc follow from it). Without seed runs
+// (s_DEM = 0), or with ρ = 1, v = 0 and everything reduces to the linear formulas above.
 // Identifiability: cos_jk = f_j·f_k/(|f_j||f_k|); candidates linked by cos > threshold (single
 // linkage) form one group, and the verdict names the group with the largest summed posterior.
 // The gate: P(χ²_N ≥ χ²_0) > alpha means the baseline agrees within the uncertainties and the
@@ -63,6 +84,11 @@ struct DiagnosisOptions {
   double confirm_tolerance_rel = 0.25;
   double confirm_tolerance_abs = 2.0;
   double profile_delta = 3.841458820694124;  // χ²_1 95 % quantile: the profile interval.
+  // ρ, the correlation of a fingerprint run's DEM noise with the baseline's, in [0, 1]. 0: the
+  // run with the effect diverges from the baseline like a run on another seed (what the reduced
+  // bins show even with common random numbers: docs/diagnose.md); 1: the noise is common, the
+  // fingerprint is exact, and the fit is the linear one.
+  double fingerprint_correlation = 0.0;
   bool leave_one_out = true;
   bool IsValid(std::string* error) const;
 };
@@ -84,12 +110,16 @@ struct CandidateScore {
   int group = 0;  // Index into Diagnosis::groups.
   int num_cells = 0;
   double fingerprint_norm = 0.0;  // |f_k| = √F_k: the effect's size in standard errors.
-  double theta_unclipped = 0.0;   // θ̃.
-  double theta = 0.0;             // θ̂ = max(0, θ̃).
+  // √Σ v_i: the size that the fingerprint's own DEM noise alone would give it. A fingerprint
+  // no larger than this is "below DEM noise": rerun it at a higher reference strength.
+  double fingerprint_noise_norm = 0.0;
+  double theta_unclipped = 0.0;  // θ̃.
+  double theta = 0.0;            // θ̂ = max(0, θ̃).
   double theta_se = 0.0;
-  double theta_ci_low = 0.0, theta_ci_high = 0.0;  // From the linear misfit profile (Δχ² = 3.84).
+  double theta_ci_low = 0.0, theta_ci_high = 0.0;  // From the misfit profile (Δχ² = 3.84).
   double value = 0.0, value_se = 0.0, value_ci_low = 0.0, value_ci_high = 0.0;  // Physical.
-  double chi2 = 0.0;        // χ²_k after adding the effect at θ̂.
+  double profile_min = 0.0;  // The misfit profile's minimum χ²_k(θ̂) (the interval's base).
+  double chi2 = 0.0;        // Σ (r − θ̂ f)²: the misfit left after adding the effect at θ̂.
   double chi2_p = 0.0;      // P(χ²_{N−1} ≥ χ²_k): misfit left.
   double delta_chi2 = 0.0;  // Misfit removed.
   double share_explained = 0.0;
@@ -124,7 +154,7 @@ struct ConfirmationCheck {
   double chi2_actual = 0.0;
   bool agrees = false;
   // Secant: the chord fingerprint g = (ŷ_conf − ŷ)/(θ_run·SE) through the two runs replaces f;
-  // θ' = max(0, g·r/g·g) and its profile interval.
+  // θ' is fitted as θ̂ is (with u = θ/θ_run in the noise term) and has its profile interval.
   double theta_corrected = 0.0;
   double theta_corrected_se = 0.0;
   double theta_corrected_ci_low = 0.0, theta_corrected_ci_high = 0.0;
@@ -136,11 +166,12 @@ struct ConfirmationCheck {
 struct Diagnosis {
   DiagnosisOptions options;
   std::vector<OutputUncertainty> uncertainty;
-  std::vector<ResidualCell> cells;  // Every (output, condition) of the dataset.
-  int num_cells = 0;                // Cells used for scoring (all candidates present).
-  std::vector<int> scoring_cells;   // Indices into `cells`.
-  bool screening = false;           // Some candidate lacks some conditions.
-  double chi2_baseline = 0.0;       // Over all cells.
+  std::vector<ResidualCell> cells;        // Every (output, condition) of the dataset.
+  int num_cells = 0;                      // Cells used for scoring (all candidates present).
+  std::vector<int> scoring_cells;         // Indices into `cells`.
+  std::vector<double> fingerprint_noise;  // v_i over the scoring cells (see above).
+  bool screening = false;                 // Some candidate lacks some conditions.
+  double chi2_baseline = 0.0;             // Over all cells.
   double chi2_baseline_p = 1.0;
   double chi2_scoring = 0.0;  // Over the scoring cells.
   double aicc_none = 0.0;
@@ -173,9 +204,21 @@ double LogBayesFactor(double theta_unclipped, double theta_se, ThetaPrior prior,
 double Aicc(double chi2, int num_params, int num_cells);
 double CosineSimilarity(const std::vector<double>& a, const std::vector<double>& b);
 
-// χ²(θ) = Σ (r_i − θ f_i)² of candidate k over the scoring cells (the linear misfit profile).
+// f_k over the scoring cells.
 std::vector<double> FingerprintVector(const Dataset& dataset, const Diagnosis& diagnosis, int k);
 std::vector<double> ResidualVector(const Diagnosis& diagnosis);  // r over the scoring cells.
+
+// The misfit profile χ²(θ) = Σ (r_i − θ f_i)²/V_i, V_i = 1 + v_i·u(u − 1), u = θ/θ_unit, over
+// the cells
+// where mask is true (all when empty): θ_unit = 1 for a fingerprint run at the reference, θ_run
+// for the secant chord through a rerun at θ_run.
+double MisfitProfile(const std::vector<double>& r, const std::vector<double>& f,
+                     const std::vector<double>& v, double theta, double theta_unit = 1.0,
+                     const std::vector<char>& mask = {});
+// The same with log_det: −2 ln L = Σ [(r_i − θ f_i)²/V_i + ln V_i], the evidence's likelihood.
+double Deviance(const std::vector<double>& r, const std::vector<double>& f,
+                const std::vector<double>& v, double theta, double theta_unit,
+                const std::vector<char>& mask, bool log_det);
 
 // The simulation predicted at strength θ of candidate k: ŷ + θ(ŷ_k − ŷ), [output][condition]
 // (NaN where the fingerprint is missing).
