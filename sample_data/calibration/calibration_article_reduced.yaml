@@ -2,12 +2,11 @@
 # virtual tests (libs/calibration_tests Reduced(): 5 mm spheres, 50 mm columns, 20-25x the lab
 # speeds, a 40 mm x 60 mm repose tube). The five Table 2 parameters, three tests, three targets,
 # a face-centred CCD and the sequential Ceres method. Three of the five are free (shear modulus,
-# static and rolling friction) and the two EEPA parameters are fixed at Table 4: the 28-run CCD of
-# five parameters with three tests would cost about 3 h on this loaded 2-core machine; the CCD
-# here is the 11-run face-centred one with the half-fraction core C = AB (Hartley's small
-# composite design, the three-factor analogue of the article's E = -ABCD), + 1 verification
-# (docs/soilbin-calibrate.md has the measured wall). Remove the two `fixed:` keys and set
-# generators: ["E=-ABCD"], centre_points: 2 for the article's five-parameter design.
+# static and rolling friction) and the two EEPA parameters are fixed at Table 4; the CCD here is
+# the 11-run face-centred one with the half-fraction core C = AB (Hartley's small composite
+# design, the three-factor analogue of the article's E = -ABCD), + 1 verification
+# (docs/soilbin-calibrate.md has the measured wall). The five-parameter case with the article's
+# 28-run design is calibration_article_reduced5.yaml.
 #   soilbin-calibrate compare -c sample_data/calibration/calibration_article_reduced.yaml -o OUT
 # The lab's 5.2 J, 845.3 kPa and 34.4 deg are out of reach of the reduced beds (solid fraction
 # 0.49-0.51 against the article's 0.62; 5 mm spheres in 50 mm columns). The targets below are the

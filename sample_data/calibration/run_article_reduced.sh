@@ -2,7 +2,7 @@
 # The reduced-size article calibration of docs/soilbin-calibrate.md, reproducibly:
 #  1. the targets: the reduced virtual tests at the article's Table 4 parameters
 #     (soilbin-calibrate evaluate), written into calibration_article_reduced.yaml in OUT;
-#  2. soilbin-calibrate compare on that file: the 28-run CCD + verification, then the sequential
+#  2. soilbin-calibrate compare on that file: the 11-run CCD + verification, then the sequential
 #     Ceres method to the CCD's error, then identifiability on every DEM run.
 # calibration_article_reduced.yaml holds the targets of the run in the docs (this script wrote
 # them into OUT/calibration.yaml; they were copied back).
