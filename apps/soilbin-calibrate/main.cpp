@@ -574,6 +574,17 @@ Status DoEvaluate(const Context& c, const std::vector<std::string>& at) {
   return WriteFileAtomically(c.out / "evaluate.csv", t);
 }
 
+// --sensitivity checked before any model run (a typo should not cost a DEM calibration).
+Status CheckSensitivity(const Flags& f, bool have_ccd) {
+  SOILBIN_ASSIGN_OR_RETURN(const calib::SensitivitySource s,
+                           calib::SensitivitySourceFromString(f.sensitivity));
+  if (s == calib::SensitivitySource::kQuadratic && !have_ccd)
+    return InvalidArgumentError(
+        "--sensitivity quadratic needs the CCD's response surfaces: use compare or design "
+        "--identify");
+  return Status::Ok();
+}
+
 int SubMain(const std::string& name, int argc, char** argv,
             const std::function<Status(const Flags&)>& body) {
   Flags f;
@@ -593,6 +604,7 @@ int main(int argc, char** argv) {
        "the article's workflow: CCD, response surfaces, target desirability, verification",
        [](int ac, char** av) {
          return SubMain("design", ac, av, [](const Flags& f) -> Status {
+           if (f.identify) SOILBIN_RETURN_IF_ERROR(CheckSensitivity(f, true));
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto d, DoDesign(c, f));
            if (!f.identify) return Status::Ok();
@@ -617,6 +629,7 @@ int main(int argc, char** argv) {
       {"identify", "sensitivities, SVD and the parameter set that fits equally well",
        [](int ac, char** av) {
          return SubMain("identify", ac, av, [](const Flags& f) -> Status {
+           SOILBIN_RETURN_IF_ERROR(CheckSensitivity(f, false));
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, c.file.problem));
            return DoIdentify(c, f, s.points, s.responses, s.chosen, nullptr);
@@ -625,6 +638,7 @@ int main(int argc, char** argv) {
       {"compare", "design and sequential side by side (runs, wall time, errors), then identify",
        [](int ac, char** av) {
          return SubMain("compare", ac, av, [](const Flags& f) -> Status {
+           SOILBIN_RETURN_IF_ERROR(CheckSensitivity(f, true));
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto d, DoDesign(c, f));
            // The same target error: the sequential run stops at the CCD's verified error when
