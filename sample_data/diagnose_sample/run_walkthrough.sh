@@ -24,10 +24,13 @@ exp=(--experiment-archive "$out/archive.sqlite" --archive-session "$id")
   --factors speed_mm_s,depth_mm --responses draft_N,rupture_mm2 \
   --out-dir "$out" --prefix validation_baseline -q
 
-for stage in screening complete confirm; do
-  manifest=$here/manifest_$stage.json
-  [[ $stage == complete ]] && manifest=$here/manifest.json
-  [[ -f $manifest ]] || continue
-  echo "== analyze ($stage): $manifest" >&2
-  "$bin/soilbin-diagnose" analyze --manifest "$manifest" "${exp[@]}" -o "$out/diagnosis_$stage"
-done
+# 1. The screening pass: both screened fingerprints on the 5 corner and centre conditions.
+"$bin/soilbin-diagnose" analyze --manifest "$here/manifest_screening.json" "${exp[@]}" \
+  -o "$out/diagnosis_screening"
+# 2. The leader completed on all 15 conditions. tool_adhesion's table covers the screening
+#    conditions only (the screening dropped it), so only the completed candidate is scored.
+"$bin/soilbin-diagnose" analyze --manifest "$here/manifest.json" "${exp[@]}" \
+  --candidates rate_damping -o "$out/diagnosis_complete"
+# 3. After the confirmation rerun at the estimated strength (the override analyze 2 wrote).
+"$bin/soilbin-diagnose" analyze --manifest "$here/manifest_confirm.json" "${exp[@]}" \
+  --candidates rate_damping -o "$out/diagnosis_confirm"
