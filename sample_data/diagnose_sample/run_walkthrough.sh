@@ -7,6 +7,13 @@
 #   sample_data/diagnose_sample/run_walkthrough.sh [BIN_DIR] [OUT_DIR]
 # BIN_DIR: where soilbin-session, soilbin-archive, soilbin-validate and soilbin-diagnose are
 # (default build/default/bin); OUT_DIR default out/diagnose_sample.
+# The DEM runs that made the tables (not run here; 55 runs, 56 min on one core, docs/diagnose.md):
+#   soilbin-diagnose plan --manifest sample_data/diagnose_sample/manifest.json \
+#     --experiment-archive DB --archive-session 2026-08-03-bayer-shank-synthetic --seeds 1 \
+#     --screening -o PLAN
+# then PLAN/run_plan.sh's commands (seed 2 on PLAN/conditions_screening.csv only; no
+# liquid_bridge), rate_damping completed with --conditions PLAN/conditions_all.csv and the same
+# --output-dir, and the confirmation with --effect-override diagnosis_complete/effect_override.json.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bin=${1:-build/default/bin}
