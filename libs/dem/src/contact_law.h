@@ -149,8 +149,8 @@ template <bool kEnergy, bool kEffects>
   Eigen::Vector3d ft = Eigen::Vector3d::Zero();
   double fn = 0.0;
   if (touching) {
-    // Dashpots c sqrt(S m*). (Sharing sqrt(sqrt(R* delta) m*) between the two, with
-    // PairModel::damping_normal/_tangential, saves a root but changes results in the last bits;
+    // Dashpots c sqrt(S m*). (Sharing sqrt(sqrt(R* delta) m*) between the two, with c sqrt(2 E*)
+    // and c sqrt(8 G*) precomputed per pair, saves a root but changes results in the last bits;
     // kept bit-identical to the reference arithmetic, see docs/dem-engine.md "Speed".)
     const double gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
     const double gt = pm.damping * std::sqrt(terms.st * in.m_eff);

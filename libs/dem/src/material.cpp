@@ -126,8 +126,6 @@ Status MaterialTable::Finalize(DampingCalibration calibration) {
       m.g_star = 1.0 / ((2 - nua) / ma.shear_modulus + (2 - nub) / mb.shear_modulus);
       m.damping = calibration == DampingCalibration::kEdem ? EdemDampingCoefficient(pp.restitution)
                                                            : DampingForRestitution(pp.restitution);
-      m.damping_normal = m.damping * std::sqrt(2.0 * m.e_star);
-      m.damping_tangential = m.damping * std::sqrt(8.0 * m.g_star);
       m.friction = pp.friction;
       m.rolling_friction = pp.rolling_friction;
       if (static_cast<int>(pp.effects.size()) > kMaxEffectsPerPair) {

@@ -529,7 +529,10 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
   // Geometry state: the position at this time, and the velocity at the half step before it, the
   // time of the particles' velocities here (velocity Verlet), so that the relative velocity at a
   // contact, and the trapezoidal work of a force over the step, use one time for both sides.
-  std::vector<Eigen::Vector3d> disp(ng), vel(ng);
+  std::vector<Eigen::Vector3d>& disp = geom_disp;
+  std::vector<Eigen::Vector3d>& vel = geom_vel;
+  disp.resize(ng);
+  vel.resize(ng);
   const double t_half = std::max(0.0, t - 0.5 * s->dt_);
   for (std::size_t g = 0; g < ng; ++g) {
     disp[g] = s->geometries_[g].motion.Displacement(t);

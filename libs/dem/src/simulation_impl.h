@@ -89,6 +89,9 @@ struct Simulation::Impl {
   double range_pad = 0;
   std::int64_t last_sort_step = -1;
   std::vector<double> chunk_loads;  // chunks x geometries x 8 (force, torque, count, work).
+  // Per geometry, this step: displacement at t and velocity at t − dt/2 (kept to reuse the
+  // storage across steps).
+  std::vector<Eigen::Vector3d> geom_disp, geom_vel;
   std::vector<std::uint32_t> perm;
   std::vector<int> plane_ids, mesh_ids;
 

@@ -62,9 +62,6 @@ struct EffectBinding {
 struct PairModel {
   double e_star = 0, g_star = 0;
   double damping = 0;  // c in F_d = -c sqrt(S m*) v.
-  // c sqrt(2 E*) and c sqrt(8 G*): with S_n = 2 E* sqrt(R* delta), S_t = 8 G* sqrt(R* delta) the
-  // dashpots are these times sqrt(sqrt(R* delta) m*), one square root for both.
-  double damping_normal = 0, damping_tangential = 0;
   double friction = 0;
   double rolling_friction = 0;
   double interaction_range_factor = 0;  // Unused by built-ins (range comes from effects).
