@@ -215,7 +215,7 @@ struct AnalyzeFlags {
   double prior_scale = 1.0;
   double gate_alpha = 0.05;
   double similarity = 0.9;
-  double fingerprint_correlation = 0.0;
+  double fingerprint_correlation = 1.0;
   bool reference_is_dem = false;
   bool no_pool_cv = false;
   bool no_dem_scatter = false;
@@ -326,9 +326,9 @@ int AnalyzeMain(int argc, char** argv) {
        "fingerprints with a cosine similarity above this form one group")
       ("fingerprint-correlation",
        po::value(&flags.fingerprint_correlation)->default_value(flags.fingerprint_correlation),
-       "correlation ρ in [0, 1] of a fingerprint run's DEM noise with the baseline's: 0 = it "
-       "diverges like another seed (the fit then corrects for the fingerprints' noise), 1 = "
-       "exact fingerprints (the linear fit)")
+       "correlation ρ in [0, 1] of a fingerprint run's DEM noise with the baseline's: 1 = exact "
+       "fingerprints (the linear fit), 0 = each diverges like another seed (the strength is "
+       "corrected for the fingerprints' noise; for fingerprints well above it)")
       ("reference-is-dem", po::bool_switch(&flags.reference_is_dem),
        "the measurements are themselves one DEM realization (a soilbin-synth session, a DEM "
        "reference): add the seed runs' DEM scatter to their uncertainty")

@@ -136,9 +136,11 @@ timed "validate the baseline" "$bin_dir/soilbin-validate" $arch e2e-hidden \
   --simulation plan/baseline.csv --factors speed_mm_s,depth_mm --responses draft_N,rupture_mm2 \
   -o validation $( [[ $REPORT == 1 ]] && echo --report) -q
 
-# 5. The diagnosis.
+# 5. The diagnosis. The "lab" is one DEM run (--reference-is-dem) and each fingerprint one run
+# that diverges from the baseline like another seed (--fingerprint-correlation 0).
+noise=(--reference-is-dem --fingerprint-correlation 0)
 timed "analyze" "$bin_dir/soilbin-diagnose" analyze --manifest manifest.json $arch e2e-hidden \
-  -o diagnosis $(report_flags --no-report) | tee diagnosis.txt
+  "${noise[@]}" -o diagnosis $(report_flags --no-report) | tee diagnosis.txt
 
 # 6. The confirmation rerun from effect_override.json, and the diagnosis again; one correction
 # rerun when the secant step asks for it (next_runs.csv not empty).
@@ -153,7 +155,7 @@ for name in confirm correct; do
   \"confirmation\": {\"candidate\": \"$chosen\", \"value\": $value, \"table\": \"$name.csv\"}," \
     > "manifest_$name.json"
   timed "analyze with the $name run" "$bin_dir/soilbin-diagnose" analyze \
-    --manifest "manifest_$name.json" $arch e2e-hidden -o "diagnosis_$name" \
+    --manifest "manifest_$name.json" $arch e2e-hidden "${noise[@]}" -o "diagnosis_$name" \
     $(report_flags --no-report) | tee "diagnosis_$name.txt"
   last=diagnosis_$name
 done
@@ -161,7 +163,7 @@ done
 # 7. The null session: truth = the baseline, same pipeline, no new DEM runs.
 timed "null session: synth, process, archive" lab_session plan/baseline.csv e2e-null 2020
 timed "analyze the null session" "$bin_dir/soilbin-diagnose" analyze --manifest manifest.json \
-  $arch e2e-null -o diagnosis_null $(report_flags --no-report) | tee diagnosis_null.txt
+  $arch e2e-null "${noise[@]}" -o diagnosis_null $(report_flags --no-report) | tee diagnosis_null.txt
 
 echo
 echo "== diagnose_e2e: $n conditions x $REPLICATES replicates, bin $(basename "$BIN")"

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "soilbin/diagnose/outputs.h"
@@ -110,7 +111,7 @@ TEST(DiagnoseHiddenEffect, NamesToolAdhesion) {
 // Noisy fingerprints (errors in variables). Every table is one DEM run with 6 % scatter, about
 // the size of the effect's change per cell, so the linear fit (exact fingerprints, ρ = 1) is
 // attenuated towards 0 and its interval too narrow; the deviance with the fingerprints' noise
-// (ρ = 0, the default) recovers the strength and covers it.
+// (ρ = 0) recovers the strength and covers it.
 struct NoisyTally {
   int named = 0, covered = 0, trials = 0;
   double theta_sum = 0.0;
@@ -357,6 +358,14 @@ TEST(DiagnoseConfirmation, SecantCorrectsANonlinearResponse) {
   EXPECT_LT(std::abs(cc.theta_corrected - theta_true), std::abs(theta_hat - theta_true));
   std::printf("confirmation: chi2 predicted %.1f actual %.1f; theta %.3f -> %.3f (truth %.3f)\n",
               cc.chi2_predicted, cc.chi2_actual, theta_hat, cc.theta_corrected, theta_true);
+  EXPECT_EQ(d.value().summary.find("covers"), std::string::npos) << d.value().summary;
+  // A rerun that failed at one condition: the summary says the comparison is partial.
+  ds.confirmation->simulated[0][4] = ds.confirmation->simulated[1][4] =
+      std::numeric_limits<double>::quiet_NaN();
+  auto partial = Diagnose(ds);
+  ASSERT_TRUE(partial.ok()) << partial.status().ToString();
+  EXPECT_NE(partial.value().summary.find("covers 28 of the 30 scored cells"), std::string::npos)
+      << partial.value().summary;
 }
 
 TEST(DiagnosePrimitives, BoundaryPValueMatchesMonteCarlo) {

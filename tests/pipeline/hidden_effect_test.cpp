@@ -302,10 +302,11 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
       << "the hidden effect does not matter against the noise";
 
   // 5. The diagnosis.
-  ASSERT_TRUE(Sh(work,
-                 Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
-                     "e2e-hidden --reference-is-dem --no-report -o diagnosis -q",
-                 &out));
+  ASSERT_TRUE(Sh(
+      work,
+      Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
+          "e2e-hidden --reference-is-dem --fingerprint-correlation 0 --no-report -o diagnosis -q",
+      &out));
   EXPECT_TRUE(out.find("verdict: effect") != std::string::npos ||
               out.find("verdict: group") != std::string::npos)
       << out;
@@ -351,8 +352,9 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
     final_dir = "diagnosis_" + name;
     ASSERT_TRUE(Sh(work,
                    Tool("soilbin-diagnose") + " analyze --manifest manifest_" + name + ".json" +
-                       archive_flags + "e2e-hidden --reference-is-dem --no-report -o " + final_dir +
-                       " -q",
+                       archive_flags +
+                       "e2e-hidden --reference-is-dem --fingerprint-correlation 0 --no-report -o " +
+                       final_dir + " -q",
                    &out));
     std::cout << "[ pipeline ] " << final_dir << ": " << out;
     stage_dir = final_dir;
@@ -376,13 +378,18 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   // change of the model (even at the same seed: the trajectories diverge) moves the steady draft
   // by about the seed-to-seed CV, which is larger than the measurement noise of the mean of three
   // replicates (CV 4 %/√3). So "the noise" is that of the comparison, measurement and one DEM
-  // run: √(2/π)·√(CV²_pool/n̄ + CV²_DEM), the AARE a perfect model run once would show.
+  // run: √(2/π)·√(CV²_pool/n̄ + CV²_DEM), the AARE a perfect model run once would show on
+  // average. One rerun is one draw of it: the AARE of six cells of pure noise scatters by about
+  // ±30 % around that mean (|N(0,1)| has CV 0.76, over 6 cells 0.31), hence the tolerance 1.5x
+  // (reruns at θ = 0.668 and 0.728 of the same effect gave 7.5 % and 11.8 % against 10.6 %).
   EXPECT_GT(Num(*base, "aare_pct"), 2.0 * noise_with_dem);
-  EXPECT_LE(Num(*conf, "aare_pct"), noise_with_dem);
+  EXPECT_LE(Num(*conf, "aare_pct"), 1.5 * noise_with_dem);
   // The strength within its reported 95 % interval, for the first estimate and for the secant
   // step through the rerun. The "lab" is one DEM run here (the truth table, shared by its three
-  // replicates), which --reference-is-dem tells the diagnosis; the fingerprints' own DEM noise
-  // is in the fit (errors in variables, docs/diagnose.md).
+  // replicates), which --reference-is-dem tells the diagnosis; --fingerprint-correlation 0 puts
+  // the fingerprints' own DEM noise in the fit (errors in variables, docs/diagnose.md): each
+  // fingerprint here is one run that diverges from the baseline like another seed, and the
+  // chosen one stands well above that noise (|f| 9.1 against 3.3).
   ASSERT_TRUE(j.contains("confirmation"));
   const auto& cj = j["confirmation"];
   const double th = Num(*hidden, "theta");
@@ -408,7 +415,8 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   ASSERT_TRUE(MakeLabSession(work, work / "plan" / "baseline.csv", "e2e-null", 2020));
   ASSERT_TRUE(Sh(work,
                  Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + archive_flags +
-                     "e2e-null --reference-is-dem --no-report -o diagnosis_null -q",
+                     "e2e-null --reference-is-dem --fingerprint-correlation 0 --no-report -o "
+                     "diagnosis_null -q",
                  &out));
   EXPECT_NE(out.find("verdict: agrees"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(work / "diagnosis_null" / "effect_override.json"));

@@ -33,60 +33,6 @@ bool AllZero(const std::vector<double>& v, const std::vector<char>& mask) {
   return true;
 }
 
-// Golden-section refinement of a minimum bracketed by [a, c] around the grid point b.
-double GoldenMinimum(const std::function<double(double)>& fn, double a, double c) {
-  constexpr double kInvPhi = 0.6180339887498949;
-  double x1 = c - kInvPhi * (c - a), x2 = a + kInvPhi * (c - a);
-  double f1 = fn(x1), f2 = fn(x2);
-  for (int it = 0; it < 200 && c - a > 1e-12 * (1.0 + std::abs(a) + std::abs(c)); ++it) {
-    if (f1 < f2) {
-      c = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = c - kInvPhi * (c - a);
-      f1 = fn(x1);
-    } else {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + kInvPhi * (c - a);
-      f2 = fn(x2);
-    }
-  }
-  return 0.5 * (a + c);
-}
-
-// The minimum of fn over [lo, hi]: a grid of 400 intervals, then golden section around the best
-// grid point (the effective-variance misfit is smooth and, over the range that matters,
-// unimodal; the grid guards against a second, shallower dip beyond the runs).
-double MinimizeOnInterval(const std::function<double(double)>& fn, double lo, double hi) {
-  constexpr int kGrid = 400;
-  int best = 0;
-  double best_f = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= kGrid; ++i) {
-    const double f = fn(lo + (hi - lo) * i / kGrid);
-    if (f < best_f) {
-      best_f = f;
-      best = i;
-    }
-  }
-  const double a = lo + (hi - lo) * std::max(0, best - 1) / kGrid;
-  const double c = lo + (hi - lo) * std::min(kGrid, best + 1) / kGrid;
-  const double x = GoldenMinimum(fn, a, c);
-  return fn(x) <= best_f ? x : lo + (hi - lo) * best / kGrid;
-}
-
-// The θ ≥ 0 where fn crosses `target` between `inside` (fn ≤ target) and `outside`.
-double Crossing(const std::function<double(double)>& fn, double target, double inside,
-                double outside) {
-  for (int it = 0; it < 200 && std::abs(outside - inside) > 1e-12 * (1.0 + std::abs(inside));
-       ++it) {
-    const double mid = 0.5 * (inside + outside);
-    (fn(mid) <= target ? inside : outside) = mid;
-  }
-  return 0.5 * (inside + outside);
-}
-
 // ln BF_k0 = ln ∫ exp(−(χ²(θ) − χ²(0))/2)·π(θ) dθ over θ ≥ 0 by Simpson's rule, for the
 // non-Gaussian likelihood of noisy fingerprints (the prior as in LogBayesFactor). The range
 // covers the prior's mass (8τ, or T) and the likelihood's peak (θ̂ + 12σ), with steps of at
@@ -147,38 +93,37 @@ Fit FitOne(const std::vector<double>& f, const std::vector<double>& r,
     fit.ci_low = std::max(0.0, fit.theta_u - half);
     fit.ci_high = fit.theta_u + half;
     fit.profile_min = chi2_0 - fit.dchi2;
-  } else {  // Noisy fingerprints: the effective-variance misfit, numerically.
-    const auto chi2 = [&](double th) { return MisfitProfile(r, f, v, th, unit, mask); };
-    // The search range: generously around the least-squares estimate (the correction for
-    // attenuation moves θ by a fraction of itself) and always over [0, 2·unit].
-    const double span = 20.0 * se_ls + 2.0 * std::abs(theta_ls) + 2.0 * unit;
-    const double lo = std::min(0.0, theta_ls) - span, hi = std::max(0.0, theta_ls) + span;
-    fit.theta_u = MinimizeOnInterval(chi2, lo, hi);
-    fit.theta = fit.theta_u >= 0.0 ? fit.theta_u : MinimizeOnInterval(chi2, 0.0, hi);
-    if (fit.theta > 0.0 && chi2(0.0) <= chi2(fit.theta)) fit.theta = 0.0;
-    const double chi2_min = chi2(fit.theta);
-    fit.profile_min = chi2_min;
-    // The misfit the prediction at θ̂ removes, in plain Σ e² (what a rerun there would show on
-    // average, less its own scatter): a weak, noisy fingerprint whose θ̂ is large removes
-    // little or nothing, however much its inflated V lowers the profile.
-    fit.dchi2 = chi2_0 - MisfitProfile(r, f, {}, fit.theta, unit, mask);
-    // SE from the curvature at the unconstrained minimum.
-    const double h = 1e-3 * se_ls;
-    const double c0 = chi2(fit.theta_u);
-    const double curv = (chi2(fit.theta_u + h) - 2.0 * c0 + chi2(fit.theta_u - h)) / (h * h);
-    fit.se = curv > 0.0 ? std::sqrt(2.0 / curv) : std::numeric_limits<double>::infinity();
-    // The profile interval over θ ≥ 0.
-    const double target = chi2_min + o.profile_delta;
-    fit.ci_low = chi2(0.0) <= target ? 0.0 : Crossing(chi2, target, fit.theta, 0.0);
-    double step = std::max(se_ls, 1e-3 * (1.0 + fit.theta));
-    double out = fit.theta + step;
-    fit.ci_high = std::numeric_limits<double>::infinity();
-    for (int it = 0; it < 60; ++it, step *= 2.0, out = fit.theta + step) {
-      if (chi2(out) > target) {
-        fit.ci_high = Crossing(chi2, target, fit.theta, out);
-        break;
-      }
+  } else {  // Noisy fingerprints: the moment estimator corrected for the fingerprints' noise.
+    // E[f·r] = θ·F_true + Σv/(2u) and E[f·f] = F_true + Σv/u² (u = unit): the noise of f adds to
+    // F, and its covariance with r's noise through the shared baseline adds to b.
+    double sv = 0.0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (mask[i]) sv += v[i];
+    const double denom = fit.F - sv / (unit * unit);
+    if (!(denom > 0.0)) {  // The fingerprint is within its own noise: no strength to estimate.
+      fit.theta_u = theta_ls;
+      fit.theta = std::max(0.0, theta_ls);
+      fit.se = std::numeric_limits<double>::infinity();
+      fit.ci_low = 0.0;
+      fit.ci_high = std::numeric_limits<double>::infinity();
+    } else {
+      fit.theta_u = (fit.b - 0.5 * sv / unit) / denom;
+      fit.theta = std::max(0.0, fit.theta_u);
+      // Sandwich SE of the estimating equation Σ f_i e_i(θ) + Σ v_i (θ/u − ½)/u = 0, whose
+      // terms have variance f_i² V_i(θ) and whose slope is −denom.
+      double meat = 0.0;
+      const double uu = fit.theta_u / unit;
+      for (std::size_t i = 0; i < f.size(); ++i)
+        if (mask[i]) meat += f[i] * f[i] * std::max(0.0, 1.0 + v[i] * uu * (uu - 1.0));
+      fit.se = std::sqrt(meat) / denom;
+      const double half = std::sqrt((fit.theta - fit.theta_u) * (fit.theta - fit.theta_u) +
+                                    o.profile_delta * fit.se * fit.se);
+      fit.ci_low = std::max(0.0, fit.theta_u - half);
+      fit.ci_high = fit.theta_u + half;
     }
+    // The misfit the prediction at θ̂ removes, in plain Σ e².
+    fit.profile_min = MisfitProfile(r, f, {}, fit.theta, unit, mask);
+    fit.dchi2 = chi2_0 - fit.profile_min;
   }
   fit.log_bf = AllZero(v, mask)
                    ? LogBayesFactor(fit.theta_u, fit.se, o.prior, o.prior_scale)
@@ -393,10 +338,12 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
 
   const std::vector<double> r = ResidualVector(d);
   for (double v : r) d.chi2_scoring += v * v;
+  double noise_norm2 = 0.0;  // Σ 2 s²_DEM/SE²: one run's scatter, for the "below noise" flag.
   for (int i : d.scoring_cells) {
     const ResidualCell& c = d.cells[i];
-    d.fingerprint_noise.push_back(2.0 * (1.0 - options.fingerprint_correlation) * c.s_dem *
-                                  c.s_dem / (c.se * c.se));
+    const double v_uncorrelated = 2.0 * c.s_dem * c.s_dem / (c.se * c.se);
+    noise_norm2 += v_uncorrelated;
+    d.fingerprint_noise.push_back((1.0 - options.fingerprint_correlation) * v_uncorrelated);
   }
   const std::vector<double>& v = d.fingerprint_noise;
   d.aicc_none = Aicc(d.chi2_scoring, 0, d.num_cells);
@@ -413,7 +360,7 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
     s.name = cand.name;
     s.num_cells = d.num_cells;
     s.fingerprint_norm = std::sqrt(fit.F);
-    s.fingerprint_noise_norm = std::sqrt(std::accumulate(v.begin(), v.end(), 0.0));
+    s.fingerprint_noise_norm = std::sqrt(noise_norm2);
     s.theta_unclipped = fit.theta_u;
     s.theta = fit.theta;
     s.theta_se = fit.se;
@@ -656,6 +603,32 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
                                  d.influential_conditions.size());
       break;
     }
+  }
+  if (d.confirmation) {
+    int covered = 0;
+    for (int i : d.scoring_cells) {
+      const ResidualCell& c = d.cells[i];
+      if (std::isfinite(ds.confirmation->simulated[c.output][c.condition])) ++covered;
+    }
+    if (covered < d.num_cells)
+      d.summary += fmt::format(
+          " The confirmation rerun covers {} of the {} scored cells (the others failed or were "
+          "not run): its χ² compares on those only, and the 'confirmed' stage is over fewer "
+          "conditions than the baseline's.",
+          covered, d.num_cells);
+  }
+  if (d.chosen >= 0) {
+    const Grid pred = PredictedSimulation(ds, d.chosen, d.candidates[d.chosen].theta);
+    int negative = 0;
+    for (int o = 0; o < ds.num_outputs(); ++o)
+      for (int c = 0; c < ds.num_conditions(); ++c)
+        if (pred[o][c] < 0.0 && ds.baseline[o][c] > 0.0) ++negative;
+    if (negative > 0)
+      d.summary += fmt::format(
+          " The linear prediction at θ̂ is negative in {} cell(s), which a draft or an area "
+          "cannot be: the response is not linear that far from the runs; trust the rerun, not "
+          "the prediction.",
+          negative);
   }
   std::vector<std::string> weak;
   for (const auto& s : d.candidates)

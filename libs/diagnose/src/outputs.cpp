@@ -602,28 +602,31 @@ figure::Figure ProfileFigure(const Dataset& ds, const Diagnosis& d) {
   p.y_label = "χ²";
   const std::vector<double>& v = d.fingerprint_noise;
   const bool noisy = std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; });
-  figure::Series lin{noisy ? "χ²(θ) = Σ(r − θf)²/(1 + vθ(θ − 1)), with the fingerprint's DEM noise"
-                           : "linear model χ²(θ) = Σ(r − θf)²",
-                     {},
-                     {},
-                     figure::SeriesStyle::kLine,
-                     "#1f4e9a",
-                     2.0};
-  figure::Series plain{"exact-fingerprint model Σ(r − θf)²", {},        {},
-                       figure::SeriesStyle::kLine,           "#888888", 1.2};
+  figure::Series lin{"linear model χ²(θ) = Σ(r − θf)²", {},        {},
+                     figure::SeriesStyle::kLine,        "#1f4e9a", 2.0};
+  figure::Series plain{"with the fingerprint's DEM noise: Σ(r − θf)²/(1 + vθ(θ − 1))",
+                       {},
+                       {},
+                       figure::SeriesStyle::kLine,
+                       "#888888",
+                       1.2};
   plain.dashed = true;
   for (int i = 0; i <= 200; ++i) {
     const double th = hi * i / 200.0;
     lin.x.push_back(th);
-    lin.y.push_back(MisfitProfile(r, f, v, th));
+    lin.y.push_back(MisfitProfile(r, f, {}, th));
     plain.x.push_back(th);
-    plain.y.push_back(MisfitProfile(r, f, {}, th));
+    plain.y.push_back(MisfitProfile(r, f, v, th));
   }
   p.series.push_back(lin);
   if (noisy) p.series.push_back(plain);
   p.x_intervals.push_back(
       {s.theta_ci_low, std::min(s.theta_ci_high, hi), "95 % interval", "#1f4e9a", 0.12});
-  p.y_lines.push_back({s.profile_min + d.options.profile_delta, "minimum + 3.84", "#555555", true});
+  // The interval is the profile's Δχ² = 3.84 for exact fingerprints; with noisy ones it comes
+  // from the corrected estimator's SE (docs/diagnose.md), so no line is drawn.
+  if (!noisy)
+    p.y_lines.push_back(
+        {s.profile_min + d.options.profile_delta, "minimum + 3.84", "#555555", true});
   // The two DEM runs behind the linear model: the baseline (θ = 0) and the reference (θ = 1).
   double chi2_ref = 0.0;
   for (std::size_t c = 0; c < r.size(); ++c) chi2_ref += (r[c] - f[c]) * (r[c] - f[c]);
@@ -952,9 +955,10 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
     html.AddHeading(2, "Add it and watch the error fall");
     SOILBIN_ASSIGN_OR_RETURN(
         std::string psvg, RenderFigure(ProfileFigure(ds, d), figs / "diagnose_profile", &summary));
-    html.AddSvg(psvg,
-                "Misfit profile of the chosen effect (with the fingerprint's own DEM noise where "
-                "seed runs measure it), the 95 % interval (Δχ² = 3.84), and the DEM runs.");
+    html.AddSvg(
+        psvg,
+        "Misfit profile of the chosen effect (dashed: with the fingerprint's own DEM noise, "
+        "where seed runs measure it), the 95 % interval, and the DEM runs.");
     if (d.confirmation) {
       const auto& cc = *d.confirmation;
       html.AddDefinitionList(

@@ -28,15 +28,16 @@
 // two runs' DEM errors (variance s²_DEM each, correlation ρ: options.fingerprint_correlation),
 //   Var(r_i − θ f_i) = SE_i² + s²_DEM,i·[(1 − θ)² + θ² + 2ρθ(1 − θ) − 1]
 //                    = SE_i²·(1 + v_i·θ(θ − 1)),   v_i = 2(1 − ρ)·s²_DEM,i / SE_i²
-// (below 1 between the two runs, which average their noise; above 1 beyond them). The strength
-// is fitted by the effective-variance (Deming) misfit, with the covariance of r's and f's noise
-// through the shared baseline,
-//   χ²_k(θ) = Σ (r_i − θ f_i)² / V_i(θ),   V_i(θ) = 1 + v_i·θ(θ − 1),
-// which corrects the attenuation of θ by noisy fingerprints (least squares on a noisy f is
-// biased towards 0) and is consistent: θ̃_k is its minimum over all θ, θ̂_k its minimum over
-// θ ≥ 0, SE(θ_k) = √(2/χ²_k''(θ̃_k)), and the 95 % interval the profile
-// {θ ≥ 0: χ²_k(θ) ≤ χ²_k(θ̂_k) + 3.84}. The evidence uses the likelihood of r given the observed
-// f (flat prior on the true fingerprint), −2 ln L_k(θ) = Σ [(r_i − θ f_i)²/V_i + ln V_i] + const,
+// (below 1 between the two runs, which average their noise; above 1 beyond them). Least squares
+// on a noisy f is biased towards 0 (regression dilution): E[f·r] = θ·F_true + Σv/2 and
+// E[f·f] = F_true + Σv. The strength is the moment estimator that removes both biases,
+//   θ̃_k = (b_k − Σv_i/2) / (F_k − Σv_i),  θ̂_k = max(0, θ̃_k),
+//   SE(θ_k) = √(Σ f_i² V_i(θ̃_k)) / (F_k − Σv_i)   (the sandwich of its estimating equation),
+// with the interval built as in the linear case from θ̃ and that SE (no strength and an
+// unbounded interval when F_k ≤ Σv_i: the fingerprint is within its own noise). The estimator
+// is consistent and, unlike a misfit Σe²/V(θ), cannot lower its objective by inflating V with a
+// large θ when the model is far off. The evidence uses the likelihood of r given the observed f
+// (flat prior on the true fingerprint), −2 ln L_k(θ) = Σ [(r_i − θ f_i)²/V_i + ln V_i] + const,
 // integrated against the prior by quadrature: ln BF_k0 = ln ∫₀^∞ exp(−(−2 ln L_k(θ) − χ²_0)/2)
 // π(θ) dθ (the ln V term charges a weak, noisy fingerprint for "explaining" the residual by a
 // large θ whose prediction is mostly noise). Δχ²_k = χ²_0 − Σ (r_i − θ̂_k f_i)²: the plain misfit
@@ -84,11 +85,13 @@ struct DiagnosisOptions {
   double confirm_tolerance_rel = 0.25;
   double confirm_tolerance_abs = 2.0;
   double profile_delta = 3.841458820694124;  // χ²_1 95 % quantile: the profile interval.
-  // ρ, the correlation of a fingerprint run's DEM noise with the baseline's, in [0, 1]. 0: the
-  // run with the effect diverges from the baseline like a run on another seed (what the reduced
-  // bins show even with common random numbers: docs/diagnose.md); 1: the noise is common, the
-  // fingerprint is exact, and the fit is the linear one.
-  double fingerprint_correlation = 0.0;
+  // ρ, the correlation of a fingerprint run's DEM noise with the baseline's, in [0, 1]. 1 (the
+  // default): the fingerprints are taken as exact and the fit is the linear one. 0: the run with
+  // the effect diverges from the baseline like a run on another seed (what the reduced bins show
+  // even with common random numbers: docs/diagnose.md), and the strength is corrected for the
+  // fingerprints' noise; use it when the fingerprints stand well above that noise (|f| several
+  // times fingerprint_noise_norm), since near it the corrected estimate is, honestly, unstable.
+  double fingerprint_correlation = 1.0;
   bool leave_one_out = true;
   bool IsValid(std::string* error) const;
 };
@@ -110,15 +113,16 @@ struct CandidateScore {
   int group = 0;  // Index into Diagnosis::groups.
   int num_cells = 0;
   double fingerprint_norm = 0.0;  // |f_k| = √F_k: the effect's size in standard errors.
-  // √Σ v_i: the size that the fingerprint's own DEM noise alone would give it. A fingerprint
-  // no larger than this is "below DEM noise": rerun it at a higher reference strength.
+  // √Σ 2 s²_DEM,i/SE²_i: the size that one DEM run's scatter alone would give a fingerprint
+  // (whatever ρ). A fingerprint no larger than this is "below DEM noise": rerun it at a higher
+  // reference strength.
   double fingerprint_noise_norm = 0.0;
   double theta_unclipped = 0.0;  // θ̃.
   double theta = 0.0;            // θ̂ = max(0, θ̃).
   double theta_se = 0.0;
   double theta_ci_low = 0.0, theta_ci_high = 0.0;  // From the misfit profile (Δχ² = 3.84).
   double value = 0.0, value_se = 0.0, value_ci_low = 0.0, value_ci_high = 0.0;  // Physical.
-  double profile_min = 0.0;  // The misfit profile's minimum χ²_k(θ̂) (the interval's base).
+  double profile_min = 0.0;  // Σ (r − θ̂ f)², the base of the linear profile interval.
   double chi2 = 0.0;        // Σ (r − θ̂ f)²: the misfit left after adding the effect at θ̂.
   double chi2_p = 0.0;      // P(χ²_{N−1} ≥ χ²_k): misfit left.
   double delta_chi2 = 0.0;  // Misfit removed.
@@ -154,7 +158,8 @@ struct ConfirmationCheck {
   double chi2_actual = 0.0;
   bool agrees = false;
   // Secant: the chord fingerprint g = (ŷ_conf − ŷ)/(θ_run·SE) through the two runs replaces f;
-  // θ' is fitted as θ̂ is (with u = θ/θ_run in the noise term) and has its profile interval.
+  // θ' is fitted as θ̂ is (with the chord's noise v/θ_run² and covariance v/(2θ_run)) and has
+  // its interval.
   double theta_corrected = 0.0;
   double theta_corrected_se = 0.0;
   double theta_corrected_ci_low = 0.0, theta_corrected_ci_high = 0.0;
@@ -208,8 +213,8 @@ double CosineSimilarity(const std::vector<double>& a, const std::vector<double>&
 std::vector<double> FingerprintVector(const Dataset& dataset, const Diagnosis& diagnosis, int k);
 std::vector<double> ResidualVector(const Diagnosis& diagnosis);  // r over the scoring cells.
 
-// The misfit profile χ²(θ) = Σ (r_i − θ f_i)²/V_i, V_i = 1 + v_i·u(u − 1), u = θ/θ_unit, over
-// the cells
+// The effective-variance misfit χ²(θ) = Σ (r_i − θ f_i)²/V_i, V_i = 1 + v_i·u(u − 1),
+// u = θ/θ_unit (plain Σ (r_i − θ f_i)² with v empty), over the cells
 // where mask is true (all when empty): θ_unit = 1 for a fingerprint run at the reference, θ_run
 // for the secant chord through a rerun at θ_run.
 double MisfitProfile(const std::vector<double>& r, const std::vector<double>& f,
