@@ -160,6 +160,34 @@ TEST(DiagnoseHiddenEffect, NoisyFingerprintsErrorsInVariablesRecoverTheStrength)
   EXPECT_LT(linear.covered, eiv.covered);
 }
 
+TEST(DiagnosePrimitives, NoiseCorrectedFitReducesToTheLinearOneAsTheNoiseVanishes) {
+  // With a DEM scatter of 10⁻⁵ the correction is negligible: θ, its interval and the Bayes
+  // factor (quadrature of the likelihood against the prior) must match the closed forms.
+  SyntheticSpec spec;
+  spec.hidden = "rate_damping";
+  spec.hidden_theta = 0.6;
+  spec.dem_cv = 1e-5;
+  spec.seed_runs = 2;
+  spec.seed = 11;
+  const auto syn = MakeSynthetic(spec);
+  for (ThetaPrior prior : {ThetaPrior::kHalfNormal, ThetaPrior::kUniform}) {
+    DiagnosisOptions exact, noisy;
+    exact.prior = noisy.prior = prior;
+    exact.prior_scale = noisy.prior_scale = prior == ThetaPrior::kUniform ? 3.0 : 1.0;
+    noisy.fingerprint_correlation = 0.0;
+    auto a = Diagnose(syn.dataset, exact), b = Diagnose(syn.dataset, noisy);
+    ASSERT_TRUE(a.ok() && b.ok());
+    for (std::size_t k = 0; k < a.value().candidates.size(); ++k) {
+      const CandidateScore &x = a.value().candidates[k], &y = b.value().candidates[k];
+      EXPECT_NEAR(y.theta, x.theta, 1e-6) << x.name;
+      EXPECT_NEAR(y.theta_ci_high, x.theta_ci_high, 1e-6) << x.name;
+      EXPECT_NEAR(y.log_bayes_factor, x.log_bayes_factor,
+                  1e-4 * (1.0 + std::abs(x.log_bayes_factor)))
+          << x.name << " " << ToString(prior);
+    }
+  }
+}
+
 TEST(DiagnosePrimitives, MisfitProfileWithFingerprintNoise) {
   // V = 1 + v·u(u − 1): 1 at the two runs (θ = 0 and θ = θ_unit), below between, above beyond.
   const std::vector<double> r{2.0, -1.0}, f{1.0, 0.5}, v{0.8, 0.0};

@@ -36,14 +36,16 @@ bool AllZero(const std::vector<double>& v, const std::vector<char>& mask) {
 // ln BF_k0 = ln ∫ exp(−(χ²(θ) − χ²(0))/2)·π(θ) dθ over θ ≥ 0 by Simpson's rule, for the
 // non-Gaussian likelihood of noisy fingerprints (the prior as in LogBayesFactor). The range
 // covers the prior's mass (8τ, or T) and the likelihood's peak (θ̂ + 12σ), with steps of at
-// most σ/8 so that a sharp peak is resolved.
+// most σ/8 and τ/100 so that a sharp peak and the prior's bulk are both resolved.
 double LogBayesFactorNumeric(const std::function<double(double)>& chi2, double chi2_0,
                              double theta_hat, double sigma, const DiagnosisOptions& o) {
   const bool half_normal = o.prior == ThetaPrior::kHalfNormal;
   const double tau = o.prior_scale;
   double hi = half_normal ? 8.0 * tau : tau;
   if (half_normal && std::isfinite(sigma)) hi = std::max(hi, theta_hat + 12.0 * sigma);
-  const double step_max = std::isfinite(sigma) && sigma > 0.0 ? sigma / 8.0 : hi / 2000.0;
+  // Steps resolve the likelihood's peak (σ/8) and the prior's bulk (1 % of its scale).
+  double step_max = half_normal ? tau / 100.0 : tau / 2000.0;
+  if (std::isfinite(sigma) && sigma > 0.0) step_max = std::min(step_max, sigma / 8.0);
   int n = static_cast<int>(std::ceil(hi / step_max));
   n = std::clamp(n, 2000, 200000);
   if (n % 2) ++n;
