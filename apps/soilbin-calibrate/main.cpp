@@ -272,6 +272,19 @@ void EstimateAndAnnounce(const Context& c, int runs, const std::string& what) {
   LogInfo("{}: {} model runs ({}); {}", kTool, runs, c.model->Describe(), what);
 }
 
+// Every model run of a design calibration: the design points and, when it was verified, the
+// verification run at the chosen point.
+void DesignRuns(const calib::DesignCalibrationSummary& d, std::vector<std::vector<double>>* points,
+                Eigen::MatrixXd* y) {
+  *points = d.points;
+  *y = d.responses;
+  if (d.verified.empty()) return;
+  points->push_back(d.chosen);
+  y->conservativeResize(y->rows() + 1, Eigen::NoChange);
+  for (std::size_t i = 0; i < d.verified.size(); ++i)
+    (*y)(y->rows() - 1, static_cast<Eigen::Index>(i)) = d.verified[i];
+}
+
 Result<calib::DesignCalibrationSummary> DoDesign(const Context& c, const Flags& f) {
   calib::DesignCalibrationOptions o = c.file.design;
   const auto factors = c.file.problem.FreeFactors();
@@ -608,14 +621,9 @@ int main(int argc, char** argv) {
            SOILBIN_ASSIGN_OR_RETURN(Context c, Prepare(f));
            SOILBIN_ASSIGN_OR_RETURN(const auto d, DoDesign(c, f));
            if (!f.identify) return Status::Ok();
-           std::vector<std::vector<double>> points = d.points;
-           Eigen::MatrixXd y = d.responses;
-           if (!d.verified.empty()) {
-             points.push_back(d.chosen);
-             y.conservativeResize(y.rows() + 1, Eigen::NoChange);
-             for (std::size_t i = 0; i < d.verified.size(); ++i)
-               y(y.rows() - 1, static_cast<Eigen::Index>(i)) = d.verified[i];
-           }
+           std::vector<std::vector<double>> points;
+           Eigen::MatrixXd y;
+           DesignRuns(d, &points, &y);
            return DoIdentify(c, f, points, y, d.chosen, &d);
          });
        }},
@@ -650,14 +658,9 @@ int main(int argc, char** argv) {
            SOILBIN_ASSIGN_OR_RETURN(const auto s, DoSequential(c, same));
            SOILBIN_RETURN_IF_ERROR(Compare(c, d, s, f.figures));
            // Every DEM run of both methods informs the sensitivities.
-           std::vector<std::vector<double>> points = d.points;
-           Eigen::MatrixXd y = d.responses;
-           if (!d.verified.empty()) {
-             points.push_back(d.chosen);
-             y.conservativeResize(y.rows() + 1, Eigen::NoChange);
-             for (std::size_t i = 0; i < d.verified.size(); ++i)
-               y(y.rows() - 1, static_cast<Eigen::Index>(i)) = d.verified[i];
-           }
+           std::vector<std::vector<double>> points;
+           Eigen::MatrixXd y;
+           DesignRuns(d, &points, &y);
            points.insert(points.end(), s.points.begin(), s.points.end());
            Eigen::MatrixXd all(y.rows() + s.responses.rows(), y.cols());
            all << y, s.responses;
