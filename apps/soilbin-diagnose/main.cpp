@@ -248,11 +248,13 @@ Status RunAnalyze(const AnalyzeFlags& flags) {
     for (int i = 0; i < ds.num_conditions(); ++i) covered += std::isfinite(c.simulated[0][i]);
     if (covered < ds.num_conditions()) screen = std::max(screen, covered);
   }
+  SOILBIN_ASSIGN_OR_RETURN(diagnose::Diagnosis d, diagnose::Diagnose(ds, options));
+  // After a screening pass only the leading candidates are completed (next_runs.csv).
   const diagnose::RunBudget budget =
       diagnose::ComputeRunBudget(ds.num_conditions(), static_cast<int>(ds.baseline_seeds.size()),
-                                 static_cast<int>(ds.candidates.size()), screen);
+                                 static_cast<int>(ds.candidates.size()), screen,
+                                 screen > 0 ? static_cast<int>(d.leading.size()) : -1);
   std::cerr << budget.ToText();
-  SOILBIN_ASSIGN_OR_RETURN(diagnose::Diagnosis d, diagnose::Diagnose(ds, options));
   diagnose::WriteOptions wo;
   wo.out_dir = flags.out_dir;
   wo.generator = VersionString();

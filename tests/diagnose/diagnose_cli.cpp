@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "soilbin/io/csv_table.h"
@@ -52,6 +53,61 @@ TEST(DiagnoseCli, PlanPrintsTheBudgetAndWritesTheRuns) {
   EXPECT_NE(script.find("override_tool_adhesion.json"), std::string::npos);
   EXPECT_NE(Read(dir / "override_tool_adhesion.json").find("\"adhesion_stress\""),
             std::string::npos);
+}
+
+TEST(DiagnoseCli, ScreeningAnalysisBudgetCompletesOnlyTheLeaders) {
+  // The sample manifest with every fingerprint cut to its first 5 conditions (a screening pass):
+  // the budget analyze prints completes exactly the candidates next_runs.csv completes.
+  testing::ScratchDir dir;
+  const auto src = SampleDataPath("diagnose");
+  std::string manifest = Read(src / "manifest.json");
+  for (const char* name : {"liquid_bridge", "hysteretic_spring", "rate_damping", "tool_adhesion"}) {
+    const std::string table = std::string("fp_") + name + ".csv";
+    std::istringstream in(Read(src / table));
+    std::ofstream out(dir / table);
+    std::string line;
+    int data_rows = 0;
+    bool header = false;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (!header) {
+        header = true;
+      } else if (++data_rows > 5) {
+        continue;
+      }
+      out << line << "\n";
+    }
+    ASSERT_EQ(data_rows, 12) << table;
+  }
+  // Every other path of the manifest stays the sample's (absolute).
+  for (const char* rel : {"../article/experiment_conditions.csv", "../article/dem_results.csv",
+                          "../dem/soil_bin_article.yaml", "baseline_seed2.csv",
+                          "baseline_seed3.csv", "confirm_hysteretic_spring.csv"}) {
+    const std::string quoted = std::string("\"") + rel + "\"";
+    const auto at = manifest.find(quoted);
+    ASSERT_NE(at, std::string::npos) << rel;
+    manifest.replace(at, quoted.size(), "\"" + (src / rel).lexically_normal().string() + "\"");
+  }
+  { std::ofstream(dir / "manifest.json") << manifest; }
+  std::string out;
+  ASSERT_EQ(RunCommand(Tool() + " analyze --manifest " + (dir / "manifest.json").string() +
+                           " --no-report -o " + (dir / "out").string(),
+                       &out),
+            0)
+      << out;
+  auto next = io::ReadCsvFile(dir / "out" / "next_runs.csv");
+  ASSERT_TRUE(next.ok()) << next.status().ToString();
+  const io::CsvTable& t = next.value();
+  auto action = t.ColumnIndex("action"), candidate = t.ColumnIndex("candidate");
+  ASSERT_TRUE(action.ok() && candidate.ok());
+  std::set<std::string> completed;
+  for (std::size_t r = 0; r < t.num_rows(); ++r)
+    if (t.cell(r, action.value()) == "complete-fingerprint")
+      completed.insert(t.cell(r, candidate.value()));
+  ASSERT_FALSE(completed.empty()) << out;
+  EXPECT_NE(out.find("screening 4 x 5 + completing " + std::to_string(completed.size()) + " x 7"),
+            std::string::npos)
+      << out;
 }
 
 TEST(DiagnoseCli, PlanExecuteRunsTheCommandsAndResumes) {
