@@ -85,7 +85,8 @@ Fit FitOne(const std::vector<double>& f, const std::vector<double>& r,
     return fit;
   }
   const double theta_ls = fit.b / fit.F, se_ls = 1.0 / std::sqrt(fit.F);
-  if (AllZero(v, mask)) {  // Exact fingerprints: the linear least-squares fit, closed form.
+  const bool exact = AllZero(v, mask);
+  if (exact) {  // Exact fingerprints: the linear least-squares fit, closed form.
     fit.theta_u = theta_ls;
     fit.theta = std::max(0.0, fit.theta_u);
     fit.se = se_ls;
@@ -127,11 +128,10 @@ Fit FitOne(const std::vector<double>& f, const std::vector<double>& r,
     fit.profile_min = MisfitProfile(r, f, {}, fit.theta, unit, mask);
     fit.dchi2 = chi2_0 - fit.profile_min;
   }
-  fit.log_bf = AllZero(v, mask)
-                   ? LogBayesFactor(fit.theta_u, fit.se, o.prior, o.prior_scale)
-                   : LogBayesFactorNumeric(
-                         [&](double th) { return Deviance(r, f, v, th, unit, mask, true); }, chi2_0,
-                         fit.theta, fit.se, o);
+  fit.log_bf = exact ? LogBayesFactor(fit.theta_u, fit.se, o.prior, o.prior_scale)
+                     : LogBayesFactorNumeric(
+                           [&](double th) { return Deviance(r, f, v, th, unit, mask, true); },
+                           chi2_0, fit.theta, fit.se, o);
   return fit;
 }
 

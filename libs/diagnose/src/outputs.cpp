@@ -604,22 +604,22 @@ figure::Figure ProfileFigure(const Dataset& ds, const Diagnosis& d) {
   const bool noisy = std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; });
   figure::Series lin{"linear model χ²(θ) = Σ(r − θf)²", {},        {},
                      figure::SeriesStyle::kLine,        "#1f4e9a", 2.0};
-  figure::Series plain{"with the fingerprint's DEM noise: Σ(r − θf)²/(1 + vθ(θ − 1))",
-                       {},
-                       {},
-                       figure::SeriesStyle::kLine,
-                       "#888888",
-                       1.2};
-  plain.dashed = true;
+  figure::Series with_noise{"with the fingerprint's DEM noise: Σ(r − θf)²/(1 + vθ(θ − 1))",
+                            {},
+                            {},
+                            figure::SeriesStyle::kLine,
+                            "#888888",
+                            1.2};
+  with_noise.dashed = true;
   for (int i = 0; i <= 200; ++i) {
     const double th = hi * i / 200.0;
     lin.x.push_back(th);
     lin.y.push_back(MisfitProfile(r, f, {}, th));
-    plain.x.push_back(th);
-    plain.y.push_back(MisfitProfile(r, f, v, th));
+    with_noise.x.push_back(th);
+    with_noise.y.push_back(MisfitProfile(r, f, v, th));
   }
   p.series.push_back(lin);
-  if (noisy) p.series.push_back(plain);
+  if (noisy) p.series.push_back(with_noise);
   p.x_intervals.push_back(
       {s.theta_ci_low, std::min(s.theta_ci_high, hi), "95 % interval", "#1f4e9a", 0.12});
   // The interval is the profile's Δχ² = 3.84 for exact fingerprints; with noisy ones it comes
