@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "contact_law.h"
 
@@ -41,6 +42,30 @@ int Threads(const SimulationOptions& o, std::size_t n) {
   (void)o;
   (void)n;
   return 1;
+#endif
+}
+
+int ThreadId() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+int NumThreads() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
+double WallSeconds() {
+#ifdef _OPENMP
+  return omp_get_wtime();
+#else
+  return 0.0;
 #endif
 }
 
@@ -370,6 +395,43 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   return Status::Ok();
 }
 
+void LoopSplit::Prepare(std::size_t n, int threads) {
+  const std::size_t nt = static_cast<std::size_t>(std::max(1, threads));
+  if (bounds_.size() == nt + 1 && bounds_.back() == n) return;
+  bounds_.resize(nt + 1);
+  for (std::size_t k = 0; k <= nt; ++k) bounds_[k] = n * k / nt;
+  seconds_.assign(nt, 0.0);
+}
+
+std::pair<std::size_t, std::size_t> LoopSplit::Range(int thread, int threads) const {
+  const std::size_t t = static_cast<std::size_t>(thread), nt = static_cast<std::size_t>(threads);
+  if (bounds_.size() == nt + 1) return {bounds_[t], bounds_[t + 1]};
+  const std::size_t n = bounds_.empty() ? 0 : bounds_.back();
+  return {n * t / nt, n * (t + 1) / nt};
+}
+
+void LoopSplit::Rebalance() {
+  const std::size_t nt = seconds_.size();
+  if (nt < 2 || bounds_.size() != nt + 1) return;
+  double total = 0;
+  for (double x : seconds_) total += x;
+  if (!(total > 0)) return;
+  std::vector<std::size_t> next(bounds_);
+  std::size_t r = 0;
+  double before = 0;  // Time of ranges 0 .. r - 1.
+  for (std::size_t k = 1; k < nt; ++k) {
+    const double goal = total * static_cast<double>(k) / static_cast<double>(nt);
+    while (r + 1 < nt && before + seconds_[r] < goal) before += seconds_[r++];
+    const double span = static_cast<double>(bounds_[r + 1] - bounds_[r]);
+    const double frac = seconds_[r] > 0 ? std::clamp((goal - before) / seconds_[r], 0.0, 1.0) : 0.5;
+    const double target = static_cast<double>(bounds_[r]) + frac * span;
+    next[k] =
+        static_cast<std::size_t>(std::llround(0.5 * (static_cast<double>(bounds_[k]) + target)));
+  }
+  for (std::size_t k = 1; k < nt; ++k) next[k] = std::clamp(next[k], next[k - 1], bounds_.back());
+  bounds_.swap(next);
+}
+
 template <bool kEnergy>
 void Simulation::Impl::PairForces(Simulation* s) {
   ParticleArrays& p = s->p_;
@@ -403,114 +465,142 @@ void Simulation::Impl::PairForces(Simulation* s) {
   double* const rbuf = rev_buf.data();
   ContactState* const nstate = nl_state.data();
   const PairModel& pm0 = mt.model(0, 0);
+  constexpr std::uint32_t kListBlock = 64;  // Pairs tested per block of i's list.
   std::size_t touching = 0;
   // Pass 1, each pair once (by the particle with the smaller id): the force and torque on i are
   // summed in list order right away; what j receives is written to j's reverse buffer.
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : touching)
-  for (std::size_t i = 0; i < n; ++i) {
-    const PackedPosition& qi = pos[i];
-    const double xi = qi.x, yi = qi.y, zi = qi.z, ri = qi.r;
-    const int mi = pmat[i];
-    const PackedVelocity& ui = vel[i];
-    const double imi = ui.inv_mass;
-    const Eigen::Vector3d v_i(ui.vx, ui.vy, ui.vz);
-    const Eigen::Vector3d w_i(ui.wx, ui.wy, ui.wz);
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    int c = 0;
-    double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
-    double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
-    const std::uint32_t kb = noff[i], ke = noff[i + 1];
-    for (std::uint32_t k = kb; k < ke; ++k) {
-      const std::uint32_t j = nj[k];
-      const PackedPosition& qj = pos[j];
-      const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double rj = qj.r;
-      const double cut = ri + rj;
-      if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {
-        // rev_touch mirrors nl_touch, so a pair that stays apart writes nothing.
-        if (ntouch[k]) {
-          ReleasePair<kEnergy>(k, &e_fric);
-          ntouch[k] = 0;
-          rtouch[rpos[k]] = 0;
+  pair_split.Prepare(n, threads);
+#pragma omp parallel num_threads(threads) reduction(+ : touching)
+  {
+    const double t0 = WallSeconds();
+    const auto [i_begin, i_end] = pair_split.Range(ThreadId(), NumThreads());
+    for (std::size_t i = i_begin; i < i_end; ++i) {
+      const PackedPosition& qi = pos[i];
+      const double xi = qi.x, yi = qi.y, zi = qi.z, ri = qi.r;
+      const int mi = pmat[i];
+      const PackedVelocity& ui = vel[i];
+      const double imi = ui.inv_mass;
+      const Eigen::Vector3d v_i(ui.vx, ui.vy, ui.vz);
+      const Eigen::Vector3d w_i(ui.wx, ui.wy, ui.wz);
+      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+      int c = 0;
+      double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
+      double e_eff_w[kMaxActiveEffects] = {0, 0, 0, 0}, e_eff_s[kMaxActiveEffects] = {0, 0, 0, 0};
+      const std::uint32_t kb = noff[i], ke = noff[i + 1];
+      // In blocks of the list: first the distance test alone, which keeps the pairs that touch,
+      // touched last step (to be released) or may interact apart (effects with a range); then
+      // the contact law on those, in list order. Half the listed pairs of a bed touch, so a
+      // branch on the distance inside the force loop is mispredicted about every other pair.
+      for (std::uint32_t k0 = kb; k0 < ke; k0 += kListBlock) {
+        const std::uint32_t k1 = std::min(ke, k0 + kListBlock);
+        std::uint32_t keep[kListBlock];
+        std::uint32_t nk = 0;
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          const PackedPosition& qj = pos[nj[k]];
+          const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
+          const double cut = ri + qj.r;
+          keep[nk] = k;
+          nk += static_cast<std::uint32_t>((dx * dx + dy * dy + dz * dz < cut * cut) |
+                                           (ntouch[k] != 0) | any_effects);
         }
-        continue;
+        for (std::uint32_t a = 0; a < nk; ++a) {
+          const std::uint32_t k = keep[a];
+          const std::uint32_t j = nj[k];
+          const PackedPosition& qj = pos[j];
+          const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          const double rj = qj.r;
+          const double cut = ri + rj;
+          if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {
+            // A pair that stays apart writes nothing: its reverse slot is zero and rev_touch 0.
+            if (ntouch[k]) {
+              ReleasePair<kEnergy>(k, &e_fric);
+              ntouch[k] = 0;
+              rtouch[rpos[k]] = 0;
+              std::fill_n(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 6, 0.0);
+            }
+            continue;
+          }
+          const std::uint32_t rp = rpos[k];
+          // One material (the usual bed): no per-pair lookup of j's material.
+          const PairModel& pm = nm == 1 ? pm0 : mt.model(mi, pmat[j]);
+          ContactInput in;
+          in.d = Eigen::Vector3d(dx, dy, dz);
+          in.dist = std::sqrt(d2);
+          in.r_i = ri;
+          in.r_j = rj;
+          const PackedVelocity& uj = vel[j];
+          in.m_eff = 1.0 / (imi + uj.inv_mass);
+          in.r_eff = ri * rj / cut;
+          in.v_i = v_i;
+          in.v_j = Eigen::Vector3d(uj.vx, uj.vy, uj.vz);
+          in.w_i = w_i;
+          in.w_j = Eigen::Vector3d(uj.wx, uj.wy, uj.wz);
+          in.dt = dt;
+          ContactOut o;
+          ContactEnergyOut eo;
+          if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], EffectState(k),
+                                                 EnergySlot<kEnergy>(k), &o, &eo)) {
+            if (ntouch[k]) ReleasePair<kEnergy>(k, &e_fric);
+            ClearPair(k);
+            ntouch[k] = 0;
+            rtouch[rp] = 0;
+            std::fill_n(rbuf + 6 * static_cast<std::size_t>(rp), 6, 0.0);
+            continue;
+          }
+          const bool over = d2 < cut * cut;
+          const std::uint8_t t = over ? 2 : 1;
+          ntouch[k] = t;
+          rtouch[rp] = t;
+          touching += over ? 1 : 0;
+          c += over ? 1 : 0;
+          fx += o.force_i.x();
+          fy += o.force_i.y();
+          fz += o.force_i.z();
+          tx += o.torque_i.x();
+          ty += o.torque_i.y();
+          tz += o.torque_i.z();
+          double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
+          rb[0] = -o.force_i.x();
+          rb[1] = -o.force_i.y();
+          rb[2] = -o.force_i.z();
+          rb[3] = o.torque_j.x();
+          rb[4] = o.torque_j.y();
+          rb[5] = o.torque_j.z();
+          if constexpr (kEnergy) {
+            e_norm += eo.stored_normal;
+            e_tang += eo.stored_tangential;
+            e_damp += eo.damping_loss;
+            e_fric += eo.friction_loss;
+            for (int e = 0; e < pm.num_effects; ++e) {
+              const int slot = eff_slot[pm.effects[e].catalogue_index];
+              e_eff_w[slot] += eo.effect_work[e];
+              e_eff_s[slot] += eo.effect_stored[e];
+            }
+          }
+        }
       }
-      const std::uint32_t rp = rpos[k];
-      // One material (the usual bed): no per-pair lookup of j's material.
-      const PairModel& pm = nm == 1 ? pm0 : mt.model(mi, pmat[j]);
-      ContactInput in;
-      in.d = Eigen::Vector3d(dx, dy, dz);
-      in.dist = std::sqrt(d2);
-      in.r_i = ri;
-      in.r_j = rj;
-      const PackedVelocity& uj = vel[j];
-      in.m_eff = 1.0 / (imi + uj.inv_mass);
-      in.r_eff = ri * rj / cut;
-      in.v_i = v_i;
-      in.v_j = Eigen::Vector3d(uj.vx, uj.vy, uj.vz);
-      in.w_i = w_i;
-      in.w_j = Eigen::Vector3d(uj.wx, uj.wy, uj.wz);
-      in.dt = dt;
-      ContactOut o;
-      ContactEnergyOut eo;
-      if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], EffectState(k),
-                                             EnergySlot<kEnergy>(k), &o, &eo)) {
-        if (ntouch[k]) ReleasePair<kEnergy>(k, &e_fric);
-        ClearPair(k);
-        ntouch[k] = 0;
-        rtouch[rp] = 0;
-        continue;
-      }
-      const bool over = d2 < cut * cut;
-      const std::uint8_t t = over ? 2 : 1;
-      ntouch[k] = t;
-      rtouch[rp] = t;
-      touching += over ? 1 : 0;
-      c += over ? 1 : 0;
-      fx += o.force_i.x();
-      fy += o.force_i.y();
-      fz += o.force_i.z();
-      tx += o.torque_i.x();
-      ty += o.torque_i.y();
-      tz += o.torque_i.z();
-      double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
-      rb[0] = -o.force_i.x();
-      rb[1] = -o.force_i.y();
-      rb[2] = -o.force_i.z();
-      rb[3] = o.torque_j.x();
-      rb[4] = o.torque_j.y();
-      rb[5] = o.torque_j.z();
+      pfx[i] = fx;
+      pfy[i] = fy;
+      pfz[i] = fz;
+      ptx[i] = tx;
+      pty[i] = ty;
+      ptz[i] = tz;
+      pcon[i] = c;
       if constexpr (kEnergy) {
-        e_norm += eo.stored_normal;
-        e_tang += eo.stored_tangential;
-        e_damp += eo.damping_loss;
-        e_fric += eo.friction_loss;
-        for (int e = 0; e < pm.num_effects; ++e) {
-          const int slot = eff_slot[pm.effects[e].catalogue_index];
-          e_eff_w[slot] += eo.effect_work[e];
-          e_eff_s[slot] += eo.effect_stored[e];
+        st_norm[i] = e_norm;
+        st_tang[i] = e_tang;
+        acc_damp[i] += e_damp;
+        acc_fric[i] += e_fric;
+        for (int e = 0; e < num_active; ++e) {
+          acc_eff[i * kMaxActiveEffects + e] += e_eff_w[e];
+          st_eff[i * kMaxActiveEffects + e] = e_eff_s[e];
         }
       }
     }
-    pfx[i] = fx;
-    pfy[i] = fy;
-    pfz[i] = fz;
-    ptx[i] = tx;
-    pty[i] = ty;
-    ptz[i] = tz;
-    pcon[i] = c;
-    if constexpr (kEnergy) {
-      st_norm[i] = e_norm;
-      st_tang[i] = e_tang;
-      acc_damp[i] += e_damp;
-      acc_fric[i] += e_fric;
-      for (int e = 0; e < num_active; ++e) {
-        acc_eff[i * kMaxActiveEffects + e] += e_eff_w[e];
-        st_eff[i * kMaxActiveEffects + e] = e_eff_s[e];
-      }
-    }
+    pair_split.Record(ThreadId(), WallSeconds() - t0);
   }
+  pair_split.Rebalance();
   s->stats_.touching_pairs = touching;
   (void)nm;
 }
@@ -540,26 +630,33 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
   }
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   chunk_loads.assign(nchunks * ng * 8, 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t ch = 0; ch < nchunks; ++ch) {
-    double* loads = chunk_loads.data() + ch * ng * 8;  // Empty without geometry.
-    const std::size_t end = std::min(n, (ch + 1) * kChunk);
-    for (std::size_t i = ch * kChunk; i < end; ++i) {
-      GatherReverse(p, i);
-      if (ng > 0 && (near_geom[i] || wall_count[i])) {
-        GeometryContacts<kEnergy>(s, i, disp, vel, loads);
-      }
-      if (kick > 0.0) {
-        const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-        p.vx[i] += kick * (p.fx[i] * im + gx);
-        p.vy[i] += kick * (p.fy[i] * im + gy);
-        p.vz[i] += kick * (p.fz[i] * im + gz);
-        p.wx[i] += kick * p.tx[i] * ii;
-        p.wy[i] += kick * p.ty[i] * ii;
-        p.wz[i] += kick * p.tz[i] * ii;
+  chunk_split.Prepare(nchunks, threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const double t0 = WallSeconds();
+    const auto [ch_begin, ch_end] = chunk_split.Range(ThreadId(), NumThreads());
+    for (std::size_t ch = ch_begin; ch < ch_end; ++ch) {
+      double* loads = chunk_loads.data() + ch * ng * 8;  // Empty without geometry.
+      const std::size_t end = std::min(n, (ch + 1) * kChunk);
+      for (std::size_t i = ch * kChunk; i < end; ++i) {
+        GatherReverse(p, i);
+        if (ng > 0 && (near_geom[i] || wall_count[i])) {
+          GeometryContacts<kEnergy>(s, i, disp, vel, loads);
+        }
+        if (kick > 0.0) {
+          const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+          p.vx[i] += kick * (p.fx[i] * im + gx);
+          p.vy[i] += kick * (p.fy[i] * im + gy);
+          p.vz[i] += kick * (p.fz[i] * im + gz);
+          p.wx[i] += kick * p.tx[i] * ii;
+          p.wy[i] += kick * p.ty[i] * ii;
+          p.wz[i] += kick * p.tz[i] * ii;
+        }
       }
     }
+    chunk_split.Record(ThreadId(), WallSeconds() - t0);
   }
+  chunk_split.Rebalance();
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     for (std::size_t g = 0; g < ng; ++g) {
       const double* l = &chunk_loads[(ch * ng + g) * 8];

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "contact_law.h"
@@ -34,6 +35,28 @@ struct alignas(64) PackedVelocity {
   double vx, vy, vz, wx, wy, wz, inv_mass, unused;
 };
 
+// Contiguous ranges of a parallel loop's items, one per thread, moved after every pass so that
+// each thread's share of the measured time is equal: the time of each range is spread evenly
+// over its items, the boundaries put where the cumulative time reaches t/T of the total, and
+// half of that move made (damped against timing noise, e.g. a core shared with another job).
+class LoopSplit {
+ public:
+  // Serial, before the loop: n items over `threads` threads (an even split when either changed).
+  void Prepare(std::size_t n, int threads);
+  // This thread's range (an even split if the runtime gave another thread count than prepared).
+  std::pair<std::size_t, std::size_t> Range(int thread, int threads) const;
+  // Records the seconds `thread` spent on its range this pass.
+  void Record(int thread, double seconds) {
+    if (static_cast<std::size_t>(thread) < seconds_.size()) seconds_[thread] = seconds;
+  }
+  // Serial, after the loop: moves the boundaries.
+  void Rebalance();
+
+ private:
+  std::vector<std::size_t> bounds_;
+  std::vector<double> seconds_;
+};
+
 struct Simulation::Impl {
   std::vector<PackedPosition> pk_pos;
   std::vector<PackedVelocity> pk_vel;
@@ -55,8 +78,9 @@ struct Simulation::Impl {
   // Energy history per pair (empty without track_energy).
   std::vector<internal::ContactEnergyState> nl_energy;
   // Reverse lists: the slots in which a particle is j, at rev_offset[j] .. rev_offset[j + 1];
-  // slot k writes what j receives (-force, torque on j) to rev_buf[6 rev_pos[k]], and whether it
-  // acts (0 no, 1 interacting, 2 overlapping) to rev_touch[rev_pos[k]].
+  // slot k writes what j receives (-force, torque on j) to rev_buf[6 rev_pos[k]] (zeros while
+  // the pair does not act), and whether it acts (0 no, 1 interacting, 2 overlapping) to
+  // rev_touch[rev_pos[k]].
   std::vector<std::uint32_t> rev_offset, rev_pos;
   std::vector<double> rev_buf;
   std::vector<std::uint8_t> rev_touch;
@@ -94,6 +118,13 @@ struct Simulation::Impl {
   std::vector<Eigen::Vector3d> geom_disp, geom_vel;
   std::vector<std::uint32_t> perm;
   std::vector<int> plane_ids, mesh_ids;
+  // Thread ranges of the two heavy particle loops, balanced by the time each thread took last
+  // step (a settled bed sorted by cell has its dense, floor-touching layers at the low indices,
+  // so equal particle counts leave one thread waiting at every step's barriers). Every
+  // particle's result is its own (the geometry loads are reduced per chunk, in chunk order), so
+  // where the ranges fall changes no bit of the output.
+  LoopSplit pair_split;   // Over particles: the pair loop.
+  LoopSplit chunk_split;  // Over chunks of kChunk particles: the gather, geometry and kick loop.
 
   Status Setup(Simulation* s);
   Status BuildNeighbors(Simulation* s, bool sort);
@@ -146,17 +177,18 @@ struct Simulation::Impl {
     if (rb == re) return;
     double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
     int c = p.contacts[i];
-    for (std::uint32_t r = rb; r < re; ++r) {
-      const std::uint8_t t = rev_touch[r];
-      if (!t) continue;
-      const double* b = &rev_buf[6 * static_cast<std::size_t>(r)];
+    // Slots of pairs that do not act hold zeros (PairForces clears them), and adding +0 changes
+    // no sum here (none of them is -0: each starts from +0), so no branch on rev_touch, which
+    // would be mispredicted about every other slot.
+    const double* b = &rev_buf[6 * static_cast<std::size_t>(rb)];
+    for (std::uint32_t r = rb; r < re; ++r, b += 6) {
       fx += b[0];
       fy += b[1];
       fz += b[2];
       tx += b[3];
       ty += b[4];
       tz += b[5];
-      c += t == 2;
+      c += rev_touch[r] == 2;
     }
     p.fx[i] = fx;
     p.fy[i] = fy;
