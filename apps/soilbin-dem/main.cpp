@@ -446,9 +446,14 @@ int Run(int argc, char** argv) {
               {"particles", sum->particles},
               {"time_step_s", sum->time_step},
               {"rayleigh_time_step_s", sum->rayleigh_time_step},
+              {"stable_time_step_s", sum->stable_time_step},
               {"loop_seconds", sum->wall_seconds},
               {"particle_steps_per_second", sum->particle_steps_per_second},
               {"bytes_per_particle", sum->bytes_per_particle},
+              {"neighbor_rebuilds", sum->stats.neighbor_rebuilds},
+              {"resorts", sum->stats.resorts},
+              {"neighbor_pairs", sum->stats.neighbor_pairs},
+              {"touching_pairs", sum->stats.touching_pairs},
               {"energy_balance_error", sum->energy_balance_error},
               {"version", VersionString()}};
     json outs = json::array();

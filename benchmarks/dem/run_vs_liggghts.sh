@@ -5,6 +5,7 @@
 #   STEPS=1000 benchmarks/dem/run_vs_liggghts.sh        shorter timed runs
 #   WORKLOADS="W1:20k:0 W2:20k:0" benchmarks/dem/run_vs_liggghts.sh   a subset
 #   BASELINE=build/old benchmarks/dem/run_vs_liggghts.sh build/ci   also an older build, same run
+#   REPS=3 benchmarks/dem/run_vs_liggghts.sh          best of 3 interleaved repetitions (default 1)
 #
 # Workloads (../shared/bench/README.md): W1 = the settled bed (20k or 100k spheres), W2 = a 45 deg
 # plate pulled through the 20k bed at 0.45 m/s; roll 0 = Hertz-Mindlin, 1 = + EPSD rolling
@@ -15,6 +16,9 @@
 # soilbin-dem runs with track_energy off, like LIGGGHTS (which computes no energy budget).
 # With BASELINE (another build dir) its soilbin-dem runs right after each of ours (same workload,
 # same thread count) and the columns before/ratio_before/speedup compare the two builds.
+# With REPS > 1 the whole group (LIGGGHTS 1 and 2 ranks, ours, the baseline) is repeated REPS
+# times per workload and each column keeps its best rate: on a shared machine the slow runs are the
+# ones another job interrupted, and the best of a few interleaved runs is what each code can do.
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(cd "$HERE/../.." && pwd)"
@@ -95,21 +99,31 @@ printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" workload bed roll 
   liggghts soilbin ratio B/part tool_fx_N
 [ -n "$BASE_DEM" ] && printf " %11s %12s %7s %9s" before ratio_before speedup B/p_before
 echo
+best() { python3 -c "import sys; v=[float(x) for x in sys.argv[1:] if x not in ('', '?')]; print('%.4e' % max(v) if v else '?')" "$@"; }
+ratio() { python3 -c "import sys; a, b = sys.argv[1:]; print('%.2f' % (float(a) / float(b)))" "$1" "$2" 2>/dev/null || echo "?"; }
 for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
   IFS=: read -r wl bed roll <<< "$w"
   steps=${STEPS:-5000}; [ "$bed" = 100k ] && [ -z "${STEPS:-}" ] && steps=2000
-  lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | grep "^$wl $bed $roll ")
+  declare -A L=() S=() B=() N=() BY=() FX=() BBY=()
+  for rep in $(seq "${REPS:-1}"); do
+    lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | grep "^$wl $bed $roll ")
+    for np in 1 2; do
+      L[$np]="${L[$np]:-} $(echo "$lig" | awk -v np=$np '$4 == np {print $8}')"
+      read -r pss n bytes fx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps")"
+      S[$np]="${S[$np]:-} $pss"; N[$np]=$n; BY[$np]=$bytes; FX[$np]=$fx
+      if [ -n "$BASE_DEM" ]; then
+        read -r bpss bn bbytes bfx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps" "$BASE_DEM")"
+        B[$np]="${B[$np]:-} $bpss"; BBY[$np]=$bbytes
+      fi
+    done
+  done
   for np in 1 2; do
-    l=$(echo "$lig" | awk -v np=$np '$4 == np {print $8}')
-    read -r pss n bytes fx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps")"
-    ratio=$(python3 -c "print('%.2f' % ($pss / $l))" 2>/dev/null || echo "?")
-    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" "$wl" "$bed" "$roll" "$np" "$n" \
-      "$steps" "$l" "$pss" "$ratio" "$bytes" "$fx"
+    l=$(best ${L[$np]}); pss=$(best ${S[$np]})
+    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" "$wl" "$bed" "$roll" "$np" \
+      "${N[$np]}" "$steps" "$l" "$pss" "$(ratio "$pss" "$l")" "${BY[$np]}" "${FX[$np]}"
     if [ -n "$BASE_DEM" ]; then
-      read -r bpss bn bbytes bfx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps" "$BASE_DEM")"
-      printf " %11s %12s %7s %9s" "$bpss" \
-        "$(python3 -c "print('%.2f' % ($bpss / $l))" 2>/dev/null || echo "?")" \
-        "$(python3 -c "print('%.2f' % ($pss / $bpss))" 2>/dev/null || echo "?")" "$bbytes"
+      bpss=$(best ${B[$np]})
+      printf " %11s %12s %7s %9s" "$bpss" "$(ratio "$bpss" "$l")" "$(ratio "$pss" "$bpss")" "${BBY[$np]}"
     fi
     echo
   done

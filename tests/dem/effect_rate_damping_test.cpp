@@ -2,6 +2,7 @@
 // equation of motion (integrated independently here) predicts, its restitution falls with the
 // impact speed, the ledger's dissipation equals the kinetic energy lost, and the force does not
 // depend on whether the energy budget is tracked. Also the catalogue lists the new effects.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -97,6 +98,105 @@ TEST(DemRateDampingTest, ForcesDoNotDependOnEnergyTracking) {
     out[track] = testing::State(sim);
   }
   EXPECT_EQ(out[0], out[1]);
+}
+
+// The time step and a strong dashpot. Two equal spheres with rate_damping (p = 0) strong enough
+// for a damping ratio of ~100 at the check's overlap (5 % of the radius).
+constexpr double kStrongEta = 3.5e8;  // Pa.
+
+Simulation* TwoSpheres(Simulation* sim, double v) {
+  ParticleSpec a, b;
+  a.radius = b.radius = kR;
+  a.position = Eigen::Vector3d(-kR - 5e-8, 0, 0);
+  b.position = Eigen::Vector3d(kR + 5e-8, 0, 0);
+  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
+  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
+  EXPECT_TRUE(sim->AddParticle(a).ok());
+  EXPECT_TRUE(sim->AddParticle(b).ok());
+  return sim;
+}
+
+MaterialTable DampedMaterial(double eta) {
+  return testing::OneMaterial(testing::kRho, testing::kG, testing::kNu, 1.0, 0.0, 0.0,
+                              {{"rate_damping", {{"coefficient", eta}}}});
+}
+
+// The largest stable step of a damped oscillator, relative to the undamped one.
+double Bound(double z) { return std::sqrt(1 + z * z) - z; }
+
+TEST(DemRateDampingTest, AStrongDashpotShrinksTheStableStepAsTheDampedOscillatorBoundSays) {
+  SimulationOptions o;
+  o.gravity.setZero();
+  Simulation sim(DampedMaterial(kStrongEta), o);
+  ASSERT_TRUE(TwoSpheres(&sim, 0.5)->Initialize().ok());
+  // Independently: at delta = 0.05 r, S = 2 E* sqrt(R* delta), c = eta pi R* delta (p = 0,
+  // v_ref = 1 m/s), zeta = c / (2 sqrt(S m*)); restitution 1, so the base law adds no damping.
+  const double r_eff = 0.5 * kR, delta = 0.05 * kR, m_eff = 0.5 * testing::SphereMass();
+  const double stiffness = 2 * testing::EStar() * std::sqrt(r_eff * delta);
+  const double zeta =
+      kStrongEta * std::numbers::pi * r_eff * delta / (2 * std::sqrt(stiffness * m_eff));
+  std::printf("zeta %.4g: stable step %.4g s of Rayleigh %.4g s (factor %.4g)\n", zeta,
+              sim.stable_time_step(), sim.rayleigh_time_step(),
+              sim.stable_time_step() / sim.rayleigh_time_step());
+  EXPECT_GT(zeta, 50);
+  ExpectClose(sim.stable_time_step() / sim.rayleigh_time_step(), Bound(zeta), 0, 1e-12,
+              "dashpot factor");
+  ExpectClose(sim.time_step(), o.rayleigh_fraction * sim.stable_time_step(), 0, 1e-15, "dt");
+  // A weak dashpot barely moves it; no dashpot (or a zero coefficient) not at all.
+  for (double eta : {0.0, 1e5}) {
+    Simulation weak(DampedMaterial(eta), o);
+    ASSERT_TRUE(TwoSpheres(&weak, 0.5)->Initialize().ok());
+    const double f = weak.stable_time_step() / weak.rayleigh_time_step();
+    // zeta is linear in eta.
+    ExpectClose(f, Bound(zeta * eta / kStrongEta), 0, 1e-12, "weak dashpot factor");
+    if (eta == 0) {
+      EXPECT_EQ(f, 1.0);
+    }
+  }
+}
+
+TEST(DemRateDampingTest, AStepTooLargeForTheDashpotIsRefusedWithTheLimitAndTheCause) {
+  SimulationOptions probe;
+  probe.gravity.setZero();
+  Simulation ref(DampedMaterial(kStrongEta), probe);
+  ASSERT_TRUE(TwoSpheres(&ref, 0.5)->Initialize().ok());
+  SimulationOptions o = probe;
+  o.time_step = 0.2 * ref.rayleigh_time_step();  // Fine for the spring alone.
+  Simulation sim(DampedMaterial(kStrongEta), o);
+  const Status s = TwoSpheres(&sim, 0.5)->Initialize();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("normal dashpot"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(fmt::format("is {:.4g} s", 0.5 * ref.stable_time_step())),
+            std::string::npos)
+      << s.message();
+}
+
+// Why: at the spring's step the explicit update of this dashpot overshoots and grows (the run
+// blows up); at the scaled step the impact stays bounded and no particle gains speed.
+TEST(DemRateDampingTest, TheScaledStepKeepsAStrongDashpotStable) {
+  const double v = 0.5;
+  SimulationOptions o;
+  o.gravity.setZero();
+  o.num_threads = 1;
+  o.health_interval = 1;
+  o.max_speed = 10 * v;
+  Simulation ok(DampedMaterial(kStrongEta), o);
+  ASSERT_TRUE(TwoSpheres(&ok, v)->Initialize().ok());
+  double fastest = 0;
+  for (int k = 0; k < 20000; ++k) {
+    ASSERT_TRUE(ok.Step(1).ok()) << "step " << k;
+    for (double vx : ok.particles().vx) fastest = std::max(fastest, std::fabs(vx));
+  }
+  EXPECT_LE(fastest, 0.5 * v * (1 + 1e-12));
+  // The check nearly off (an overlap of 1e-9 r sees almost no dashpot): the Rayleigh fraction
+  // alone, and the run stops with the health error.
+  o.dashpot_overlap = 1e-9;
+  Simulation bad(DampedMaterial(kStrongEta), o);
+  ASSERT_TRUE(TwoSpheres(&bad, v)->Initialize().ok());
+  EXPECT_GT(bad.time_step(), 50 * ok.time_step());
+  bool failed = false;
+  for (int k = 0; k < 2000 && !failed; ++k) failed = !bad.Step(1).ok();
+  EXPECT_TRUE(failed) << "the unscaled step should blow up";
 }
 
 TEST(DemNewEffectsTest, CatalogueListsThemWithAStrengthParameter) {

@@ -147,6 +147,12 @@ std::string Scenario::CanonicalText() const {
       "domain={};{}\n",
       D(o.time_step), D(o.rayleigh_fraction), D(o.max_rayleigh_fraction), V(o.gravity), D(o.skin),
       o.sort_interval, ToString(o.damping), V(o.domain_min), V(o.domain_max));
+  // The dashpot check sets the automatic step; hashed only when changed, so the hashes (and the
+  // checkpoints carrying them) of scenarios that leave it alone stay what they were.
+  const SimulationOptions defaults;
+  if (o.dashpot_overlap != defaults.dashpot_overlap || o.dashpot_speed != defaults.dashpot_speed) {
+    s += fmt::format("dashpot {} {}\n", D(o.dashpot_overlap), D(o.dashpot_speed));
+  }
   s += fmt::format("seed {} duration {} steps {}\n", seed, D(duration), steps);
   for (const ParticleSourceSpec& p : particles) {
     s += fmt::format("particles {} {} {} {} {} {} {} {} {} {} {} {} {}\n", static_cast<int>(p.kind),
@@ -426,11 +432,16 @@ Status WriteVtk(const std::filesystem::path& path, const Simulation& sim) {
 }
 
 std::string RunSummary::ToString() const {
+  const std::string of =
+      stable_time_step > 0 && stable_time_step < rayleigh_time_step
+          ? fmt::format("{:.0f}% of the dashpot-limited step, {:.0f}% of Rayleigh",
+                        100 * time_step / stable_time_step, 100 * time_step / rayleigh_time_step)
+          : fmt::format("{:.0f}% of Rayleigh", 100 * time_step / rayleigh_time_step);
   return fmt::format(
-      "{} steps, {} particles, dt {:.4g} s ({:.0f}% of Rayleigh), loop {:.3f} s, {:.4g} "
-      "particle-steps/s, {:.0f} B/particle, energy balance error {:.3g}",
-      steps, particles, time_step, 100 * time_step / rayleigh_time_step, wall_seconds,
-      particle_steps_per_second, bytes_per_particle, energy_balance_error);
+      "{} steps, {} particles, dt {:.4g} s ({}), loop {:.3f} s, {:.4g} particle-steps/s, {:.0f} "
+      "B/particle, energy balance error {:.3g}",
+      steps, particles, time_step, of, wall_seconds, particle_steps_per_second, bytes_per_particle,
+      energy_balance_error);
 }
 
 Result<RunSummary> RunScenario(const Scenario& s, const RunOptions& ro) {
@@ -518,6 +529,8 @@ Result<RunSummary> RunScenario(const Scenario& s, const RunOptions& ro) {
   sum.particles = sim->particles().size();
   sum.time_step = sim->time_step();
   sum.rayleigh_time_step = sim->rayleigh_time_step();
+  sum.stable_time_step = sim->stable_time_step();
+  sum.stats = sim->stats();
   sum.wall_seconds = loop;
   sum.particle_steps_per_second =
       loop > 0 ? static_cast<double>(sum.particles) * static_cast<double>(todo) / loop : 0.0;

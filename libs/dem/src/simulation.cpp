@@ -44,6 +44,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (!(max_rayleigh_fraction > 0 && max_rayleigh_fraction <= 1)) {
     return fail("max_rayleigh_fraction in (0, 1]");
   }
+  if (!(dashpot_overlap > 0 && dashpot_overlap <= 1)) return fail("dashpot_overlap in (0, 1]");
+  if (!(dashpot_speed > 0) || !std::isfinite(dashpot_speed)) return fail("dashpot_speed > 0");
   if (!gravity.allFinite()) return fail("gravity must be finite");
   if (!(skin >= 0)) return fail("skin must be >= 0");
   if (sort_interval < 0) return fail("sort_interval must be >= 0");
@@ -112,6 +114,69 @@ Status Simulation::AddGeometry(Geometry g) {
   return Status::Ok();
 }
 
+double Simulation::DashpotStepFactor(std::string* limiting) const {
+  // The smallest sphere of each particle material: the lightest, so the most damped contact
+  // (c grows with R* delta ~ r^2, sqrt(S m*) with r^(5/2)).
+  const int nm = materials_.num_materials();
+  std::vector<double> r_small(nm, std::numeric_limits<double>::infinity()), m_small(nm, 0.0);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const int a = p_.material[i];
+    if (p_.radius[i] < r_small[a]) {
+      r_small[a] = p_.radius[i];
+      m_small[a] = 1.0 / p_.inv_mass[i];
+    }
+  }
+  auto bound = [](double z) { return std::sqrt(1.0 + z * z) - z; };
+  double factor = 1.0;
+  // One contact of particle material a with material b (rb = 0: geometry, flat and immobile).
+  auto check = [&](int a, int b, double rb, double mb) {
+    const PairModel& pm = materials_.model(a, b);
+    if (pm.num_effects == 0) return;
+    const double ra = r_small[a], ma = m_small[a];
+    ContactFrame f;
+    f.n = Eigen::Vector3d::UnitZ();
+    f.omega_rel = Eigen::Vector3d::Zero();
+    f.r_i = ra;
+    f.r_j = rb;
+    f.r_eff = rb > 0 ? ra * rb / (ra + rb) : ra;
+    f.m_eff = mb > 0 ? ma * mb / (ma + mb) : ma;
+    f.overlap = options_.dashpot_overlap * (rb > 0 ? std::min(ra, rb) : ra);
+    f.e_star = pm.e_star;
+    f.g_star = pm.g_star;
+    f.vn = f.vn_step = -options_.dashpot_speed;  // Approaching.
+    double c = 0.0;
+    for (int k = 0; k < pm.num_effects; ++k) {
+      c += pm.effects[k].effect->NormalDashpot(pm.effects[k].params.data(), f);
+    }
+    if (!(c > 0.0)) return;
+    const double stiffness = 2.0 * pm.e_star * std::sqrt(f.r_eff * f.overlap);
+    const double z0 = 0.5 * pm.damping;  // F_d = -c0 sqrt(S m*) v: damping ratio c0 / 2.
+    const double z = z0 + c / (2.0 * std::sqrt(stiffness * f.m_eff));
+    const double ratio = bound(z) / bound(z0);
+    if (ratio < factor) {
+      factor = ratio;
+      *limiting = fmt::format(
+          "the effects' normal dashpot on {}-{} contacts, {:.4g} N s/m at {:.3g} mm overlap and "
+          "{:.3g} m/s, takes the damping ratio from {:.3g} to {:.3g}",
+          materials_.material(a).name,
+          rb > 0 ? materials_.material(b).name : materials_.material(b).name + " (geometry)", c,
+          1e3 * f.overlap, options_.dashpot_speed, z0, z);
+    }
+  };
+  for (int a = 0; a < nm; ++a) {
+    if (!std::isfinite(r_small[a])) continue;
+    for (int b = 0; b < nm; ++b) {
+      if (std::isfinite(r_small[b])) check(a, b, r_small[b], m_small[b]);
+    }
+  }
+  for (const Geometry& g : geometries_) {
+    for (int a = 0; a < nm; ++a) {
+      if (std::isfinite(r_small[a])) check(a, g.material, 0.0, 0.0);
+    }
+  }
+  return factor;
+}
+
 Status Simulation::Initialize() {
   if (initialized_) return FailedPreconditionError("Initialize() called twice");
   std::string error;
@@ -122,9 +187,18 @@ Status Simulation::Initialize() {
     rayleigh_dt_ =
         std::min(rayleigh_dt_, RayleighTimeStep(p_.radius[i], materials_.material(p_.material[i])));
   }
-  dt_ = options_.time_step > 0 ? options_.time_step : options_.rayleigh_fraction * rayleigh_dt_;
+  std::string limiting;
+  stable_dt_ = rayleigh_dt_ * DashpotStepFactor(&limiting);
+  dt_ = options_.time_step > 0 ? options_.time_step : options_.rayleigh_fraction * stable_dt_;
   if (!std::isfinite(dt_)) return InvalidArgumentError("no particles and no time_step given");
-  if (dt_ > options_.max_rayleigh_fraction * rayleigh_dt_) {
+  if (dt_ > options_.max_rayleigh_fraction * stable_dt_) {
+    if (stable_dt_ < rayleigh_dt_) {
+      return InvalidArgumentError(fmt::format(
+          "time step {:.4g} s is {:.0f}% of the stable step {:.4g} s ({}; the Rayleigh step is "
+          "{:.4g} s); the largest allowed (max_rayleigh_fraction {}) is {:.4g} s",
+          dt_, 100.0 * dt_ / stable_dt_, stable_dt_, limiting, rayleigh_dt_,
+          options_.max_rayleigh_fraction, options_.max_rayleigh_fraction * stable_dt_));
+    }
     return InvalidArgumentError(fmt::format(
         "time step {:.4g} s is {:.0f}% of the Rayleigh time step {:.4g} s; the largest allowed "
         "(max_rayleigh_fraction {}) is {:.4g} s",

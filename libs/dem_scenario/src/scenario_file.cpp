@@ -207,6 +207,8 @@ Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem:
   o.time_step = j.value("time_step", 0.0);
   o.rayleigh_fraction = j.value("rayleigh_fraction", o.rayleigh_fraction);
   o.max_rayleigh_fraction = j.value("max_rayleigh_fraction", o.max_rayleigh_fraction);
+  o.dashpot_overlap = j.value("dashpot_overlap", o.dashpot_overlap);
+  o.dashpot_speed = j.value("dashpot_speed", o.dashpot_speed);
   if (j.contains("gravity")) o.gravity = Vec(j["gravity"]);
   o.skin = j.value("skin", 0.0);
   o.sort_interval = j.value("sort_interval", o.sort_interval);

@@ -42,6 +42,14 @@ class RateDamping final : public ContactEffect {
   }
   const EffectInfo& info() const override { return info_; }
 
+  // dF/dv_n = (p + 1) eta pi R* delta |u|^p / v_ref: the dashpot the time step must resolve.
+  double NormalDashpot(const double* p, const ContactFrame& f) const override {
+    if (f.overlap <= 0.0 || p[0] == 0.0) return 0.0;
+    const double u = f.vn / p[2];
+    return (p[1] + 1.0) * p[0] * std::numbers::pi * f.r_eff * f.overlap *
+           std::pow(std::fabs(u), p[1]) / p[2];
+  }
+
   void Apply(const ContactFrame& f, const double* p, double* /*state*/, ContactTerms* terms,
              EffectEnergy* energy) const override {
     if (f.overlap <= 0.0 || p[0] == 0.0) return;

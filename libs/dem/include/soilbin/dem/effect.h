@@ -115,6 +115,16 @@ class ContactEffect {
     return 0.0;
   }
 
+  // The normal dashpot the effect adds at a contact in the frame's state (its overlap and normal
+  // speed frame.vn): c = |dF_n/dv_n| (N s/m, >= 0); 0 by default (no dashpot). An explicit
+  // integrator is stable on a damped contact only below (2/omega)(sqrt(1 + zeta^2) - zeta),
+  // zeta = c_total / (2 sqrt(S m*)), so a strong dashpot needs a smaller step than the Rayleigh
+  // criterion gives: the engine scales the Rayleigh step by that bound's ratio with and without
+  // the effects' dashpots (SimulationOptions::dashpot_overlap, dashpot_speed; simulation.h).
+  virtual double NormalDashpot(const double* /*params*/, const ContactFrame& /*frame*/) const {
+    return 0.0;
+  }
+
   // Checks a parameter set beyond the per-parameter ranges (e.g. relations between them).
   virtual Status Validate(const double* /*params*/) const { return Status::Ok(); }
 

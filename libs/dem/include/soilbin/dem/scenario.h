@@ -123,9 +123,11 @@ struct RunSummary {
   std::int64_t steps = 0;
   std::size_t particles = 0;
   double time_step = 0, rayleigh_time_step = 0;
+  double stable_time_step = 0;  // Rayleigh step scaled for effects' dashpots (simulation.h).
   double wall_seconds = 0;  // Loop time (setup and output excluded).
   double particle_steps_per_second = 0;
   double bytes_per_particle = 0;
+  SimulationStats stats;  // Neighbour rebuilds, re-sorts, listed and touching pairs at the end.
   EnergyBudget final_energy;
   double energy_balance_error = 0;  // (Total - work - initial) / max(|initial|, released).
   std::vector<std::filesystem::path> outputs;

@@ -84,6 +84,14 @@ struct SimulationOptions {
   double time_step = 0;                // s; 0 means rayleigh_fraction x the Rayleigh step.
   double rayleigh_fraction = 0.2;      // Used when time_step = 0.
   double max_rayleigh_fraction = 0.5;  // A time step above this fraction is refused.
+  // Effects with a normal dashpot (ContactEffect::NormalDashpot, e.g. rate_damping) shrink the
+  // stable step below the Rayleigh one. The engine evaluates each enabled pair with a dashpot at
+  // the smallest particles, an overlap of dashpot_overlap x the smaller radius and a normal speed
+  // of dashpot_speed, and scales the Rayleigh step (for the fraction and the refusal above) by
+  // (sqrt(1 + z^2) - z) / (sqrt(1 + z0^2) - z0), z0 the base law's damping ratio and z that
+  // plus the effects' c / (2 sqrt(S m*)), S = 2 E* sqrt(R* delta) the Hertz stiffness there.
+  double dashpot_overlap = 0.05;  // Fraction of the smaller radius (0, 1].
+  double dashpot_speed = 1.0;     // m/s, > 0.
   Eigen::Vector3d gravity{0, 0, -9.81};
   double skin = 0;           // Verlet skin (m); 0 means 0.3 x the smallest diameter.
   int sort_interval = 1000;  // Re-sort particles along the cells (steps; 0 = never).
@@ -154,6 +162,9 @@ class Simulation {
   std::int64_t step_count() const { return step_; }
   double time_step() const { return dt_; }
   double rayleigh_time_step() const { return rayleigh_dt_; }
+  // The Rayleigh step scaled for the effects' dashpots (= rayleigh_time_step() without them):
+  // the step that rayleigh_fraction and max_rayleigh_fraction apply to.
+  double stable_time_step() const { return stable_dt_; }
   const ParticleArrays& particles() const { return p_; }
   const std::vector<Geometry>& geometries() const { return geometries_; }
   const std::vector<GeometryLoad>& geometry_loads() const { return loads_; }
@@ -184,7 +195,11 @@ class Simulation {
   std::vector<Geometry> geometries_;
   std::vector<GeometryLoad> loads_;
   std::unique_ptr<Impl> impl_;
-  double dt_ = 0, rayleigh_dt_ = 0, time_ = 0;
+  // The factor (<= 1) the effects' normal dashpots take the Rayleigh step down by; `limiting`
+  // names the contact that sets it (SimulationOptions::dashpot_overlap).
+  double DashpotStepFactor(std::string* limiting) const;
+
+  double dt_ = 0, rayleigh_dt_ = 0, stable_dt_ = 0, time_ = 0;
   std::int64_t step_ = 0;
   double initial_energy_ = 0;
   bool initialized_ = false;
