@@ -165,6 +165,7 @@ TEST(DemRateDampingTest, AStepTooLargeForTheDashpotIsRefusedWithTheLimitAndTheCa
   Simulation sim(DampedMaterial(kStrongEta), o);
   const Status s = TwoSpheres(&sim, 0.5)->Initialize();
   ASSERT_FALSE(s.ok());
+  std::printf("%s\n", s.message().c_str());
   EXPECT_NE(s.message().find("normal dashpot"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find(fmt::format("is {:.4g} s", 0.5 * ref.stable_time_step())),
             std::string::npos)
