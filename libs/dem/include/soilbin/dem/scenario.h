@@ -124,7 +124,7 @@ struct RunSummary {
   std::size_t particles = 0;
   double time_step = 0, rayleigh_time_step = 0;
   double stable_time_step = 0;  // Rayleigh step scaled for effects' dashpots (simulation.h).
-  double wall_seconds = 0;  // Loop time (setup and output excluded).
+  double wall_seconds = 0;      // Loop time (setup and output excluded).
   double particle_steps_per_second = 0;
   double bytes_per_particle = 0;
   SimulationStats stats;  // Neighbour rebuilds, re-sorts, listed and touching pairs at the end.
