@@ -29,14 +29,7 @@ Impact HeadOn(MaterialTable t, double v, double dt_fraction = 0.02) {
   o.rayleigh_fraction = dt_fraction;
   o.num_threads = 1;
   Simulation sim(std::move(t), o);
-  ParticleSpec a, b;
-  a.radius = b.radius = kR;
-  a.position = Eigen::Vector3d(-kR - 1e-5, 0, 0);
-  b.position = Eigen::Vector3d(kR + 1e-5, 0, 0);
-  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
-  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
-  EXPECT_TRUE(sim.AddParticle(a).ok());
-  EXPECT_TRUE(sim.AddParticle(b).ok());
+  testing::AddHeadOnPair(&sim, kR, v, 2e-5);
   EXPECT_TRUE(sim.Initialize().ok());
   Impact r{0, 0, 0, 0};
   double t_in = -1, t_out = -1;

@@ -33,6 +33,19 @@ inline MaterialTable OneMaterial(double rho, double g, double nu, double e, doub
   return t;
 }
 
+// Adds two equal spheres of radius r on the x axis, `gap` apart (surface to surface), approaching
+// head-on at relative speed v (each at v/2).
+inline void AddHeadOnPair(Simulation* sim, double r, double v, double gap) {
+  ParticleSpec a, b;
+  a.radius = b.radius = r;
+  a.position = Eigen::Vector3d(-r - 0.5 * gap, 0, 0);
+  b.position = Eigen::Vector3d(r + 0.5 * gap, 0, 0);
+  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
+  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
+  EXPECT_TRUE(sim->AddParticle(a).ok());
+  EXPECT_TRUE(sim->AddParticle(b).ok());
+}
+
 inline Geometry Plane(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
                       std::string name = "plane") {
   Geometry g;

@@ -105,14 +105,7 @@ TEST(DemRateDampingTest, ForcesDoNotDependOnEnergyTracking) {
 constexpr double kStrongEta = 3.5e8;  // Pa.
 
 Simulation* TwoSpheres(Simulation* sim, double v) {
-  ParticleSpec a, b;
-  a.radius = b.radius = kR;
-  a.position = Eigen::Vector3d(-kR - 5e-8, 0, 0);
-  b.position = Eigen::Vector3d(kR + 5e-8, 0, 0);
-  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
-  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
-  EXPECT_TRUE(sim->AddParticle(a).ok());
-  EXPECT_TRUE(sim->AddParticle(b).ok());
+  testing::AddHeadOnPair(sim, kR, v, 1e-7);
   return sim;
 }
 

@@ -36,15 +36,7 @@ inline ImpactResult HeadOnImpact(const std::vector<EffectSetting>& effects, doub
   o.time_step = dt;
   o.num_threads = 1;
   Simulation sim(OneMaterial(kRho, kG, kNu, e, 0.0, 0.0, effects), o);
-  ParticleSpec a, b;
-  a.radius = b.radius = kR;
-  const double gap = 1e-7;
-  a.position = Eigen::Vector3d(-kR - 0.5 * gap, 0, 0);
-  b.position = Eigen::Vector3d(kR + 0.5 * gap, 0, 0);
-  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
-  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
-  EXPECT_TRUE(sim.AddParticle(a).ok());
-  EXPECT_TRUE(sim.AddParticle(b).ok());
+  AddHeadOnPair(&sim, kR, v, 1e-7);
   EXPECT_TRUE(sim.Initialize().ok());
   const ParticleArrays& p = sim.particles();
   auto separation = [&] { return std::fabs(p.x[1] - p.x[0]) - 2 * kR; };

@@ -69,6 +69,17 @@ double WallSeconds() {
 #endif
 }
 
+// v += h (F/m + g), omega += h T/I: half a velocity-Verlet kick of particle i.
+inline void HalfKick(ParticleArrays& p, std::size_t i, double h, double gx, double gy, double gz) {
+  const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+  p.vx[i] += h * (p.fx[i] * im + gx);
+  p.vy[i] += h * (p.fy[i] * im + gy);
+  p.vz[i] += h * (p.fz[i] * im + gz);
+  p.wx[i] += h * p.tx[i] * ii;
+  p.wy[i] += h * p.ty[i] * ii;
+  p.wz[i] += h * p.tz[i] * ii;
+}
+
 inline std::uint64_t WallKey(int geometry, MeshFeature f, int index) {
   return (static_cast<std::uint64_t>(geometry) << 40) |
          (static_cast<std::uint64_t>(static_cast<int>(f)) << 32) |
@@ -643,15 +654,7 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
         if (ng > 0 && (near_geom[i] || wall_count[i])) {
           GeometryContacts<kEnergy>(s, i, disp, vel, loads);
         }
-        if (kick > 0.0) {
-          const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-          p.vx[i] += kick * (p.fx[i] * im + gx);
-          p.vy[i] += kick * (p.fy[i] * im + gy);
-          p.vz[i] += kick * (p.fz[i] * im + gz);
-          p.wx[i] += kick * p.tx[i] * ii;
-          p.wy[i] += kick * p.ty[i] * ii;
-          p.wz[i] += kick * p.tz[i] * ii;
-        }
+        if (kick > 0.0) HalfKick(p, i, kick, gx, gy, gz);
       }
     }
     chunk_split.Record(ThreadId(), WallSeconds() - t0);
@@ -918,13 +921,7 @@ Status Simulation::Impl::Advance(Simulation* s) {
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(max : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
-    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-    p.vx[i] += h * (p.fx[i] * im + gx);
-    p.vy[i] += h * (p.fy[i] * im + gy);
-    p.vz[i] += h * (p.fz[i] * im + gz);
-    p.wx[i] += h * p.tx[i] * ii;
-    p.wy[i] += h * p.ty[i] * ii;
-    p.wz[i] += h * p.tz[i] * ii;
+    HalfKick(p, i, h, gx, gy, gz);
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];
     p.z[i] += dt * p.vz[i];
