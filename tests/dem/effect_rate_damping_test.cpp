@@ -1,7 +1,9 @@
 // rate_damping: an undamped Hertz impact with the area-scaled dashpot rebounds as the model's
 // equation of motion (integrated independently here) predicts, its restitution falls with the
 // impact speed, the ledger's dissipation equals the kinetic energy lost, and the force does not
-// depend on whether the energy budget is tracked. Also the catalogue lists the new effects.
+// depend on whether the energy budget is tracked; a strong dashpot shrinks the time step as the
+// damped-oscillator bound says, a step too large for it is refused, and the scaled step keeps the
+// run stable where the springs' step blows up. Also the catalogue lists the new effects.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -176,12 +178,16 @@ TEST(DemRateDampingTest, TheScaledStepKeepsAStrongDashpotStable) {
   o.max_speed = 10 * v;
   Simulation ok(DampedMaterial(kStrongEta), o);
   ASSERT_TRUE(TwoSpheres(&ok, v)->Initialize().ok());
-  double fastest = 0;
+  double fastest = 0, closest = 1;
   for (int k = 0; k < 20000; ++k) {
     ASSERT_TRUE(ok.Step(1).ok()) << "step " << k;
-    for (double vx : ok.particles().vx) fastest = std::max(fastest, std::fabs(vx));
+    const ParticleArrays& p = ok.particles();
+    for (double vx : p.vx) fastest = std::max(fastest, std::fabs(vx));
+    closest = std::min(closest, std::fabs(p.x[1] - p.x[0]) - 2 * kR);
   }
+  EXPECT_LT(closest, 0.0) << "the spheres touched";
   EXPECT_LE(fastest, 0.5 * v * (1 + 1e-12));
+  EXPECT_LT(std::fabs(ok.particles().vx[1] - ok.particles().vx[0]), 0.5 * v) << "damped";
   // The check nearly off (an overlap of 1e-9 r sees almost no dashpot): the Rayleigh fraction
   // alone, and the run stops with the health error.
   o.dashpot_overlap = 1e-9;
