@@ -427,7 +427,8 @@ void LoopSplit::Rebalance() {
   double total = 0;
   for (double x : seconds_) total += x;
   if (!(total > 0)) return;
-  std::vector<std::size_t> next(bounds_);
+  std::vector<std::size_t>& next = next_;
+  next = bounds_;  // Same size after the first pass: no allocation.
   std::size_t r = 0;
   double before = 0;  // Time of ranges 0 .. r - 1.
   for (std::size_t k = 1; k < nt; ++k) {
@@ -504,23 +505,27 @@ void Simulation::Impl::PairForces(Simulation* s) {
       // branch on the distance inside the force loop is mispredicted about every other pair.
       for (std::uint32_t k0 = kb; k0 < ke; k0 += kListBlock) {
         const std::uint32_t k1 = std::min(ke, k0 + kListBlock);
+        // The kept pairs' separations, so the contact law does not recompute them.
         std::uint32_t keep[kListBlock];
+        double sep[kListBlock][4];  // dx, dy, dz, r_j.
         std::uint32_t nk = 0;
         for (std::uint32_t k = k0; k < k1; ++k) {
           const PackedPosition& qj = pos[nj[k]];
           const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
           const double cut = ri + qj.r;
           keep[nk] = k;
+          sep[nk][0] = dx;
+          sep[nk][1] = dy;
+          sep[nk][2] = dz;
+          sep[nk][3] = qj.r;
           nk += static_cast<std::uint32_t>((dx * dx + dy * dy + dz * dz < cut * cut) |
                                            (ntouch[k] != 0) | any_effects);
         }
         for (std::uint32_t a = 0; a < nk; ++a) {
           const std::uint32_t k = keep[a];
           const std::uint32_t j = nj[k];
-          const PackedPosition& qj = pos[j];
-          const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
+          const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
           const double d2 = dx * dx + dy * dy + dz * dz;
-          const double rj = qj.r;
           const double cut = ri + rj;
           if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {
             // A pair that stays apart writes nothing: its reverse slot is zero and rev_touch 0.

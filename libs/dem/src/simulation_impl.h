@@ -53,7 +53,7 @@ class LoopSplit {
   void Rebalance();
 
  private:
-  std::vector<std::size_t> bounds_;
+  std::vector<std::size_t> bounds_, next_;  // next_: Rebalance's scratch (no allocation per step).
   std::vector<double> seconds_;
 };
 
