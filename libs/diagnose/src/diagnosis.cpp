@@ -551,11 +551,7 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
     cc.theta_corrected_ci_high = secant.ci_high;
     cc.value_corrected = cand.StrengthToValue(cc.theta_corrected);
     // Plain Σ e², comparable with chi2_actual of a rerun (one DEM run, whose scatter SE holds).
-    for (int i = 0; i < d.num_cells; ++i)
-      if (mask[i]) {
-        const double e = r[i] - cc.theta_corrected * g[i];
-        cc.chi2_corrected_predicted += e * e;
-      }
+    cc.chi2_corrected_predicted = MisfitProfile(r, g, {}, cc.theta_corrected, cc.theta_run, mask);
     cc.rerun_recommended =
         !cc.agrees && std::abs(cc.theta_corrected - cc.theta_run) > 0.5 * cc.theta_corrected_se;
     d.confirmation = cc;
