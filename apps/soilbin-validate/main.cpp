@@ -132,6 +132,15 @@ Status Run(const Flags& flags) {
     LogWarning("unmatched condition ({}) at {}:{}: {}", validation::ToString(u.side), u.source,
                u.line, fmt::join(u.factor_values, ", "));
 
+  std::size_t missing = 0;
+  for (const auto& rv : report.responses)
+    for (const auto& m : rv.missing) {
+      LogWarning("{}: empty cell in the {} table at {}:{} / {}:{} ({}); not compared", rv.response,
+                 validation::ToString(m.table), report.experiment_source, m.experiment_line,
+                 report.simulation_source, m.simulation_line, fmt::join(m.factor_values, ", "));
+      ++missing;
+    }
+
   validation::FormatOptions options;
   options.value_decimals = flags.decimals;
   options.generator = VersionString();
@@ -163,6 +172,9 @@ Status Run(const Flags& flags) {
   if (flags.require_all_matched && !report.unmatched.empty())
     return DataError(fmt::format("{} condition(s) are on one side only (--require-all-matched)",
                                  report.unmatched.size()));
+  if (flags.require_all_matched && missing > 0)
+    return DataError(
+        fmt::format("{} response cell(s) are empty on one side (--require-all-matched)", missing));
   return Status::Ok();
 }
 

@@ -13,6 +13,7 @@
 
 #include "soilbin/diagnose/outputs.h"
 #include "soilbin/diagnose/plan.h"
+#include "soilbin/io/csv_table.h"
 #include "soilbin/stats/metrics.h"
 #include "synthetic.h"
 #include "test_util.h"
@@ -283,6 +284,81 @@ TEST(DiagnoseNull, NoHiddenEffectEndsInNoEffectNeeded) {
   // The gate alone errs in about alpha = 5 % of datasets; "none" catches most of those.
   EXPECT_GE(no_effect, 38);
   EXPECT_GE(gate, 33);
+}
+
+// Missing cells: a condition whose run found no rupture (empty baseline cell) and one the lab did
+// not photograph (empty measured cell) are left out of every stage, named in the notes, and the
+// diagnosis still names the hidden effect on the cells it has.
+TEST(DiagnoseMissingCells, AreLeftOutNamedAndTheRestIsDiagnosed) {
+  SyntheticSpec spec;
+  spec.hidden = "tool_adhesion";
+  spec.hidden_theta = 1.0;
+  spec.seed = 901;
+  auto syn = MakeSynthetic(spec);
+  Dataset& ds = syn.dataset;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ds.baseline[1][3] = nan;       // The baseline run found no rupture here.
+  ds.measured_mean[1][7] = nan;  // The lab has no photograph here.
+  ds.measured_sd[1][7] = nan;
+  ASSERT_TRUE(ds.Validate().ok());
+  EXPECT_FALSE(ds.HasCell(1, 3));
+  EXPECT_FALSE(ds.HasCell(1, 7));
+  auto d = Diagnose(ds);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  EXPECT_EQ(d->cells.size(), 2u * ds.num_conditions() - 2u);
+  for (const auto& c : d->cells)
+    EXPECT_FALSE(c.output == 1 && (c.condition == 3 || c.condition == 7));
+  EXPECT_TRUE(std::isfinite(d->chi2_baseline));
+  EXPECT_TRUE(std::isfinite(d->chi2_gls));
+  const int k = IndexOf(ds, "tool_adhesion");
+  EXPECT_NE(d->verdict, Verdict::kAgrees);
+  EXPECT_EQ(d->chosen_group, d->candidates[k].group);
+  EXPECT_NEAR(d->candidates[k].theta, 1.0, 0.3);
+  for (const auto& b : d->budget) EXPECT_TRUE(std::isfinite(b.residual));
+  // An output with no cell left is refused by name.
+  for (int c = 0; c < ds.num_conditions(); ++c) ds.baseline[1][c] = nan;
+  const Status st = ds.Validate();
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("rupture_mm2: no condition has both"), std::string::npos)
+      << st.message();
+}
+
+// From the tables: empty cells of the experiment and of the baseline become missing cells with
+// a note naming the file and line.
+TEST(DiagnoseMissingCells, EmptyTableCellsBecomeMissingCellsWithANote) {
+  auto exp = io::ParseCsv(
+      "speed_mm_s,depth_mm,draft_N_mean,draft_N_sd,draft_N_n,rupture_mm2_mean,rupture_mm2_sd,"
+      "rupture_mm2_n\n"
+      "350,100,10,1,3,1000,50,3\n350,150,20,1,3,,,\n400,100,12,1,3,1100,50,3\n"
+      "400,150,23,1,3,2100,60,3\n",
+      "exp.csv");
+  auto base = io::ParseCsv(
+      "speed_mm_s,depth_mm,draft_N,rupture_mm2\n350,100,11,1050\n350,150,19,1900\n"
+      "400,100,12.5,\n400,150,22,2000\n",
+      "base.csv");
+  ASSERT_TRUE(exp.ok() && base.ok());
+  auto ds = LoadBaseline(*exp, *base, {"speed_mm_s", "depth_mm"}, {"draft_N", "rupture_mm2"});
+  ASSERT_TRUE(ds.ok()) << ds.status().ToString();
+  ASSERT_EQ(ds->num_conditions(), 4);
+  int missing = 0;
+  for (int o = 0; o < 2; ++o)
+    for (int c = 0; c < 4; ++c) missing += ds->HasCell(o, c) ? 0 : 1;
+  EXPECT_EQ(missing, 2);
+  EXPECT_TRUE(ds->HasCell(0, 1));  // The draft of the condition without a photograph is kept.
+  std::string notes;
+  for (const auto& n : ds->notes) notes += n + "\n";
+  EXPECT_NE(notes.find("rupture_mm2 at speed_mm_s=350 depth_mm=150: no measured value (exp.csv:3)"),
+            std::string::npos)
+      << notes;
+  EXPECT_NE(
+      notes.find("rupture_mm2 at speed_mm_s=400 depth_mm=100: no baseline value (base.csv:4)"),
+      std::string::npos)
+      << notes;
+  auto u = ComputeUncertainty(*ds, {});
+  ASSERT_TRUE(u.ok()) << u.status().ToString();
+  EXPECT_TRUE(std::isnan((*u)[1].se[1]));
+  EXPECT_TRUE(std::isfinite((*u)[1].se[0]));
+  EXPECT_TRUE(std::isfinite((*u)[1].cv_pooled));
 }
 
 TEST(DiagnoseScreening, CornersAndCentreFindTheLeadersAndListTheRunsToComplete) {

@@ -107,6 +107,39 @@ TEST(ValidateCliTest, UnmatchedConditionsWarnAndCanFail) {
   EXPECT_EQ(RunCommand(cmd + " --require-all-matched", &out), 1);
 }
 
+// A DEM sweep whose run found no rupture in one condition writes an empty cell: that condition is
+// left out of the rupture comparison (said on stderr and in the Markdown), the draft keeps all 12.
+TEST(ValidateCliTest, EmptyCellIsLeftOutOfThatResponseAndSaid) {
+  ScratchDir dir;
+  auto sim = ReadFileToString(SampleDataPath("article/dem_results.csv"));
+  ASSERT_TRUE(sim.ok());
+  // Empty the last field (rupture) of the first data row, after the comments and the header.
+  std::string text = *sim;
+  const auto header = text.find("speed_mm_s,depth_mm,draft_N,rupture_mm2\n");
+  ASSERT_NE(header, std::string::npos);
+  const auto first_eol = text.find('\n', header);
+  const auto second_eol = text.find('\n', first_eol + 1);
+  const auto last_comma = text.rfind(',', second_eol);
+  ASSERT_NE(last_comma, std::string::npos);
+  text.erase(last_comma + 1, second_eol - last_comma - 1);
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "sim.csv", text));
+  const std::string cmd =
+      Tool() + " --experiment " + SampleDataPath("article/experiment_conditions.csv").string() +
+      " --simulation " + (dir / "sim.csv").string() +
+      " --factors speed_mm_s,depth_mm --responses draft_N,rupture_mm2 --formats md,json -o " +
+      dir.path().string();
+  std::string out;
+  ASSERT_EQ(RunCommand(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("rupture_mm2: empty cell in the simulation table"), std::string::npos) << out;
+  EXPECT_NE(out.find("draft_N: n = 12"), std::string::npos) << out;
+  EXPECT_NE(out.find("rupture_mm2: n = 11"), std::string::npos) << out;
+  auto md = ReadFileToString(dir / "validation.md");
+  ASSERT_TRUE(md.ok());
+  EXPECT_NE(md->find("## Missing values (not compared)"), std::string::npos) << *md;
+  EXPECT_EQ(RunCommand(cmd + " --require-all-matched", &out), 1);
+  EXPECT_NE(out.find("1 response cell(s) are empty on one side"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace soilbin
 

@@ -146,6 +146,55 @@ TEST(ValidationTableTest, BadCellsNameFileLineAndColumn) {
   EXPECT_FALSE(BuildValidationReport(empty, sim, OneResponse()).ok());
 }
 
+// An empty response cell (a condition not measured, a run that found no rupture) leaves that
+// condition out of that response only, listed with both files and lines; the other response keeps
+// every condition, and the metrics are those of the compared conditions alone.
+TEST(ValidationTableTest, EmptyCellsLeaveOneResponseOfOneConditionOut) {
+  const auto exp =
+      Csv("speed_mm_s,depth_mm,draft_N_mean,draft_N_sd,draft_N_n,rupture_mm2_mean\n"
+          "350,100,10,1,3,1000\n350,150,20,1,3,\n350,200,30,1,3,3000\n350,250,40,1,3,4000\n",
+          "exp.csv");
+  const auto sim =
+      Csv("speed_mm_s,depth_mm,draft_N,rupture_mm2\n350,100,11,1100\n350,150,19,1900\n"
+          "350,200,33,\n350,250,38,4400\n",
+          "sim.csv");
+  ValidationSpec spec = OneResponse();
+  spec.responses = {"draft_N", "rupture_mm2"};
+  const auto r = BuildValidationReport(exp, sim, spec);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const ResponseValidation& draft = r->responses[0];
+  const ResponseValidation& rupture = r->responses[1];
+  EXPECT_EQ(draft.metrics.n, 4);
+  EXPECT_TRUE(draft.missing.empty());
+  ASSERT_EQ(rupture.metrics.n, 2);
+  ASSERT_EQ(rupture.missing.size(), 2u);
+  EXPECT_EQ(rupture.missing[0].table, MissingValue::Table::kExperiment);
+  EXPECT_EQ(rupture.missing[0].experiment_line, 3);
+  EXPECT_EQ(rupture.missing[1].table, MissingValue::Table::kSimulation);
+  EXPECT_EQ(rupture.missing[1].simulation_line, 4);
+  // The compared conditions keep the common order: their `order` is that of the draft's.
+  EXPECT_EQ(rupture.conditions[0].order, draft.conditions[0].order);
+  EXPECT_EQ(rupture.conditions[1].order, draft.conditions[3].order);
+  EXPECT_EQ(rupture.missing[0].order, draft.conditions[1].order);
+  // Metrics over the two compared rupture rows only: RE 10 % and 10 %.
+  ExpectClose(rupture.metrics.aare_pct, 10.0, 1e-9);
+  const std::string md = FormatMarkdown(*r);
+  EXPECT_NE(md.find("## Missing values (not compared)"), std::string::npos) << md;
+  EXPECT_NE(md.find("- rupture_mm2: empty in simulation (exp.csv:4, sim.csv:4)"), std::string::npos)
+      << md;
+  const std::string json = FormatJson(*r);
+  EXPECT_NE(json.find("\"empty_in\": \"experiment\""), std::string::npos) << json;
+  // A response with every cell empty on a side is an error naming it.
+  const auto none = Csv("speed_mm_s,depth_mm,draft_N\n350,100,\n350,150,\n", "none.csv");
+  const auto e = BuildValidationReport(
+      Csv("speed_mm_s,depth_mm,draft_N_mean\n350,100,10\n350,150,20\n", "exp.csv"), none,
+      OneResponse());
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.status().message().find("response 'draft_N': none of the 2 shared conditions"),
+            std::string::npos)
+      << e.status().message();
+}
+
 TEST(ValidationTableTest, MissingColumnsAndZeroMeasurement) {
   const auto exp = Csv("speed_mm_s,depth_mm,draft_N_mean\n350,100,0\n350,150,3\n", "exp.csv");
   const auto sim = Csv("speed_mm_s,depth_mm,draft\n350,100,11\n350,150,2\n", "sim.csv");

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -140,15 +141,22 @@ Status Dataset::Validate() const {
                                   confirmation->candidate + "', which is not a candidate");
   }
   if (measured_n.size() != no) return InternalError("replicate counts: wrong size");
-  for (std::size_t o = 0; o < no; ++o)
+  for (std::size_t o = 0; o < no; ++o) {
+    int cells = 0;
     for (std::size_t c = 0; c < nc; ++c) {
       const std::string where = fmt::format("{} at {}", outputs[o], conditions[c].label);
-      if (!std::isfinite(measured_mean[o][c]) || !std::isfinite(baseline[o][c]))
-        return DataError(where + ": measured mean and baseline must be finite");
+      // NaN is a missing cell (not measured, or the run gave no value); ±inf is an error.
+      if (std::isinf(measured_mean[o][c]) || std::isinf(baseline[o][c]))
+        return DataError(where + ": measured mean and baseline must be finite (or missing)");
       if (!(measured_sd[o][c] >= 0.0) && !std::isnan(measured_sd[o][c]))
         return DataError(where + ": negative SD");
       if (measured_n[o][c] < 1) return DataError(where + ": replicate count below 1");
+      if (HasCell(static_cast<int>(o), static_cast<int>(c))) ++cells;
     }
+    if (cells == 0)
+      return DataError(fmt::format("{}: no condition has both a measured mean and a baseline value",
+                                   outputs[o]));
+  }
   return Status::Ok();
 }
 
@@ -166,13 +174,29 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
   if (report.responses.empty() || report.responses[0].conditions.empty())
     return DataError(fmt::format("{} and {} share no condition (factors {})", experiment.source(),
                                  baseline.source(), fmt::join(factors, ", ")));
-  for (const auto& mc : report.responses[0].conditions) {
+  // Every shared condition is, for each response, either compared or missing (an empty cell on a
+  // side); the conditions of the dataset are all of them, in the report's common order.
+  struct Shared {
+    int order;
+    const std::vector<std::string>* factor_values;
+    int experiment_line;
+  };
+  std::vector<Shared> shared;
+  for (const auto& mc : report.responses[0].conditions)
+    shared.push_back({mc.order, &mc.factor_values, mc.experiment_line});
+  for (const auto& mv : report.responses[0].missing)
+    shared.push_back({mv.order, &mv.factor_values, mv.experiment_line});
+  std::sort(shared.begin(), shared.end(),
+            [](const Shared& a, const Shared& b) { return a.order < b.order; });
+  std::map<int, int> index_of_order;
+  for (const auto& sc : shared) {
+    index_of_order[sc.order] = static_cast<int>(d.conditions.size());
     Condition c;
-    c.factor_values = mc.factor_values;
-    c.experiment_line = mc.experiment_line;
+    c.factor_values = *sc.factor_values;
+    c.experiment_line = sc.experiment_line;
     for (std::size_t f = 0; f < factors.size(); ++f) {
-      c.factor_numbers.push_back(ParseDouble(Trim(mc.factor_values[f])).value_or(kNan));
-      c.label += fmt::format("{}{}={}", f ? " " : "", factors[f], mc.factor_values[f]);
+      c.factor_numbers.push_back(ParseDouble(Trim((*sc.factor_values)[f])).value_or(kNan));
+      c.label += fmt::format("{}{}={}", f ? " " : "", factors[f], (*sc.factor_values)[f]);
     }
     d.conditions.push_back(std::move(c));
   }
@@ -184,14 +208,30 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
   for (std::size_t o = 0; o < report.responses.size(); ++o) {
     const auto& rv = report.responses[o];
     d.output_titles.push_back(rv.title.empty() ? rv.response : rv.title);
-    if (rv.conditions.size() != nc)
+    if (rv.conditions.size() + rv.missing.size() != nc)
       return InternalError("the join gave different condition sets per output");
-    for (std::size_t c = 0; c < nc; ++c) {
-      const auto& p = rv.conditions[c].pair;
+    for (const auto& mc : rv.conditions) {
+      const int c = index_of_order.at(mc.order);
+      const auto& p = mc.pair;
       d.measured_mean[o][c] = p.measured;
       d.measured_sd[o][c] = p.measured_sd.value_or(kNan);
       d.measured_n[o][c] = p.measured_n.value_or(1);
       d.baseline[o][c] = p.simulated;
+    }
+    // A missing cell stays NaN on both sides: the diagnosis leaves it out (Dataset::HasCell).
+    for (const auto& mv : rv.missing) {
+      const int c = index_of_order.at(mv.order);
+      const bool exp_empty = mv.table != validation::MissingValue::Table::kSimulation;
+      const bool sim_empty = mv.table != validation::MissingValue::Table::kExperiment;
+      d.notes.push_back(
+          fmt::format("{} at {}: no {}{}{} ({}); the cell is left out of the diagnosis", outputs[o],
+                      d.conditions[c].label, exp_empty ? "measured value" : "",
+                      exp_empty && sim_empty ? " and no " : "", sim_empty ? "baseline value" : "",
+                      exp_empty && sim_empty
+                          ? fmt::format("{}:{}, {}:{}", experiment.source(), mv.experiment_line,
+                                        baseline.source(), mv.simulation_line)
+                      : exp_empty ? fmt::format("{}:{}", experiment.source(), mv.experiment_line)
+                                  : fmt::format("{}:{}", baseline.source(), mv.simulation_line)));
     }
   }
   SOILBIN_RETURN_IF_ERROR(d.Validate());
@@ -212,6 +252,14 @@ Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experim
       const auto it = index.find(Key(mc.factor_values));
       if (it != index.end()) g[o][it->second] = mc.pair.simulated;
     }
+  // An empty cell of this table (the run gave no value there) stays NaN; said once per cell.
+  if (notes)
+    for (std::size_t o = 0; o < report.responses.size(); ++o)
+      for (const auto& mv : report.responses[o].missing)
+        if (mv.table != validation::MissingValue::Table::kExperiment)
+          notes->push_back(fmt::format("{}:{}: no {} value; that cell is not covered by this table",
+                                       simulation.source(), mv.simulation_line,
+                                       dataset.outputs[o]));
   return g;
 }
 
@@ -235,8 +283,8 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
     for (int c = 0; c < nc; ++c) {
       const int dof = d.measured_n[o][c] - 1;
       const double sd = d.measured_sd[o][c];
-      if (dof < 1 || !std::isfinite(sd)) continue;
       const double mean = d.measured_mean[o][c];
+      if (dof < 1 || !std::isfinite(sd) || !std::isfinite(mean)) continue;
       if (mean == 0.0)
         return DataError(fmt::format("{} at {}: the measured mean is 0, so its CV is undefined",
                                      d.outputs[o], d.conditions[c].label));
@@ -253,6 +301,7 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
     double dem_sum = 0.0;
     if (options.include_dem_scatter) {
       for (int c = 0; c < nc; ++c) {
+        if (!std::isfinite(d.baseline[o][c])) continue;
         std::vector<double> runs{d.baseline[o][c]};
         for (const auto& g : d.baseline_seeds)
           if (std::isfinite(g[o][c])) runs.push_back(g[o][c]);
@@ -300,6 +349,14 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
       }
     }
     for (int c = 0; c < nc; ++c) {
+      if (!d.HasCell(o, c)) {  // A missing cell: no residual, no standard error.
+        u.se_measured.push_back(kNan);
+        u.s_dem.push_back(kNan);
+        u.s_reference.push_back(kNan);
+        u.se.push_back(kNan);
+        u.shared_sd.push_back(kNan);
+        continue;
+      }
       const int n = d.measured_n[o][c];
       double se_m;
       if (options.pool_cv || !std::isfinite(d.measured_sd[o][c]) || n < 2) {

@@ -611,9 +611,11 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
   Diagnosis& d = *dp;
   const DiagnosisOptions& options = d.options;
   SOILBIN_ASSIGN_OR_RETURN(d.uncertainty, ComputeUncertainty(ds, options.uncertainty));
-  // Residual map over every cell; the scoring cells are those every candidate covers.
+  // Residual map over every cell the tables have (a missing cell, Dataset::HasCell, takes no
+  // part: it is named in the dataset's notes); the scoring cells are those every candidate covers.
   for (int o = 0; o < ds.num_outputs(); ++o)
     for (int c = 0; c < ds.num_conditions(); ++c) {
+      if (!ds.HasCell(o, c)) continue;
       ResidualCell cell;
       cell.output = o;
       cell.condition = c;
@@ -1097,7 +1099,7 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
     int n = 0, nr = 0;
     for (int c = 0; c < ds.num_conditions(); ++c) {
       const double y = ds.measured_mean[o][c], yh = ds.baseline[o][c];
-      if (y == 0.0 || yh == 0.0) continue;
+      if (!ds.HasCell(o, c) || y == 0.0 || yh == 0.0) continue;
       sm += std::pow(u.se_measured[c] / y, 2);
       sd += std::pow(u.s_dem[c] / yh, 2);
       sres += std::pow((y - yh) / yh, 2);

@@ -190,6 +190,17 @@ std::string FormatMarkdown(const ValidationReport& r, const FormatOptions& o) {
     if (!rv.metrics.r_squared_note.empty())
       out += "R² is undefined: " + rv.metrics.r_squared_note + ".\n\n";
   }
+  bool any_missing = false;
+  for (const auto& rv : r.responses) any_missing = any_missing || !rv.missing.empty();
+  if (any_missing) {
+    out += "## Missing values (not compared)\n\n";
+    for (const auto& rv : r.responses)
+      for (const auto& m : rv.missing)
+        out += fmt::format("- {}: empty in {} ({}:{}, {}:{}): {}\n", rv.response, ToString(m.table),
+                           r.experiment_source, m.experiment_line, r.simulation_source,
+                           m.simulation_line, FactorText(r, m.factor_values));
+    out += "\n";
+  }
   if (!r.unmatched.empty()) {
     out += "## Unmatched conditions\n\n";
     for (const auto& u : r.unmatched)
@@ -346,6 +357,21 @@ std::string FormatJson(const ValidationReport& r, const FormatOptions& o) {
       conditions.push_back(cj);
     }
     j["conditions"] = conditions;
+    if (!rv.missing.empty()) {  // Only when there are some: older readers see the same file.
+      ordered_json missing = ordered_json::array();
+      for (const auto& mv : rv.missing) {
+        ordered_json mj;
+        ordered_json factors;
+        for (std::size_t f = 0; f < r.spec.factors.size(); ++f)
+          factors[r.spec.factors[f]] = mv.factor_values[f];
+        mj["factors"] = factors;
+        mj["empty_in"] = ToString(mv.table);
+        mj["experiment_line"] = mv.experiment_line;
+        mj["simulation_line"] = mv.simulation_line;
+        missing.push_back(mj);
+      }
+      j["missing"] = missing;
+    }
     responses.push_back(j);
   }
   doc["responses"] = responses;

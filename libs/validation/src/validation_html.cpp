@@ -150,6 +150,17 @@ Result<HtmlReportSummary> WriteValidationHtml(const ValidationReport& r,
                           fmt::join(u.factor_values, ", "));
     html.AddNotice(text);
   }
+  for (const auto& rv : r.responses)
+    if (!rv.missing.empty()) {
+      std::string text =
+          fmt::format("{}: {} condition(s) have an empty cell and are not compared:", rv.response,
+                      rv.missing.size());
+      for (const auto& m : rv.missing)
+        text += fmt::format(" [empty in {}: {}:{}, {}:{}: {}]", ToString(m.table),
+                            r.experiment_source, m.experiment_line, r.simulation_source,
+                            m.simulation_line, fmt::join(m.factor_values, ", "));
+      html.AddNotice(text);
+    }
   const FormatOptions& fo = options.format;
   for (const auto& rv : r.responses) {
     const auto& m = rv.metrics;

@@ -14,6 +14,18 @@ const char* ToString(UnmatchedCondition::Side side) {
   return side == UnmatchedCondition::Side::kExperimentOnly ? "experiment only" : "simulation only";
 }
 
+const char* ToString(MissingValue::Table table) {
+  switch (table) {
+    case MissingValue::Table::kExperiment:
+      return "experiment";
+    case MissingValue::Table::kSimulation:
+      return "simulation";
+    case MissingValue::Table::kBoth:
+      return "both";
+  }
+  return "?";
+}
+
 bool ValidationSpec::IsValid(std::string* error) const {
   auto fail = [&](std::string m) {
     if (error) *error = std::move(m);
@@ -225,11 +237,27 @@ Result<ValidationReport> BuildValidationReport(const io::CsvTable& experiment,
     SOILBIN_ASSIGN_OR_RETURN(auto sim_n, OptionalColumn(simulation, response + "_n"));
 
     std::vector<stats::PairedValue> values;
-    for (const auto& [e, s] : pairs) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto [e, s] = pairs[k];
+      const bool no_measured = Trim(experiment.cell(e, exp_mean)).empty();
+      const bool no_simulated = Trim(simulation.cell(s, sim_value)).empty();
+      if (no_measured || no_simulated) {
+        MissingValue mv;
+        mv.table = no_measured && no_simulated ? MissingValue::Table::kBoth
+                   : no_measured               ? MissingValue::Table::kExperiment
+                                               : MissingValue::Table::kSimulation;
+        mv.factor_values = exp_keys[e].texts;
+        mv.experiment_line = experiment.line_of_row(e);
+        mv.simulation_line = simulation.line_of_row(s);
+        mv.order = static_cast<int>(k);
+        rv.missing.push_back(std::move(mv));
+        continue;
+      }
       MatchedCondition mc;
       mc.factor_values = exp_keys[e].texts;
       mc.experiment_line = experiment.line_of_row(e);
       mc.simulation_line = simulation.line_of_row(s);
+      mc.order = static_cast<int>(k);
       stats::PairedValue& p = mc.pair;
       p.label = DescribeKey(spec.factors, exp_keys[e]);
       SOILBIN_ASSIGN_OR_RETURN(p.measured, experiment.Number(e, exp_mean));
@@ -241,6 +269,11 @@ Result<ValidationReport> BuildValidationReport(const io::CsvTable& experiment,
       values.push_back(p);
       rv.conditions.push_back(std::move(mc));
     }
+    if (values.empty())
+      return FailedPreconditionError(fmt::format(
+          "response '{}': none of the {} shared conditions has both a measured value ({}, column "
+          "{}) and a simulated one ({}): every cell is empty on one side",
+          response, pairs.size(), experiment.source(), mean_name, simulation.source()));
     auto metrics = stats::ComputeMetrics(values, {spec.denominator});
     if (!metrics.ok())
       return metrics.status().WithContext(fmt::format("response '{}' ({} vs {})", response,

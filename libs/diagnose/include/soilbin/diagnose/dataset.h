@@ -15,7 +15,10 @@
 // Every table is joined to the experiment with validation::BuildValidationReport, so the
 // matching rules (numeric factor levels, duplicates, unmatched rows) are those of
 // soilbin-validate. The conditions of a diagnosis are those the experiment and the baseline
-// share; a fingerprint table may cover only some of them (screening), the rest are NaN.
+// share; a fingerprint table may cover only some of them (screening), the rest are NaN. An
+// empty cell in the experiment or the baseline (not measured; a run that found no rupture) is a
+// missing cell: NaN in both grids, left out of every stage, named in Dataset::notes; an output
+// must keep at least one cell.
 //
 // Uncertainty of a residual (per output o and condition c):
 //   CV_pool,o² = Σ_c (n_c − 1)·(s_c/ȳ_c)² / Σ_c (n_c − 1)       (replicate CV pooled over
@@ -49,6 +52,7 @@
 #ifndef SOILBIN_DIAGNOSE_DATASET_H_
 #define SOILBIN_DIAGNOSE_DATASET_H_
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -142,7 +146,15 @@ struct Dataset {
   // conditions, each its own soil preparation), for the preparation's shared offset; NaN where a
   // preparation lacks a condition.
   std::vector<Grid> lab_preparations;
-  std::vector<std::string> notes;  // Unmatched rows and other warnings, for the report.
+  std::vector<std::string> notes;  // Unmatched rows, missing cells and other warnings.
+
+  // A cell (output o, condition c) takes part in the diagnosis when both its measured mean and
+  // its baseline value exist; a missing one (NaN: an empty cell in either table, e.g. a
+  // condition whose run found no rupture, or a lab that did not measure it) is left out of
+  // every stage and named in `notes`.
+  bool HasCell(int o, int c) const {
+    return std::isfinite(measured_mean[o][c]) && std::isfinite(baseline[o][c]);
+  }
 
   int num_outputs() const { return static_cast<int>(outputs.size()); }
   int num_conditions() const { return static_cast<int>(conditions.size()); }

@@ -11,8 +11,12 @@
 //    and R_n (the model's run-to-run scatter over R_n runs with other seeds).
 //  - A condition that is on one side only is reported in ValidationReport::unmatched with its
 //    file and line, never dropped silently. A condition that appears twice on one side is an
-//    error naming both lines. An empty or non-numeric response cell is an error naming the file,
-//    line and column.
+//    error naming both lines. A non-numeric response cell is an error naming the file, line and
+//    column.
+//  - An empty response cell (a mean that was not measured, a run that found no value, e.g. no
+//    rupture) is not an error: that condition is left out of that response's comparison and
+//    metrics, and listed in ResponseValidation::missing with the table, file and line that lack
+//    it, never dropped silently. A response left with no condition at all is an error.
 #ifndef SOILBIN_VALIDATION_VALIDATION_TABLE_H_
 #define SOILBIN_VALIDATION_VALIDATION_TABLE_H_
 
@@ -45,8 +49,22 @@ struct MatchedCondition {
   std::vector<std::string> factor_values;  // As written in the experiment table.
   int experiment_line = 0;
   int simulation_line = 0;
+  // Position in the report's condition order, common to every response (a response's
+  // conditions are a subsequence of it when some of its cells are missing).
+  int order = 0;
   stats::PairedValue pair;
 };
+
+// A condition both tables have, with an empty cell for one response on one side (or both).
+struct MissingValue {
+  enum class Table { kExperiment, kSimulation, kBoth };
+  Table table = Table::kExperiment;  // Which table's cell is empty.
+  std::vector<std::string> factor_values;
+  int experiment_line = 0;
+  int simulation_line = 0;
+  int order = 0;  // As MatchedCondition::order.
+};
+const char* ToString(MissingValue::Table table);  // "experiment", "simulation", "both"
 
 struct UnmatchedCondition {
   enum class Side { kExperimentOnly, kSimulationOnly };
@@ -61,8 +79,9 @@ struct ResponseValidation {
   std::string response;  // Base name.
   std::string title;     // From the experiment schema's R_mean title, else the base name.
   std::string unit;      // From the schema's unit, else the suffix of the base name.
-  std::vector<MatchedCondition> conditions;
-  stats::ValidationMetrics metrics;
+  std::vector<MatchedCondition> conditions;  // The compared conditions, in report order.
+  std::vector<MissingValue> missing;         // Conditions without a value on a side.
+  stats::ValidationMetrics metrics;          // Over `conditions` only.
 };
 
 struct ValidationReport {
