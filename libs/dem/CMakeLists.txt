@@ -3,6 +3,20 @@
 file(GLOB _effect_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/effects/*.cpp")
 soilbin_library(NAME dem PUBLIC_DEPS soilbin::core Eigen3::Eigen)
 target_sources(soilbin_dem PRIVATE ${_effect_srcs})
+# Each effect registers itself in its own file (SOILBIN_REGISTER_EFFECT(Class, order), see
+# src/effects/builtin_effects.h); the catalogue's table is collected from those lines at build
+# time, so adding an effect is its file, its test and its docs section.
+set(_effect_list "${CMAKE_CURRENT_BINARY_DIR}/generated/effect_list.inc")
+string(REPLACE ";" "|" _effect_srcs_bar "${_effect_srcs}")
+add_custom_command(
+  OUTPUT "${_effect_list}"
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${_effect_srcs_bar}" "-DOUTPUT=${_effect_list}" -P
+          "${PROJECT_SOURCE_DIR}/cmake/GenerateEffectList.cmake"
+  DEPENDS ${_effect_srcs} "${PROJECT_SOURCE_DIR}/cmake/GenerateEffectList.cmake"
+  COMMENT "Collecting the registered DEM effects"
+  VERBATIM)
+target_sources(soilbin_dem PRIVATE "${_effect_list}")
+target_include_directories(soilbin_dem PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 if(OpenMP_CXX_FOUND)
   target_link_libraries(soilbin_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -54,7 +54,7 @@ Trace History(const ContactEffect& e, const double* params, double r, double s) 
     f.m_eff = 0.5 * 2000 * 4.19 * std::pow(s * r, 3);
     f.e_star = 1e7;
     f.g_star = 4e6;
-    f.vn = f.vn_step = k < 5 ? -0.2 : 0.15;
+    f.vn = k < 5 ? -0.2 : 0.15;
     f.omega_rel = Eigen::Vector3d(3.0, -1.0, 0.5) / (s * r) * 1e-3;
     f.dt = 1e-6 * s;
     ContactTerms terms;

@@ -80,7 +80,7 @@ class EffectProbe {
   // Evaluates at `overlap` with normal velocity `vn`; returns the terms and fills `energy`.
   ContactTerms At(double overlap, double vn = 0.0, EffectEnergy* energy = nullptr) {
     frame_.overlap = overlap;
-    frame_.vn = frame_.vn_step = vn;
+    frame_.vn = vn;
     ContactTerms t;
     t.torque_i.setZero();
     EffectEnergy en;

@@ -127,10 +127,9 @@ template <bool kEnergy, bool kEffects>
   }
   EffectEnergy eff_energy[kMaxEffectsPerPair];
   if (num_effects > 0) {
-    // The ledger books work from forces (trapezoidal), so both velocities are the half-step one
-    // the base law's forces see; vn_step is kept for effects written against it.
+    // The ledger books work from forces (trapezoidal), so effects see the half-step velocity the
+    // base law's forces see, whether or not the energy is tracked.
     frame.vn = vn;
-    frame.vn_step = vn;
     frame.omega_rel = in.w_i - in.w_j;
     if (has_normal_law && touching) {
       const EffectBinding& b = pm.effects[0];  // Normal laws are bound first.

@@ -3,6 +3,9 @@
 #include "effects/builtin_effects.h"
 #include "soilbin/dem/effect.h"
 
+// Generated at build time (libs/dem/CMakeLists.txt): the registered effects, in order.
+#include "effect_list.inc"
+
 namespace soilbin::dem {
 
 const char* ToString(EffectStage stage) {
@@ -10,16 +13,13 @@ const char* ToString(EffectStage stage) {
 }
 
 EffectCatalogue::EffectCatalogue() {
-  // The catalogue order is the order effects run in within a contact (after normal laws), so it
-  // is part of the results: append new effects at the end.
-  effects_.push_back(internal::MakeRollingConstantTorqueEffect());
-  effects_.push_back(internal::MakeRollingEpsdEffect());
-  effects_.push_back(internal::MakeEepaEffect());
-  effects_.push_back(internal::MakeLinearCohesionEffect());
-  effects_.push_back(internal::MakeLiquidBridgeEffect());
-  effects_.push_back(internal::MakeToolAdhesionEffect());
-  effects_.push_back(internal::MakeHystereticSpringEffect());
-  effects_.push_back(internal::MakeRateDampingEffect());
+  // The generated table is sorted by the effects' order keys (builtin_effects.h).
+  int last_order = 0;
+  for (const internal::RegisteredEffect& r : internal::kRegisteredEffects) {
+    SOILBIN_CHECK_GT(r.order, last_order) << r.source << ": order keys must be distinct";
+    last_order = r.order;
+    effects_.push_back(r.make());
+  }
   for (const auto& e : effects_) {
     SOILBIN_CHECK_LE(e->info().state_size, kMaxEffectState) << e->info().name;
     SOILBIN_CHECK_LE(static_cast<int>(e->info().parameters.size()), kMaxEffectParams);

@@ -143,7 +143,7 @@ double Simulation::DashpotStepFactor(std::string* limiting) const {
     f.overlap = options_.dashpot_overlap * (rb > 0 ? std::min(ra, rb) : ra);
     f.e_star = pm.e_star;
     f.g_star = pm.g_star;
-    f.vn = f.vn_step = -options_.dashpot_speed;  // Approaching.
+    f.vn = -options_.dashpot_speed;  // Approaching.
     double c = 0.0;
     for (int k = 0; k < pm.num_effects; ++k) {
       c += pm.effects[k].effect->NormalDashpot(pm.effects[k].params.data(), f);

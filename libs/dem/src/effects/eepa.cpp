@@ -30,6 +30,27 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param {
+  kConstantPullOffForce,
+  kSurfaceEnergy,
+  kContactPlasticityRatio,
+  kSlopeExponent,
+  kTensileExponent,
+  kTangentialStiffnessMultiplier,
+  kNumParams
+};
+constexpr EffectParameterSpec kParams[] = {
+    {"constant_pull_off_force", "N", -10.0, 0.0, 0.0, "f0, the constant adhesive force"},
+    {"surface_energy", "J/m2", 0.0, 1e3, 0.0, "Delta-gamma, sets F_adh = 3/2 pi dgamma a"},
+    {"contact_plasticity_ratio", "-", 0.0, 0.99, 0.5, "lambda_p = 1 - K1/K2"},
+    {"slope_exponent", "-", 1.0, 3.0, 1.5, "n, exponent of the loading/unloading branches"},
+    {"tensile_exponent", "-", 1.0, 3.0, 1.5, "chi, exponent of the adhesive branch"},
+    {"tangential_stiffness_multiplier", "-", 0.0, 10.0, 2.0 / 3.0, "lambda_t = S_t / S_n"},
+};
+// The per-contact state, in the order of state[].
+enum State { kDeltaMax, kNumState };
+
 class Eepa final : public ContactEffect {
  public:
   Eepa() {
@@ -44,15 +65,8 @@ class Eepa final : public ContactEffect {
         "model, Granular Matter 16:383-400; Morrissey (2013) PhD thesis, Univ. of Edinburgh";
     info_.stage = EffectStage::kNormalLaw;
     info_.strength_parameter = "surface_energy";
-    info_.state_size = 1;
-    info_.parameters = {
-        {"constant_pull_off_force", "N", -10.0, 0.0, 0.0, "f0, the constant adhesive force"},
-        {"surface_energy", "J/m2", 0.0, 1e3, 0.0, "Delta-gamma, sets F_adh = 3/2 pi dgamma a"},
-        {"contact_plasticity_ratio", "-", 0.0, 0.99, 0.5, "lambda_p = 1 - K1/K2"},
-        {"slope_exponent", "-", 1.0, 3.0, 1.5, "n, exponent of the loading/unloading branches"},
-        {"tensile_exponent", "-", 1.0, 3.0, 1.5, "chi, exponent of the adhesive branch"},
-        {"tangential_stiffness_multiplier", "-", 0.0, 10.0, 2.0 / 3.0, "lambda_t = S_t / S_n"},
-    };
+    info_.state_size = StateSize<kNumState>();
+    info_.parameters = ParameterList<kNumParams>(kParams);
     // Thakur, Ooi & Ahmadian (2016): the pull-off force scales with the contact area (s^2), the
     // surface energy with s (F_adh = 3/2 pi dgamma sqrt(R* delta_max) ~ dgamma s); K1 comes from
     // E* and sqrt(R*), which for n = 3/2 already gives K1 delta^n ~ s^2.
@@ -60,9 +74,9 @@ class Eepa final : public ContactEffect {
   }
 
   Status CheckCoarseGraining(const double* p) const override {
-    if (std::fabs(p[3] - 1.5) > 1e-12) {
+    if (std::fabs(p[kSlopeExponent] - 1.5) > 1e-12) {
       return InvalidArgumentError(
-          "eepa: slope_exponent " + std::to_string(p[3]) +
+          "eepa: slope_exponent " + std::to_string(p[kSlopeExponent]) +
           " is not scale-invariant: K1 = 4/3 E* sqrt(R*) makes K1 delta^n scale as s^(n + 1/2), "
           "not s^2, unless n = 1.5 (a linear EEPA needs its own stiffness to coarse-grain)");
     }
@@ -72,12 +86,14 @@ class Eepa final : public ContactEffect {
 
   void Apply(const ContactFrame& f, const double* p, double* state, ContactTerms* terms,
              EffectEnergy* energy) const override {
-    const double f0 = p[0], dgamma = p[1], lambda_p = p[2], n = p[3], chi = p[4], lt = p[5];
+    const double f0 = p[kConstantPullOffForce], dgamma = p[kSurfaceEnergy],
+                 lambda_p = p[kContactPlasticityRatio], n = p[kSlopeExponent],
+                 chi = p[kTensileExponent], lt = p[kTangentialStiffnessMultiplier];
     const double delta = f.overlap;
     const double k1 = (4.0 / 3.0) * f.e_star * std::sqrt(f.r_eff);
     const double k2 = k1 / (1.0 - lambda_p);
     const double dn = std::pow(delta, n);
-    double& delta_max = state[0];
+    double& delta_max = state[kDeltaMax];
     double f_hys;
     double dp = 0.0, dpn = 0.0;
     if (delta >= delta_max) {
@@ -118,6 +134,6 @@ class Eepa final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeEepaEffect() { return std::make_unique<Eepa>(); }
+SOILBIN_REGISTER_EFFECT(Eepa, 30);
 
 }  // namespace soilbin::dem::internal

@@ -3,8 +3,8 @@
 // for tilled soil by Ucgul et al. 2014).
 //
 // With k1 the loading stiffness, k2 = k1 / (1 - lambda_p) the unloading/reloading stiffness,
-// delta_max the largest overlap of this contact (state[0]) and delta_0 = lambda_p delta_max the
-// plastic overlap where the unloading branch reaches zero force:
+// delta_max the largest overlap of this contact (state[kDeltaMax]) and delta_0 = lambda_p delta_max
+// the plastic overlap where the unloading branch reaches zero force:
 //   F_n = min(k1 delta, k2 (delta - delta_0)),   clipped at F_n >= 0,
 // i.e. virgin loading along k1 delta, unloading and reloading along the steeper k2 line through
 // (delta_max, k1 delta_max), no force below delta_0 (the surfaces have been flattened). Without
@@ -21,6 +21,16 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param { kLoadingStiffness, kPlasticityRatio, kTangentialStiffnessRatio, kNumParams };
+constexpr EffectParameterSpec kParams[] = {
+    {"loading_stiffness", "N/m", 1.0, 1e10, 1e5, "k1, slope of the virgin loading branch"},
+    {"plasticity_ratio", "-", 0.0, 0.99, 0.0, "lambda_p = 1 - k1/k2 (0: elastic, no hysteresis)"},
+    {"tangential_stiffness_ratio", "-", 0.0, 10.0, 2.0 / 7.0, "lambda_t = S_t / k1"},
+};
+// The per-contact state, in the order of state[].
+enum State { kDeltaMax, kNumState };
+
 class HystereticSpring final : public ContactEffect {
  public:
   HystereticSpring() {
@@ -35,14 +45,9 @@ class HystereticSpring final : public ContactEffect {
         "Cohesive, frictional powders: contact models for tension, Granular Matter 10:235-246; "
         "Ucgul, Fielke, Saunders (2014) Soil Tillage Res. 144:220-227";
     info_.stage = EffectStage::kNormalLaw;
-    info_.state_size = 1;
+    info_.state_size = StateSize<kNumState>();
     info_.strength_parameter = "plasticity_ratio";
-    info_.parameters = {
-        {"loading_stiffness", "N/m", 1.0, 1e10, 1e5, "k1, slope of the virgin loading branch"},
-        {"plasticity_ratio", "-", 0.0, 0.99, 0.0,
-         "lambda_p = 1 - k1/k2 (0: elastic, no hysteresis)"},
-        {"tangential_stiffness_ratio", "-", 0.0, 10.0, 2.0 / 7.0, "lambda_t = S_t / k1"},
-    };
+    info_.parameters = ParameterList<kNumParams>(kParams);
     // A linear spring gives F = k1 delta ~ k1 s at the same strain: k1 ~ s keeps F ~ s^2
     // (Thakur, Ooi & Ahmadian 2016; Feng et al. 2009 for linear springs).
     info_.size_exponents = {{"loading_stiffness", 1.0}};
@@ -51,10 +56,11 @@ class HystereticSpring final : public ContactEffect {
 
   void Apply(const ContactFrame& f, const double* p, double* state, ContactTerms* terms,
              EffectEnergy* energy) const override {
-    const double k1 = p[0], lambda_p = p[1], lt = p[2];
+    const double k1 = p[kLoadingStiffness], lambda_p = p[kPlasticityRatio],
+                 lt = p[kTangentialStiffnessRatio];
     const double k2 = k1 / (1.0 - lambda_p);
     const double delta = f.overlap;
-    double& delta_max = state[0];
+    double& delta_max = state[kDeltaMax];
     delta_max = std::max(delta_max, delta);
     const double delta_0 = lambda_p * delta_max;
     const double f_load = k1 * delta, f_unload = k2 * (delta - delta_0);
@@ -81,8 +87,6 @@ class HystereticSpring final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeHystereticSpringEffect() {
-  return std::make_unique<HystereticSpring>();
-}
+SOILBIN_REGISTER_EFFECT(HystereticSpring, 70);
 
 }  // namespace soilbin::dem::internal

@@ -12,6 +12,14 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param { kEnergyDensity, kNumParams };
+constexpr EffectParameterSpec kParams[] = {
+    {"energy_density", "J/m3", 0.0, 1e9, 0.0, "cohesion energy density k"},
+};
+// No per-contact state.
+enum State { kNumState };
+
 class LinearCohesion final : public ContactEffect {
  public:
   LinearCohesion() {
@@ -23,17 +31,15 @@ class LinearCohesion final : public ContactEffect {
         "area a^2 = R* delta (Johnson, Contact Mechanics, 1985)";
     info_.stage = EffectStage::kForce;
     info_.strength_parameter = "energy_density";
-    info_.state_size = 0;
-    info_.parameters = {
-        {"energy_density", "J/m3", 0.0, 1e9, 0.0, "cohesion energy density k"},
-    };
+    info_.state_size = StateSize<kNumState>();
+    info_.parameters = ParameterList<kNumParams>(kParams);
   }
   const EffectInfo& info() const override { return info_; }
 
   void Apply(const ContactFrame& f, const double* params, double* /*state*/, ContactTerms* terms,
              EffectEnergy* energy) const override {
     if (f.overlap <= 0.0) return;
-    const double fc = -params[0] * std::numbers::pi * f.r_eff * f.overlap;
+    const double fc = -params[kEnergyDensity] * std::numbers::pi * f.r_eff * f.overlap;
     terms->fn_extra += fc;
     energy->power_in = -fc * f.vn;
     energy->stored = 0.5 * fc * f.overlap;
@@ -45,8 +51,6 @@ class LinearCohesion final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeLinearCohesionEffect() {
-  return std::make_unique<LinearCohesion>();
-}
+SOILBIN_REGISTER_EFFECT(LinearCohesion, 40);
 
 }  // namespace soilbin::dem::internal

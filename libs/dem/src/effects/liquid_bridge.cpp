@@ -13,8 +13,8 @@
 //   V = (w rho_s / rho_w) (4/3 pi) (r_i^3 + r_j^3) / k   (r_j = 0 for a wall: it brings no water)
 // with w the gravimetric moisture content (kg water / kg solid), rho_s the solid density and
 // rho_w = 1000 kg/m3.
-// Hysteresis: state[0] = 1 once the surfaces have touched; the bridge then acts while S < S_c and
-// breaks at S_c (state[0] = 0); approaching surfaces feel nothing until they touch again.
+// Hysteresis: state[kBridge] = 1 once the surfaces have touched; the bridge then acts while S < S_c
+// and breaks at S_c (state[kBridge] = 0); approaching surfaces feel nothing until they touch again.
 // Energy: while the bridge exists the force depends on S alone, so it has the potential
 //   U(S) = int_0^S F dS' = F_0 S                                    (S <= 0)
 //        = (F_0 / c) (2 / sqrt(D)) [atan((2 b c S + a) / sqrt(D)) - atan(a / sqrt(D))]  (S > 0)
@@ -29,6 +29,27 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param {
+  kSurfaceTension,
+  kContactAngle,
+  kMoistureContent,
+  kCoordinationNumber,
+  kSolidDensity,
+  kBridgeVolume,
+  kNumParams
+};
+constexpr EffectParameterSpec kParams[] = {
+    {"surface_tension", "N/m", 0.0, 1.0, 0.072, "gamma (water at 20 C: 0.072); 0 = off"},
+    {"contact_angle", "rad", 0.0, 1.5, 0.0, "theta, solid-liquid contact angle"},
+    {"moisture_content", "kg/kg", 0.0, 1.0, 0.1, "w, gravimetric water content of the soil"},
+    {"coordination_number", "-", 1.0, 20.0, 6.0, "k, contacts sharing a particle's water"},
+    {"solid_density", "kg/m3", 100.0, 2e4, 2650.0, "rho_s, particle density for V"},
+    {"bridge_volume", "m3", 0.0, 1e-3, 0.0, "V per bridge; 0 = from moisture_content"},
+};
+// The per-contact state, in the order of state[].
+enum State { kBridge, kNumState };
+
 constexpr double kWaterDensity = 1000.0;  // kg/m3.
 constexpr double kA = 2.1, kB = 10.0;     // Willett et al. (2000), simplified closed form.
 
@@ -41,7 +62,8 @@ struct Bridge {
 
 Bridge BridgeOf(const ContactFrame& f, const double* p) {
   Bridge b;
-  const double gamma = p[0], theta = p[1], w = p[2], k = p[3], rho_s = p[4], given = p[5];
+  const double gamma = p[kSurfaceTension], theta = p[kContactAngle], w = p[kMoistureContent],
+               k = p[kCoordinationNumber], rho_s = p[kSolidDensity], given = p[kBridgeVolume];
   b.volume = given > 0.0 ? given
                          : w * rho_s / kWaterDensity * (4.0 / 3.0) * std::numbers::pi *
                                (f.r_i * f.r_i * f.r_i + f.r_j * f.r_j * f.r_j) / k;
@@ -65,16 +87,9 @@ class LiquidBridge final : public ContactEffect {
         "Langmuir 16:9396-9405; Lian, Thornton, Adams (1993) A theoretical study of the liquid "
         "bridge forces between two rigid spherical bodies, J. Colloid Interface Sci. 161:138-147";
     info_.stage = EffectStage::kForce;
-    info_.state_size = 1;
+    info_.state_size = StateSize<kNumState>();
     info_.strength_parameter = "surface_tension";
-    info_.parameters = {
-        {"surface_tension", "N/m", 0.0, 1.0, 0.072, "gamma (water at 20 C: 0.072); 0 = off"},
-        {"contact_angle", "rad", 0.0, 1.5, 0.0, "theta, solid-liquid contact angle"},
-        {"moisture_content", "kg/kg", 0.0, 1.0, 0.1, "w, gravimetric water content of the soil"},
-        {"coordination_number", "-", 1.0, 20.0, 6.0, "k, contacts sharing a particle's water"},
-        {"solid_density", "kg/m3", 100.0, 2e4, 2650.0, "rho_s, particle density for V"},
-        {"bridge_volume", "m3", 0.0, 1e-3, 0.0, "V per bridge; 0 = from moisture_content"},
-    };
+    info_.parameters = ParameterList<kNumParams>(kParams);
     // The bridge's volume scales with the particle volume (s^3: automatic from the moisture
     // content, a given volume is scaled) and its force 2 pi R gamma cos(theta) with R (s): the
     // capillary cohesion of the bulk, ~ F / d^2, would fall as 1/s. Scaling gamma by s makes
@@ -84,18 +99,19 @@ class LiquidBridge final : public ContactEffect {
   const EffectInfo& info() const override { return info_; }
 
   double InteractionRange(const double* p, const ContactFrame& f) const override {
-    if (p[0] == 0.0) return 0.0;  // Strength zero: off, and the neighbour list is untouched.
+    if (p[kSurfaceTension] == 0.0)
+      return 0.0;  // Strength zero: off, and the neighbour list is untouched.
     return BridgeOf(f, p).rupture;
   }
 
   void Apply(const ContactFrame& f, const double* p, double* state, ContactTerms* terms,
              EffectEnergy* energy) const override {
-    if (f.overlap > 0.0) state[0] = 1.0;  // Touching: the bridge forms (or persists).
-    if (state[0] == 0.0) return;          // No bridge: approaching surfaces feel nothing.
+    if (f.overlap > 0.0) state[kBridge] = 1.0;  // Touching: the bridge forms (or persists).
+    if (state[kBridge] == 0.0) return;          // No bridge: approaching surfaces feel nothing.
     const Bridge b = BridgeOf(f, p);
     const double s = -f.overlap;
     if (s >= b.rupture || b.volume <= 0.0) {
-      state[0] = 0.0;  // Ruptured; re-forms only on the next touch.
+      state[kBridge] = 0.0;  // Ruptured; re-forms only on the next touch.
       return;
     }
     double force = b.f0, stored = b.f0 * s;
@@ -116,6 +132,6 @@ class LiquidBridge final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeLiquidBridgeEffect() { return std::make_unique<LiquidBridge>(); }
+SOILBIN_REGISTER_EFFECT(LiquidBridge, 50);
 
 }  // namespace soilbin::dem::internal

@@ -9,7 +9,7 @@
 //   I_p = 2 int_0^1 u (1 - u^(5/2))^((p+1)/2) du,   delta_max ~ v^(4/5),
 // so 1 - e grows as v^(p + 3/5): the restitution falls with impact speed (unlike the base
 // law's damping, whose restitution is speed-independent).
-// The force uses the half-step velocity the base law's forces see (frame.vn_step); energy:
+// The force uses the half-step velocity the base law's forces see (frame.vn); energy:
 // power_in = -F_r v_n >= 0, nothing stored. Normal direction only.
 #include <cmath>
 #include <numbers>
@@ -18,6 +18,16 @@
 
 namespace soilbin::dem::internal {
 namespace {
+
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param { kCoefficient, kExponent, kReferenceSpeed, kNumParams };
+constexpr EffectParameterSpec kParams[] = {
+    {"coefficient", "Pa", 0.0, 1e10, 0.0, "eta, damping stress at v_ref per contact area"},
+    {"exponent", "-", 0.0, 3.0, 0.0, "p, extra power of the speed (0: linear dashpot)"},
+    {"reference_speed", "m/s", 1e-6, 1e3, 1.0, "v_ref"},
+};
+// No per-contact state.
+enum State { kNumState };
 
 class RateDamping final : public ContactEffect {
  public:
@@ -32,30 +42,26 @@ class RateDamping final : public ContactEffect {
         "J. Appl. Phys. 26:1230-1233; Brilliantov, Spahn, Hertzsch, Poeschel (1996) Model for "
         "collisions in granular gases, Phys. Rev. E 53:5382-5392";
     info_.stage = EffectStage::kForce;
-    info_.state_size = 0;
+    info_.state_size = StateSize<kNumState>();
     info_.strength_parameter = "coefficient";
-    info_.parameters = {
-        {"coefficient", "Pa", 0.0, 1e10, 0.0, "eta, damping stress at v_ref per contact area"},
-        {"exponent", "-", 0.0, 3.0, 0.0, "p, extra power of the speed (0: linear dashpot)"},
-        {"reference_speed", "m/s", 1e-6, 1e3, 1.0, "v_ref"},
-    };
+    info_.parameters = ParameterList<kNumParams>(kParams);
   }
   const EffectInfo& info() const override { return info_; }
 
   // dF/dv_n = (p + 1) eta pi R* delta |u|^p / v_ref: the dashpot the time step must resolve.
   double NormalDashpot(const double* p, const ContactFrame& f) const override {
-    if (f.overlap <= 0.0 || p[0] == 0.0) return 0.0;
-    const double u = f.vn / p[2];
-    return (p[1] + 1.0) * p[0] * std::numbers::pi * f.r_eff * f.overlap *
-           std::pow(std::fabs(u), p[1]) / p[2];
+    if (f.overlap <= 0.0 || p[kCoefficient] == 0.0) return 0.0;
+    const double u = f.vn / p[kReferenceSpeed];
+    return (p[kExponent] + 1.0) * p[kCoefficient] * std::numbers::pi * f.r_eff * f.overlap *
+           std::pow(std::fabs(u), p[kExponent]) / p[kReferenceSpeed];
   }
 
   void Apply(const ContactFrame& f, const double* p, double* /*state*/, ContactTerms* terms,
              EffectEnergy* energy) const override {
-    if (f.overlap <= 0.0 || p[0] == 0.0) return;
-    const double u = f.vn_step / p[2];
-    const double force =
-        -p[0] * std::numbers::pi * f.r_eff * f.overlap * std::pow(std::fabs(u), p[1]) * u;
+    if (f.overlap <= 0.0 || p[kCoefficient] == 0.0) return;
+    const double u = f.vn / p[kReferenceSpeed];
+    const double force = -p[kCoefficient] * std::numbers::pi * f.r_eff * f.overlap *
+                         std::pow(std::fabs(u), p[kExponent]) * u;
     terms->fn_extra += force;
     energy->power_in = -force * f.vn;
     energy->stored = 0.0;
@@ -67,6 +73,6 @@ class RateDamping final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeRateDampingEffect() { return std::make_unique<RateDamping>(); }
+SOILBIN_REGISTER_EFFECT(RateDamping, 80);
 
 }  // namespace soilbin::dem::internal

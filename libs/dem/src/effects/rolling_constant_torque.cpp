@@ -12,6 +12,17 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param { kCoefficient, kRegularisationSpeed, kNumParams };
+constexpr EffectParameterSpec kParams[] = {
+    {"coefficient", "-", 0.0, 1.0, 0.0,
+     "rolling friction coefficient mu_r (default: the pair's rolling_friction)"},
+    {"regularisation_speed", "rad/s", 0.0, 1e3, 1e-3,
+     "w_0: below this rolling speed the torque falls linearly to zero"},
+};
+// No per-contact state.
+enum State { kNumState };
+
 class RollingConstantTorque final : public ContactEffect {
  public:
   RollingConstantTorque() {
@@ -24,13 +35,8 @@ class RollingConstantTorque final : public ContactEffect {
         "simulations, Powder Technology 206:269-282 (model A); EDEM 'RVD/CDT rolling friction'";
     info_.stage = EffectStage::kForce;
     info_.strength_parameter = "coefficient";
-    info_.state_size = 0;
-    info_.parameters = {
-        {"coefficient", "-", 0.0, 1.0, 0.0,
-         "rolling friction coefficient mu_r (default: the pair's rolling_friction)"},
-        {"regularisation_speed", "rad/s", 0.0, 1e3, 1e-3,
-         "w_0: below this rolling speed the torque falls linearly to zero"},
-    };
+    info_.state_size = StateSize<kNumState>();
+    info_.parameters = ParameterList<kNumParams>(kParams);
     // Angular speeds at the same travel speed scale as 1/s (omega ~ v / r); mu_r is a length
     // ratio (the torque mu_r R* F_n ~ s^3 already).
     info_.size_exponents = {{"regularisation_speed", -1.0}};
@@ -43,7 +49,8 @@ class RollingConstantTorque final : public ContactEffect {
     const Eigen::Vector3d wr = f.omega_rel - f.omega_rel.dot(f.n) * f.n;
     const double wmag = wr.norm();
     if (wmag == 0.0) return;
-    const double scale = params[0] * f.r_eff * terms->coulomb_normal / std::max(wmag, params[1]);
+    const double scale = params[kCoefficient] * f.r_eff * terms->coulomb_normal /
+                         std::max(wmag, params[kRegularisationSpeed]);
     const Eigen::Vector3d m = -scale * wr;
     terms->torque_i += m;
     energy->power_in = -m.dot(wr);
@@ -56,8 +63,6 @@ class RollingConstantTorque final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeRollingConstantTorqueEffect() {
-  return std::make_unique<RollingConstantTorque>();
-}
+SOILBIN_REGISTER_EFFECT(RollingConstantTorque, 10);
 
 }  // namespace soilbin::dem::internal

@@ -16,6 +16,16 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param { kCoefficient, kStiffnessFactor, kNumParams };
+constexpr EffectParameterSpec kParams[] = {
+    {"coefficient", "-", 0.0, 1.0, 0.0,
+     "rolling friction coefficient mu_r (default: the pair's rolling_friction)"},
+    {"stiffness_factor", "-", 0.0, 100.0, 2.25, "f_k in k_r = f_k mu_r^2 R*^2 k_n"},
+};
+// The per-contact state, in the order of state[].
+enum State { kTorqueX, kTorqueY, kTorqueZ, kNumState };
+
 class RollingEpsd final : public ContactEffect {
  public:
   RollingEpsd() {
@@ -29,34 +39,30 @@ class RollingEpsd final : public ContactEffect {
         "(1998); LIGGGHTS rolling_friction epsd3 (no rolling dashpot)";
     info_.stage = EffectStage::kForce;
     info_.strength_parameter = "coefficient";
-    info_.state_size = 3;
-    info_.parameters = {
-        {"coefficient", "-", 0.0, 1.0, 0.0,
-         "rolling friction coefficient mu_r (default: the pair's rolling_friction)"},
-        {"stiffness_factor", "-", 0.0, 100.0, 2.25, "f_k in k_r = f_k mu_r^2 R*^2 k_n"},
-    };
+    info_.state_size = StateSize<kNumState>();
+    info_.parameters = ParameterList<kNumParams>(kParams);
   }
   const EffectInfo& info() const override { return info_; }
 
   void Apply(const ContactFrame& f, const double* params, double* state, ContactTerms* terms,
              EffectEnergy* energy) const override {
     if (f.overlap <= 0.0) {
-      state[0] = state[1] = state[2] = 0.0;
+      state[kTorqueX] = state[kTorqueY] = state[kTorqueZ] = 0.0;
       return;
     }
-    const double mu_r = params[0];
+    const double mu_r = params[kCoefficient];
     const double kn = std::fabs(terms->fn_elastic) / f.overlap;
-    const double kr = params[1] * mu_r * mu_r * f.r_eff * f.r_eff * kn;
+    const double kr = params[kStiffnessFactor] * mu_r * mu_r * f.r_eff * f.r_eff * kn;
     const Eigen::Vector3d wr = f.omega_rel - f.omega_rel.dot(f.n) * f.n;
-    Eigen::Vector3d m(state[0], state[1], state[2]);
+    Eigen::Vector3d m(state[kTorqueX], state[kTorqueY], state[kTorqueZ]);
     m -= m.dot(f.n) * f.n;
     m -= kr * f.dt * wr;
     const double m_max = mu_r * f.r_eff * terms->coulomb_normal;
     const double mag2 = m.squaredNorm();
     if (mag2 > m_max * m_max) m *= m_max / std::sqrt(mag2);
-    state[0] = m.x();
-    state[1] = m.y();
-    state[2] = m.z();
+    state[kTorqueX] = m.x();
+    state[kTorqueY] = m.y();
+    state[kTorqueZ] = m.z();
     terms->torque_i += m;
     energy->power_in = -m.dot(wr);
     energy->stored = kr > 0.0 ? 0.5 * m.squaredNorm() / kr : 0.0;
@@ -68,6 +74,6 @@ class RollingEpsd final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeRollingEpsdEffect() { return std::make_unique<RollingEpsd>(); }
+SOILBIN_REGISTER_EFFECT(RollingEpsd, 20);
 
 }  // namespace soilbin::dem::internal

@@ -3,7 +3,7 @@
 // adhesion of Fountaine (1954) and its DEM form in Ucgul, Fielke & Saunders (2015).
 //
 // With sigma_a the adhesive stress, a^2 = R* delta the Hertz contact radius and delta_max the
-// largest overlap of this contact (state[0]):
+// largest overlap of this contact (state[kDeltaMax]):
 //   F_a = -sigma_a pi R* delta_max          while the surfaces overlap (attractive),
 // so soil pressed onto the tool keeps the patch it was pressed to: a particle resting on a plate
 // at overlap delta_0 needs an extra pull of sigma_a pi R* delta_0 to come off (the Hertz force
@@ -23,6 +23,16 @@
 namespace soilbin::dem::internal {
 namespace {
 
+// The parameters, in the order of p[] (and of `soilbin-dem effects`).
+enum Param { kAdhesionStress, kGeometryOnly, kNumParams };
+constexpr EffectParameterSpec kParams[] = {
+    {"adhesion_stress", "Pa", 0.0, 1e8, 0.0, "sigma_a, adhesive force per contact area"},
+    {"geometry_only", "-", 0.0, 1.0, 1.0,
+     "1: particle-geometry contacts only; 0: particle-particle contacts as well"},
+};
+// The per-contact state, in the order of state[].
+enum State { kDeltaMax, kNumState };
+
 class ToolAdhesion final : public ContactEffect {
  public:
   ToolAdhesion() {
@@ -36,26 +46,22 @@ class ToolAdhesion final : public ContactEffect {
         "5:251-263; Ucgul, Fielke, Saunders (2015) Three-dimensional discrete element modelling "
         "of tillage: accounting for soil cohesion and adhesion, Biosystems Eng. 129:298-306";
     info_.stage = EffectStage::kForce;
-    info_.state_size = 1;
+    info_.state_size = StateSize<kNumState>();
     info_.strength_parameter = "adhesion_stress";
-    info_.parameters = {
-        {"adhesion_stress", "Pa", 0.0, 1e8, 0.0, "sigma_a, adhesive force per contact area"},
-        {"geometry_only", "-", 0.0, 1.0, 1.0,
-         "1: particle-geometry contacts only; 0: particle-particle contacts as well"},
-    };
+    info_.parameters = ParameterList<kNumParams>(kParams);
   }
   const EffectInfo& info() const override { return info_; }
 
   void Apply(const ContactFrame& f, const double* p, double* state, ContactTerms* terms,
              EffectEnergy* energy) const override {
     if (f.overlap <= 0.0) {
-      state[0] = 0.0;
+      state[kDeltaMax] = 0.0;
       return;
     }
-    if (p[1] != 0.0 && f.r_j > 0.0) return;
-    double& delta_max = state[0];
+    if (p[kGeometryOnly] != 0.0 && f.r_j > 0.0) return;
+    double& delta_max = state[kDeltaMax];
     delta_max = std::max(delta_max, f.overlap);
-    const double c = p[0] * std::numbers::pi * f.r_eff * delta_max;
+    const double c = p[kAdhesionStress] * std::numbers::pi * f.r_eff * delta_max;
     terms->fn_extra -= c;
     energy->power_in = c * f.vn;
     energy->stored = c * (0.5 * delta_max - f.overlap);
@@ -67,6 +73,6 @@ class ToolAdhesion final : public ContactEffect {
 
 }  // namespace
 
-std::unique_ptr<ContactEffect> MakeToolAdhesionEffect() { return std::make_unique<ToolAdhesion>(); }
+SOILBIN_REGISTER_EFFECT(ToolAdhesion, 60);
 
 }  // namespace soilbin::dem::internal

@@ -27,6 +27,7 @@
 #define SOILBIN_DEM_EFFECT_H_
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -55,6 +56,24 @@ struct EffectParameterInfo {
   std::string description;
 };
 
+// The compile-time form of a parameter, for an effect's own table: an effect names its
+// parameters and its state by enums and reads them by name, never by position:
+//   enum Param { kCoefficient, kExponent, kReferenceSpeed, kNumParams };
+//   static constexpr EffectParameterSpec kParams[] = {
+//       {"coefficient", "Pa", 0.0, 1e10, 0.0, "eta, ..."}, ...};
+//   info_.parameters = ParameterList<kNumParams>(kParams);  // static check of the count
+//   enum State { kDeltaMax, kNumState };
+//   info_.state_size = StateSize<kNumState>();             // static check against the limit
+//   ... p[kCoefficient], state[kDeltaMax] ...
+struct EffectParameterSpec {
+  const char* name;
+  const char* unit;
+  double min_value;
+  double max_value;
+  double default_value;
+  const char* description;
+};
+
 struct EffectInfo {
   std::string name;  // Scenario key: "rolling_constant_torque", "eepa", ...
   std::string title;
@@ -73,6 +92,26 @@ struct EffectInfo {
   std::vector<std::pair<std::string, double>> size_exponents;
 };
 
+// The parameter list of EffectInfo from an effect's table; kCount is the enum's count, so a
+// table and an enum of different lengths do not compile.
+template <int kCount, std::size_t N>
+std::vector<EffectParameterInfo> ParameterList(const EffectParameterSpec (&specs)[N]) {
+  static_assert(static_cast<int>(N) == kCount, "one parameter spec per enum value");
+  static_assert(kCount <= kMaxEffectParams, "too many parameters for one effect");
+  std::vector<EffectParameterInfo> out;
+  out.reserve(N);
+  for (const EffectParameterSpec& s : specs)
+    out.push_back({s.name, s.unit, s.min_value, s.max_value, s.default_value, s.description});
+  return out;
+}
+
+// The per-contact state size of an effect whose state enum counts kCount doubles.
+template <int kCount>
+constexpr int StateSize() {
+  static_assert(kCount >= 0 && kCount <= kMaxEffectState, "per-contact state too large");
+  return kCount;
+}
+
 // Read-only kinematics of one contact, in SI units. For a particle-geometry contact j is the
 // geometry: r_j = 0 (flat), m_eff = m_i, r_eff = r_i.
 struct ContactFrame {
@@ -84,9 +123,8 @@ struct ContactFrame {
   double e_star = 0;          // Effective Young's modulus E* (Pa).
   double g_star = 0;          // Effective shear modulus G* (Pa).
   double vn = 0;              // Normal relative velocity (v_i - v_j).n at the contact (m/s), at
-                              // the half step the base law's forces see.
-  double vn_step = 0;         // The same value (kept for effects written against it): results
-                              // never depend on whether the energy budget is tracked.
+                              // the half step the base law's forces see, whether or not the
+                              // energy budget is tracked (so forces never depend on it).
   Eigen::Vector3d omega_rel;  // omega_i - omega_j (rad/s).
   double dt = 0;              // Time step (s).
 };
@@ -145,7 +183,10 @@ class ContactEffect {
                      ContactTerms* terms, EffectEnergy* energy) const = 0;
 };
 
-// The catalogue of built-in effects (registered in effect_registry.cpp).
+// The catalogue of built-in effects. Each effect registers itself in its own source file
+// (libs/dem/src/effects/*.cpp, SOILBIN_REGISTER_EFFECT(Class, order)); the build collects them
+// in the order of their keys, which is the order effects run in within a contact (after the
+// normal laws), so a key is part of the results: a new effect takes a key after the others.
 class EffectCatalogue {
  public:
   static const EffectCatalogue& Get();
