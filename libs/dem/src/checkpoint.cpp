@@ -51,6 +51,63 @@ struct Reader {
   }
 };
 
+// The state's per-particle and per-contact arrays, in file order: one list that both
+// SaveCheckpoint and LoadCheckpoint visit (P and M are const for saving). The scalars, the
+// meshes' build displacements and the counters are written around it. A new field of the
+// dynamic state goes here, and kVersion goes up.
+template <typename P, typename M, typename Visit>
+void ForEachStateBlock(P& p, M& m, Visit&& visit) {
+  visit("id", p.id);
+  visit("material", p.material);
+  visit("radius", p.radius);
+  visit("inv_mass", p.inv_mass);
+  visit("inv_inertia", p.inv_inertia);
+  visit("x", p.x);
+  visit("y", p.y);
+  visit("z", p.z);
+  visit("vx", p.vx);
+  visit("vy", p.vy);
+  visit("vz", p.vz);
+  visit("wx", p.wx);
+  visit("wy", p.wy);
+  visit("wz", p.wz);
+  visit("fx", p.fx);
+  visit("fy", p.fy);
+  visit("fz", p.fz);
+  visit("tx", p.tx);
+  visit("ty", p.ty);
+  visit("tz", p.tz);
+  visit("x0", p.x0);
+  visit("y0", p.y0);
+  visit("z0", p.z0);
+  visit("xr", m.xr);
+  visit("yr", m.yr);
+  visit("zr", m.zr);
+  visit("acc_damp", m.acc_damp);
+  visit("acc_fric", m.acc_fric);
+  visit("acc_wgeom", m.acc_wgeom);
+  visit("acc_eff", m.acc_eff);
+  visit("st_norm", m.st_norm);
+  visit("st_tang", m.st_tang);
+  visit("st_eff", m.st_eff);
+  visit("contacts", p.contacts);
+  visit("nl_offset", m.nl_offset);
+  visit("nl_j", m.nl_j);
+  visit("nl_jid", m.nl_jid);
+  visit("nl_state", m.nl_state);
+  visit("nl_effect", m.nl_eff);
+  visit("nl_touch", m.nl_touch);
+  visit("rev_offset", m.rev_offset);
+  visit("rev_pos", m.rev_pos);
+  visit("nl_energy", m.nl_energy);
+  visit("tri_offset", m.tri_offset);
+  visit("tri_entry", m.tri_entry);
+  visit("wall", m.wall);
+  visit("wall_effect", m.wall_eff);
+  visit("wall_count", m.wall_count);
+  visit("wall_energy", m.wall_energy);
+}
+
 }  // namespace
 
 Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
@@ -68,58 +125,7 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
                                        static_cast<double>(m.last_sort_step),
                                        static_cast<double>(geometries_.size())};
   w.Block("scalars", scalars);
-  w.Block("id", p_.id);
-  w.Block("material", p_.material);
-  for (const auto& [name, v] : std::vector<std::pair<std::string, const std::vector<double>*>>{
-           {"radius", &p_.radius},
-           {"inv_mass", &p_.inv_mass},
-           {"inv_inertia", &p_.inv_inertia},
-           {"x", &p_.x},
-           {"y", &p_.y},
-           {"z", &p_.z},
-           {"vx", &p_.vx},
-           {"vy", &p_.vy},
-           {"vz", &p_.vz},
-           {"wx", &p_.wx},
-           {"wy", &p_.wy},
-           {"wz", &p_.wz},
-           {"fx", &p_.fx},
-           {"fy", &p_.fy},
-           {"fz", &p_.fz},
-           {"tx", &p_.tx},
-           {"ty", &p_.ty},
-           {"tz", &p_.tz},
-           {"x0", &p_.x0},
-           {"y0", &p_.y0},
-           {"z0", &p_.z0},
-           {"xr", &m.xr},
-           {"yr", &m.yr},
-           {"zr", &m.zr},
-           {"acc_damp", &m.acc_damp},
-           {"acc_fric", &m.acc_fric},
-           {"acc_wgeom", &m.acc_wgeom},
-           {"acc_eff", &m.acc_eff},
-           {"st_norm", &m.st_norm},
-           {"st_tang", &m.st_tang},
-           {"st_eff", &m.st_eff}}) {
-    w.Block(name, *v);
-  }
-  w.Block("contacts", p_.contacts);
-  w.Block("nl_offset", m.nl_offset);
-  w.Block("nl_j", m.nl_j);
-  w.Block("nl_jid", m.nl_jid);
-  w.Block("nl_state", m.nl_state);
-  w.Block("nl_effect", m.nl_eff);
-  w.Block("nl_touch", m.nl_touch);
-  w.Block("rev_offset", m.rev_offset);
-  w.Block("rev_pos", m.rev_pos);
-  w.Block("nl_energy", m.nl_energy);
-  w.Block("tri_offset", m.tri_offset);
-  w.Block("tri_entry", m.tri_entry);
-  w.Block("wall", m.wall);
-  w.Block("wall_effect", m.wall_eff);
-  w.Block("wall_count", m.wall_count);
-  w.Block("wall_energy", m.wall_energy);
+  ForEachStateBlock(p_, m, [&w](const char* name, const auto& v) { w.Block(name, v); });
   std::vector<double> mesh_disp;
   for (const auto& d : m.mesh_disp_build) mesh_disp.insert(mesh_disp.end(), {d.x(), d.y(), d.z()});
   w.Block("mesh_disp_build", mesh_disp);
@@ -188,58 +194,7 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
     return FailedPreconditionError(where + ": checkpoint has a different number of geometries");
   }
   Impl& m = *impl_;
-  get("id", &p_.id);
-  get("material", &p_.material);
-  for (const auto& [name, v] :
-       std::vector<std::pair<std::string, std::vector<double>*>>{{"radius", &p_.radius},
-                                                                 {"inv_mass", &p_.inv_mass},
-                                                                 {"inv_inertia", &p_.inv_inertia},
-                                                                 {"x", &p_.x},
-                                                                 {"y", &p_.y},
-                                                                 {"z", &p_.z},
-                                                                 {"vx", &p_.vx},
-                                                                 {"vy", &p_.vy},
-                                                                 {"vz", &p_.vz},
-                                                                 {"wx", &p_.wx},
-                                                                 {"wy", &p_.wy},
-                                                                 {"wz", &p_.wz},
-                                                                 {"fx", &p_.fx},
-                                                                 {"fy", &p_.fy},
-                                                                 {"fz", &p_.fz},
-                                                                 {"tx", &p_.tx},
-                                                                 {"ty", &p_.ty},
-                                                                 {"tz", &p_.tz},
-                                                                 {"x0", &p_.x0},
-                                                                 {"y0", &p_.y0},
-                                                                 {"z0", &p_.z0},
-                                                                 {"xr", &m.xr},
-                                                                 {"yr", &m.yr},
-                                                                 {"zr", &m.zr},
-                                                                 {"acc_damp", &m.acc_damp},
-                                                                 {"acc_fric", &m.acc_fric},
-                                                                 {"acc_wgeom", &m.acc_wgeom},
-                                                                 {"acc_eff", &m.acc_eff},
-                                                                 {"st_norm", &m.st_norm},
-                                                                 {"st_tang", &m.st_tang},
-                                                                 {"st_eff", &m.st_eff}}) {
-    get(name, v);
-  }
-  get("contacts", &p_.contacts);
-  get("nl_offset", &m.nl_offset);
-  get("nl_j", &m.nl_j);
-  get("nl_jid", &m.nl_jid);
-  get("nl_state", &m.nl_state);
-  get("nl_effect", &m.nl_eff);
-  get("nl_touch", &m.nl_touch);
-  get("rev_offset", &m.rev_offset);
-  get("rev_pos", &m.rev_pos);
-  get("nl_energy", &m.nl_energy);
-  get("tri_offset", &m.tri_offset);
-  get("tri_entry", &m.tri_entry);
-  get("wall", &m.wall);
-  get("wall_effect", &m.wall_eff);
-  get("wall_count", &m.wall_count);
-  get("wall_energy", &m.wall_energy);
+  ForEachStateBlock(p_, m, [&get](const char* name, auto& v) { get(name, &v); });
   std::vector<double> mesh_disp;
   get("mesh_disp_build", &mesh_disp);
   std::vector<std::int64_t> st;
