@@ -1,6 +1,8 @@
 // The DEWESoft MATLAB export reader (matio; MAT v5 and, when matio has HDF5, v7.3).
 #include <fmt/format.h>
+#if SOILBIN_WITH_MATIO
 #include <matio.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "soilbin/core/strings.h"
 #include "soilbin/io/dewesoft.h"
 
+#if SOILBIN_WITH_MATIO  // libs/io/CMakeLists.txt: SOILBIN_WITH_MATIO
 namespace soilbin::io {
 namespace {
 
@@ -297,3 +300,15 @@ Result<DewesoftLog> ReadDewesoftMat(const std::filesystem::path& path) {
 }
 
 }  // namespace soilbin::io
+#else   // SOILBIN_WITH_MATIO
+namespace soilbin::io {
+
+Result<DewesoftLog> ReadDewesoftMat(const std::filesystem::path& path) {
+  return UnimplementedError(
+      fmt::format("{}: this build of soilbin reads no MATLAB .mat exports (configured with "
+                  "SOILBIN_WITH_MATIO=OFF): export the run as CSV or TXT, or rebuild with matio",
+                  path.string()));
+}
+
+}  // namespace soilbin::io
+#endif  // SOILBIN_WITH_MATIO
