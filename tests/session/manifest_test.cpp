@@ -69,14 +69,14 @@ TEST(ManifestTest, LoadsTypedManifestAndResolvesPaths) {
   ASSERT_TRUE(m->session.tool.rake_angle_deg.has_value());
   EXPECT_EQ(*m->session.tool.rake_angle_deg, 90.0);
   ASSERT_EQ(m->acquisition.channels.size(), 2u);
-  const ChannelSetting* draft = m->acquisition.Channel(ChannelRole::kDraft);
+  const ChannelSetting* draft = m->acquisition.Channel(io::ChannelRole::kDraft);
   ASSERT_NE(draft, nullptr);
   EXPECT_EQ(draft->name, "Draft Fx");
   EXPECT_EQ(draft->sign, -1);
   EXPECT_EQ(draft->unit, "kN");
-  EXPECT_EQ(m->acquisition.Channel(ChannelRole::kVertical)->sign, 1);  // Default.
-  EXPECT_EQ(m->acquisition.Channel(ChannelRole::kLateral), nullptr);
-  EXPECT_EQ(m->acquisition.tare.source, TareSource::kSegment);
+  EXPECT_EQ(m->acquisition.Channel(io::ChannelRole::kVertical)->sign, 1);  // Default.
+  EXPECT_EQ(m->acquisition.Channel(io::ChannelRole::kLateral), nullptr);
+  EXPECT_EQ(m->acquisition.tare.source, signal::TareSource::kSegment);
   EXPECT_EQ(m->acquisition.markers.method, MarkerMethod::kAruco);
   EXPECT_EQ(m->acquisition.markers.min_markers, 4);  // Default.
   ASSERT_EQ(m->runs.size(), 4u);
@@ -244,7 +244,7 @@ TEST(ManifestTest, ConditionalRequirementsAndSessionLevelFiles) {
                 ":10:40: error: acquisition.tare.zero_file: file 'logs/zero.txt' not found"),
             std::string::npos)
       << m->issues[0].ToString();
-  EXPECT_EQ(m->acquisition.tare.source, TareSource::kZeroFile);
+  EXPECT_EQ(m->acquisition.tare.source, signal::TareSource::kZeroFile);
   EXPECT_EQ(m->acquisition.tare.zero_file, dir / "logs/zero.txt");
   EXPECT_TRUE(m->RunUsable(0));
 }
@@ -277,13 +277,10 @@ TEST(ManifestTest, FloatWhereAnIntegerIsExpected) {
 }
 
 TEST(ManifestTest, EnumNamesRoundTrip) {
-  for (auto r : {ChannelRole::kDraft, ChannelRole::kVertical, ChannelRole::kLateral})
-    EXPECT_EQ(*ChannelRoleFromString(ToString(r)), r);
-  for (auto t : {TareSource::kSegment, TareSource::kZeroFile, TareSource::kNone})
-    EXPECT_EQ(*TareSourceFromString(ToString(t)), t);
+  // Channel roles and tare sources are io::ChannelRole and signal::TareSource (tested there).
   for (auto k : {MarkerMethod::kAruco, MarkerMethod::kCheckerboard, MarkerMethod::kScale})
     EXPECT_EQ(*MarkerMethodFromString(ToString(k)), k);
-  EXPECT_FALSE(ChannelRoleFromString("drag").ok());
+  EXPECT_FALSE(MarkerMethodFromString("qr").ok());
 }
 
 // The full example in docs/session-manifest.md is a valid manifest.
@@ -299,7 +296,7 @@ TEST(ManifestTest, DocumentedExampleIsValid) {
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   EXPECT_EQ(m->runs.size(), 45u);
   EXPECT_EQ(m->Conditions().size(), 15u);
-  EXPECT_EQ(m->acquisition.tare.source, TareSource::kSegment);
+  EXPECT_EQ(m->acquisition.tare.source, signal::TareSource::kSegment);
   for (const auto& i : m->issues) ADD_FAILURE() << i.ToString();
 }
 

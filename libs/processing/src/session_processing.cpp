@@ -154,23 +154,22 @@ Result<draft::DraftOptions> DraftOptionsFor(const session::SessionManifest& m,
                                             const ProcessOptions& options) {
   draft::DraftOptions d;
   for (const auto& c : m.acquisition.channels) {
-    const int role = static_cast<int>(c.role);  // Same order as io::ChannelRole.
     io::ChannelSpec spec;
     spec.name = c.name;
     spec.sign = c.sign;
     spec.unit = c.unit;
-    d.channels[static_cast<std::size_t>(role)] = spec;
+    d.channels[static_cast<std::size_t>(c.role)] = spec;
   }
   d.timing.expected_rate_hz = m.acquisition.sample_rate_hz;
   switch (m.acquisition.tare.source) {
-    case session::TareSource::kSegment:
+    case signal::TareSource::kSegment:
       d.tare.start_s = m.acquisition.tare.start_s;
       d.tare.duration_s = m.acquisition.tare.duration_s;
       break;
-    case session::TareSource::kZeroFile:
+    case signal::TareSource::kZeroFile:
       d.zero_file = m.acquisition.tare.zero_file;
       break;
-    case session::TareSource::kNone:
+    case signal::TareSource::kNone:
       d.apply_tare = false;
       break;
   }

@@ -26,19 +26,13 @@
 #include <vector>
 
 #include "soilbin/core/status.h"
+#include "soilbin/io/dewesoft.h"
+#include "soilbin/signal/tare.h"
 
 namespace soilbin::session {
 
 // The embedded copy of data_schema/session_manifest.schema.json.
 std::string_view SessionManifestSchemaJson();
-
-enum class ChannelRole { kDraft, kVertical, kLateral };
-const char* ToString(ChannelRole r);  // "draft", "vertical", "lateral" (as io::ChannelRole).
-Result<ChannelRole> ChannelRoleFromString(std::string_view s);
-
-enum class TareSource { kSegment, kZeroFile, kNone };
-const char* ToString(TareSource s);  // "segment", "zero-file", "none" (as signal::TareSource).
-Result<TareSource> TareSourceFromString(std::string_view s);
 
 enum class MarkerMethod { kAruco, kCheckerboard, kScale };
 const char* ToString(MarkerMethod m);  // "aruco", "checkerboard", "scale" (imaging).
@@ -75,14 +69,14 @@ struct SessionInfo {
 };
 
 struct ChannelSetting {
-  ChannelRole role = ChannelRole::kDraft;
+  io::ChannelRole role = io::ChannelRole::kDraft;
   std::string name;  // Channel name in the log header.
   int sign = 1;      // +1 or -1: draft positive when resisting the motion.
   std::string unit;  // Overrides the header's unit; "" keeps it.
 };
 
 struct TareRule {
-  TareSource source = TareSource::kSegment;
+  signal::TareSource source = signal::TareSource::kSegment;
   double start_s = 0.0;             // Segment start after the first sample.
   double duration_s = 0.5;          // Segment length.
   std::filesystem::path zero_file;  // kZeroFile: resolved against the manifest's folder.
@@ -109,7 +103,7 @@ struct AcquisitionSettings {
   MarkerLayout markers;
 
   // The channel of `role`, or nullptr.
-  const ChannelSetting* Channel(ChannelRole role) const;
+  const ChannelSetting* Channel(io::ChannelRole role) const;
 };
 
 struct RunEntry {
