@@ -1,7 +1,7 @@
 # calib: DEM calibration against lab tests. The DEM sits behind calib::ResponseModel (parameters ->
 # target responses), so the workflow is testable on analytic models; Ceres only in src/.
 soilbin_library(NAME calib PUBLIC_DEPS soilbin::core soilbin::stats soilbin::dem Eigen3::Eigen
-                PRIVATE_DEPS soilbin::dem_scenario Ceres::ceres yaml-cpp
+                PRIVATE_DEPS soilbin::dem_scenario soilbin::io Ceres::ceres yaml-cpp
                              nlohmann_json::nlohmann_json)
 file(READ "${PROJECT_SOURCE_DIR}/data_schema/calibration.schema.json" SOILBIN_CALIB_SCHEMA)
 configure_file("${CMAKE_CURRENT_SOURCE_DIR}/src/schema_text.cpp.in"

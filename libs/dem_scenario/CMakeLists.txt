@@ -1,7 +1,7 @@
-# dem_scenario: YAML scenario files for the DEM core, validated against
-# data_schema/dem_scenario.schema.json (embedded at build time).
+# dem_scenario: YAML scenario files for the DEM core, loaded by io's configuration loader and
+# validated against data_schema/dem_scenario.schema.json (embedded at build time).
 soilbin_library(NAME dem_scenario PUBLIC_DEPS soilbin::dem
-                PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
+                PRIVATE_DEPS soilbin::io nlohmann_json::nlohmann_json)
 file(READ "${PROJECT_SOURCE_DIR}/data_schema/dem_scenario.schema.json" SOILBIN_DEM_SCHEMA)
 configure_file("${CMAKE_CURRENT_SOURCE_DIR}/src/schema_text.cpp.in"
                "${CMAKE_CURRENT_BINARY_DIR}/generated/schema_text.cpp" @ONLY)

@@ -4,7 +4,7 @@
 soilbin_library(NAME soil_bin
                 PUBLIC_DEPS soilbin::dem soilbin::dem_scenario soilbin::signal soilbin::profile
                             soilbin::sweep soilbin::core
-                PRIVATE_DEPS soilbin::figure soilbin::io yaml-cpp nlohmann_json::nlohmann_json)
+                PRIVATE_DEPS soilbin::figure soilbin::io nlohmann_json::nlohmann_json)
 file(READ "${PROJECT_SOURCE_DIR}/data_schema/soil_bin.schema.json" SOILBIN_BIN_SCHEMA)
 file(READ "${PROJECT_SOURCE_DIR}/data_schema/sweep.schema.json" SOILBIN_SWEEP_SCHEMA)
 configure_file("${CMAKE_CURRENT_SOURCE_DIR}/src/schema_text.cpp.in"

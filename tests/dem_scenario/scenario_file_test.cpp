@@ -62,9 +62,9 @@ TEST(DemScenarioFileTest, SchemaErrorsNameLineColumnAndPath) {
   bad.replace(bad.find("restitution: 0.3"), 16, "restitution: 1.5");
   auto s = ParseScenarioYaml(bad, "bad.yaml");
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(
-      s.status().message().find("bad.yaml:10:18: pairs[0].restitution: 1.5 is above the maximum 1"),
-      std::string::npos)
+  EXPECT_NE(s.status().message().find(
+                "bad.yaml:10:18: pairs[0].restitution: expected a number > 0, ≤ 1, found 1.5"),
+            std::string::npos)
       << s.status().message();
   std::string typo = kTiny;
   typo.replace(typo.find("friction: 0.5"), 9, "frction:");
@@ -76,7 +76,9 @@ TEST(DemScenarioFileTest, SchemaErrorsNameLineColumnAndPath) {
   effect.replace(effect.find("rolling_epsd}"), 13, "rolling_epsdd}");
   s = ParseScenarioYaml(effect, "e.yaml");
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.status().message().find("is not one of"), std::string::npos);
+  EXPECT_NE(s.status().message().find("expected one of rolling_"), std::string::npos)
+      << s.status().message();
+  EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(DemScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
@@ -84,13 +86,6 @@ TEST(DemScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
       ReadFileToString(soilbin::testing::SourcePath("data_schema/dem_scenario.schema.json"));
   ASSERT_TRUE(text.ok());
   EXPECT_EQ(*text, ScenarioSchemaText());
-  SOILBIN_EXPECT_OK(
-      ValidateJson(R"({"a": [1, 2, 3]})",
-                   R"({"type": "object", "properties": {"a": {"type": "array", "maxItems": 3}}})"));
-  EXPECT_FALSE(
-      ValidateJson(R"({"a": [1, 2, 3]})",
-                   R"({"type": "object", "properties": {"a": {"type": "array", "maxItems": 2}}})")
-          .ok());
 }
 
 TEST(DemScenarioFileTest, EveryCatalogueEffectCanBeEnabledFromAScenarioFile) {

@@ -1,53 +1,14 @@
 #include "soilbin/calib/calibration_file.h"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "soilbin/core/file_util.h"
-#include "soilbin/dem_scenario/scenario_file.h"
+#include "soilbin/io/config_file.h"
 
 namespace soilbin::calib {
-namespace {
-
 using nlohmann::json;
-
-// YAML -> JSON with YAML 1.2 core-schema scalars (quoted scalars stay strings).
-json ToJson(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined:
-      return nullptr;
-    case YAML::NodeType::Sequence: {
-      json a = json::array();
-      for (const auto& e : n) a.push_back(ToJson(e));
-      return a;
-    }
-    case YAML::NodeType::Map: {
-      json o = json::object();
-      for (const auto& kv : n) o[kv.first.as<std::string>()] = ToJson(kv.second);
-      return o;
-    }
-    case YAML::NodeType::Scalar: {
-      const std::string& s = n.Scalar();
-      if (n.Tag() == "!") return s;
-      if (s == "true" || s == "True") return true;
-      if (s == "false" || s == "False") return false;
-      if (s == "null" || s == "~") return nullptr;
-      char* end = nullptr;
-      const long long i = std::strtoll(s.c_str(), &end, 10);
-      if (!s.empty() && end && *end == '\0') return i;
-      const double d = std::strtod(s.c_str(), &end);
-      if (!s.empty() && end && *end == '\0') return d;
-      return s;
-    }
-  }
-  return nullptr;
-}
-
-}  // namespace
 
 Result<CalibrationFile> LoadCalibrationFile(const std::filesystem::path& path) {
   SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
@@ -57,15 +18,11 @@ Result<CalibrationFile> LoadCalibrationFile(const std::filesystem::path& path) {
 Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
                                              const std::filesystem::path& source) {
   const std::string file = source.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    return ParseError(fmt::format("{}:{}:{}: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
-  const json j = ToJson(root);
-  if (Status st = dem::ValidateJson(j.dump(), CalibrationSchemaText()); !st.ok())
-    return ParseError(fmt::format("{}: {}", file, st.message()));
+  io::ValidateOptions validate;
+  validate.schema_name = "data_schema/calibration.schema.json";
+  SOILBIN_ASSIGN_OR_RETURN(const io::ConfigDocument doc,
+                           io::LoadConfig(yaml, file, CalibrationSchemaText(), validate));
+  const json& j = doc.root;
 
   CalibrationFile c;
   c.source = source;
@@ -93,7 +50,7 @@ Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
       auto kind = MappingKindFromString(mj.at("kind").get<std::string>());
       if (!kind.ok())
         return ParseError(
-            fmt::format("{}: parameters[{}].maps_to: {}", file, i, kind.status().message()));
+            doc.Message(fmt::format("/parameters/{}/maps_to/kind", i), kind.status().message()));
       p.mapping.kind = *kind;
       p.mapping.material = mj.value("material", "");
       if (mj.contains("pair")) {
@@ -156,8 +113,7 @@ Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
       d.generators.clear();
       for (const json& g : dj["generators"]) {
         auto gen = stats::ParseGenerator(g.get<std::string>(), static_cast<int>(factors.size()));
-        if (!gen.ok())
-          return ParseError(fmt::format("{}: design.generators: {}", file, gen.status().message()));
+        if (!gen.ok()) return ParseError(doc.Message("/design/generators", gen.status().message()));
         d.generators.push_back(*gen);
       }
     }

@@ -1,156 +1,17 @@
 #include "soilbin/dem_scenario/scenario_file.h"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
-#include <map>
 #include <nlohmann/json.hpp>
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/io/config_file.h"
 
 namespace soilbin::dem {
 namespace {
 
 using nlohmann::json;
-
-// YAML -> JSON, remembering where each value came from ("line:column", 1-based).
-json ToJson(const YAML::Node& n, const std::string& path,
-            std::map<std::string, std::string>* marks) {
-  const YAML::Mark m = n.Mark();
-  if (m.line >= 0) (*marks)[path] = fmt::format("{}:{}", m.line + 1, m.column + 1);
-  switch (n.Type()) {
-    case YAML::NodeType::Map: {
-      json o = json::object();
-      for (const auto& kv : n) {
-        const std::string key = kv.first.as<std::string>();
-        o[key] = ToJson(kv.second, path.empty() ? key : path + "." + key, marks);
-      }
-      return o;
-    }
-    case YAML::NodeType::Sequence: {
-      json a = json::array();
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        a.push_back(ToJson(n[i], fmt::format("{}[{}]", path, i), marks));
-      }
-      return a;
-    }
-    case YAML::NodeType::Scalar: {
-      const std::string s = n.Scalar();
-      if (n.Tag() == "!") return s;  // Quoted: always a string.
-      if (s == "true" || s == "True") return true;
-      if (s == "false" || s == "False") return false;
-      if (!s.empty() && s.find_first_not_of("+-0123456789") == std::string::npos) {
-        try {
-          return std::stoll(s);
-        } catch (...) {
-        }
-      }
-      if (const auto d = ParseDouble(s)) return *d;
-      return s;
-    }
-    default:
-      return nullptr;
-  }
-}
-
-class Validator {
- public:
-  explicit Validator(const json& root) : root_(root) {}
-
-  Status Check(const json& v, const json& schema, const std::string& path) const {
-    if (schema.contains("$ref")) {
-      const std::string ref = schema["$ref"];
-      if (!StartsWith(ref, "#/")) return InternalError("schema: only local $ref: " + ref);
-      const json* node = &root_;
-      for (auto part : Split(std::string_view(ref).substr(2), '/'))
-        node = &(*node)[std::string(part)];
-      return Check(v, *node, path);
-    }
-    const std::string where = path.empty() ? "(top level)" : path;
-    if (schema.contains("enum")) {
-      bool found = false;
-      for (const auto& e : schema["enum"]) found |= e == v;
-      if (!found) {
-        return InvalidArgumentError(
-            fmt::format("{}: {} is not one of {}", where, v.dump(), schema["enum"].dump()));
-      }
-    }
-    if (schema.contains("type")) {
-      const std::string t = schema["type"];
-      const bool ok = (t == "object" && v.is_object()) || (t == "array" && v.is_array()) ||
-                      (t == "string" && v.is_string()) || (t == "boolean" && v.is_boolean()) ||
-                      (t == "integer" && v.is_number_integer()) || (t == "number" && v.is_number());
-      if (!ok)
-        return InvalidArgumentError(fmt::format("{}: expected {}, found {}", where, t, v.dump()));
-    }
-    if (v.is_number()) {
-      const double x = v.get<double>();
-      if (schema.contains("minimum") && x < schema["minimum"].get<double>()) {
-        return InvalidArgumentError(fmt::format("{}: {} is below the minimum {}", where, x,
-                                                schema["minimum"].get<double>()));
-      }
-      if (schema.contains("maximum") && x > schema["maximum"].get<double>()) {
-        return InvalidArgumentError(fmt::format("{}: {} is above the maximum {}", where, x,
-                                                schema["maximum"].get<double>()));
-      }
-      if (schema.contains("exclusiveMinimum") && x <= schema["exclusiveMinimum"].get<double>()) {
-        return InvalidArgumentError(fmt::format("{}: {} must be greater than {}", where, x,
-                                                schema["exclusiveMinimum"].get<double>()));
-      }
-      if (schema.contains("exclusiveMaximum") && x >= schema["exclusiveMaximum"].get<double>()) {
-        return InvalidArgumentError(fmt::format("{}: {} must be less than {}", where, x,
-                                                schema["exclusiveMaximum"].get<double>()));
-      }
-    }
-    if (v.is_array()) {
-      if (schema.contains("minItems") && v.size() < schema["minItems"].get<std::size_t>()) {
-        return InvalidArgumentError(fmt::format("{}: needs at least {} items, has {}", where,
-                                                schema["minItems"].get<std::size_t>(), v.size()));
-      }
-      if (schema.contains("maxItems") && v.size() > schema["maxItems"].get<std::size_t>()) {
-        return InvalidArgumentError(fmt::format("{}: allows at most {} items, has {}", where,
-                                                schema["maxItems"].get<std::size_t>(), v.size()));
-      }
-      if (schema.contains("items")) {
-        for (std::size_t i = 0; i < v.size(); ++i) {
-          SOILBIN_RETURN_IF_ERROR(Check(v[i], schema["items"], fmt::format("{}[{}]", path, i)));
-        }
-      }
-    }
-    if (v.is_object()) {
-      const json props = schema.value("properties", json::object());
-      for (auto it = v.begin(); it != v.end(); ++it) {
-        const std::string child = path.empty() ? it.key() : path + "." + it.key();
-        if (props.contains(it.key())) {
-          SOILBIN_RETURN_IF_ERROR(Check(it.value(), props[it.key()], child));
-        } else if (schema.contains("additionalProperties")) {
-          const json& ap = schema["additionalProperties"];
-          if (ap.is_boolean() && !ap.get<bool>()) {
-            std::string known;
-            for (auto p = props.begin(); p != props.end(); ++p)
-              known += (known.empty() ? "" : ", ") + p.key();
-            return InvalidArgumentError(
-                fmt::format("{}: unknown key '{}' (expected one of: {})", where, it.key(), known));
-          }
-          if (ap.is_object()) SOILBIN_RETURN_IF_ERROR(Check(it.value(), ap, child));
-        }
-      }
-      if (schema.contains("required")) {
-        for (const auto& r : schema["required"]) {
-          if (!v.contains(r.get<std::string>())) {
-            return InvalidArgumentError(
-                fmt::format("{}: missing required key '{}'", where, r.get<std::string>()));
-          }
-        }
-      }
-    }
-    return Status::Ok();
-  }
-
- private:
-  const json& root_;
-};
 
 Eigen::Vector3d Vec(const json& j) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
@@ -158,45 +19,14 @@ Eigen::Vector3d Vec(const json& j) {
 
 }  // namespace
 
-Status ValidateJson(std::string_view document_json, std::string_view schema_json) {
-  json doc, schema;
-  try {
-    doc = json::parse(document_json);
-    schema = json::parse(schema_json);
-  } catch (const std::exception& e) {
-    return ParseError(std::string("JSON: ") + e.what());
-  }
-  return Validator(schema).Check(doc, schema, "");
-}
-
 Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem::path& source) {
   const std::string name = source.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
-  std::map<std::string, std::string> marks;
-  const json j = ToJson(root, "", &marks);
-  static const json schema = json::parse(ScenarioSchemaText());
-  Status valid = Validator(schema).Check(j, schema, "");
-  if (!valid.ok()) {
-    // Prefix the line of the innermost path that has one.
-    std::string path = valid.message().substr(0, valid.message().find(':'));
-    std::string mark;
-    while (true) {
-      if (const auto it = marks.find(path); it != marks.end()) {
-        mark = it->second;
-        break;
-      }
-      const auto cut = path.find_last_of(".[");
-      if (cut == std::string::npos) break;
-      path = path.substr(0, cut);
-    }
-    return Status(valid.code(),
-                  fmt::format("{}:{}: {}", name, mark.empty() ? "1:1" : mark, valid.message()));
-  }
+  io::ValidateOptions validate;
+  validate.schema_name = "data_schema/dem_scenario.schema.json";
+  validate.code = StatusCode::kInvalidArgument;  // soilbin-dem exits 2 on a schema violation.
+  SOILBIN_ASSIGN_OR_RETURN(const io::ConfigDocument doc,
+                           io::LoadConfig(yaml, name, ScenarioSchemaText(), validate));
+  const json& j = doc.root;
   Scenario s;
   s.source = source;
   s.name = j.value("name", source.stem().string());

@@ -1,6 +1,5 @@
 // Settings, variants and the YAML files of the soil bin and of a soil-bin sweep.
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,10 +10,10 @@
 #include "soilbin/core/strings.h"
 #include "soilbin/dem/coarse_graining.h"
 #include "soilbin/dem_scenario/scenario_file.h"
+#include "soilbin/io/config_file.h"
 #include "soilbin/io/csv_table.h"
 #include "soilbin/soil_bin/soil_bin.h"
 #include "soilbin/soil_bin/sweep_file.h"
-#include "yaml_json.h"
 
 namespace soilbin::soil_bin {
 namespace fs = std::filesystem;
@@ -185,39 +184,23 @@ fs::path Resolve(const fs::path& p, const fs::path& source) {
   return p.is_absolute() || source.empty() ? p : source.parent_path() / p;
 }
 
-}  // namespace
-
+// The one configuration loader (io/config_file.h): YAML -> JSON with positions, validated by
+// the schema; a violation is an invalid argument (soilbin-dem exits 2).
 Result<json> LoadValidatedYaml(std::string_view yaml, const fs::path& source,
-                               const std::string& schema) {
-  const std::string name = source.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
-  std::map<std::string, std::string> marks;
-  json j = YamlToJson(root, "", &marks);
-  const Status valid = dem::ValidateJson(j.dump(), schema);
-  if (!valid.ok()) {
-    std::string path = valid.message().substr(0, valid.message().find(':'));
-    std::string mark = "1:1";
-    while (true) {
-      if (auto it = marks.find(path); it != marks.end()) {
-        mark = it->second;
-        break;
-      }
-      const auto cut = path.find_last_of(".[");
-      if (cut == std::string::npos) break;
-      path = path.substr(0, cut);
-    }
-    return Status(valid.code(), fmt::format("{}:{}: {}", name, mark, valid.message()));
-  }
-  return j;
+                               const std::string& schema, const char* schema_name) {
+  io::ValidateOptions validate;
+  validate.schema_name = schema_name;
+  validate.code = StatusCode::kInvalidArgument;
+  SOILBIN_ASSIGN_OR_RETURN(io::ConfigDocument doc,
+                           io::LoadConfig(yaml, source.string(), schema, validate));
+  return std::move(doc.root);
 }
 
+}  // namespace
+
 Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) {
-  SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, BinSchemaText()));
+  SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, BinSchemaText(),
+                                                           "data_schema/soil_bin.schema.json"));
   BinSettings s;
   s.name = j.value("name", source.stem().string());
   const fs::path physics = Resolve(j["physics"].get<std::string>(), source);
@@ -331,7 +314,8 @@ Result<Variant> VariantFromJson(const json& v) {
 
 Result<SweepFile> ParseSweepYaml(std::string_view yaml, const fs::path& source,
                                  bool require_conditions) {
-  SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, SweepSchemaText()));
+  SOILBIN_ASSIGN_OR_RETURN(const json j, LoadValidatedYaml(yaml, source, SweepSchemaText(),
+                                                           "data_schema/sweep.schema.json"));
   SweepFile f;
   f.source = source;
   f.name = j.value("name", source.stem().string());
@@ -382,23 +366,21 @@ const char* ToString(ScenarioKind kind) {
 
 Result<ScenarioKind> DetectScenarioKind(const fs::path& path) {
   SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  SOILBIN_ASSIGN_OR_RETURN(const io::ConfigDocument doc,
+                           io::ParseConfigText(text, path.string(), io::ConfigSyntax::kYaml));
   const std::string name = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
   const std::string expected =
       "expected a sweep file (bin: PATH of a soil-bin file, docs/sweep.md) or a soil-bin file "
       "(bin: {length, width, height}, docs/soil-bin.md)";
-  if (!root.IsMap()) return DataError(fmt::format("{}:1:1: not a mapping: {}", name, expected));
-  const YAML::Node bin = root["bin"];
-  if (!bin) return DataError(fmt::format("{}:1:1: no key 'bin': {}", name, expected));
-  if (bin.IsScalar()) return ScenarioKind::kSweepFile;
-  if (bin.IsMap()) return ScenarioKind::kBinFile;
-  return DataError(fmt::format("{}:{}:{}: 'bin' is neither a path nor a mapping: {}", name,
-                               bin.Mark().line + 1, bin.Mark().column + 1, expected));
+  if (!doc.root.is_object())
+    return DataError(fmt::format("{}:1:1: not a mapping: {}", name, expected));
+  if (!doc.root.contains("bin"))
+    return DataError(fmt::format("{}:1:1: no key 'bin': {}", name, expected));
+  const json& bin = doc.root["bin"];
+  if (bin.is_string()) return ScenarioKind::kSweepFile;
+  if (bin.is_object()) return ScenarioKind::kBinFile;
+  return DataError(
+      fmt::format("{}: 'bin' is neither a path nor a mapping: {}", doc.Where("/bin"), expected));
 }
 
 Result<SweepFile> LoadSweepScenario(const fs::path& path, bool require_conditions) {

@@ -1,8 +1,10 @@
 // Scenario files: YAML, validated against data_schema/dem_scenario.schema.json, turned into the
 // typed soilbin::dem::Scenario (docs/dem-scenario.md).
 //
-// Validation errors name the file, the line and column, the key path and what was expected:
-//   "bin.yaml:12:5: pairs[0].restitution: 1.5 is above the maximum 1".
+// Loaded by io's configuration loader (soilbin/io/config_file.h): errors name the file, the line
+// and column, the key path and what was expected, e.g.
+//   "bin.yaml:12:5: pairs[0].restitution: expected a number ≥ 0, ≤ 1, found 1.5"
+// (a schema violation is kInvalidArgument, a YAML syntax error kParseError).
 // Relative file names inside a scenario are relative to the scenario file.
 #ifndef SOILBIN_DEM_SCENARIO_SCENARIO_FILE_H_
 #define SOILBIN_DEM_SCENARIO_SCENARIO_FILE_H_
@@ -22,12 +24,6 @@ const std::string& ScenarioSchemaText();
 Result<Scenario> LoadScenarioFile(const std::filesystem::path& path);
 // `source` is used for messages and to resolve relative paths.
 Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem::path& source);
-
-// Validates a JSON document (as text) against a JSON Schema (as text), supporting the subset
-// the scenario schema uses: type, properties, required, additionalProperties (bool or schema),
-// items, minItems, maxItems, enum, minimum, maximum, exclusiveMinimum, exclusiveMaximum and
-// local $ref. Returns the first violation as "path: message".
-Status ValidateJson(std::string_view document_json, std::string_view schema_json);
 
 }  // namespace soilbin::dem
 
