@@ -3,3 +3,5 @@
 soilbin_library(NAME diagnose PUBLIC_DEPS soilbin::core soilbin::io soilbin::stats
                 soilbin::validation soilbin::figure soilbin::report
                 PRIVATE_DEPS nlohmann_json::nlohmann_json)
+soilbin_embed_schema(TARGET soilbin_diagnose SCHEMA diagnose_manifest
+                     CONSTANT kDiagnoseManifestSchema)

@@ -37,12 +37,16 @@ TEST(DiagnoseManifest, ErrorsNameTheKey) {
   auto bad = ParseManifest(R"({"factors": ["x"], "outputs": ["y"], "candidates": [{"name": "a"}]})",
                            "m.json");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("m.json: /candidates/0: missing required key 'parameter'"),
-            std::string::npos)
+  // The one configuration loader: file, line and column, the key path, what was expected.
+  EXPECT_NE(
+      bad.status().message().find("m.json:1:53: candidates[0]: missing required key 'parameter'"),
+      std::string::npos)
       << bad.status().message();
   auto unknown = ParseManifest(R"({"factors": ["x"], "outputs": ["y"], "seeds": []})", "m.json");
   ASSERT_FALSE(unknown.ok());
-  EXPECT_NE(unknown.status().message().find("/seeds: unknown key"), std::string::npos);
+  EXPECT_NE(unknown.status().message().find("m.json:1:38: seeds: unknown key 'seeds'"),
+            std::string::npos)
+      << unknown.status().message();
   auto same = ParseManifest(
       R"({"factors": ["x"], "outputs": ["y"], "candidates": [{"name": "a", "parameter": "p",
           "baseline_value": 1, "reference_value": 1}]})",

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "schemas/diagnose_manifest_schema.h"
 #include "soilbin/core/file_util.h"
+#include "soilbin/io/config_file.h"
 
 namespace soilbin::diagnose {
 namespace {
@@ -13,47 +15,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Ctx {
-  std::string file;
-  Status Error(const std::string& where, const std::string& what) const {
-    return ParseError(fmt::format("{}: {}: {}", file, where, what));
-  }
-};
+std::string Str(const json& j, const char* key) { return j.value(key, std::string()); }
 
-Result<std::string> String(const Ctx& ctx, const json& j, const std::string& key,
-                           const std::string& where, bool required) {
-  if (!j.contains(key)) {
-    if (required) return ctx.Error(where, "missing required key '" + key + "'");
-    return std::string();
-  }
-  if (!j[key].is_string()) return ctx.Error(where + "/" + key, "expected a string");
-  return j[key].get<std::string>();
-}
-
-Result<std::vector<std::string>> Strings(const Ctx& ctx, const json& j, const std::string& key,
-                                         bool required) {
-  std::vector<std::string> out;
-  if (!j.contains(key)) {
-    if (required) return ctx.Error("/", "missing required key '" + key + "'");
-    return out;
-  }
-  if (!j[key].is_array()) return ctx.Error("/" + key, "expected an array of strings");
-  for (std::size_t i = 0; i < j[key].size(); ++i) {
-    if (!j[key][i].is_string())
-      return ctx.Error(fmt::format("/{}/{}", key, i), "expected a string");
-    out.push_back(j[key][i].get<std::string>());
-  }
-  return out;
-}
-
-Result<double> Number(const Ctx& ctx, const json& j, const std::string& key,
-                      const std::string& where, std::optional<double> fallback) {
-  if (!j.contains(key)) {
-    if (fallback) return *fallback;
-    return ctx.Error(where, "missing required key '" + key + "'");
-  }
-  if (!j[key].is_number()) return ctx.Error(where + "/" + key, "expected a number");
-  return j[key].get<double>();
+std::vector<std::string> Strs(const json& j, const char* key) {
+  return j.contains(key) ? j[key].get<std::vector<std::string>>() : std::vector<std::string>();
 }
 
 fs::path Resolve(const fs::path& base, const std::string& p) {
@@ -67,115 +32,79 @@ Result<io::CsvTable> ReadTable(const fs::path& p) { return io::ReadCsvFile(p); }
 }  // namespace
 
 Result<Manifest> ParseManifest(std::string_view text, const fs::path& path) {
-  Ctx ctx{path.string()};
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return ParseError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
-  }
-  if (!j.is_object()) return ctx.Error("/", "expected a JSON object");
-  static const char* kKeys[] = {
-      "factors",           "outputs",        "experiment",          "baseline",
-      "baseline_scenario", "baseline_seeds", "candidates",          "confirmation",
-      "command_template",  "description",    "baseline_resolution", "lab_preparations"};
-  for (const auto& [key, value] : j.items())
-    if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; }) ==
-        std::end(kKeys))
-      return ctx.Error("/" + key, "unknown key");
+  // Keys, types and required keys: data_schema/diagnose_manifest.schema.json. The checks below
+  // are those a schema does not express.
+  io::ValidateOptions validate;
+  validate.schema_name = "data_schema/diagnose_manifest.schema.json";
+  SOILBIN_ASSIGN_OR_RETURN(const io::ConfigDocument doc,
+                           io::LoadConfig(text, path.string(), schemas::kDiagnoseManifestSchema,
+                                          validate, io::ConfigSyntaxForPath(path)));
+  const json& j = doc.root;
   const fs::path base = path.parent_path();
   Manifest m;
   m.path = path;
-  SOILBIN_ASSIGN_OR_RETURN(m.factors, Strings(ctx, j, "factors", true));
-  SOILBIN_ASSIGN_OR_RETURN(m.outputs, Strings(ctx, j, "outputs", true));
-  if (m.factors.empty()) return ctx.Error("/factors", "needs at least one factor");
-  if (m.outputs.empty()) return ctx.Error("/outputs", "needs at least one output");
-  SOILBIN_ASSIGN_OR_RETURN(std::string experiment, String(ctx, j, "experiment", "/", false));
-  m.experiment = Resolve(base, experiment);
-  SOILBIN_ASSIGN_OR_RETURN(std::string baseline, String(ctx, j, "baseline", "/", false));
-  m.baseline = Resolve(base, baseline);
-  SOILBIN_ASSIGN_OR_RETURN(m.baseline_scenario, String(ctx, j, "baseline_scenario", "/", false));
-  SOILBIN_ASSIGN_OR_RETURN(m.command_template, String(ctx, j, "command_template", "/", false));
-  SOILBIN_ASSIGN_OR_RETURN(std::vector<std::string> seeds,
-                           Strings(ctx, j, "baseline_seeds", false));
-  for (const auto& s : seeds) m.baseline_seeds.push_back(Resolve(base, s));
+  m.factors = Strs(j, "factors");
+  m.outputs = Strs(j, "outputs");
+  m.experiment = Resolve(base, Str(j, "experiment"));
+  m.baseline = Resolve(base, Str(j, "baseline"));
+  m.baseline_scenario = Str(j, "baseline_scenario");
+  m.command_template = Str(j, "command_template");
+  for (const auto& s : Strs(j, "baseline_seeds")) m.baseline_seeds.push_back(Resolve(base, s));
   if (j.contains("candidates")) {
-    if (!j["candidates"].is_array()) return ctx.Error("/candidates", "expected an array");
     for (std::size_t i = 0; i < j["candidates"].size(); ++i) {
       const json& c = j["candidates"][i];
       const std::string where = fmt::format("/candidates/{}", i);
-      if (!c.is_object()) return ctx.Error(where, "expected an object");
       CandidateSpec spec;
       Candidate& cand = spec.candidate;
-      SOILBIN_ASSIGN_OR_RETURN(cand.name, String(ctx, c, "name", where, true));
-      SOILBIN_ASSIGN_OR_RETURN(cand.effect, String(ctx, c, "effect", where, false));
+      cand.name = Str(c, "name");
+      cand.effect = Str(c, "effect");
       if (cand.effect.empty()) cand.effect = cand.name;
-      SOILBIN_ASSIGN_OR_RETURN(cand.pair, String(ctx, c, "pair", where, false));
-      SOILBIN_ASSIGN_OR_RETURN(cand.parameter, String(ctx, c, "parameter", where, true));
-      SOILBIN_ASSIGN_OR_RETURN(cand.unit, String(ctx, c, "unit", where, false));
-      SOILBIN_ASSIGN_OR_RETURN(cand.description, String(ctx, c, "description", where, false));
-      SOILBIN_ASSIGN_OR_RETURN(cand.baseline_value, Number(ctx, c, "baseline_value", where, 0.0));
-      SOILBIN_ASSIGN_OR_RETURN(cand.reference_value,
-                               Number(ctx, c, "reference_value", where, std::nullopt));
+      cand.pair = Str(c, "pair");
+      cand.parameter = Str(c, "parameter");
+      cand.unit = Str(c, "unit");
+      cand.description = Str(c, "description");
+      cand.baseline_value = c.value("baseline_value", 0.0);
+      cand.reference_value = c["reference_value"].get<double>();
       if (cand.reference_value == cand.baseline_value)
-        return ctx.Error(where, "reference_value must differ from baseline_value");
-      SOILBIN_ASSIGN_OR_RETURN(std::string table, String(ctx, c, "table", where, false));
-      spec.table = Resolve(base, table);
-      SOILBIN_ASSIGN_OR_RETURN(std::string kind, String(ctx, c, "kind", where, false));
-      if (!kind.empty()) {
-        auto k = CandidateKindFromString(kind);
-        if (!k.ok()) return ctx.Error(where + "/kind", std::string(k.status().message()));
-        cand.kind = k.value();
+        return ParseError(
+            doc.Message(where + "/reference_value", "must differ from baseline_value"));
+      spec.table = Resolve(base, Str(c, "table"));
+      if (c.contains("kind")) {
+        SOILBIN_ASSIGN_OR_RETURN(cand.kind, CandidateKindFromString(Str(c, "kind")));
       }
-      SOILBIN_ASSIGN_OR_RETURN(spec.scenario, String(ctx, c, "scenario", where, false));
+      spec.scenario = Str(c, "scenario");
       if (c.contains("calibration")) {
-        if (!c["calibration"].is_array())
-          return ctx.Error(where + "/calibration", "expected an array of calibration tests");
-        for (std::size_t t = 0; t < c["calibration"].size(); ++t) {
-          const json& ct = c["calibration"][t];
-          const std::string tw = fmt::format("{}/calibration/{}", where, t);
-          if (!ct.is_object()) return ctx.Error(tw, "expected an object");
+        for (const json& ct : c["calibration"]) {
           CalibrationTarget target;
-          SOILBIN_ASSIGN_OR_RETURN(target.name, String(ctx, ct, "name", tw, true));
-          SOILBIN_ASSIGN_OR_RETURN(target.target, Number(ctx, ct, "target", tw, std::nullopt));
-          SOILBIN_ASSIGN_OR_RETURN(target.tolerance,
-                                   Number(ctx, ct, "tolerance", tw, std::nullopt));
-          SOILBIN_ASSIGN_OR_RETURN(target.baseline, Number(ctx, ct, "baseline", tw, std::nullopt));
-          SOILBIN_ASSIGN_OR_RETURN(target.reference,
-                                   Number(ctx, ct, "reference", tw, std::nullopt));
-          if (!(target.tolerance >= 0.0))
-            return ctx.Error(tw + "/tolerance", "expected a tolerance ≥ 0");
+          target.name = Str(ct, "name");
+          target.target = ct["target"].get<double>();
+          target.tolerance = ct["tolerance"].get<double>();
+          target.baseline = ct["baseline"].get<double>();
+          target.reference = ct["reference"].get<double>();
           cand.calibration.push_back(target);
         }
       }
       for (const auto& other : m.candidates)
         if (other.candidate.name == cand.name)
-          return ctx.Error(where + "/name", "candidate '" + cand.name + "' is given twice");
+          return ParseError(
+              doc.Message(where + "/name", "candidate '" + cand.name + "' is given twice"));
       m.candidates.push_back(std::move(spec));
     }
   }
   if (j.contains("confirmation")) {
     const json& c = j["confirmation"];
-    if (!c.is_object()) return ctx.Error("/confirmation", "expected an object");
     ConfirmationSpec spec;
-    SOILBIN_ASSIGN_OR_RETURN(spec.candidate, String(ctx, c, "candidate", "/confirmation", true));
-    SOILBIN_ASSIGN_OR_RETURN(spec.value, Number(ctx, c, "value", "/confirmation", std::nullopt));
-    SOILBIN_ASSIGN_OR_RETURN(std::string table, String(ctx, c, "table", "/confirmation", true));
-    spec.table = Resolve(base, table);
+    spec.candidate = Str(c, "candidate");
+    spec.value = c["value"].get<double>();
+    spec.table = Resolve(base, Str(c, "table"));
     m.confirmation = spec;
   }
   if (j.contains("baseline_resolution")) {
     const json& c = j["baseline_resolution"];
-    if (!c.is_object()) return ctx.Error("/baseline_resolution", "expected an object");
-    SOILBIN_ASSIGN_OR_RETURN(std::string table,
-                             String(ctx, c, "table", "/baseline_resolution", true));
-    m.baseline_resolution = Resolve(base, table);
-    SOILBIN_ASSIGN_OR_RETURN(m.resolution_label,
-                             String(ctx, c, "label", "/baseline_resolution", false));
+    m.baseline_resolution = Resolve(base, Str(c, "table"));
+    m.resolution_label = Str(c, "label");
   }
-  SOILBIN_ASSIGN_OR_RETURN(std::vector<std::string> preps,
-                           Strings(ctx, j, "lab_preparations", false));
-  for (const auto& s : preps) m.lab_preparations.push_back(Resolve(base, s));
+  for (const auto& s : Strs(j, "lab_preparations")) m.lab_preparations.push_back(Resolve(base, s));
   return m;
 }
 

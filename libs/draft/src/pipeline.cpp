@@ -7,71 +7,16 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "schemas/draft_channel_config_schema.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/io/config_file.h"
 #include "soilbin/io/csv_table.h"
 
 namespace soilbin::draft {
 namespace {
 
 using nlohmann::json;
-
-// 1-based line and column of byte `offset` in `text`.
-std::pair<int, int> LineColumn(std::string_view text, std::size_t offset) {
-  int line = 1, col = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return {line, col};
-}
-
-class ConfigReader {
- public:
-  ConfigReader(std::string source) : source_(std::move(source)) {}
-
-  Status Keys(const json& object, const std::string& path, const std::set<std::string>& allowed) {
-    if (!object.is_object()) return Error(path, "expected an object", object);
-    for (const auto& [key, value] : object.items()) {
-      (void)value;
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        return ParseError(fmt::format("{}: {}: unknown key '{}', expected one of: {}", source_,
-                                      path.empty() ? "(top level)" : path, key, list));
-      }
-    }
-    return Status::Ok();
-  }
-  Status Number(const json& object, const std::string& key, const std::string& path, double* out) {
-    if (!object.contains(key)) return Status::Ok();
-    const json& v = object.at(key);
-    if (!v.is_number()) return Error(Join(path, key), "expected a number", v);
-    *out = v.get<double>();
-    return Status::Ok();
-  }
-  Status String(const json& object, const std::string& key, const std::string& path,
-                std::string* out) {
-    if (!object.contains(key)) return Status::Ok();
-    const json& v = object.at(key);
-    if (!v.is_string()) return Error(Join(path, key), "expected a string", v);
-    *out = v.get<std::string>();
-    return Status::Ok();
-  }
-  Status Error(const std::string& path, const std::string& expected, const json& found) {
-    return ParseError(fmt::format("{}: {}: {}, found {}", source_, path, expected, found.dump()));
-  }
-  static std::string Join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
-
- private:
-  std::string source_;
-};
 
 std::string RelativeKey(const std::filesystem::path& p) { return p.lexically_normal().string(); }
 
@@ -125,98 +70,55 @@ bool DraftOptions::IsValid(std::string* error) const {
 }
 
 Status LoadConfigFile(const std::filesystem::path& path, DraftOptions* options) {
-  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    const auto [line, col] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
-    std::string what = e.what();
-    if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
-    return ParseError(
-        fmt::format("{}:{}:{}: invalid JSON ({}), expected a channel configuration "
-                    "object",
-                    path.string(), line, col, what));
-  }
-  ConfigReader r(path.string());
-  SOILBIN_RETURN_IF_ERROR(r.Keys(root, "",
-                                 {"$schema", "channels", "expected_rate_hz", "tare", "steady",
-                                  "replicates", "read", "description"}));
+  // Keys, types, ranges, channel signs and units: data_schema/draft_channel_config.schema.json.
+  io::ValidateOptions validate;
+  validate.schema_name = "data_schema/draft_channel_config.schema.json";
+  SOILBIN_ASSIGN_OR_RETURN(const io::ConfigDocument doc,
+                           io::LoadConfigFile(path, schemas::kDraftChannelConfigSchema, validate));
+  const json& root = doc.root;
+  const auto number = [](const json& object, const char* key, double* out) {
+    if (object.contains(key)) *out = object[key].get<double>();
+  };
   if (root.contains("channels")) {
-    const json& ch = root["channels"];
-    SOILBIN_RETURN_IF_ERROR(r.Keys(ch, "channels", {"draft", "vertical", "lateral"}));
-    for (const auto& [key, spec] : ch.items()) {
-      const auto role = io::ChannelRoleFromString(key);
-      const std::string p = "channels." + key;
-      SOILBIN_RETURN_IF_ERROR(r.Keys(spec, p, {"name", "sign", "unit"}));
+    for (const auto& [key, spec] : root["channels"].items()) {
       io::ChannelSpec c;
-      SOILBIN_RETURN_IF_ERROR(r.String(spec, "name", p, &c.name));
-      if (c.name.empty()) return r.Error(p + ".name", "expected a channel name", spec);
-      SOILBIN_RETURN_IF_ERROR(r.Number(spec, "sign", p, &c.sign));
-      if (c.sign != 1.0 && c.sign != -1.0)
-        return r.Error(p + ".sign", "expected +1 or -1", spec["sign"]);
-      SOILBIN_RETURN_IF_ERROR(r.String(spec, "unit", p, &c.unit));
-      if (!c.unit.empty()) {
-        const auto u = io::ParseUnit(c.unit);
-        if (!u || u->quantity != io::Quantity::kForce)
-          return r.Error(p + ".unit", "expected a force unit (" + io::KnownForceUnits() + ")",
-                         spec["unit"]);
-      }
-      options->channels[static_cast<std::size_t>(*role)] = c;
+      c.name = spec["name"].get<std::string>();
+      number(spec, "sign", &c.sign);
+      c.unit = spec.value("unit", "");
+      options->channels[static_cast<std::size_t>(*io::ChannelRoleFromString(key))] = c;
     }
   }
-  SOILBIN_RETURN_IF_ERROR(
-      r.Number(root, "expected_rate_hz", "", &options->timing.expected_rate_hz));
+  number(root, "expected_rate_hz", &options->timing.expected_rate_hz);
   if (root.contains("tare")) {
     const json& t = root["tare"];
-    SOILBIN_RETURN_IF_ERROR(r.Keys(t, "tare", {"start_s", "duration_s"}));
-    SOILBIN_RETURN_IF_ERROR(r.Number(t, "start_s", "tare", &options->tare.start_s));
-    SOILBIN_RETURN_IF_ERROR(r.Number(t, "duration_s", "tare", &options->tare.duration_s));
+    number(t, "start_s", &options->tare.start_s);
+    number(t, "duration_s", &options->tare.duration_s);
   }
   if (root.contains("steady")) {
     const json& s = root["steady"];
-    SOILBIN_RETURN_IF_ERROR(r.Keys(s, "steady",
-                                   {"rate_hz", "tolerance", "running_window_s", "min_duration_s",
-                                    "engage_fraction", "spike_threshold", "spike_window_s"}));
     auto& o = options->steady;
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "rate_hz", "steady", &o.rate_hz));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "tolerance", "steady", &o.tolerance));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "running_window_s", "steady", &o.running_window_s));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "min_duration_s", "steady", &o.min_duration_s));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "engage_fraction", "steady", &o.engage_fraction));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "spike_threshold", "steady", &o.spike_threshold));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "spike_window_s", "steady", &o.spike_window_s));
+    number(s, "rate_hz", &o.rate_hz);
+    number(s, "tolerance", &o.tolerance);
+    number(s, "running_window_s", &o.running_window_s);
+    number(s, "min_duration_s", &o.min_duration_s);
+    number(s, "engage_fraction", &o.engage_fraction);
+    number(s, "spike_threshold", &o.spike_threshold);
+    number(s, "spike_window_s", &o.spike_window_s);
   }
   if (root.contains("replicates")) {
-    const json& s = root["replicates"];
-    SOILBIN_RETURN_IF_ERROR(r.Keys(s, "replicates", {"alpha", "min_relative_sd"}));
-    SOILBIN_RETURN_IF_ERROR(r.Number(s, "alpha", "replicates", &options->replicates.alpha));
-    SOILBIN_RETURN_IF_ERROR(
-        r.Number(s, "min_relative_sd", "replicates", &options->replicates.min_relative_sd));
+    number(root["replicates"], "alpha", &options->replicates.alpha);
+    number(root["replicates"], "min_relative_sd", &options->replicates.min_relative_sd);
   }
   if (root.contains("read")) {
     const json& s = root["read"];
-    SOILBIN_RETURN_IF_ERROR(r.Keys(s, "read", {"delimiter", "decimal"}));
-    std::string delimiter, decimal;
-    SOILBIN_RETURN_IF_ERROR(r.String(s, "delimiter", "read", &delimiter));
-    SOILBIN_RETURN_IF_ERROR(r.String(s, "decimal", "read", &decimal));
-    if (!delimiter.empty()) {
-      if (delimiter == "auto")
-        options->read.delimiter = '\0';
-      else if (delimiter == "comma")
-        options->read.delimiter = ',';
-      else if (delimiter == "semicolon")
-        options->read.delimiter = ';';
-      else if (delimiter == "tab")
-        options->read.delimiter = '\t';
-      else
-        return r.Error("read.delimiter", "expected auto, comma, semicolon or tab", s["delimiter"]);
-    }
-    if (!decimal.empty()) {
-      const auto d = io::DecimalSeparatorFromString(decimal);
-      if (!d) return r.Error("read.decimal", "expected auto, point or comma", s["decimal"]);
-      options->read.decimal = *d;
-    }
+    const std::string delimiter = s.value("delimiter", "auto");
+    if (s.contains("delimiter"))
+      options->read.delimiter = delimiter == "comma"       ? ','
+                                : delimiter == "semicolon" ? ';'
+                                : delimiter == "tab"       ? '\t'
+                                                           : '\0';  // auto
+    if (s.contains("decimal"))
+      options->read.decimal = *io::DecimalSeparatorFromString(s["decimal"].get<std::string>());
   }
   return Status::Ok();
 }

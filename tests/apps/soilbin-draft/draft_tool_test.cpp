@@ -344,14 +344,18 @@ TEST(DraftToolTest, ConfigErrorsNameTheFileAndPlace) {
                 Draft() + " --config " + Q(dir / "sign.json") + " --out " + Q(dir / "o") + " x.csv",
                 &out),
             2);
-  EXPECT_NE(out.find("channels.draft.sign: expected +1 or -1, found 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("sign.json:1:58: channels.draft.sign: expected one of 1, -1, found 2"),
+            std::string::npos)
+      << out;
   SOILBIN_ASSERT_OK(WriteFileAtomically(
       dir / "key.json", R"({"channels": {"draft": {"name": "a"}}, "steady": {"tolerence": 0.1}})"));
   EXPECT_EQ(
       RunCommand(Draft() + " --config " + Q(dir / "key.json") + " --out " + Q(dir / "o") + " x.csv",
                  &out),
       2);
-  EXPECT_NE(out.find("steady: unknown key 'tolerence', expected one of"), std::string::npos) << out;
+  EXPECT_NE(out.find("key.json:1:51: steady.tolerence: unknown key 'tolerence', expected one of"),
+            std::string::npos)
+      << out;
   // A manifest with text where a speed belongs names its line and column.
   SOILBIN_ASSERT_OK(
       WriteFileAtomically(dir / "m.csv", "file,speed_mm_s,depth_mm\na.csv,fast,100\n"));
