@@ -66,7 +66,7 @@ TEST(OptimizeProblemTest, ErrorsNameFileLineColumnAndKey) {
   EXPECT_NE(m.find("2 schema violation(s) (data_schema/optimize_problem.schema.json)"),
             std::string::npos)
       << m;
-  EXPECT_NE(m.find("p.yaml:3:35: responses[0].goal: expected one of minimize"), std::string::npos)
+  EXPECT_NE(m.find("p.yaml:3:34: responses[0].goal: expected one of minimize"), std::string::npos)
       << m;
   EXPECT_NE(m.find("responses[0].importance: expected a number > 0, found 0"), std::string::npos)
       << m;
@@ -82,7 +82,7 @@ TEST(OptimizeProblemTest, ErrorsNameFileLineColumnAndKey) {
                    "p.json");
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.status().message().find(
-                "p.json:2:40: evaluate[0]: each point needs 1 factor values, found 2"),
+                "p.json:2:42: evaluate[0]: each point needs 1 factor values, found 2"),
             std::string::npos)
       << p.status().message();
 }
