@@ -78,7 +78,8 @@ TEST(ManifestTest, LoadsTypedManifestAndResolvesPaths) {
   EXPECT_EQ(m->acquisition.Channel(ChannelRole::kLateral), nullptr);
   EXPECT_EQ(m->acquisition.tare.source, TareSource::kSegment);
   EXPECT_EQ(m->acquisition.markers.method, MarkerMethod::kAruco);
-  EXPECT_EQ(m->acquisition.markers.min_markers, 4);  // Default.
+  EXPECT_EQ(m->acquisition.markers.min_markers, 3);  // Default, as soilbin-rupture.
+  EXPECT_TRUE(m->acquisition.camera_calibration.empty());
   ASSERT_EQ(m->runs.size(), 4u);
   EXPECT_EQ(m->runs[0].log, path.parent_path() / "logs/r1.txt");
   ASSERT_EQ(m->runs[1].frames.size(), 1u);
@@ -247,6 +248,28 @@ TEST(ManifestTest, ConditionalRequirementsAndSessionLevelFiles) {
   EXPECT_EQ(m->acquisition.tare.source, TareSource::kZeroFile);
   EXPECT_EQ(m->acquisition.tare.zero_file, dir / "logs/zero.txt");
   EXPECT_TRUE(m->RunUsable(0));
+  // So does the camera calibration, relative to the manifest's folder too.
+  std::string lens = yaml;
+  lens.insert(at, "  camera_calibration: camera/g7x.json\n");
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "lens/session.yaml", lens));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "lens/logs/r1.txt", "x\n"));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "lens/logs/r2.txt", "x\n"));
+  const auto l = LoadSessionManifest(dir / "lens/session.yaml");
+  ASSERT_TRUE(l.ok()) << l.status().ToString();
+  EXPECT_EQ(l->acquisition.camera_calibration, dir / "lens/camera/g7x.json");
+  ASSERT_EQ(l->issues.size(), 1u);
+  EXPECT_EQ(l->issues[0].run_index, -1);
+  EXPECT_NE(l->issues[0].ToString().find(
+                ":10:23: error: acquisition.camera_calibration: file 'camera/g7x.json' not found"),
+            std::string::npos)
+      << l->issues[0].ToString();
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "lens/camera/g7x.json", "{}"));
+  const auto l2 = LoadSessionManifest(dir / "lens/session.yaml");
+  ASSERT_TRUE(l2.ok()) << l2.status().ToString();
+  EXPECT_TRUE(l2->issues.empty()) << l2->issues[0].ToString();
+  lens.replace(lens.find("camera/g7x.json"), 15, "\"\"");
+  EXPECT_NE(SchemaError(lens).find("acquisition.camera_calibration"), std::string::npos)
+      << SchemaError(lens);
 }
 
 TEST(ManifestTest, SingleReplicateThresholdIsAnOption) {

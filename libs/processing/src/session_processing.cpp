@@ -211,6 +211,18 @@ Result<imaging::FrameOptions> FrameOptionsFor(const session::SessionManifest& m,
   cal.scale.mm_per_px = mk.mm_per_px;
   f.roi = imaging::DefaultRegionOfInterest(cal.aruco);
   f.px_per_mm = options.px_per_mm;
+  std::error_code ec;
+  if (!m.acquisition.camera_calibration.empty() &&
+      fs::is_regular_file(m.acquisition.camera_calibration, ec)) {
+    // The lens of the camera that took the frames: corners and the rectified grid are mapped
+    // through it (the frame undistorted before the homography), see imaging/board.h. A missing
+    // file is the manifest's own session-wide error (every run stops with it); a file that is
+    // there but does not parse stops the session here.
+    auto camera = imaging::ReadCameraModel(m.acquisition.camera_calibration);
+    if (!camera.ok())
+      return camera.status().WithContext(m.path.string() + ": acquisition.camera_calibration");
+    cal.camera = *camera;
+  }
   std::string error;
   if (!f.IsValid(&error))
     return InvalidArgumentError(m.path.string() + ": acquisition.markers: " + error);
@@ -268,6 +280,8 @@ std::string SettingsJson(const session::SessionManifest& m, const ProcessOptions
     rupture["marker_dy_mm"] = f->calibration.aruco.marker_dy_mm;
     rupture["min_markers"] = f->calibration.aruco.min_markers;
     rupture["px_per_mm"] = f->px_per_mm;
+    if (!m.acquisition.camera_calibration.empty())
+      rupture["camera_calibration"] = Relative(m.acquisition.camera_calibration, m.dir);
     rupture["roi_mm"] = {f->roi.x_min_mm, f->roi.x_max_mm, f->roi.z_top_mm, f->roi.z_bottom_mm};
     rupture["per_run"] = "mean over the run's frames";
   }

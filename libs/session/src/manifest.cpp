@@ -604,6 +604,8 @@ Result<SessionManifest> ParseSessionManifest(std::string_view yaml_text, const f
     m.acquisition.tare.duration_s = Num(t, "duration_s", 0.5);
     if (t.contains("zero_file")) m.acquisition.tare.zero_file = m.dir / Str(t, "zero_file");
   }
+  if (acq.contains("camera_calibration"))
+    m.acquisition.camera_calibration = m.dir / Str(acq, "camera_calibration");
   if (acq.contains("markers")) {
     const json& k = acq["markers"];
     MarkerLayout& l = m.acquisition.markers;
@@ -674,6 +676,9 @@ Result<SessionManifest> ParseSessionManifest(std::string_view yaml_text, const f
     if (acq.contains("tare") && acq["tare"].contains("zero_file"))
       check(m.acquisition.tare.zero_file, "/acquisition/tare/zero_file",
             "acquisition.tare.zero_file", -1);
+    if (acq.contains("camera_calibration"))
+      check(m.acquisition.camera_calibration, "/acquisition/camera_calibration",
+            "acquisition.camera_calibration", -1);
     for (std::size_t i = 0; i < m.runs.size(); ++i) {
       const int ri = static_cast<int>(i);
       check(m.runs[i].log, fmt::format("/runs/{}/log", i), fmt::format("runs[{}].log", i), ri);

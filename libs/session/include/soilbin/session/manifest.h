@@ -88,14 +88,16 @@ struct TareRule {
   std::filesystem::path zero_file;  // kZeroFile: resolved against the manifest's folder.
 };
 
-// Defaults are those of imaging::ArucoLayout and imaging::CheckerboardLayout.
+// Defaults are those of imaging::ArucoLayout and imaging::CheckerboardLayout (min_markers 3:
+// a marker cut by the image border or partly hidden is dropped and the other three, 12 corners,
+// still fix the homography; soilbin-rupture's default too).
 struct MarkerLayout {
   MarkerMethod method = MarkerMethod::kAruco;
   std::string dictionary = "DICT_4X4_50";
   double marker_side_mm = 50.0;
   double marker_dx_mm = 500.0;
   double marker_dy_mm = 150.0;
-  int min_markers = 4;
+  int min_markers = 3;
   int inner_corners_x = 9;
   int inner_corners_y = 6;
   double square_mm = 25.0;
@@ -107,6 +109,11 @@ struct AcquisitionSettings {
   std::vector<ChannelSetting> channels;
   TareRule tare;
   MarkerLayout markers;
+  // The camera calibration file of the camera and zoom that took the frames (written by
+  // `soilbin-rupture calibrate-camera`, data_schema/camera_calibration.schema.json), resolved
+  // against the manifest's folder; empty for none. Frames are then undistorted before the
+  // board homography.
+  std::filesystem::path camera_calibration;
 
   // The channel of `role`, or nullptr.
   const ChannelSetting* Channel(ChannelRole role) const;
