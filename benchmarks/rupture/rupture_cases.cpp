@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -24,42 +23,7 @@
 #include "soilbin/imaging/frame.h"
 #include "soilbin/imaging/synthetic.h"
 
-namespace {
-
 using namespace soilbin::imaging;
-
-// Checkerboard frames through the barrel lens, for the camera calibration.
-std::vector<cv::Mat> CalibrationFrames(int width, int height, int n, std::uint32_t seed) {
-  std::vector<cv::Mat> out;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int i = 0; i < n; ++i) {
-    SyntheticFrameOptions so;
-    so.width_px = width;
-    so.height_px = height;
-    so.soil = false;
-    so.checkerboard = true;
-    so.checker.inner_corners_x = 11;
-    so.checker.inner_corners_y = 7;
-    so.checker.square_mm = 40;
-    so.checker_bottom_z_mm = -100;
-    so.distortion = {kBarrelK1, kBarrelK2, 0, 0, 0};
-    so.yaw_deg = 20 * u(rng);
-    so.pitch_deg = 15 * u(rng);
-    so.roll_deg = 5 * u(rng);
-    so.distance_mm = 760 + 60 * u(rng);
-    so.look_at_x_mm = 40 * u(rng);
-    so.look_at_z_mm = 20 + 30 * u(rng);
-    so.light_gradient = 0.2;
-    so.seed = seed + static_cast<std::uint32_t>(i);
-    auto f = RenderSyntheticFrame(so);
-    SOILBIN_CHECK(f.ok()) << f.status().ToString();
-    out.push_back(f->image);
-  }
-  return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   int count = 40, width = 5472, height = 3648;
@@ -78,17 +42,31 @@ int main(int argc, char** argv) {
       seed = static_cast<std::uint32_t>(std::atoi(argv[i + 1]));
     else if (a == "--csv")
       csv_path = argv[i + 1];
+    else if (a == "--first")
+      first = std::atoi(argv[i + 1]);
+    else if (a == "--last")
+      last = std::atoi(argv[i + 1]);
   }
   SetInternalThreads(0);
 
   // Camera calibration through the barrel lens.
-  const std::vector<cv::Mat> cal_frames = CalibrationFrames(width, height, 8, seed * 7);
+  SyntheticCameraSetOptions cs;
+  cs.width_px = width;
+  cs.height_px = height;
+  cs.pose_seed = seed * 7;
+  cs.frame_seed = seed * 7;
+  std::vector<cv::Mat> cal_frames;
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < cal_frames.size(); ++i) names.push_back(fmt::format("cal{}", i));
+  for (const SyntheticFrameOptions& so : SyntheticCameraFrameSet(cs)) {
+    auto f = RenderSyntheticFrame(so);
+    SOILBIN_CHECK(f.ok()) << f.status().ToString();
+    names.push_back(fmt::format("cal{}", cal_frames.size()));
+    cal_frames.push_back(f->image);
+  }
   CameraCalibrationOptions co;
-  co.board.inner_corners_x = 11;
-  co.board.inner_corners_y = 7;
-  co.board.square_mm = 40;
+  co.board.inner_corners_x = kSyntheticCheckerCornersX;
+  co.board.inner_corners_y = kSyntheticCheckerCornersY;
+  co.board.square_mm = kSyntheticCheckerSquareMm;
   auto cam = CalibrateCamera(cal_frames, names, co);
   SOILBIN_CHECK(cam.ok()) << cam.status().ToString();
   std::printf("camera: %d frames, RMS %.3f px, k1 %.4f (true %.4f), k2 %.4f (true %.4f)\n",
@@ -96,39 +74,32 @@ int main(int argc, char** argv) {
               kBarrelK1, cam->camera.distortion[1], kBarrelK2);
   for (const auto& n : cam->notes) std::printf("  %s\n", n.c_str());
 
-  const std::vector<SyntheticCase> cases = AllSyntheticCases();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u01(0, 1);
+  // The set of `synth --cases all`, pitch up to 12 degrees, 0.95-1.2 m, every frame through
+  // the barrel lens: one camera for the whole set, as in the lab.
+  SyntheticSetOptions set;
+  set.count = count;
+  set.width_px = width;
+  set.height_px = height;
+  set.seed = seed;
+  set.max_tilt_deg = 20;
+  set.pitch_fraction = 0.6;
+  set.distance_min_mm = 950;
+  set.distance_range_mm = 250;
+  set.light_range = 0.3;
+  set.area_max_mm2 = 11000;
+  set.jpeg_quality = 90;
+  set.cases = AllSyntheticCases();
+  set.barrel_lens = true;
+  const std::vector<SyntheticSetFrame> frames = SyntheticFrameSet(set);
   std::string csv =
       "frame,case,yaw_deg,pitch_deg,true_area_mm2,area_mm2,error_pct,status,flags,notes,"
       "area_uncorrected_mm2,error_uncorrected_pct,seconds\n";
   int ok_within = 0, flagged = 0, failed = 0, silent = 0;
   double worst_ok = 0.0;
   for (int i = 0; i < count; ++i) {
-    const SyntheticCase c = cases[static_cast<std::size_t>(i) % cases.size()];
-    SyntheticFrameOptions so;
-    so.width_px = width;
-    so.height_px = height;
-    so.look_at_z_mm = -25;
-    so.yaw_deg = (2 * u01(rng) - 1) * 20;
-    so.pitch_deg = (2 * u01(rng) - 1) * 12;
-    so.roll_deg = (2 * u01(rng) - 1) * 3;
-    so.distance_mm = 950 + 250 * u01(rng);
-    so.light_gradient = 0.15 + 0.3 * u01(rng);
-    so.shape_exponent = 1.6 + 1.4 * u01(rng);
-    so.rupture_center_x_mm = (2 * u01(rng) - 1) * 30;
-    const double area = 2000 + 9000 * u01(rng);
-    const double ratio = 0.5 + u01(rng);
-    const double p = so.shape_exponent;
-    so.rupture_half_width_mm = std::sqrt(area * (p + 1) / (2 * ratio * p));
-    so.rupture_depth_mm = ratio * so.rupture_half_width_mm;
-    so.jpeg_quality = 90;
-    so.seed = seed * 1000u + static_cast<std::uint32_t>(i);
     if (i + 1 < first || i + 1 > last) continue;
-    ApplySyntheticCase(c, &so);
-    // One camera for the whole set, as in the lab: every frame is taken through the barrel
-    // lens and analysed with its calibration.
-    ApplySyntheticCase(SyntheticCase::kBarrel, &so);
+    const SyntheticCase c = frames[static_cast<std::size_t>(i)].the_case;
+    const SyntheticFrameOptions& so = frames[static_cast<std::size_t>(i)].options;
     auto frame = RenderSyntheticFrame(so);
     SOILBIN_CHECK(frame.ok()) << frame.status().ToString();
     FrameOptions fo;
@@ -137,37 +108,35 @@ int main(int argc, char** argv) {
     fo_cam.calibration.camera = cam->camera;
     const bool lens = c == SyntheticCase::kBarrel;
     // Every frame is analysed as the lab would: with the lens calibration.
-    const FrameSummary s = AnalyzeFrame(frame->image, fo_cam);
+    const SyntheticCheck check = CheckSyntheticFrame(*frame, fo_cam);
+    const FrameSummary& s = check.summary;
     double unc_area = std::nan(""), unc_err = std::nan("");
     if (lens) {
-      const FrameSummary u = AnalyzeFrame(frame->image, fo);
-      if (u.rupture) {
-        unc_area = u.rupture->area_mm2;
-        unc_err = 100 * (unc_area / frame->true_area_mm2 - 1);
-      }
+      const SyntheticCheck u = CheckSyntheticFrame(*frame, fo);
+      unc_area = u.area_mm2;
+      unc_err = 100 * u.area_error;
     }
-    const double a = s.rupture ? s.rupture->area_mm2 : std::nan("");
-    const double err = 100 * (a / frame->true_area_mm2 - 1);
+    const double a = check.area_mm2;
+    const double err = 100 * check.area_error;
     std::string flags;
     for (auto f : s.flags) flags += std::string(flags.empty() ? "" : " ") + ToString(f);
     std::string notes;
     for (const auto& n : s.notes) notes += (notes.empty() ? "" : " | ") + n;
-    std::string status;
-    if (s.status.ok()) {
-      status = "ok";
-      if (std::abs(err) <= 1.0) {
+    const std::string status = ToString(check.verdict);
+    switch (check.verdict) {
+      case SyntheticVerdict::kWithin:
         ++ok_within;
         worst_ok = std::max(worst_ok, std::abs(err));
-      } else {
+        break;
+      case SyntheticVerdict::kSilentlyOff:
         ++silent;
-        status = "SILENTLY-OFF";
-      }
-    } else if (s.flagged()) {
-      status = "flagged";
-      ++flagged;
-    } else {
-      status = "error";
-      ++failed;
+        break;
+      case SyntheticVerdict::kFlagged:
+        ++flagged;
+        break;
+      case SyntheticVerdict::kError:
+        ++failed;
+        break;
     }
     std::printf("%2d %-15s yaw %+5.1f pitch %+5.1f A %7.0f err %+6.2f %% %-12s %s%s%s\n", i + 1,
                 ToString(c), so.yaw_deg, so.pitch_deg, frame->true_area_mm2, err, status.c_str(),

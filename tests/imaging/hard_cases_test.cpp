@@ -38,6 +38,7 @@ FrameOptions Options() {
 struct Outcome {
   FrameSummary summary;
   double error = 0.0;  // Relative area error (NaN without an area).
+  SyntheticVerdict verdict = SyntheticVerdict::kError;
 };
 
 Outcome RunCase(SyntheticCase c, std::uint32_t seed, bool with_camera = true) {
@@ -47,13 +48,10 @@ Outcome RunCase(SyntheticCase c, std::uint32_t seed, bool with_camera = true) {
   SOILBIN_CHECK(frame.ok()) << frame.status().ToString();
   FrameOptions fo = Options();
   if (with_camera && c == SyntheticCase::kBarrel) fo.calibration.camera = frame->camera;
-  Outcome o;
-  o.summary = AnalyzeFrame(frame->image, fo);
-  o.error =
-      o.summary.rupture ? o.summary.rupture->area_mm2 / frame->true_area_mm2 - 1 : std::nan("");
-  std::printf("[ %-14s ] %s err %+.2f %% %s\n", ToString(c),
-              o.summary.status.ok() ? "ok     " : (o.summary.flagged() ? "flagged" : "error  "),
-              100 * o.error, o.summary.status.ok() ? "" : o.summary.status.message().c_str());
+  SyntheticCheck check = CheckSyntheticFrame(*frame, fo);
+  Outcome o{std::move(check.summary), check.area_error, check.verdict};
+  std::printf("[ %-14s ] %-7s err %+.2f %% %s\n", ToString(c), ToString(o.verdict), 100 * o.error,
+              o.summary.status.ok() ? "" : o.summary.status.message().c_str());
   return o;
 }
 
@@ -62,10 +60,13 @@ class HardCaseTest : public ::testing::TestWithParam<SyntheticCase> {};
 TEST_P(HardCaseTest, WithinOnePercentOrFlagged) {
   for (std::uint32_t seed : {3u, 4u}) {
     const Outcome o = RunCase(GetParam(), seed);
-    if (o.summary.status.ok()) {
-      EXPECT_LT(std::abs(o.error), 0.01) << ToString(GetParam()) << " seed " << seed;
-    } else {
-      EXPECT_TRUE(o.summary.flagged()) << o.summary.status.ToString();
+    EXPECT_TRUE(o.verdict == SyntheticVerdict::kWithin || o.verdict == SyntheticVerdict::kFlagged)
+        << ToString(GetParam()) << " seed " << seed << ": " << ToString(o.verdict) << " "
+        << 100 * o.error << " %: " << o.summary.status.ToString();
+    if (o.verdict == SyntheticVerdict::kWithin) {
+      EXPECT_LT(std::abs(o.error), 0.01);
+    }
+    if (o.verdict == SyntheticVerdict::kFlagged) {
       EXPECT_NE(o.summary.status.message().find("frame flagged:"), std::string::npos);
     }
   }

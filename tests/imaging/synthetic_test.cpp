@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -104,6 +106,80 @@ TEST(SharpnessTest, PicksTheSharpestSeparatedFramesFromAVideo) {
   EXPECT_TRUE(IsVideoPath("a/B.MP4"));
   EXPECT_TRUE(IsImagePath("x.JPG"));
   EXPECT_FALSE(IsImagePath("x.csv"));
+}
+
+TEST(SyntheticSetTest, DrawsTheScenesWithinTheirRangesAndTakesTheCasesInTurn) {
+  SyntheticSetOptions o;
+  o.count = 30;
+  o.seed = 5;
+  o.max_tilt_deg = 20;
+  o.cases = AllSyntheticCases();
+  o.barrel_lens = true;
+  const auto set = SyntheticFrameSet(o);
+  ASSERT_EQ(set.size(), 30u);
+  double max_yaw = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const auto& so = set[i].options;
+    EXPECT_EQ(set[i].the_case, o.cases[i % o.cases.size()]);
+    EXPECT_LE(std::abs(so.yaw_deg), 20.0);
+    EXPECT_LE(std::abs(so.pitch_deg), 12.0);
+    EXPECT_GE(so.distance_mm, 900.0);
+    EXPECT_LE(so.distance_mm, 1300.0);
+    EXPECT_EQ(so.distortion[0], kBarrelK1);  // One lens for the whole set.
+    // The drawn cavity has the drawn area: A = 2 h D p / (p + 1) within [area_min, area_max].
+    const double p = so.shape_exponent;
+    const double a = 2 * so.rupture_half_width_mm * so.rupture_depth_mm * p / (p + 1);
+    EXPECT_GE(a, o.area_min_mm2 * (1 - 1e-9));
+    EXPECT_LE(a, o.area_max_mm2 * (1 + 1e-9));
+    EXPECT_EQ(so.seed, 5000u + i);
+    max_yaw = std::max(max_yaw, std::abs(so.yaw_deg));
+  }
+  EXPECT_GT(max_yaw, 15.0);  // The tilt range is used, not just allowed.
+  // The same options give the same set.
+  EXPECT_EQ(SyntheticFrameSet(o)[7].options.yaw_deg, set[7].options.yaw_deg);
+  o.cases.clear();
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
+TEST(SyntheticSetTest, TheJudgeCallsAnOkFrameOffItsTruthSilentlyOff) {
+  SyntheticFrameOptions so;
+  so.width_px = 1200;
+  so.height_px = 800;
+  so.look_at_z_mm = -25;
+  so.rupture_half_width_mm = 55;
+  so.rupture_depth_mm = 65;
+  auto frame = RenderSyntheticFrame(so);
+  ASSERT_TRUE(frame.ok()) << frame.status().ToString();
+  FrameOptions fo;
+  fo.roi = DefaultRegionOfInterest(fo.calibration.aruco);
+  const SyntheticCheck good = CheckSyntheticFrame(*frame, fo);
+  EXPECT_EQ(good.verdict, SyntheticVerdict::kWithin) << good.summary.status.ToString();
+  EXPECT_LT(std::abs(good.area_error), 0.01);
+  // A truth 3 % away: the frame is analysed as ok, so the judge must say silently off.
+  SyntheticFrame wrong = *frame;
+  wrong.true_area_mm2 *= 1.03;
+  const SyntheticCheck off = CheckSyntheticFrame(wrong, fo);
+  EXPECT_EQ(off.verdict, SyntheticVerdict::kSilentlyOff);
+  EXPECT_STREQ(ToString(off.verdict), "SILENTLY-OFF");
+  // No board in view: an error, not a flag.
+  SyntheticFrame blank = *frame;
+  blank.image.setTo(cv::Scalar(128, 128, 128));
+  EXPECT_EQ(CheckSyntheticFrame(blank, fo).verdict, SyntheticVerdict::kError);
+}
+
+TEST(SyntheticSetTest, CameraFramesAreCheckerboardsThroughTheBarrelLens) {
+  SyntheticCameraSetOptions o;
+  o.count = 3;
+  const auto set = SyntheticCameraFrameSet(o);
+  ASSERT_EQ(set.size(), 3u);
+  for (const auto& so : set) {
+    EXPECT_TRUE(so.checkerboard);
+    EXPECT_FALSE(so.soil);
+    EXPECT_EQ(so.distortion[0], kBarrelK1);
+    EXPECT_EQ(so.checker.inner_corners_x, kSyntheticCheckerCornersX);
+  }
+  EXPECT_NE(set[0].yaw_deg, set[1].yaw_deg);
 }
 
 }  // namespace

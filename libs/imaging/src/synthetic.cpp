@@ -10,6 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "soilbin/core/check.h"
+
 namespace soilbin::imaging {
 namespace {
 
@@ -620,6 +622,123 @@ cv::Mat MotionBlur(const cv::Mat& image, double length_px) {
   cv::Mat out;
   cv::filter2D(image, out, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
   return out;
+}
+
+bool SyntheticSetOptions::IsValid(std::string* error) const {
+  if (count < 1 || count > 100000) {
+    *error = fmt::format("count must be 1..100000, got {}", count);
+    return false;
+  }
+  if (!(area_min_mm2 > 0) || !(area_max_mm2 >= area_min_mm2)) {
+    *error = "the areas must satisfy 0 < area_min <= area_max";
+    return false;
+  }
+  if (!(max_tilt_deg >= 0 && max_tilt_deg <= 30)) {
+    *error = "max_tilt_deg must be in [0, 30]";
+    return false;
+  }
+  if (!(pitch_fraction >= 0 && pitch_fraction <= 1) || !(distance_min_mm > 0) ||
+      !(distance_range_mm >= 0) || !(light_min >= 0) || !(light_range >= 0)) {
+    *error = "pitch_fraction must be in [0, 1], the distance > 0 and the ranges >= 0";
+    return false;
+  }
+  if (cases.empty()) {
+    *error = "no cases";
+    return false;
+  }
+  return true;
+}
+
+std::vector<SyntheticSetFrame> SyntheticFrameSet(const SyntheticSetOptions& o) {
+  std::string error;
+  SOILBIN_CHECK(o.IsValid(&error)) << error;
+  std::vector<SyntheticSetFrame> out;
+  std::mt19937 rng(o.seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (int i = 0; i < o.count; ++i) {
+    SyntheticSetFrame f;
+    f.the_case = o.cases[static_cast<std::size_t>(i) % o.cases.size()];
+    SyntheticFrameOptions& so = f.options;
+    so.width_px = o.width_px;
+    so.height_px = o.height_px;
+    so.look_at_z_mm = -25;
+    so.yaw_deg = (2 * u01(rng) - 1) * o.max_tilt_deg;
+    so.pitch_deg = (2 * u01(rng) - 1) * o.pitch_fraction * o.max_tilt_deg;
+    so.roll_deg = (2 * u01(rng) - 1) * 3.0;
+    so.distance_mm = o.distance_min_mm + o.distance_range_mm * u01(rng);
+    so.light_gradient = o.light_min + o.light_range * u01(rng);
+    so.shape_exponent = 1.6 + 1.4 * u01(rng);
+    so.rupture_center_x_mm = (2 * u01(rng) - 1) * 30;
+    const double area = o.area_min_mm2 + (o.area_max_mm2 - o.area_min_mm2) * u01(rng);
+    const double ratio = 0.5 + u01(rng);
+    const double p = so.shape_exponent;
+    so.rupture_half_width_mm = std::sqrt(area * (p + 1) / (2 * ratio * p));
+    so.rupture_depth_mm = ratio * so.rupture_half_width_mm;
+    so.jpeg_quality = o.jpeg_quality;
+    so.seed = o.seed * 1000u + static_cast<std::uint32_t>(i);
+    ApplySyntheticCase(f.the_case, &so);
+    if (o.barrel_lens) ApplySyntheticCase(SyntheticCase::kBarrel, &so);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::vector<SyntheticFrameOptions> SyntheticCameraFrameSet(const SyntheticCameraSetOptions& o) {
+  std::vector<SyntheticFrameOptions> out;
+  std::mt19937 rng(o.pose_seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < o.count; ++i) {
+    SyntheticFrameOptions so;
+    so.width_px = o.width_px;
+    so.height_px = o.height_px;
+    so.soil = false;
+    so.checkerboard = true;
+    so.checker.inner_corners_x = kSyntheticCheckerCornersX;
+    so.checker.inner_corners_y = kSyntheticCheckerCornersY;
+    so.checker.square_mm = kSyntheticCheckerSquareMm;
+    so.checker_bottom_z_mm = -100;
+    ApplySyntheticCase(SyntheticCase::kBarrel, &so);
+    so.yaw_deg = 20 * u(rng);
+    so.pitch_deg = 15 * u(rng);
+    so.roll_deg = 5 * u(rng);
+    so.distance_mm = 760 + 60 * u(rng);
+    so.look_at_x_mm = 40 * u(rng);
+    so.look_at_z_mm = 20 + 30 * u(rng);
+    so.light_gradient = 0.2;
+    so.seed = o.frame_seed + static_cast<std::uint32_t>(i);
+    out.push_back(so);
+  }
+  return out;
+}
+
+const char* ToString(SyntheticVerdict v) {
+  switch (v) {
+    case SyntheticVerdict::kWithin:
+      return "ok";
+    case SyntheticVerdict::kFlagged:
+      return "flagged";
+    case SyntheticVerdict::kError:
+      return "error";
+    case SyntheticVerdict::kSilentlyOff:
+      return "SILENTLY-OFF";
+  }
+  return "?";
+}
+
+SyntheticCheck CheckSyntheticFrame(const SyntheticFrame& frame, const FrameOptions& options,
+                                   double tolerance) {
+  SyntheticCheck c;
+  c.summary = AnalyzeFrame(frame.image, options);
+  c.true_area_mm2 = frame.true_area_mm2;
+  c.area_mm2 = c.summary.rupture ? c.summary.rupture->area_mm2 : std::nan("");
+  c.area_error = c.area_mm2 / c.true_area_mm2 - 1;
+  if (c.summary.status.ok()) {
+    c.verdict = std::abs(c.area_error) <= tolerance ? SyntheticVerdict::kWithin
+                                                    : SyntheticVerdict::kSilentlyOff;
+  } else {
+    c.verdict = c.summary.flagged() ? SyntheticVerdict::kFlagged : SyntheticVerdict::kError;
+  }
+  return c;
 }
 
 }  // namespace soilbin::imaging

@@ -3,20 +3,20 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <thread>
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
+#include "soilbin/core/parallel.h"
 #include "soilbin/core/progress.h"
 #include "soilbin/draft/output.h"
 #include "soilbin/figure/figure.h"
+#include "soilbin/imaging/frame_batch.h"
 #include "soilbin/io/csv_table.h"
 #include "soilbin/processing/session_report.h"
 
@@ -359,137 +359,148 @@ Result<SessionSummary> ProcessSession(const fs::path& session, const fs::path& o
     s.runs.push_back(std::move(r));
   }
 
-  // The runs, in parallel; each worker writes only its own outcome and its own files.
-  imaging::SetInternalThreads(1);
+  // The frames of every run to process, through the one frame pipeline of soilbin-rupture
+  // (imaging/frame_batch.h), in parallel; each frame writes only its own overlay.
+  std::vector<imaging::FrameInput> frame_inputs;
+  std::vector<FrameOutcome> frame_outcomes;
+  std::vector<std::size_t> first_frame(todo.size() + 1, 0);  // Of todo[k]: [first[k], first[k+1]).
+  for (std::size_t k = 0; k < todo.size(); ++k) {
+    const RunOutcome& r = s.runs[todo[k]];
+    const auto& entry = m.runs[static_cast<std::size_t>(r.manifest_index)];
+    first_frame[k] = frame_inputs.size();
+    for (std::size_t f = 0; f < entry.frames.size(); ++f) {
+      FrameOutcome fo;
+      fo.path = entry.frames[f];
+      fo.file = Relative(fo.path, m.dir);
+      if (options.overlays) fo.overlay_file = fmt::format("overlays/{}_{}.jpg", Stem(r.id), f + 1);
+      imaging::FrameInput in;
+      in.path = fo.path;
+      in.where = fo.file;
+      in.label = fmt::format("{} ({})", r.id, fo.file);
+      frame_inputs.push_back(std::move(in));
+      frame_outcomes.push_back(std::move(fo));
+    }
+  }
+  first_frame[todo.size()] = frame_inputs.size();
+  imaging::FrameBatchOptions batch;
+  batch.jobs = options.jobs;
+  if (options.overlays) {
+    batch.overlay_width_px = options.overlay_width_px;
+    batch.thumbnail_width_px = options.thumbnail_width_px;
+  }
+  if (options.progress) batch.progress_label = "frames";
+  const std::vector<imaging::FrameResult> frame_results = imaging::AnalyzeFrames(
+      frame_inputs, frame_options, batch,
+      [&](std::size_t i, const cv::Mat& overlay, const imaging::FrameResult& res) {
+        FrameOutcome& fo = frame_outcomes[i];
+        if (overlay.empty() ||
+            !imaging::WriteImageAtomically(out_dir / fo.overlay_file, overlay, 85).ok())
+          fo.overlay_file.clear();  // An overlay that is not written is no failure of the run.
+        if (!res.thumbnail.empty()) {
+          auto jpeg = imaging::EncodeImage(res.thumbnail, ".jpg", 80);
+          if (jpeg.ok()) fo.thumbnail_jpeg = std::move(*jpeg);
+        }
+        return Status::Ok();
+      });
+
+  // The logs, and each run's outcome, in parallel; each worker writes only its own outcome and
+  // its own files.
   std::optional<ProgressBar> bar;
   if (options.progress) bar.emplace(static_cast<std::int64_t>(todo.size()), "runs");
-  std::atomic<std::size_t> next{0};
   std::mutex written_mutex;
   std::vector<std::vector<Problem>> run_problems(s.runs.size());
-  auto work = [&] {
-    for (std::size_t k = next++; k < todo.size(); k = next++) {
-      const auto tr = std::chrono::steady_clock::now();
-      RunOutcome& r = s.runs[todo[k]];
-      const auto& entry = m.runs[static_cast<std::size_t>(r.manifest_index)];
-      std::vector<Problem>& problems = run_problems[todo[k]];
-      std::vector<fs::path> files;
-      auto fail = [&](const std::string& where, const std::string& why) {
-        problems.push_back({ProblemSeverity::kError, where, r.id, why});
-        if (r.status != archive::RunStatus::kFailed) {
-          r.status = archive::RunStatus::kFailed;
-          r.note = why;
-        }
-      };
-      // Draft.
-      draft::RunRecord rec = draft::AnalyzeRun(entry.log, draft_options);
-      const std::string log_name = Relative(entry.log, m.dir);
-      if (rec.status == draft::RunStatus::kError) {
-        fail(log_name, rec.reason);
-      } else if (rec.status == draft::RunStatus::kFlagged) {
-        fail(log_name, "no steady draft window: " + rec.reason);
-      } else {
-        r.draft_n = rec.channels[0].mean_n;
-        if (rec.channels[1].present) r.vertical_n = rec.channels[1].mean_n;
-        if (rec.channels[2].present) r.lateral_n = rec.channels[2].mean_n;
+  ParallelFor(todo.size(), options.jobs, [&](std::size_t k) {
+    const auto tr = std::chrono::steady_clock::now();
+    RunOutcome& r = s.runs[todo[k]];
+    const auto& entry = m.runs[static_cast<std::size_t>(r.manifest_index)];
+    std::vector<Problem>& problems = run_problems[todo[k]];
+    std::vector<fs::path> files;
+    auto fail = [&](const std::string& where, const std::string& why) {
+      problems.push_back({ProblemSeverity::kError, where, r.id, why});
+      if (r.status != archive::RunStatus::kFailed) {
+        r.status = archive::RunStatus::kFailed;
+        r.note = why;
       }
-      // Reader notes (preamble lines, units assumed) stay in the record; a gap in the time stamps
-      // inside the steady window is worth the reader's attention.
-      for (const auto& note : rec.notes)
-        if (note.find("interpolated") != std::string::npos || note.find("gap") != std::string::npos)
-          problems.push_back({ProblemSeverity::kWarning, log_name, r.id, note});
-      if (options.figures && !rec.time_s.empty() && !rec.steady.series.values.empty()) {
-        figure::RenderOptions ro;
-        ro.formats = {figure::ImageFormat::kSvg};
-        const std::string rel = "figures/" + Stem(r.id) + "_draft";
-        auto rendered = figure::Render(draft::RunFigure(rec, draft_options), out_dir / rel, ro);
-        if (rendered.ok()) {
-          r.figure_file = rel + ".svg";
-          files.push_back(out_dir / r.figure_file);
-        } else {
-          problems.push_back({ProblemSeverity::kWarning, log_name, r.id,
-                              "draft figure not drawn: " + rendered.status().message()});
-        }
-      }
-      // Keep the trace for the report only at a modest size.
-      rec.resampled = {};
-      r.draft = std::move(rec);
-      if (!entry.video.empty())
-        problems.push_back({ProblemSeverity::kWarning, Relative(entry.video, m.dir), r.id,
-                            "videos are not digitised by soilbin-session: pick the sharp frames "
-                            "with soilbin-rupture analyze and list them under frames"});
-      // Frames.
-      std::vector<double> areas;
-      for (std::size_t f = 0; f < entry.frames.size(); ++f) {
-        FrameOutcome fo;
-        fo.path = entry.frames[f];
-        fo.file = Relative(fo.path, m.dir);
-        const auto tf = std::chrono::steady_clock::now();
-        auto image = imaging::ReadImage(fo.path);
-        if (!image.ok()) {
-          fo.status = image.status();
-        } else {
-          const imaging::FrameSummary fs_ = imaging::AnalyzeFrame(*image, frame_options);
-          fo.status = fs_.status.ok() ? fs_.status : fs_.status.WithContext(fo.file);
-          if (fs_.status.ok() && fs_.rupture) {
-            fo.area_mm2 = fs_.rupture->area_mm2;
-            fo.width_mm = fs_.rupture->width_mm;
-            fo.depth_mm = fs_.rupture->depth_mm;
-          } else if (fs_.status.ok()) {
-            fo.status = DataError(fo.file + ": no rupture found");
-          }
-          const std::string label = fmt::format("{} ({})", r.id, fo.file);
-          if (options.overlays) {
-            const cv::Mat overlay =
-                imaging::DrawOverlay(*image, fs_, frame_options, label, options.overlay_width_px);
-            fo.overlay_file = fmt::format("overlays/{}_{}.jpg", Stem(r.id), f + 1);
-            const Status w = imaging::WriteImageAtomically(out_dir / fo.overlay_file, overlay, 85);
-            if (w.ok()) {
-              files.push_back(out_dir / fo.overlay_file);
-            } else {
-              fo.overlay_file.clear();
-            }
-            const cv::Mat thumb =
-                imaging::DrawOverlay(*image, fs_, frame_options, label, options.thumbnail_width_px);
-            auto jpeg = imaging::EncodeImage(thumb, ".jpg", 80);
-            if (jpeg.ok()) fo.thumbnail_jpeg = std::move(*jpeg);
-          }
-        }
-        fo.seconds = Seconds(tf);
-        if (!fo.status.ok()) {
-          fail(fo.file, fo.status.message());
-        } else {
-          areas.push_back(*fo.area_mm2);
-        }
-        r.frames.push_back(std::move(fo));
-      }
-      if (!areas.empty() && areas.size() == entry.frames.size()) {
-        double sum = 0;
-        for (double a : areas) sum += a;
-        r.rupture_mm2 = sum / static_cast<double>(areas.size());
-      }
-      if (r.status == archive::RunStatus::kFailed) {
-        r.draft_n.reset();
-        r.vertical_n.reset();
-        r.lateral_n.reset();
-        r.rupture_mm2.reset();
-      }
-      r.seconds = Seconds(tr);
-      {
-        std::lock_guard<std::mutex> lock(written_mutex);
-        s.written.insert(s.written.end(), files.begin(), files.end());
-      }
-      if (bar) bar->Advance();
+    };
+    // Draft.
+    draft::RunRecord rec = draft::AnalyzeRun(entry.log, draft_options);
+    const std::string log_name = Relative(entry.log, m.dir);
+    if (rec.status == draft::RunStatus::kError) {
+      fail(log_name, rec.reason);
+    } else if (rec.status == draft::RunStatus::kFlagged) {
+      fail(log_name, "no steady draft window: " + rec.reason);
+    } else {
+      r.draft_n = rec.channels[0].mean_n;
+      if (rec.channels[1].present) r.vertical_n = rec.channels[1].mean_n;
+      if (rec.channels[2].present) r.lateral_n = rec.channels[2].mean_n;
     }
-  };
-  const int threads =
-      std::max(1, std::min(options.jobs, static_cast<int>(std::max<std::size_t>(todo.size(), 1))));
-  if (threads == 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
+    // Reader notes (preamble lines, units assumed) stay in the record; a gap in the time stamps
+    // inside the steady window is worth the reader's attention.
+    for (const auto& note : rec.notes)
+      if (note.find("interpolated") != std::string::npos || note.find("gap") != std::string::npos)
+        problems.push_back({ProblemSeverity::kWarning, log_name, r.id, note});
+    if (options.figures && !rec.time_s.empty() && !rec.steady.series.values.empty()) {
+      figure::RenderOptions ro;
+      ro.formats = {figure::ImageFormat::kSvg};
+      const std::string rel = "figures/" + Stem(r.id) + "_draft";
+      auto rendered = figure::Render(draft::RunFigure(rec, draft_options), out_dir / rel, ro);
+      if (rendered.ok()) {
+        r.figure_file = rel + ".svg";
+        files.push_back(out_dir / r.figure_file);
+      } else {
+        problems.push_back({ProblemSeverity::kWarning, log_name, r.id,
+                            "draft figure not drawn: " + rendered.status().message()});
+      }
+    }
+    // Keep the trace for the report only at a modest size.
+    rec.resampled = {};
+    r.draft = std::move(rec);
+    if (!entry.video.empty())
+      problems.push_back({ProblemSeverity::kWarning, Relative(entry.video, m.dir), r.id,
+                          "videos are not digitised by soilbin-session: pick the sharp frames "
+                          "with soilbin-rupture analyze and list them under frames"});
+    // Frames (analysed above).
+    double frame_seconds = 0.0;
+    std::vector<double> areas;
+    for (std::size_t i = first_frame[k]; i < first_frame[k + 1]; ++i) {
+      FrameOutcome fo = std::move(frame_outcomes[i]);
+      const imaging::FrameResult& res = frame_results[i];
+      fo.status = res.status;
+      if (fo.status.ok() && res.summary.rupture) {
+        fo.area_mm2 = res.summary.rupture->area_mm2;
+        fo.width_mm = res.summary.rupture->width_mm;
+        fo.depth_mm = res.summary.rupture->depth_mm;
+      } else if (fo.status.ok()) {
+        fo.status = DataError(fo.file + ": no rupture found");
+      }
+      if (!fo.overlay_file.empty()) files.push_back(out_dir / fo.overlay_file);
+      fo.seconds = res.seconds;
+      frame_seconds += res.seconds;
+      if (!fo.status.ok()) {
+        fail(fo.file, fo.status.message());
+      } else {
+        areas.push_back(*fo.area_mm2);
+      }
+      r.frames.push_back(std::move(fo));
+    }
+    if (!areas.empty() && areas.size() == entry.frames.size()) {
+      double sum = 0;
+      for (double a : areas) sum += a;
+      r.rupture_mm2 = sum / static_cast<double>(areas.size());
+    }
+    if (r.status == archive::RunStatus::kFailed) {
+      r.draft_n.reset();
+      r.vertical_n.reset();
+      r.lateral_n.reset();
+      r.rupture_mm2.reset();
+    }
+    r.seconds = Seconds(tr) + frame_seconds;
+    {
+      std::lock_guard<std::mutex> lock(written_mutex);
+      s.written.insert(s.written.end(), files.begin(), files.end());
+    }
+    if (bar) bar->Advance();
+  });
   bar.reset();
   for (auto& list : run_problems)
     for (auto& p : list) s.problems.push_back(std::move(p));

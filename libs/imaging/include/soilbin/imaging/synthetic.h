@@ -32,6 +32,7 @@
 
 #include "soilbin/core/status.h"
 #include "soilbin/imaging/board.h"
+#include "soilbin/imaging/frame.h"
 #include "soilbin/profile/rupture.h"
 
 namespace soilbin::imaging {
@@ -138,6 +139,77 @@ const char* ToString(SyntheticCase c);
 std::optional<SyntheticCase> SyntheticCaseFromString(std::string_view s);
 std::vector<SyntheticCase> AllSyntheticCases();
 void ApplySyntheticCase(SyntheticCase c, SyntheticFrameOptions* options);
+
+// A validation set: `count` scenes drawn at random (one seed) as the lab photographs them, the
+// cases taken in turn. Per frame i (u uniform in [0, 1), drawn in this order): yaw
+// (2u - 1) max_tilt, pitch (2u - 1) pitch_fraction max_tilt, roll (2u - 1) 3 degrees, distance
+// distance_min + distance_range u, light gradient light_min + light_range u, shape exponent
+// p = 1.6 + 1.4 u, cavity centre (2u - 1) 30 mm, area A = area_min + (area_max - area_min) u
+// and depth / half-width ratio r = 0.5 + u (the article: 114 mm / 75 mm = 1.5), so that with
+// A = 2 h D p / (p + 1) and D = r h the half-width is h = sqrt(A (p + 1) / (2 r p)); frame seed
+// seed * 1000 + i. The case is applied last, then the barrel lens when `barrel_lens` (one camera
+// for the whole set, as in the lab).
+struct SyntheticSetOptions {
+  int count = 4;
+  int width_px = 1600;
+  int height_px = 1067;
+  std::uint32_t seed = 1;
+  double max_tilt_deg = 20.0;
+  double pitch_fraction = 0.6;
+  double distance_min_mm = 900.0;
+  double distance_range_mm = 400.0;
+  double light_min = 0.15;
+  double light_range = 0.35;
+  double area_min_mm2 = 2000.0;
+  double area_max_mm2 = 9000.0;
+  int jpeg_quality = 88;  // 0: no JPEG round trip.
+  std::vector<SyntheticCase> cases = {SyntheticCase::kClean};
+  bool barrel_lens = false;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SyntheticSetFrame {
+  SyntheticCase the_case = SyntheticCase::kClean;
+  SyntheticFrameOptions options;
+};
+
+std::vector<SyntheticSetFrame> SyntheticFrameSet(const SyntheticSetOptions& options);
+
+// Checkerboard frames for the camera calibration (11 x 7 inner corners, 40 mm squares, bottom
+// row 100 mm below the board origin) through the barrel lens of the `barrel` case, in poses
+// drawn from `pose_seed`: yaw within 20, pitch 15, roll 5 degrees, distance 700-820 mm, aimed
+// within 40 mm of the board centre; frame i has seed frame_seed + i.
+struct SyntheticCameraSetOptions {
+  int count = 8;
+  int width_px = 1600;
+  int height_px = 1067;
+  std::uint32_t pose_seed = 10;
+  std::uint32_t frame_seed = 100;
+};
+inline constexpr int kSyntheticCheckerCornersX = 11;
+inline constexpr int kSyntheticCheckerCornersY = 7;
+inline constexpr double kSyntheticCheckerSquareMm = 40.0;
+std::vector<SyntheticFrameOptions> SyntheticCameraFrameSet(
+    const SyntheticCameraSetOptions& options);
+
+// A synthetic frame analysed and judged against its truth: within `tolerance` (relative area
+// error) and not flagged; flagged with the reason (the numbers kept); failed with an error; or
+// silently off: reported ok but further than `tolerance` from the true area, which must never
+// happen.
+enum class SyntheticVerdict { kWithin, kFlagged, kError, kSilentlyOff };
+const char* ToString(SyntheticVerdict v);  // "ok", "flagged", "error", "SILENTLY-OFF"
+
+struct SyntheticCheck {
+  FrameSummary summary;
+  double true_area_mm2 = 0.0;
+  double area_mm2 = 0.0;    // NaN without a rupture.
+  double area_error = 0.0;  // area / true - 1; NaN without a rupture.
+  SyntheticVerdict verdict = SyntheticVerdict::kError;
+};
+
+SyntheticCheck CheckSyntheticFrame(const SyntheticFrame& frame, const FrameOptions& options,
+                                   double tolerance = 0.01);
 
 // Horizontal motion blur over `length_px` pixels (camera shake in synthetic video frames).
 cv::Mat MotionBlur(const cv::Mat& image, double length_px);

@@ -1,8 +1,8 @@
 // The session settings file of soilbin-rupture (JSON, schema data_schema/rupture_settings.json):
 // how the board is calibrated, the region of interest, the grid resolution, the surface fit,
 // and how frames are picked from videos. Unknown keys are errors (they are usually typos).
-#ifndef SOILBIN_APPS_RUPTURE_SETTINGS_H_
-#define SOILBIN_APPS_RUPTURE_SETTINGS_H_
+#ifndef SOILBIN_RUPTURE_SETTINGS_H_
+#define SOILBIN_RUPTURE_SETTINGS_H_
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -36,4 +36,4 @@ nlohmann::json SettingsToJson(const Settings& s);
 
 }  // namespace soilbin::rupture
 
-#endif  // SOILBIN_APPS_RUPTURE_SETTINGS_H_
+#endif  // SOILBIN_RUPTURE_SETTINGS_H_

@@ -1,4 +1,4 @@
-#include "settings.h"
+#include "soilbin/rupture/settings.h"
 
 #include <fmt/format.h>
 

@@ -1,0 +1,4 @@
+# rupture: soilbin-rupture's commands (analyze, profile, synth, calibrate-camera) and its settings
+# file, over imaging (frames, on OpenCV) and profile (boundaries); no OpenCV of its own.
+soilbin_library(NAME rupture PUBLIC_DEPS soilbin::core soilbin::profile soilbin::imaging
+                nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
