@@ -96,8 +96,10 @@ int SynthMain(int argc, char** argv) {
       "hard cases, comma-separated, taken in turn: clean, clipped-marker, hidden-marker, "
       "undercut, barrel, motion-blur, crumbs, side-light, dark-board, or all")(
       "camera-frames", po::value(&f.camera_frames)->default_value(0),
-      "also write N checkerboard frames through the barrel lens to camera/ (for "
-      "calibrate-camera: 11 x 7 inner corners, 40 mm)");
+      "also write N calibration board frames through the barrel lens to camera/ (for "
+      "calibrate-camera: 11 x 7 inner corners, 40 mm; or a 12 x 8 ChArUco board, 40 mm squares, "
+      "30 mm markers)")("camera-board", po::value(&f.camera_board)->default_value(f.camera_board),
+                        "checkerboard or charuco");
   return cli::ParseAndRun(kTool, argc, argv, desc, nullptr, [&] { return rupture::RunSynth(f); });
 }
 
@@ -106,16 +108,22 @@ int CalibrateCameraMain(int argc, char** argv) {
   po::options_description desc(
       "soilbin-rupture calibrate-camera [options] FRAME|FOLDER...\n"
       "Camera matrix and lens distortion (k1, k2, p1, p2[, k3]) from photographs of a flat\n"
-      "checkerboard in several poses, taken with the camera and zoom used for the profiles.\n"
-      "Writes the calibration file that the settings name as camera_calibration.\nOptions");
-  desc.add_options()("input", po::value(&f.inputs)->composing(), "checkerboard frame or folder")(
-      "output,o", po::value(&f.output)->required(), "calibration file to write (JSON)")(
-      "inner-corners-x", po::value(&f.inner_x)->default_value(f.inner_x),
-      "inner corners per checkerboard row")("inner-corners-y",
-                                            po::value(&f.inner_y)->default_value(f.inner_y),
-                                            "inner corners per checkerboard column")(
-      "square-mm", po::value(&f.square_mm)->default_value(f.square_mm), "square side, mm")(
-      "fit-k3", po::bool_switch(&f.fit_k3), "also fit the sixth-order radial term k3");
+      "checkerboard or ChArUco board in several poses, taken with the camera and zoom used for\n"
+      "the profiles. Writes the calibration file that the settings name as camera_calibration.\n"
+      "Options");
+  // clang-format off
+  desc.add_options()
+      ("input", po::value(&f.inputs)->composing(), "calibration board frame or folder")
+      ("output,o", po::value(&f.output)->required(), "calibration file to write (JSON)")
+      ("board", po::value(&f.board)->default_value(f.board), "checkerboard or charuco")
+      ("inner-corners-x", po::value(&f.inner_x)->default_value(f.inner_x), "checkerboard: inner corners per row")
+      ("inner-corners-y", po::value(&f.inner_y)->default_value(f.inner_y), "checkerboard: inner corners per column")
+      ("squares-x", po::value(&f.squares_x)->default_value(f.squares_x), "charuco: squares per row (DICT_4X4_50)")
+      ("squares-y", po::value(&f.squares_y)->default_value(f.squares_y), "charuco: squares per column")
+      ("square-mm", po::value(&f.square_mm)->default_value(f.square_mm), "square side, mm")
+      ("marker-mm", po::value(&f.marker_mm)->default_value(0.0), "charuco: marker side, mm (0: 3/4 of the square)")
+      ("fit-k3", po::bool_switch(&f.fit_k3), "also fit the sixth-order radial term k3");
+  // clang-format on
   po::positional_options_description pos;
   pos.add("input", -1);
   return cli::ParseAndRun(kTool, argc, argv, desc, &pos,

@@ -247,5 +247,71 @@ TEST(LensTest, UndistortionRemovesTheAreaErrorAtTheFrameEdge) {
   EXPECT_GT(std::abs(e_raw), 2 * std::abs(e_fixed));
 }
 
+TEST(LensTest, CharucoCalibrationRecoversTheLensWithTheBoardPartlyOutOfFrame) {
+  std::vector<cv::Mat> frames;
+  std::vector<std::string> names;
+  int partial = 0;
+  for (int i = 0; i < 7; ++i) {
+    SyntheticFrameOptions so;
+    so.width_px = 1200;
+    so.height_px = 800;
+    so.soil = false;
+    so.charuco = true;  // 12 x 8 squares of 40 mm, 30 mm markers: 480 x 320 mm.
+    so.checker_bottom_z_mm = -100;
+    so.distortion = {kBarrelK1, kBarrelK2, 0, 0, 0};
+    so.yaw_deg = (i % 3 - 1) * 18.0;
+    so.pitch_deg = (i % 2 ? 12.0 : -10.0);
+    so.roll_deg = i - 2.5;
+    so.distance_mm = 770;
+    so.look_at_x_mm = (i % 2 ? 30 : -30);
+    so.look_at_z_mm = 20 + 10 * (i % 3);
+    if (i == 6) {
+      // Aimed past the board's right edge: its left third is outside the frame, which a plain
+      // checkerboard cannot use; the ChArUco corners in view still count.
+      so.look_at_x_mm = 230;
+      partial = i;
+    }
+    so.seed = 60u + static_cast<std::uint32_t>(i);
+    auto f = RenderSyntheticFrame(so);
+    ASSERT_TRUE(f.ok()) << f.status().ToString();
+    frames.push_back(f->image);
+    names.push_back("charuco" + std::to_string(i));
+  }
+  frames.push_back(cv::Mat(800, 1200, CV_8UC3, cv::Scalar(200, 200, 200)));  // No board.
+  names.push_back("blank");
+  CameraCalibrationOptions o;
+  o.target = CalibrationTarget::kCharuco;
+  auto cal = CalibrateCamera(frames, names, o);
+  ASSERT_TRUE(cal.ok()) << cal.status().ToString();
+  EXPECT_EQ(cal->camera.frames_used, 7);
+  ASSERT_EQ(cal->notes.size(), 1u);
+  EXPECT_NE(cal->notes[0].find("blank: skipped (no ChArUco markers"), std::string::npos)
+      << cal->notes[0];
+  EXPECT_LT(cal->camera.reprojection_rms_px, 0.5);
+  std::printf("charuco: RMS %.3f px, k1 %.4f k2 %.4f, partial frame RMS %.3f px\n",
+              cal->camera.reprojection_rms_px, cal->camera.distortion[0], cal->camera.distortion[1],
+              cal->per_frame_rms_px[static_cast<std::size_t>(partial)]);
+  CameraModel truth = cal->camera;
+  truth.camera_matrix = cv::Matx33d(0.92 * 1200 * 1000.0 / 700.0, 0, 599.5, 0,
+                                    0.92 * 1200 * 1000.0 / 700.0, 399.5, 0, 0, 1);
+  truth.distortion = {kBarrelK1, kBarrelK2, 0, 0, 0};
+  const cv::Point2d a = cal->camera.Undistort({0, 0}), b = truth.Undistort({0, 0});
+  EXPECT_GT(cv::norm(b), 8.0);
+  EXPECT_LT(cv::norm(a - b), 1.0) << a << " vs " << b;
+  // The partial frame is no checkerboard frame: the plain checkerboard finder cannot use it.
+  CameraCalibrationOptions checker;
+  checker.board.inner_corners_x = 11;
+  checker.board.inner_corners_y = 7;
+  checker.board.square_mm = 40;
+  checker.min_frames = 3;
+  EXPECT_FALSE(CalibrateCamera({frames[6], frames[6], frames[6]}, {"a", "b", "c"}, checker).ok());
+  // A layout that DICT_4X4_50 cannot fill is refused.
+  o.charuco.squares_x = 12;
+  o.charuco.squares_y = 10;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("at most 50 markers"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace soilbin::imaging

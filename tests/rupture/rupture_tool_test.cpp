@@ -242,6 +242,37 @@ TEST(RuptureToolTest, VideoGivesItsSharpestFrames) {
   EXPECT_FALSE(fs::exists(dir / "out" / "overlays"));
 }
 
+// ChArUco boards: synth writes them through the barrel lens, calibrate-camera --board charuco
+// recovers the lens; a wrong board name is a usage error.
+TEST(RuptureToolTest, CalibrateCameraFromCharucoFrames) {
+  ScratchDir dir;
+  const fs::path frames = dir / "ch";
+  std::string log;
+  ASSERT_EQ(RunCommand(Tool() + " synth -q -o " + frames.string() +
+                           " --count 1 --camera-frames 6 --camera-board charuco --width 1200 "
+                           "--height 800 --seed 3",
+                       &log),
+            0)
+      << log;
+  ASSERT_TRUE(fs::exists(frames / "camera/charuco_01.jpg"));
+  const fs::path camera = dir / "camera.json";
+  ASSERT_EQ(RunCommand(Tool() + " calibrate-camera --board charuco --square-mm 40 -o " +
+                           camera.string() + " " + (frames / "camera").string(),
+                       &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("from 6 frames"), std::string::npos) << log;
+  auto cam = ReadFileToString(camera);
+  ASSERT_TRUE(cam.ok());
+  EXPECT_NEAR(nlohmann::json::parse(*cam)["distortion"]["k1"].get<double>(), -0.08, 0.03);
+  EXPECT_EQ(RunCommand(Tool() + " calibrate-camera --board circles -o " + camera.string() + " " +
+                           (frames / "camera").string(),
+                       &log),
+            2)
+      << log;
+  EXPECT_NE(log.find("--board: expected checkerboard or charuco"), std::string::npos) << log;
+}
+
 // Issue 23 end to end: synthetic frames with every hard case and checkerboard frames through the
 // barrel lens; calibrate-camera writes the lens, the settings name it, and analyze gives every
 // frame within 1 % of its truth or flags it with the reason (exit 1 then), never silently off.

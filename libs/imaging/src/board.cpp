@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -587,13 +588,79 @@ std::string CameraModelToJson(const CameraModel& c) {
 }
 
 bool CameraCalibrationOptions::IsValid(std::string* error) const {
-  if (!board.IsValid(error)) return false;
+  if (target == CalibrationTarget::kCharuco) {
+    if (!charuco.IsValid(error)) return false;
+    if (min_charuco_corners < 6) {
+      *error = fmt::format("min_charuco_corners must be >= 6, got {}", min_charuco_corners);
+      return false;
+    }
+  } else if (!board.IsValid(error)) {
+    return false;
+  }
   if (min_frames < 3) {
     *error = fmt::format("min_frames must be >= 3, got {}", min_frames);
     return false;
   }
   return true;
 }
+
+bool CharucoLayout::IsValid(std::string* error) const {
+  if (squares_x < 3 || squares_y < 3 || squares_x * squares_y / 2 > 50) {
+    *error = fmt::format(
+        "ChArUco board: expected at least 3 x 3 squares and at most 50 markers (DICT_4X4_50), "
+        "got {} x {}",
+        squares_x, squares_y);
+    return false;
+  }
+  if (!(square_mm > 0) || !(marker_mm > 0) || !(marker_mm < square_mm)) {
+    *error = fmt::format("ChArUco board: expected 0 < marker_mm < square_mm, got {} and {}",
+                         marker_mm, square_mm);
+    return false;
+  }
+  return true;
+}
+
+const char* ToString(CalibrationTarget t) {
+  return t == CalibrationTarget::kCharuco ? "charuco" : "checkerboard";
+}
+
+std::optional<CalibrationTarget> CalibrationTargetFromString(std::string_view s) {
+  for (auto t : {CalibrationTarget::kCheckerboard, CalibrationTarget::kCharuco})
+    if (s == ToString(t)) return t;
+  return std::nullopt;
+}
+
+namespace {
+
+// The identified inner corners of a ChArUco board and their board positions (mm, z = 0).
+Status FindCharuco(const cv::Mat& gray, const CharucoLayout& layout, int min_corners,
+                   std::vector<cv::Point2f>* image, std::vector<cv::Point3f>* object) {
+  const auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50);
+  const auto board = cv::aruco::CharucoBoard::create(layout.squares_x, layout.squares_y,
+                                                     static_cast<float>(layout.square_mm),
+                                                     static_cast<float>(layout.marker_mm), dict);
+  std::vector<std::vector<cv::Point2f>> marker_corners;
+  std::vector<int> marker_ids;
+  cv::aruco::detectMarkers(gray, dict, marker_corners, marker_ids);
+  if (marker_ids.empty()) return NotFoundError("no ChArUco markers (DICT_4X4_50) found");
+  std::vector<cv::Point2f> corners;
+  std::vector<int> ids;
+  cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, gray, board, corners, ids);
+  if (static_cast<int>(ids.size()) < min_corners) {
+    return NotFoundError(
+        fmt::format("{} ChArUco corners identified ({} markers), expected at least {}", ids.size(),
+                    marker_ids.size(), min_corners));
+  }
+  image->clear();
+  object->clear();
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    image->push_back(corners[i]);
+    object->push_back(board->chessboardCorners[static_cast<std::size_t>(ids[i])]);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
 
 Result<CameraCalibrationSummary> CalibrateCamera(const std::vector<cv::Mat>& images,
                                                  const std::vector<std::string>& names,
@@ -621,6 +688,19 @@ Result<CameraCalibrationSummary> CalibrateCamera(const std::vector<cv::Mat>& ima
                                       size.height));
       continue;
     }
+    if (options.target == CalibrationTarget::kCharuco) {
+      std::vector<cv::Point2f> corners;
+      std::vector<cv::Point3f> board_mm;
+      const Status found = FindCharuco(ToGray(images[i]), options.charuco,
+                                       options.min_charuco_corners, &corners, &board_mm);
+      if (!found.ok()) {
+        out.notes.push_back(fmt::format("{}: skipped ({})", names[i], found.message()));
+        continue;
+      }
+      object.push_back(std::move(board_mm));
+      image.push_back(std::move(corners));
+      continue;
+    }
     auto corners = FindCheckerboard(ToGray(images[i]), options.board);
     if (!corners.ok()) {
       out.notes.push_back(fmt::format("{}: skipped ({})", names[i], corners.status().message()));
@@ -630,11 +710,15 @@ Result<CameraCalibrationSummary> CalibrateCamera(const std::vector<cv::Mat>& ima
     image.push_back(std::move(*corners));
   }
   if (static_cast<int>(image.size()) < options.min_frames) {
-    return NotFoundError(fmt::format(
-        "camera calibration needs the {} x {} checkerboard in at least {} frames, found it in "
-        "{} of {}",
-        options.board.inner_corners_x, options.board.inner_corners_y, options.min_frames,
-        image.size(), images.size()));
+    const std::string target =
+        options.target == CalibrationTarget::kCharuco
+            ? fmt::format("{} x {} ChArUco board", options.charuco.squares_x,
+                          options.charuco.squares_y)
+            : fmt::format("{} x {} checkerboard", options.board.inner_corners_x,
+                          options.board.inner_corners_y);
+    return NotFoundError(
+        fmt::format("camera calibration needs the {} in at least {} frames, found it in {} of {}",
+                    target, options.min_frames, image.size(), images.size()));
   }
   cv::Mat k, d;
   std::vector<cv::Mat> rvecs, tvecs;

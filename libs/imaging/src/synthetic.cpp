@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -56,6 +57,7 @@ bool SyntheticFrameOptions::IsValid(std::string* error) const {
     return false;
   }
   if (checkerboard && !checker.IsValid(error)) return false;
+  if (charuco && !charuco_board.IsValid(error)) return false;
   if (soil) {
     if (!(rupture_half_width_mm >= 0) || !(rupture_depth_mm >= 0)) {
       *error = "rupture half width and depth must be >= 0";
@@ -274,7 +276,29 @@ Result<SyntheticFrame> RenderSyntheticFrame(const SyntheticFrameOptions& o) {
   }
 
   // Printed targets.
-  if (o.checkerboard) {
+  if (o.charuco) {
+    // OpenCV's own drawing of the board at the raster's resolution, its black pasted on the board.
+    const auto& cb = o.charuco_board;
+    const auto board = cv::aruco::CharucoBoard::create(
+        cb.squares_x, cb.squares_y, static_cast<float>(cb.square_mm),
+        static_cast<float>(cb.marker_mm),
+        cv::aruco::getPredefinedDictionary(cv::aruco::DICT_4X4_50));
+    const double w_mm = cb.squares_x * cb.square_mm, h_mm = cb.squares_y * cb.square_mm;
+    const double z_top = o.checker_bottom_z_mm - cb.square_mm + h_mm;
+    const cv::Point2d tl((-0.5 * w_mm - bx0) * ppm, (bz1 - z_top) * ppm);
+    const cv::Size size(static_cast<int>(std::lround(w_mm * ppm)),
+                        static_cast<int>(std::lround(h_mm * ppm)));
+    cv::Mat print;
+    board->draw(size, print, 0, 1);
+    const int x0 = static_cast<int>(std::lround(tl.x)), y0 = static_cast<int>(std::lround(tl.y));
+    for (int r = std::max(0, -y0); r < print.rows && y0 + r < raster.rows; ++r) {
+      const std::uint8_t* in = print.ptr<std::uint8_t>(r);
+      cv::Vec3f* row = raster.ptr<cv::Vec3f>(y0 + r);
+      for (int c = std::max(0, -x0); c < print.cols && x0 + c < raster.cols; ++c) {
+        if (in[c] < 128) row[x0 + c] = cv::Vec3f(25, 25, 25);
+      }
+    }
+  } else if (o.checkerboard) {
     const auto& cb = o.checker;
     const double sq = cb.square_mm;
     // Squares: (inner_x + 1) x (inner_y + 1); inner corner (i, j) at x = (i - (nx-1)/2) sq,
@@ -692,7 +716,8 @@ std::vector<SyntheticFrameOptions> SyntheticCameraFrameSet(const SyntheticCamera
     so.width_px = o.width_px;
     so.height_px = o.height_px;
     so.soil = false;
-    so.checkerboard = true;
+    so.checkerboard = o.target == CalibrationTarget::kCheckerboard;
+    so.charuco = o.target == CalibrationTarget::kCharuco;
     so.checker.inner_corners_x = kSyntheticCheckerCornersX;
     so.checker.inner_corners_y = kSyntheticCheckerCornersY;
     so.checker.square_mm = kSyntheticCheckerSquareMm;

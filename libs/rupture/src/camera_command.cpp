@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -15,8 +17,18 @@ namespace soilbin::rupture {
 namespace fs = std::filesystem;
 
 Status RunCalibrateCamera(const CameraFlags& f) {
-  if (f.inputs.empty()) return InvalidArgumentError("no checkerboard frames or folders given");
+  if (f.inputs.empty()) return InvalidArgumentError("no calibration board frames or folders given");
   imaging::CameraCalibrationOptions o;
+  const auto target = imaging::CalibrationTargetFromString(f.board);
+  if (!target) {
+    return InvalidArgumentError(
+        fmt::format("--board: expected checkerboard or charuco, got '{}'", f.board));
+  }
+  o.target = *target;
+  o.charuco.squares_x = f.squares_x;
+  o.charuco.squares_y = f.squares_y;
+  o.charuco.square_mm = f.square_mm;
+  o.charuco.marker_mm = f.marker_mm > 0 ? f.marker_mm : 0.75 * f.square_mm;
   o.board.inner_corners_x = f.inner_x;
   o.board.inner_corners_y = f.inner_y;
   o.board.square_mm = f.square_mm;

@@ -22,9 +22,16 @@ using nlohmann::json;
 
 namespace {
 
-// Checkerboard frames through the barrel lens of the `barrel` case, for calibrate-camera.
+// Checkerboard or ChArUco frames through the barrel lens of the `barrel` case, for
+// calibrate-camera.
 Status WriteCameraFrames(const SynthFlags& f, const fs::path& dir) {
   imaging::SyntheticCameraSetOptions o;
+  const auto target = imaging::CalibrationTargetFromString(f.camera_board);
+  if (!target) {
+    return InvalidArgumentError(
+        fmt::format("--camera-board: expected checkerboard or charuco, got '{}'", f.camera_board));
+  }
+  o.target = *target;
   o.count = f.camera_frames;
   o.width_px = f.width;
   o.height_px = f.height;
@@ -33,8 +40,11 @@ Status WriteCameraFrames(const SynthFlags& f, const fs::path& dir) {
   int i = 0;
   for (const imaging::SyntheticFrameOptions& so : imaging::SyntheticCameraFrameSet(o)) {
     SOILBIN_ASSIGN_OR_RETURN(imaging::SyntheticFrame frame, imaging::RenderSyntheticFrame(so));
-    SOILBIN_RETURN_IF_ERROR(
-        WriteFileAtomically(dir / fmt::format("checker_{:02d}.jpg", ++i), frame.encoded));
+    SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(
+        dir / fmt::format("{}_{:02d}.jpg",
+                          o.target == imaging::CalibrationTarget::kCharuco ? "charuco" : "checker",
+                          ++i),
+        frame.encoded));
   }
   return Status::Ok();
 }

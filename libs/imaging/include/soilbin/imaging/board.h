@@ -73,6 +73,23 @@ struct CheckerboardLayout {
   bool IsValid(std::string* error) const;
 };
 
+// A ChArUco camera-calibration board (OpenCV's aruco module): squares_x x squares_y squares,
+// the top-left one black, a DICT_4X4_50 marker (ids 0, 1, ... row by row) in every white square,
+// so every inner corner is identified by the markers around it: a board partly outside the frame
+// or partly hidden still calibrates, unlike a plain checkerboard. squares_x * squares_y / 2 <= 50.
+struct CharucoLayout {
+  int squares_x = 12;
+  int squares_y = 8;
+  double square_mm = 40.0;
+  double marker_mm = 30.0;
+  bool IsValid(std::string* error) const;
+};
+
+// The printed target of the camera calibration.
+enum class CalibrationTarget { kCheckerboard, kCharuco };
+const char* ToString(CalibrationTarget t);  // "checkerboard", "charuco"
+std::optional<CalibrationTarget> CalibrationTargetFromString(std::string_view s);
+
 struct ManualScale {
   double mm_per_px = 0.0;
   // Pixel of the board origin; negative means the image centre.
@@ -185,12 +202,16 @@ struct RectifiedBoard {
   double ZAt(double row) const { return roi.z_top_mm - (row + 0.5) / px_per_mm; }
 };
 
-// Camera calibration from photographs of a flat checkerboard in several poses (Zhang's method,
-// cv::calibrateCamera): inner corners found to sub-pixel, then the camera matrix and k1, k2,
-// p1, p2 (and k3 when `fit_k3`). Frames where the board is not found are skipped with a note;
-// at least `min_frames` must remain.
+// Camera calibration from photographs of a flat checkerboard or ChArUco board in several poses
+// (Zhang's method, cv::calibrateCamera): inner corners found to sub-pixel (ChArUco: the markers
+// detected, the corners between them interpolated and refined, each with its board position),
+// then the camera matrix and k1, k2, p1, p2 (and k3 when `fit_k3`). Frames where the board is not
+// found are skipped with a note; at least `min_frames` must remain.
 struct CameraCalibrationOptions {
-  CheckerboardLayout board;
+  CalibrationTarget target = CalibrationTarget::kCheckerboard;
+  CheckerboardLayout board;      // kCheckerboard.
+  CharucoLayout charuco;         // kCharuco.
+  int min_charuco_corners = 12;  // A ChArUco frame with fewer identified corners is skipped.
   int min_frames = 4;
   bool fit_k3 = false;
   bool IsValid(std::string* error) const;

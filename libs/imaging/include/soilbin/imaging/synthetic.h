@@ -45,6 +45,10 @@ struct SyntheticFrameOptions {
   std::vector<int> marker_ids = {0, 1, 2, 3};
   bool checkerboard = false;  // Print a checkerboard instead of the markers.
   CheckerboardLayout checker;
+  // Print a ChArUco board instead of the markers, centred at x = 0, its bottom edge one square
+  // below checker_bottom_z_mm.
+  bool charuco = false;
+  CharucoLayout charuco_board;
   double checker_bottom_z_mm = 0.0;  // z of the checkerboard's bottom row of inner corners.
 
   double surface_z_mm = -70.0;
@@ -177,10 +181,12 @@ struct SyntheticSetFrame {
 std::vector<SyntheticSetFrame> SyntheticFrameSet(const SyntheticSetOptions& options);
 
 // Checkerboard frames for the camera calibration (11 x 7 inner corners, 40 mm squares, bottom
-// row 100 mm below the board origin) through the barrel lens of the `barrel` case, in poses
-// drawn from `pose_seed`: yaw within 20, pitch 15, roll 5 degrees, distance 700-820 mm, aimed
+// row 100 mm below the board origin; or the default 12 x 8 ChArUco board with 40 mm squares and
+// 30 mm markers, its bottom edge 140 mm below) through the barrel lens of the `barrel` case, in
+// poses drawn from `pose_seed`: yaw within 20, pitch 15, roll 5 degrees, distance 700-820 mm, aimed
 // within 40 mm of the board centre; frame i has seed frame_seed + i.
 struct SyntheticCameraSetOptions {
+  CalibrationTarget target = CalibrationTarget::kCheckerboard;  // kCharuco: the default layout.
   int count = 8;
   int width_px = 1600;
   int height_px = 1067;

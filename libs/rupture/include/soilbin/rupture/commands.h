@@ -62,16 +62,21 @@ struct SynthFlags {
   std::string prefix = "frame";
   std::string cases = "clean";
   int camera_frames = 0;
+  std::string camera_board = "checkerboard";  // Or "charuco" (the default 12 x 8 layout).
 };
 Status RunSynth(const SynthFlags& flags);
 
-// calibrate-camera: checkerboard frames -> the camera calibration file (JSON).
+// calibrate-camera: checkerboard or ChArUco frames -> the camera calibration file (JSON).
 struct CameraFlags {
   std::vector<std::string> inputs;
   std::string output;
-  int inner_x = 9;
+  std::string board = "checkerboard";  // Or "charuco".
+  int inner_x = 9;                     // Checkerboard.
   int inner_y = 6;
+  int squares_x = 12;  // ChArUco.
+  int squares_y = 8;
   double square_mm = 25.0;
+  double marker_mm = 0.0;  // ChArUco marker side; 0: 3/4 of the square.
   bool fit_k3 = false;
 };
 Status RunCalibrateCamera(const CameraFlags& flags);
