@@ -38,6 +38,7 @@ FrameOptions Options() {
 struct Outcome {
   FrameSummary summary;
   double error = 0.0;  // Relative area error (NaN without an area).
+  SyntheticVerdict verdict = SyntheticVerdict::kError;
 };
 
 Outcome RunCase(SyntheticCase c, std::uint32_t seed, bool with_camera = true) {
@@ -47,13 +48,10 @@ Outcome RunCase(SyntheticCase c, std::uint32_t seed, bool with_camera = true) {
   SOILBIN_CHECK(frame.ok()) << frame.status().ToString();
   FrameOptions fo = Options();
   if (with_camera && c == SyntheticCase::kBarrel) fo.calibration.camera = frame->camera;
-  Outcome o;
-  o.summary = AnalyzeFrame(frame->image, fo);
-  o.error =
-      o.summary.rupture ? o.summary.rupture->area_mm2 / frame->true_area_mm2 - 1 : std::nan("");
-  std::printf("[ %-14s ] %s err %+.2f %% %s\n", ToString(c),
-              o.summary.status.ok() ? "ok     " : (o.summary.flagged() ? "flagged" : "error  "),
-              100 * o.error, o.summary.status.ok() ? "" : o.summary.status.message().c_str());
+  SyntheticCheck check = CheckSyntheticFrame(*frame, fo);
+  Outcome o{std::move(check.summary), check.area_error, check.verdict};
+  std::printf("[ %-14s ] %-7s err %+.2f %% %s\n", ToString(c), ToString(o.verdict), 100 * o.error,
+              o.summary.status.ok() ? "" : o.summary.status.message().c_str());
   return o;
 }
 
@@ -62,10 +60,13 @@ class HardCaseTest : public ::testing::TestWithParam<SyntheticCase> {};
 TEST_P(HardCaseTest, WithinOnePercentOrFlagged) {
   for (std::uint32_t seed : {3u, 4u}) {
     const Outcome o = RunCase(GetParam(), seed);
-    if (o.summary.status.ok()) {
-      EXPECT_LT(std::abs(o.error), 0.01) << ToString(GetParam()) << " seed " << seed;
-    } else {
-      EXPECT_TRUE(o.summary.flagged()) << o.summary.status.ToString();
+    EXPECT_TRUE(o.verdict == SyntheticVerdict::kWithin || o.verdict == SyntheticVerdict::kFlagged)
+        << ToString(GetParam()) << " seed " << seed << ": " << ToString(o.verdict) << " "
+        << 100 * o.error << " %: " << o.summary.status.ToString();
+    if (o.verdict == SyntheticVerdict::kWithin) {
+      EXPECT_LT(std::abs(o.error), 0.01);
+    }
+    if (o.verdict == SyntheticVerdict::kFlagged) {
       EXPECT_NE(o.summary.status.message().find("frame flagged:"), std::string::npos);
     }
   }
@@ -244,6 +245,72 @@ TEST(LensTest, UndistortionRemovesTheAreaErrorAtTheFrameEdge) {
               100 * e_fixed);
   EXPECT_LT(std::abs(e_fixed), 0.01);
   EXPECT_GT(std::abs(e_raw), 2 * std::abs(e_fixed));
+}
+
+TEST(LensTest, CharucoCalibrationRecoversTheLensWithTheBoardPartlyOutOfFrame) {
+  std::vector<cv::Mat> frames;
+  std::vector<std::string> names;
+  int partial = 0;
+  for (int i = 0; i < 7; ++i) {
+    SyntheticFrameOptions so;
+    so.width_px = 1200;
+    so.height_px = 800;
+    so.soil = false;
+    so.charuco = true;  // 12 x 8 squares of 40 mm, 30 mm markers: 480 x 320 mm.
+    so.checker_bottom_z_mm = -100;
+    so.distortion = {kBarrelK1, kBarrelK2, 0, 0, 0};
+    so.yaw_deg = (i % 3 - 1) * 18.0;
+    so.pitch_deg = (i % 2 ? 12.0 : -10.0);
+    so.roll_deg = i - 2.5;
+    so.distance_mm = 770;
+    so.look_at_x_mm = (i % 2 ? 30 : -30);
+    so.look_at_z_mm = 20 + 10 * (i % 3);
+    if (i == 6) {
+      // Aimed past the board's right edge: its left third is outside the frame, which a plain
+      // checkerboard cannot use; the ChArUco corners in view still count.
+      so.look_at_x_mm = 230;
+      partial = i;
+    }
+    so.seed = 60u + static_cast<std::uint32_t>(i);
+    auto f = RenderSyntheticFrame(so);
+    ASSERT_TRUE(f.ok()) << f.status().ToString();
+    frames.push_back(f->image);
+    names.push_back("charuco" + std::to_string(i));
+  }
+  frames.push_back(cv::Mat(800, 1200, CV_8UC3, cv::Scalar(200, 200, 200)));  // No board.
+  names.push_back("blank");
+  CameraCalibrationOptions o;
+  o.target = CalibrationTarget::kCharuco;
+  auto cal = CalibrateCamera(frames, names, o);
+  ASSERT_TRUE(cal.ok()) << cal.status().ToString();
+  EXPECT_EQ(cal->camera.frames_used, 7);
+  ASSERT_EQ(cal->notes.size(), 1u);
+  EXPECT_NE(cal->notes[0].find("blank: skipped (no ChArUco markers"), std::string::npos)
+      << cal->notes[0];
+  EXPECT_LT(cal->camera.reprojection_rms_px, 0.5);
+  std::printf("charuco: RMS %.3f px, k1 %.4f k2 %.4f, partial frame RMS %.3f px\n",
+              cal->camera.reprojection_rms_px, cal->camera.distortion[0], cal->camera.distortion[1],
+              cal->per_frame_rms_px[static_cast<std::size_t>(partial)]);
+  CameraModel truth = cal->camera;
+  truth.camera_matrix = cv::Matx33d(0.92 * 1200 * 1000.0 / 700.0, 0, 599.5, 0,
+                                    0.92 * 1200 * 1000.0 / 700.0, 399.5, 0, 0, 1);
+  truth.distortion = {kBarrelK1, kBarrelK2, 0, 0, 0};
+  const cv::Point2d a = cal->camera.Undistort({0, 0}), b = truth.Undistort({0, 0});
+  EXPECT_GT(cv::norm(b), 8.0);
+  EXPECT_LT(cv::norm(a - b), 1.0) << a << " vs " << b;
+  // The partial frame is no checkerboard frame: the plain checkerboard finder cannot use it.
+  CameraCalibrationOptions checker;
+  checker.board.inner_corners_x = 11;
+  checker.board.inner_corners_y = 7;
+  checker.board.square_mm = 40;
+  checker.min_frames = 3;
+  EXPECT_FALSE(CalibrateCamera({frames[6], frames[6], frames[6]}, {"a", "b", "c"}, checker).ok());
+  // A layout that DICT_4X4_50 cannot fill is refused.
+  o.charuco.squares_x = 12;
+  o.charuco.squares_y = 10;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("at most 50 markers"), std::string::npos) << error;
 }
 
 }  // namespace
