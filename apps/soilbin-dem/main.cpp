@@ -16,7 +16,8 @@
 //                            the soil bin over speed x depth (x variants), parallel, resumable
 //                    [--scheduler slurm [--slurm-partition P --slurm-account A --slurm-time T
 //                     --slurm-mem M --slurm-cpus-per-task N --slurm-max-concurrent K
-//                     --slurm-units-per-task N --slurm-sbatch LINE ...] [--no-wait] [--dry-run]]
+//                     --slurm-units-per-task N --slurm-sbatch LINE ...] [--no-wait] [--dry-run]
+//                     [--slurm-collect]]
 //                            the units as one Slurm job array (docs/scale-out.md)
 //   soilbin-dem resolution BIN --speed MM_S --depth MM --diameters-mm D1 D2 D3 [--seeds 1 2 3]
 //                    [--tolerance-percent 5] [--output-dir DIR] [--bed-cache DIR] [--threads N]
@@ -380,7 +381,13 @@ int RunSweepCommand(const po::variables_map& vm) {
     }
     return task_failed > 0 ? kExitFailure : kExitOk;
   }
-  if (sched->scheduler == sweep::Scheduler::kSlurm) {
+  if (sched->collect) {
+    // --slurm-collect: the job of an earlier --no-wait submission, waited for and assembled.
+    auto job = sweep::WaitForSubmittedJob(out / "slurm", sched->slurm);
+    if (!job.ok()) return ReportAndExit(kTool, job.status());
+    if (!job->empty()) LogInfo("slurm: job {} has left the queue", *job);
+    for (auto& sw : sweeps) sw.options.run_missing = false;
+  } else if (sched->scheduler == sweep::Scheduler::kSlurm) {
     auto sub = sweep::SubmitToSlurm(sweeps, sched->command_line, out / "slurm", sched->slurm,
                                     sched->dry_run);
     if (!sub.ok()) return ReportAndExit(kTool, sub.status());

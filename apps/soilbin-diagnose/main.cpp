@@ -1,6 +1,7 @@
 // soilbin-diagnose: where the model fails, which physical effect is missing, and how far adding
 // it cuts the error. Works on tables (docs/diagnose.md):
-//   plan     prints the DEM run budget and writes the runs (a script over soilbin-dem sweep)
+//   plan     prints the DEM run budget and writes the runs (a script over soilbin-dem sweep);
+//            --execute runs them, here or (--scheduler slurm) as Slurm job arrays
 //   analyze  residual maps, candidate scores, posterior, leave-one-out, confirmation, report
 #include <boost/program_options.hpp>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 
 #include "soilbin/archive/archive.h"
 #include "soilbin/cli/cli.h"
+#include "soilbin/cli/scheduler_flags.h"
 #include "soilbin/core/cli.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
@@ -87,6 +89,8 @@ struct PlanFlags {
   int seeds = 2;
   bool screening = false;
   bool execute = false;
+  cli::SchedulerFlagValues scheduler_values;  // --scheduler slurm, --slurm-*, --no-wait, ...
+  cli::SchedulerFlags scheduler;              // ... as checked by ResolveSchedulerFlags.
 };
 
 Status RunPlan(const PlanFlags& flags) {
@@ -195,24 +199,17 @@ Status RunPlan(const PlanFlags& flags) {
   LogInfo("wrote {} (runs.csv{})", dir.string(), tmpl.empty() ? "" : ", run_plan.sh");
   if (!flags.execute) return Status::Ok();
   if (tmpl.empty()) return InvalidArgumentError("--execute needs a command template");
-  // Run the commands one by one; a table that exists already is not rerun (resumable), and one
-  // failed run does not stop the others.
-  ProgressBar progress(static_cast<std::int64_t>(runs.size()), "DEM runs");
-  int failed = 0;
-  for (const auto& r : runs) {
-    if (fs::exists(r.table)) {
-      LogInfo("{}: {} exists, not rerun", r.name, r.table);
-    } else {
-      LogDebug("{}: {}", r.name, r.command);
-      const int rc = std::system(r.command.c_str());
-      if (rc != 0 || !fs::exists(r.table)) {
-        LogError("{}: the command failed (status {}) or wrote no {}", r.name, rc, r.table);
-        ++failed;
-      }
-    }
-    progress.Advance();
+  diagnose::ExecuteOptions eo;
+  eo.slurm = flags.scheduler.scheduler == sweep::Scheduler::kSlurm;
+  eo.scheduler_arguments = cli::SchedulerArguments(flags.scheduler_values);
+  eo.wait = flags.scheduler.slurm.wait;
+  eo.dry_run = flags.scheduler.dry_run;
+  eo.progress = GetVerbosity() != Verbosity::kQuiet;
+  SOILBIN_ASSIGN_OR_RETURN(const diagnose::ExecuteSummary done, diagnose::ExecutePlan(runs, eo));
+  LogInfo("{}", done.ToString());
+  if (!done.failed.empty()) {
+    return DataError(fmt::format("{} of {} DEM runs failed", done.failed.size(), runs.size()));
   }
-  if (failed > 0) return DataError(fmt::format("{} of {} DEM runs failed", failed, runs.size()));
   return Status::Ok();
 }
 
@@ -315,10 +312,22 @@ int PlanMain(int argc, char** argv) {
        "command per run with {table} {conditions} {seed} {override} {name}; overrides the "
        "manifest's")
       ("execute", po::bool_switch(&flags.execute),
-       "also run the commands (one at a time; existing tables are kept, so a rerun resumes)");
+       "also run the commands (one at a time, or with --scheduler slurm every soilbin-dem sweep "
+       "as a job array; existing tables are kept, so a rerun resumes)");
   // clang-format on
-  return cli::ParseAndRun(std::string(kTool) + " plan", argc, argv, desc, nullptr,
-                          [&] { return RunPlan(flags); });
+  cli::AddSchedulerFlags(&desc, &flags.scheduler_values, /*with_no_wait=*/true);
+  return cli::ParseAndRun(std::string(kTool) + " plan", argc, argv, desc, nullptr, [&] {
+    if (flags.scheduler_values.collect || !flags.scheduler_values.task_file.empty()) {
+      return InvalidArgumentError(
+          "--slurm-collect and the task flags belong to soilbin-dem sweep, not plan");
+    }
+    SOILBIN_ASSIGN_OR_RETURN(flags.scheduler,
+                             cli::ResolveSchedulerFlags(flags.scheduler_values, {}));
+    if (flags.scheduler.scheduler == sweep::Scheduler::kSlurm && !flags.execute) {
+      return InvalidArgumentError("--scheduler slurm needs --execute");
+    }
+    return RunPlan(flags);
+  });
 }
 
 int AnalyzeMain(int argc, char** argv) {

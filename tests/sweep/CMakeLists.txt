@@ -12,7 +12,7 @@ if(NOT SOILBIN_SANITIZE AND TARGET soilbin-dem AND TARGET soilbin-calibrate)
                         soilbin_test_util GTest::gtest GTest::gtest_main soilbin_build_flags)
   set_target_properties(slurm_cluster_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                         "${CMAKE_BINARY_DIR}/tests")
-  add_dependencies(slurm_cluster_test soilbin-dem soilbin-calibrate)
+  add_dependencies(slurm_cluster_test soilbin-dem soilbin-calibrate soilbin-diagnose)
   add_test(NAME slurm_local_start
            COMMAND "${PROJECT_SOURCE_DIR}/scripts/slurm-local" start "${_slurm_dir}")
   add_test(NAME slurm_local_stop

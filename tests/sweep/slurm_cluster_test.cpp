@@ -3,7 +3,9 @@
 // The smallest useful bin (tests/data/soil_bin/bin_tiny.yaml) over two conditions: the local
 // run's table, then the same sweep as a job array with one task cancelled by scancel, the
 // assembly that reports the missing unit, the rerun that resubmits only that unit, and the
-// table byte-identical to the local one; and a sequential calibration whose rounds are job arrays.
+// table byte-identical to the local one; a diagnosis plan executed as job arrays (one sweep's job
+// cancelled, the rerun resubmitting only that sweep); and a sequential calibration whose rounds
+// are job arrays.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -101,6 +103,69 @@ TEST(SlurmClusterTest, ACancelledTaskIsResubmittedAndTheTableIsTheLocalOne) {
   // A third run finds every unit done: nothing is submitted, the table is rewritten the same.
   ASSERT_EQ(testing::RunCommand(slurm + " --dry-run", &out), 0) << out;
   EXPECT_NE(out.find("nothing to submit"), std::string::npos) << out;
+}
+
+// soilbin-diagnose plan --execute --scheduler slurm: the plan's two sweeps (baseline and one
+// fingerprint, one condition of the tiny bin each) submitted as two job arrays with --no-wait, the
+// fingerprint's job cancelled, then the same command without --no-wait: the baseline's job is
+// collected (not resubmitted), the fingerprint's unit resubmitted alone, and both tables are
+// byte-identical to a local execute's.
+TEST(SlurmClusterTest, APlanExecutedOnSlurmGivesTheLocalTables) {
+  ASSERT_NE(std::getenv("SLURM_CONF"), nullptr) << "the ctest fixture `slurm` sets SLURM_CONF";
+  testing::ScratchDir dir;
+  ASSERT_TRUE(WriteFileAtomically(dir / "experiment.csv",
+                                  "speed_mm_s,depth_mm,draft_N_mean,draft_N_sd,draft_N_n\n"
+                                  "600,40,20,2,3\n")
+                  .ok());
+  const std::string sweep = testing::BinaryPath("soilbin-dem").string() +
+                            " sweep {scenario} --conditions {conditions} --seed {seed} "
+                            "--effect-override {override} --table {table} --bed-cache " +
+                            BedCache().string() + " -q";
+  const std::string manifest =
+      R"({"factors": ["speed_mm_s", "depth_mm"], "outputs": ["draft_N"],
+ "experiment": "experiment.csv", "baseline": "plan/baseline.csv",
+ "baseline_scenario": ")" +
+      testing::TestDataPath("soil_bin/bin_tiny.yaml").string() + R"(",
+ "candidates": [{"name": "tool_adhesion", "effect": "tool_adhesion", "pair": "particle-tool",
+   "parameter": "adhesion_stress", "unit": "Pa", "baseline_value": 0.0,
+   "reference_value": 5000.0, "table": "plan/fp_tool_adhesion.csv"}],
+ "command_template": ")" +
+      sweep + "\"}\n";
+  ASSERT_TRUE(WriteFileAtomically(dir / "manifest.json", manifest).ok());
+  auto plan = [&](const std::string& out, const std::string& extra) {
+    return testing::BinaryPath("soilbin-diagnose").string() + " plan --manifest " +
+           (dir / "manifest.json").string() + " --seeds 0 --execute -q --out-dir " +
+           (dir / out).string() + extra;
+  };
+  const char* kTables[] = {"baseline.csv", "fp_tool_adhesion.csv"};
+  std::string out;
+  ASSERT_EQ(testing::RunCommand(plan("local", ""), &out), 0) << out;
+
+  // A dry run prints each sweep's batch script and submits nothing.
+  ASSERT_EQ(testing::RunCommand(plan("slurm", " --scheduler slurm --dry-run"), &out), 0) << out;
+  EXPECT_NE(out.find("#SBATCH --array=0-0"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "slurm" / "baseline_sweep" / "slurm" / "job.json"));
+
+  ASSERT_EQ(testing::RunCommand(plan("slurm", " --scheduler slurm --no-wait"), &out), 0) << out;
+  auto job_of = [&](const std::string& run) {
+    return json::parse(Read(dir / "slurm" / (run + "_sweep") / "slurm" / "job.json"))["job_id"]
+        .get<std::string>();
+  };
+  const std::string baseline_job = job_of("baseline"), fp_job = job_of("fp_tool_adhesion");
+  EXPECT_NE(baseline_job, fp_job);
+  for (const char* t : kTables) EXPECT_FALSE(fs::exists(dir / "slurm" / t)) << t;
+  auto cancel = RunProcess({"scancel", fp_job});
+  ASSERT_TRUE(cancel.ok() && cancel->ok()) << (cancel.ok() ? cancel->Describe() : "");
+  ASSERT_TRUE(WaitForQueue(fp_job, std::chrono::seconds(240))) << "job " << fp_job;
+
+  // The rerun: the baseline's job collected as it is, the fingerprint's unit resubmitted.
+  ASSERT_EQ(testing::RunCommand(plan("slurm", " --scheduler slurm"), &out), 0) << out;
+  EXPECT_EQ(job_of("baseline"), baseline_job);
+  EXPECT_NE(job_of("fp_tool_adhesion"), fp_job);
+  for (const char* t : kTables) {
+    ASSERT_TRUE(fs::exists(dir / "slurm" / t)) << t << "\n" << out;
+    EXPECT_EQ(Read(dir / "slurm" / t), Read(dir / "local" / t)) << t;
+  }
 }
 
 // soilbin-calibrate sequential with every batch of DEM runs as a job array: the second round's

@@ -28,8 +28,32 @@ void AddSchedulerFlags(po::options_description* desc, SchedulerFlagValues* v, bo
       "slurm-task", po::value(&v->task), "(a Slurm task's own flag: its array index)");
   if (with_no_wait) {
     desc->add_options()("no-wait", po::bool_switch(&v->no_wait),
-                        "--scheduler slurm: return once the job is submitted");
+                        "--scheduler slurm: return once the job is submitted")(
+        "slurm-collect", po::bool_switch(&v->collect),
+        "--scheduler slurm: wait for the job a --no-wait run submitted and write the tables "
+        "from what its tasks stored; submit nothing");
   }
+}
+
+std::vector<std::string> SchedulerArguments(const SchedulerFlagValues& v) {
+  const SchedulerFlagValues d;
+  std::vector<std::string> a;
+  if (v.scheduler != d.scheduler) a.insert(a.end(), {"--scheduler", v.scheduler});
+  auto text = [&](const char* flag, const std::string& value) {
+    if (!value.empty()) a.insert(a.end(), {flag, value});
+  };
+  auto number = [&](const char* flag, int value, int default_value) {
+    if (value != default_value) a.insert(a.end(), {flag, std::to_string(value)});
+  };
+  text("--slurm-partition", v.partition);
+  text("--slurm-account", v.account);
+  text("--slurm-time", v.time_limit);
+  text("--slurm-mem", v.memory);
+  number("--slurm-cpus-per-task", v.cpus_per_task, d.cpus_per_task);
+  number("--slurm-max-concurrent", v.max_concurrent, d.max_concurrent);
+  number("--slurm-units-per-task", v.units_per_task, d.units_per_task);
+  for (const auto& line : v.extra_sbatch) a.insert(a.end(), {"--slurm-sbatch", line});
+  return a;
 }
 
 std::string ThisProgram(const char* argv0) {
@@ -58,11 +82,17 @@ Result<SchedulerFlags> ResolveSchedulerFlags(const SchedulerFlagValues& v,
                           !v.memory.empty() || v.cpus_per_task != defaults.cpus_per_task ||
                           v.max_concurrent != defaults.max_concurrent ||
                           v.units_per_task != defaults.units_per_task || !v.extra_sbatch.empty() ||
-                          v.no_wait || v.dry_run;
+                          v.no_wait || v.collect || v.dry_run;
   if (slurm_flag && f.scheduler != sweep::Scheduler::kSlurm) {
     return InvalidArgumentError(
         "the --slurm-* flags, --no-wait and --dry-run need --scheduler slurm");
   }
+  if (v.collect && (v.no_wait || v.dry_run)) {
+    return InvalidArgumentError(
+        "--slurm-collect waits and submits nothing: not with --no-wait "
+        "or --dry-run");
+  }
+  f.collect = v.collect;
   std::string error;
   if (!f.slurm.IsValid(&error)) return InvalidArgumentError(error);
   if (v.task_file.empty() != (v.task < 0)) {

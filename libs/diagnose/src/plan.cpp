@@ -1,10 +1,18 @@
 #include "soilbin/diagnose/plan.h"
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
+#include <optional>
+
+#include "soilbin/core/logging.h"
+#include "soilbin/core/process.h"
+#include "soilbin/core/progress.h"
 
 namespace soilbin::diagnose {
 
@@ -130,6 +138,132 @@ std::string ExpandTemplate(const std::string& t, const PlannedRun& run) {
     out += t[i];
   }
   return out;
+}
+
+}  // namespace soilbin::diagnose
+
+namespace soilbin::diagnose {
+namespace {
+
+bool HasTable(const PlannedRun& r) {
+  std::error_code ec;
+  return std::filesystem::exists(r.table, ec);
+}
+
+// `command` with `arguments` appended, each quoted for the shell.
+std::string WithArguments(std::string command, const std::vector<std::string>& arguments) {
+  for (const auto& a : arguments) command += " " + ShellQuote(a);
+  return command;
+}
+
+// Runs one command through the shell; its exit status (-1 when it could not be run).
+int RunShell(const std::string& name, const std::string& command) {
+  LogDebug("{}: {}", name, command);
+  const int rc = std::system(command.c_str());
+  if (rc == -1) return -1;
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + (WIFSIGNALED(rc) ? WTERMSIG(rc) : 0);
+}
+
+}  // namespace
+
+std::string ExecuteSummary::ToString() const {
+  std::string s = fmt::format("{} runs: {} with a table", runs, finished);
+  if (submitted > 0) s += fmt::format(", {} submitted", submitted);
+  if (!failed.empty()) {
+    s += fmt::format(", {} failed (", failed.size());
+    for (std::size_t k = 0; k < failed.size(); ++k) s += (k ? ", " : "") + failed[k];
+    s += ")";
+  }
+  return s;
+}
+
+Result<ExecuteSummary> ExecutePlan(const std::vector<PlannedRun>& runs, const ExecuteOptions& o) {
+  for (const auto& r : runs) {
+    if (r.command.empty()) return InvalidArgumentError(r.name + ": no command to execute");
+  }
+  ExecuteSummary sum;
+  sum.runs = static_cast<int>(runs.size());
+  std::vector<const PlannedRun*> pending;
+  for (const auto& r : runs) {
+    if (HasTable(r)) {
+      LogInfo("{}: {} exists, not rerun", r.name, r.table);
+    } else {
+      pending.push_back(&r);
+    }
+  }
+  auto count_finished = [&] {
+    sum.finished = 0;
+    for (const auto& r : runs) sum.finished += HasTable(r);
+  };
+  std::optional<ProgressBar> bar;
+  if (!o.slurm) {
+    // One after the other, here.
+    if (o.progress) bar.emplace(static_cast<std::int64_t>(pending.size()), "DEM runs");
+    for (const PlannedRun* r : pending) {
+      const int rc = RunShell(r->name, r->command);
+      if (rc != 0 || !HasTable(*r)) {
+        LogError("{}: the command failed (status {}) or wrote no {}", r->name, rc, r->table);
+        sum.failed.push_back(r->name);
+      }
+      if (bar) bar->Advance();
+    }
+    count_finished();
+    return sum;
+  }
+  if (o.dry_run) {
+    for (const PlannedRun* r : pending) {
+      std::vector<std::string> a = o.scheduler_arguments;
+      a.push_back("--dry-run");
+      if (RunShell(r->name, WithArguments(r->command, a)) != 0) sum.failed.push_back(r->name);
+    }
+    count_finished();
+    return sum;
+  }
+  // 1. Submit every pending run's array at once (--no-wait returns after sbatch).
+  std::vector<const PlannedRun*> to_collect;
+  for (const PlannedRun* r : pending) {
+    std::vector<std::string> a = o.scheduler_arguments;
+    a.push_back("--no-wait");
+    const int rc = RunShell(r->name, WithArguments(r->command, a));
+    if (rc == 0) ++sum.submitted;
+    if (HasTable(*r)) continue;  // Every unit had its result: assembled at once.
+    if (rc != 0) {
+      if (!o.wait) {
+        LogError("{}: the submission failed (status {})", r->name, rc);
+        sum.failed.push_back(r->name);
+        continue;
+      }
+      LogWarning("{}: not submitted now (status {}); collecting decides", r->name, rc);
+    }
+    to_collect.push_back(r);
+  }
+  if (!o.wait) {
+    count_finished();
+    if (!to_collect.empty()) {
+      LogInfo(
+          "{} run(s) queued on Slurm: rerun the same command without --no-wait to wait for "
+          "them and write their tables",
+          to_collect.size());
+    }
+    return sum;
+  }
+  // 2. Wait for each job and write its table from what the tasks stored; submit nothing.
+  if (o.progress) bar.emplace(static_cast<std::int64_t>(to_collect.size()), "Slurm jobs");
+  for (const PlannedRun* r : to_collect) {
+    std::vector<std::string> a = o.scheduler_arguments;
+    a.push_back("--slurm-collect");
+    const int rc = RunShell(r->name, WithArguments(r->command, a));
+    if (rc != 0 || !HasTable(*r)) {
+      LogError(
+          "{}: its Slurm job left units without a result (status {}), no {}; rerun to "
+          "resubmit only those",
+          r->name, rc, r->table);
+      sum.failed.push_back(r->name);
+    }
+    if (bar) bar->Advance();
+  }
+  count_finished();
+  return sum;
 }
 
 }  // namespace soilbin::diagnose

@@ -68,6 +68,19 @@ Status WaitForJob(const std::string& job_id, const SlurmOptions& o) {
   }
 }
 
+// The job id in JOB_DIRECTORY/job.json; empty when nothing was submitted there.
+Result<std::string> RecordedJob(const fs::path& job_directory) {
+  const fs::path job_file = job_directory / "job.json";
+  std::error_code ec;
+  if (!fs::exists(job_file, ec)) return std::string();
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(job_file));
+  try {
+    return json::parse(text).at("job_id").get<std::string>();
+  } catch (const json::exception& e) {
+    return ParseError(job_file.string() + ": expected {\"job_id\": \"...\"}: " + e.what());
+  }
+}
+
 }  // namespace
 
 const char* ToString(Scheduler s) {
@@ -200,15 +213,8 @@ Result<SlurmSubmission> SubmitToSlurm(const std::vector<SlurmSweep>& sweeps,
   SlurmSubmission sub;
   // A job of an earlier submission that is still queued: its units would run twice.
   if (!dry_run) {
-    std::error_code ec;
-    if (fs::exists(job_file, ec)) {
-      SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(job_file));
-      std::string previous;
-      try {
-        previous = json::parse(text).at("job_id").get<std::string>();
-      } catch (const json::exception& e) {
-        return ParseError(job_file.string() + ": expected {\"job_id\": \"...\"}: " + e.what());
-      }
+    SOILBIN_ASSIGN_OR_RETURN(const std::string previous, RecordedJob(job_directory));
+    if (!previous.empty()) {
       SOILBIN_ASSIGN_OR_RETURN(const bool queued, JobInQueue(previous, o));
       if (queued) {
         if (!o.wait) {
@@ -275,6 +281,17 @@ Result<SlurmSubmission> SubmitToSlurm(const std::vector<SlurmSweep>& sweeps,
     sub.waited = true;
   }
   return sub;
+}
+
+Result<std::string> WaitForSubmittedJob(const fs::path& job_directory, const SlurmOptions& o) {
+  SOILBIN_ASSIGN_OR_RETURN(const std::string id, RecordedJob(job_directory));
+  if (id.empty()) return id;
+  SOILBIN_ASSIGN_OR_RETURN(const bool queued, JobInQueue(id, o));
+  if (queued) {
+    LogInfo("slurm: waiting for job {}", id);
+    SOILBIN_RETURN_IF_ERROR(WaitForJob(id, o));
+  }
+  return id;
 }
 
 Result<std::vector<TaskUnit>> ReadSlurmTask(const fs::path& task_file, int task,

@@ -2,8 +2,8 @@
 // every tool that runs sweeps (soilbin-dem sweep, soilbin-calibrate):
 //   --scheduler local|slurm, --slurm-partition, --slurm-account, --slurm-time, --slurm-mem,
 //   --slurm-cpus-per-task, --slurm-max-concurrent, --slurm-units-per-task, --slurm-sbatch LINE...,
-//   --dry-run, --no-wait (where the tool offers it), and the two flags a Slurm task's own command
-//   line carries: --slurm-task-file FILE --slurm-task N.
+//   --dry-run, --no-wait and --slurm-collect (where the tool offers them), and the two flags a
+//   Slurm task's own command line carries: --slurm-task-file FILE --slurm-task N.
 #ifndef SOILBIN_CLI_SCHEDULER_FLAGS_H_
 #define SOILBIN_CLI_SCHEDULER_FLAGS_H_
 
@@ -27,6 +27,7 @@ struct SchedulerFlagValues {
   int units_per_task = 0;
   std::vector<std::string> extra_sbatch;
   bool no_wait = false;
+  bool collect = false;
   bool dry_run = false;
   std::string task_file;
   int task = -1;
@@ -36,16 +37,25 @@ struct SchedulerFlags {
   sweep::Scheduler scheduler = sweep::Scheduler::kLocal;
   sweep::SlurmOptions slurm;  // slurm.wait is false with --no-wait.
   bool dry_run = false;
+  // --slurm-collect: wait for the job an earlier (--no-wait) command submitted and assemble what
+  // its tasks stored; submit nothing (the next run without it resubmits what is missing).
+  bool collect = false;
   // Set in a Slurm task (the batch script adds them): the task file and this task's index.
   std::optional<std::filesystem::path> task_file;
   int task = -1;
+  // The flags of `values` that describe the cluster (--scheduler and every --slurm-* option that
+  // differs from its default), as arguments to hand on to another tool's command line; without
+  // --no-wait, --slurm-collect, --dry-run and the task flags, which the caller adds as it needs.
+  std::vector<std::string> SchedulerArguments(const SchedulerFlagValues& values);
+
   // This program's absolute path and its arguments: what a task runs again.
   std::vector<std::string> command_line;
 
   bool task_mode() const { return task_file.has_value(); }
 };
 
-// Adds the flags to `desc`, bound to `values`; `with_no_wait` adds --no-wait too.
+// Adds the flags to `desc`, bound to `values`; `with_no_wait` adds --no-wait and --slurm-collect
+// too (the tools whose command ends at one submission: soilbin-dem sweep, soilbin-diagnose plan).
 void AddSchedulerFlags(boost::program_options::options_description* desc,
                        SchedulerFlagValues* values, bool with_no_wait);
 
@@ -55,6 +65,11 @@ void AddSchedulerFlags(boost::program_options::options_description* desc,
 // without its index.
 Result<SchedulerFlags> ResolveSchedulerFlags(const SchedulerFlagValues& values,
                                              std::vector<std::string> command_line);
+
+// The flags of `values` that describe the cluster (--scheduler and every --slurm-* option that
+// differs from its default), as arguments to hand on to another tool's command line; without
+// --no-wait, --slurm-collect, --dry-run and the task flags, which the caller adds as it needs.
+std::vector<std::string> SchedulerArguments(const SchedulerFlagValues& values);
 
 // This program's absolute path (/proc/self/exe; `argv0` made absolute where that is missing).
 std::string ThisProgram(const char* argv0);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/core/status.h"
 #include "soilbin/diagnose/dataset.h"
 
 namespace soilbin::diagnose {
@@ -56,6 +57,43 @@ struct PlannedRun {
   std::string scenario;
 };
 std::string ExpandTemplate(const std::string& command_template, const PlannedRun& run);
+
+// How `plan --execute` runs the planned commands (each through /bin/sh). A run whose table exists
+// is finished and never rerun (so a rerun resumes); one failed run does not stop the others.
+//
+// Local (`slurm` false): the commands one after the other.
+// Slurm: every command is a `soilbin-dem sweep` (docs/scale-out.md), given `scheduler_arguments`
+// (--scheduler slurm and the --slurm-* options, shell-quoted, appended to the command) and:
+//  1. submit: each run without a table with --no-wait: its units without a result become one job
+//     array (all the plan's arrays are queued together); a sweep whose units all have results
+//     writes its table at once;
+//  2. collect (with `wait`): each run still without a table with --slurm-collect: it waits for
+//     its job to leave the queue and writes the table from the stored results, byte-identical to
+//     a local run's; a unit whose task failed or was cancelled fails that run (no table), and the
+//     next execute resubmits only the units without a result.
+// A failed submission is not final while waiting (an earlier job of the sweep may still be
+// queued, which --no-wait refuses): the collection decides. `dry_run`: each pending command with
+// --dry-run (it prints its batch script), nothing submitted or run.
+struct ExecuteOptions {
+  bool slurm = false;
+  std::vector<std::string> scheduler_arguments;
+  bool wait = true;
+  bool dry_run = false;
+  bool progress = true;
+};
+
+struct ExecuteSummary {
+  int runs = 0;       // Planned runs.
+  int finished = 0;   // With their table at the end (including those that had one before).
+  int submitted = 0;  // Slurm: runs whose submission returned (a job, or a table at once).
+  std::vector<std::string> failed;  // Names of the runs that failed.
+  std::string ToString() const;     // "5 runs: 5 with a table" / "..., 1 failed (fp_x)"
+};
+
+// Runs `runs` (their `command` and `table`) as above. An error only for options that cannot work
+// (a run without a command); the runs' own failures are in the summary.
+Result<ExecuteSummary> ExecutePlan(const std::vector<PlannedRun>& runs,
+                                   const ExecuteOptions& options);
 
 }  // namespace soilbin::diagnose
 

@@ -105,6 +105,13 @@ Result<SlurmSubmission> SubmitToSlurm(const std::vector<SlurmSweep>& sweeps,
                                       const std::filesystem::path& job_directory,
                                       const SlurmOptions& options, bool dry_run);
 
+// Waits until the job recorded in JOB_DIRECTORY/job.json (the last submission) has left the
+// queue, submitting nothing: what a caller does before assembling the tables of a job that an
+// earlier `--no-wait` command submitted. Returns its id (empty when nothing was ever submitted
+// there; then there is nothing to wait for). Errors: an unreadable job.json, squeue failing.
+Result<std::string> WaitForSubmittedJob(const std::filesystem::path& job_directory,
+                                        const SlurmOptions& options);
+
 // The units of array task `task` in tasks.json. `sweeps` are the caller's (the task's command
 // rebuilt them): every state directory the file names must be one of theirs with the same
 // fingerprint. Errors name the file and what is wrong (a task index out of range, a sweep the
