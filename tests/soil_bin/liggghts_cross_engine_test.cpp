@@ -1,9 +1,10 @@
 // The same condition of the tiny bin (tests/data/soil_bin/bin_tiny.yaml, about 3,500 particles of
 // 12 mm, the shared test bed) on the bundled engine and on LIGGGHTS 3.8 (the exported deck, 1
-// and 2 MPI ranks): the steady draft agrees within the bin's packing scatter. The engines start
-// from the same bed bytes, but a granular flow is chaotic: any difference in the arithmetic (the
-// summation order of 2 ranks is one) grows like a change of packing, so the expected difference
-// is that of two seeds (docs/scale-out.md#liggghts has the measured numbers).
+// and 2 MPI ranks): the steady draft and the rupture area (the same analysis of the particles'
+// start and end positions, bin_analysis.h) agree within the bin's packing scatter. The engines
+// start from the same bed bytes, but a granular flow is chaotic: any difference in the arithmetic
+// (the summation order of 2 ranks is one) grows like a change of packing, so the expected
+// difference is that of two seeds (docs/scale-out.md#liggghts has the measured numbers).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +18,9 @@ namespace soilbin::soil_bin {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The rupture area's bound: like the draft's, the difference of two packings of this coarse bin.
+constexpr double kRuptureBound = 0.5;
 
 fs::path BedCache() {
   return testing::BinaryPath("soilbin-dem").parent_path().parent_path() / "soil_bin_test_beds";
@@ -37,6 +41,7 @@ TEST(LiggghtsCrossEngineTest, TheTinyBinOnLiggghtsAgreesWithTheBundledEngine) {
   auto ours = RunBin(*s, *bed, c, dir / "soilbin", ro);
   ASSERT_TRUE(ours.ok()) << ours.status().ToString();
   ASSERT_TRUE(ours->steady_found) << ours->steady_reason;
+  ASSERT_TRUE(ours->rupture_found) << ours->rupture_reason;
 
   auto deck = WriteLiggghtsDeck(*s, *bed, c, Variant(), dir / "liggghts");
   ASSERT_TRUE(deck.ok()) << deck.status().ToString();
@@ -47,7 +52,7 @@ TEST(LiggghtsCrossEngineTest, TheTinyBinOnLiggghtsAgreesWithTheBundledEngine) {
   for (int ranks : {1, 2}) {
     LiggghtsRunOptions lo;
     lo.ranks = ranks;
-    auto theirs = RunLiggghtsDeck(*deck, s->steady, lo);
+    auto theirs = RunLiggghtsDeck(*deck, *s, lo);
     ASSERT_TRUE(theirs.ok()) << theirs.status().ToString();
     ASSERT_TRUE(theirs->steady_found) << theirs->steady_reason;
     const double rel = theirs->draft_N / ours->draft_N - 1;
@@ -55,6 +60,15 @@ TEST(LiggghtsCrossEngineTest, TheTinyBinOnLiggghtsAgreesWithTheBundledEngine) {
                 ranks, theirs->draft_N, 100 * rel);
     EXPECT_GT(theirs->draft_N, 0);
     EXPECT_LT(std::abs(rel), 0.35) << "ranks " << ranks;
+    ASSERT_TRUE(theirs->rupture.found) << theirs->rupture.reason;
+    const double rel_area = theirs->rupture.rupture_mm2 / ours->rupture_mm2 - 1;
+    std::printf(
+        "rupture: soilbin %.0f mm2 (width %.0f mm), LIGGGHTS %d rank(s) %.0f mm2 "
+        "(width %.0f mm) (%+.1f %%)\n",
+        ours->rupture_mm2, ours->width_mm, ranks, theirs->rupture.rupture_mm2,
+        theirs->rupture.width_mm, 100 * rel_area);
+    EXPECT_LT(std::abs(rel_area), kRuptureBound) << "ranks " << ranks;
+    EXPECT_TRUE(std::filesystem::exists(deck->directory / "profile.csv"));
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "internal.h"
 #include "soilbin/core/file_util.h"
+#include "soilbin/core/logging.h"
 #include "soilbin/core/process.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/dem/material.h"
@@ -154,6 +155,8 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
   deck.directory = directory;
   deck.input = directory / "in.soil_bin";
   deck.forces = directory / "forces.txt";
+  deck.bed = directory / "bed.data";
+  deck.particles_end = directory / "particles_end.txt";
   deck.particles = kept;
   deck.time_step = dt;
   deck.steps = static_cast<std::int64_t>(std::llround(duration / dt));
@@ -228,7 +231,9 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
       "thermo_style custom step atoms ke f_shank[1] f_shank[3] cpu\n"
       "thermo {thermo}\n"
       "thermo_modify lost ignore norm no\n"
-      "run {steps}\n",
+      "run {steps}\n"
+      "# Every particle at the end, for the rupture analysis (start: bed.data).\n"
+      "write_dump all custom particles_end.txt id radius x y z modify sort id\n",
       fmt::arg("bin", s.name), fmt::arg("v", Num(c.speed_mm_s)), fmt::arg("d", Num(c.depth_mm)),
       fmt::arg("var", variant.name), fmt::arg("hash", bed.bed_hash), fmt::arg("n", kept),
       fmt::arg("skin", Num(skin)), fmt::arg("e1", Num(soil->YoungsModulus())),
@@ -259,7 +264,7 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
       fmt::arg("thermo", std::max<std::int64_t>(1, deck.steps / 10)),
       fmt::arg("steps", deck.steps));
 
-  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(directory / "bed.data", data));
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(deck.bed, data));
   SOILBIN_RETURN_IF_ERROR(dem::WriteStlAscii(directory / "shank.stl", tris, "shank"));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(deck.input, in));
   const nlohmann::json j = {{"bin", s.name},
@@ -276,9 +281,9 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
   return deck;
 }
 
-Result<LiggghtsForces> ReadLiggghtsForces(const LiggghtsDeck& deck) {
+Result<ForceTrace> ReadLiggghtsForces(const LiggghtsDeck& deck) {
   SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(deck.forces));
-  LiggghtsForces f;
+  ForceTrace f;
   int line_no = 0;
   for (const auto& line : Split(text, '\n')) {
     ++line_no;
@@ -310,6 +315,82 @@ Result<LiggghtsForces> ReadLiggghtsForces(const LiggghtsDeck& deck) {
   return f;
 }
 
+namespace {
+
+// The numbers of one whitespace-separated row.
+bool ParseRow(std::string_view line, std::vector<double>* v) {
+  v->clear();
+  for (const auto& w : Split(Trim(line), ' ')) {
+    if (w.empty()) continue;
+    const auto x = ParseDouble(w);
+    if (!x) return false;
+    v->push_back(*x);
+  }
+  return true;
+}
+
+}  // namespace
+
+Result<ParticleMotion> ReadLiggghtsMotion(const LiggghtsDeck& deck) {
+  ParticleMotion m;
+  {
+    // bed.data's Atoms section: "id type diameter density x y z", ids 1..N in order.
+    SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(deck.bed));
+    const auto lines = Split(text, '\n');
+    std::size_t k = 0;
+    while (k < lines.size() && Trim(lines[k]) != "Atoms") ++k;
+    if (k == lines.size()) return ParseError(deck.bed.string() + ": no Atoms section");
+    std::vector<double> v;
+    for (++k; k < lines.size(); ++k) {
+      if (Trim(lines[k]).empty()) {
+        if (m.size() > 0) break;
+        continue;
+      }
+      if (!ParseRow(lines[k], &v) || v.size() != 7 || v[0] != static_cast<double>(m.size() + 1)) {
+        return ParseError(fmt::format("{}:{}: expected atom {} as 'id type diameter density x y z'",
+                                      deck.bed.string(), k + 1, m.size() + 1));
+      }
+      m.radius.push_back(0.5 * v[2]);
+      m.x0.push_back(v[4]);
+      m.y0.push_back(v[5]);
+      m.z0.push_back(v[6]);
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.x.assign(m.size(), nan);
+  m.y.assign(m.size(), nan);
+  m.z.assign(m.size(), nan);
+  // write_dump custom: "ITEM: ATOMS id radius x y z" rows after the header items.
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(deck.particles_end));
+  const auto lines = Split(text, '\n');
+  bool atoms = false;
+  std::vector<double> v;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const std::string_view t = Trim(lines[k]);
+    if (t.starts_with("ITEM:")) {
+      if (t.starts_with("ITEM: ATOMS") && t != "ITEM: ATOMS id radius x y z") {
+        return ParseError(fmt::format("{}:{}: expected 'ITEM: ATOMS id radius x y z'",
+                                      deck.particles_end.string(), k + 1));
+      }
+      atoms = t.starts_with("ITEM: ATOMS");
+      continue;
+    }
+    if (!atoms || t.empty()) continue;
+    if (!ParseRow(t, &v) || v.size() != 5 || !(v[0] >= 1) || v[0] > static_cast<double>(m.size())) {
+      return ParseError(
+          fmt::format("{}:{}: expected 'id radius x y z' with an id of bed.data's "
+                      "1..{}",
+                      deck.particles_end.string(), k + 1, m.size()));
+    }
+    const auto i = static_cast<std::size_t>(v[0]) - 1;
+    m.x[i] = v[2];
+    m.y[i] = v[3];
+    m.z[i] = v[4];
+  }
+  if (!atoms) return ParseError(deck.particles_end.string() + ": no ITEM: ATOMS section");
+  return m;
+}
+
 std::string LiggghtsRun::ToString() const {
   if (!steady_found) {
     return fmt::format("LIGGGHTS ({} rank(s), {:.1f} s): no steady draft ({})", ranks, wall_seconds,
@@ -317,16 +398,20 @@ std::string LiggghtsRun::ToString() const {
   }
   return fmt::format(
       "LIGGGHTS ({} rank(s), {:.1f} s): steady draft {:.2f} N (sd {:.2f}), vertical {:.2f} N, "
-      "window {:.3f}-{:.3f} s",
-      ranks, wall_seconds, draft_N, draft_sd_N, vertical_N, steady_start_s, steady_end_s);
+      "window {:.3f}-{:.3f} s; {}",
+      ranks, wall_seconds, draft_N, draft_sd_N, vertical_N, steady_start_s, steady_end_s,
+      rupture.found ? fmt::format("rupture {:.0f} mm2, width {:.1f} mm, height {:.1f} mm",
+                                  rupture.rupture_mm2, rupture.width_mm, rupture.height_mm)
+                    : "no rupture (" + rupture.reason + ")");
 }
 
-Result<LiggghtsRun> RunLiggghtsDeck(const LiggghtsDeck& deck,
-                                    const signal::SteadyStateOptions& steady,
+Result<LiggghtsRun> RunLiggghtsDeck(const LiggghtsDeck& deck, const BinSettings& s,
                                     const LiggghtsRunOptions& o) {
   if (o.ranks < 1) return InvalidArgumentError(fmt::format("ranks must be >= 1 ({})", o.ranks));
   std::error_code ec;
-  fs::remove(deck.forces, ec);  // A stale file must not pass for this run's.
+  // Stale files must not pass for this run's.
+  fs::remove(deck.forces, ec);
+  fs::remove(deck.particles_end, ec);
   const std::string command = fmt::format(
       "cd {} && exec {} --allow-run-as-root -np {} {} -in in.soil_bin -echo none -log "
       "log.liggghts",
@@ -352,20 +437,31 @@ Result<LiggghtsRun> RunLiggghtsDeck(const LiggghtsDeck& deck,
     return FailedPreconditionError(
         fmt::format("{}: LIGGGHTS failed ({}){}", deck.input.string(), r.Describe(), tail));
   }
-  SOILBIN_ASSIGN_OR_RETURN(const LiggghtsForces f, ReadLiggghtsForces(deck));
-  SOILBIN_ASSIGN_OR_RETURN(const auto st, signal::FindSteadyState(f.time_s, f.draft_N, steady));
+  SOILBIN_ASSIGN_OR_RETURN(const ForceTrace f, ReadLiggghtsForces(deck));
+  SOILBIN_ASSIGN_OR_RETURN(const SteadyForces st, SummarizeSteadyForces(f, s.steady));
   run.steady_found = st.found;
   run.steady_reason = st.reason;
   if (st.found) {
-    run.draft_N = st.mean;
-    run.draft_sd_N = st.sd;
+    run.draft_N = st.draft_N;
+    run.draft_sd_N = st.draft_sd_N;
+    run.vertical_N = st.vertical_N;
+    run.lateral_N = st.lateral_N;
     run.steady_start_s = st.start_s;
     run.steady_end_s = st.end_s;
-    SOILBIN_ASSIGN_OR_RETURN(auto vz, signal::StatsOverWindow(f.time_s, f.vertical_N, st, steady));
-    SOILBIN_ASSIGN_OR_RETURN(auto vy, signal::StatsOverWindow(f.time_s, f.lateral_N, st, steady));
-    run.vertical_N = vz.mean;
-    run.lateral_N = vy.mean;
   }
+  SOILBIN_ASSIGN_OR_RETURN(const ParticleMotion motion, ReadLiggghtsMotion(deck));
+  run.rupture = AnalyzeBinRupture(s, motion);
+  {
+    std::string csv = "y_mm,z_mm\n";
+    for (const auto& q : run.rupture.profile) {
+      csv += fmt::format("{},{}\n", Num(q.x_mm), Num(q.z_mm));
+    }
+    SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(deck.directory / "profile.csv", csv));
+  }
+  const BinRupture& rup = run.rupture;
+  auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json section_areas = nlohmann::json::array();
+  for (double a : rup.section_area_mm2) section_areas.push_back(finite(a));
   const nlohmann::json j = {{"ranks", run.ranks},
                             {"wall_seconds", run.wall_seconds},
                             {"steady_found", run.steady_found},
@@ -375,7 +471,18 @@ Result<LiggghtsRun> RunLiggghtsDeck(const LiggghtsDeck& deck,
                             {"vertical_N", run.vertical_N},
                             {"lateral_N", run.lateral_N},
                             {"steady_start_s", run.steady_start_s},
-                            {"steady_end_s", run.steady_end_s}};
+                            {"steady_end_s", run.steady_end_s},
+                            {"rupture_found", rup.found},
+                            {"rupture_reason", rup.reason},
+                            {"rupture_mm2", rup.rupture_mm2},
+                            {"width_mm", rup.width_mm},
+                            {"height_mm", rup.height_mm},
+                            {"section_x_m", rup.section_x_m},
+                            {"section_rupture_mm2", section_areas},
+                            {"rupture_section_sd_mm2", finite(rup.section_sd_mm2)},
+                            {"section_particles", rup.section_particles},
+                            {"loosened_particles", rup.loosened_particles},
+                            {"warnings", rup.warnings}};
   SOILBIN_RETURN_IF_ERROR(
       WriteFileAtomically(deck.directory / "liggghts_summary.json", j.dump(2) + "\n"));
   return run;
@@ -394,21 +501,46 @@ sweep::UnitFunction MakeLiggghtsUnitFunction(const BinSettings& s, const BedSumm
     const Condition c{sweep::Get(u.values, "speed_mm_s"), sweep::Get(u.values, "depth_mm")};
     SOILBIN_ASSIGN_OR_RETURN(const LiggghtsDeck deck,
                              WriteLiggghtsDeck(s, bed, c, variants[k], dir));
-    SOILBIN_ASSIGN_OR_RETURN(const LiggghtsRun run, RunLiggghtsDeck(deck, s.steady, options));
+    SOILBIN_ASSIGN_OR_RETURN(const LiggghtsRun run, RunLiggghtsDeck(deck, s, options));
+    for (const auto& w : run.rupture.warnings) LogWarning("unit {}: {}", u.id, w);
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    const BinRupture& r = run.rupture;
     sweep::UnitResult out;
     out.values = u.values;
+    // BinRunSummary::Outputs' columns, in its order.
     out.outputs = {{"draft_N", run.steady_found ? run.draft_N : nan},
                    {"vertical_N", run.steady_found ? run.vertical_N : nan},
                    {"lateral_N", run.steady_found ? run.lateral_N : nan},
+                   {"rupture_mm2", r.found ? r.rupture_mm2 : nan},
+                   {"width_mm", r.found ? r.width_mm : nan},
+                   {"height_mm", r.found ? r.height_mm : nan},
                    {"draft_window_sd_N", run.steady_found ? run.draft_sd_N : nan},
                    {"steady_found", run.steady_found ? 1.0 : 0.0},
+                   {"rupture_found", r.found ? 1.0 : 0.0},
+                   {"domain_warnings", static_cast<double>(r.warnings.size())},
                    {"particles", static_cast<double>(deck.particles)},
                    {"engine_ranks", static_cast<double>(run.ranks)},
                    {"wall_seconds", run.wall_seconds}};
     out.wall_seconds = run.wall_seconds;
     return out;
   };
+}
+
+const char* ToString(Engine e) {
+  switch (e) {
+    case Engine::kSoilbin:
+      return "soilbin";
+    case Engine::kLiggghts:
+      return "liggghts";
+  }
+  return "?";
+}
+
+Result<Engine> EngineFromString(const std::string& s) {
+  for (Engine e : {Engine::kSoilbin, Engine::kLiggghts}) {
+    if (s == ToString(e)) return e;
+  }
+  return InvalidArgumentError("--engine: expected soilbin or liggghts, found '" + s + "'");
 }
 
 std::string LiggghtsFingerprint(const std::string& bundled_fingerprint,

@@ -17,6 +17,7 @@
 #include "soilbin/core/strings.h"
 #include "soilbin/profile/envelope.h"
 #include "soilbin/profile/rupture.h"
+#include "soilbin/soil_bin/bin_analysis.h"
 #include "soilbin/soil_bin/soil_bin.h"
 
 namespace soilbin::soil_bin {
@@ -246,23 +247,19 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "forces.csv", forces));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "energy.csv", energy));
   sum.outputs = {out_dir / "forces.csv", out_dir / "energy.csv"};
+  std::vector<profile::ProfilePoint> prof;  // The rupture profile drawn and written.
 
   // Steady draft: the lab routine, the lab options.
-  SOILBIN_ASSIGN_OR_RETURN(auto steady,
-                           signal::FindSteadyState(trace.time_s, trace.draft_N, s.steady));
+  SOILBIN_ASSIGN_OR_RETURN(const SteadyForces steady, SummarizeSteadyForces(trace, s.steady));
   sum.steady_found = steady.found;
   sum.steady_reason = steady.reason;
   if (steady.found) {
-    sum.draft_N = steady.mean;
-    sum.draft_sd_N = steady.sd;
+    sum.draft_N = steady.draft_N;
+    sum.draft_sd_N = steady.draft_sd_N;
     sum.steady_start_s = steady.start_s;
     sum.steady_end_s = steady.end_s;
-    SOILBIN_ASSIGN_OR_RETURN(
-        auto vz, signal::StatsOverWindow(trace.time_s, trace.vertical_N, steady, s.steady));
-    SOILBIN_ASSIGN_OR_RETURN(
-        auto vy, signal::StatsOverWindow(trace.time_s, trace.lateral_N, steady, s.steady));
-    sum.vertical_N = vz.mean;
-    sum.lateral_N = vy.mean;
+    sum.vertical_N = steady.vertical_N;
+    sum.lateral_N = steady.lateral_N;
     // Wall forces over the same window, against the start (the bed's own weight and pressure).
     for (std::size_t w = 0; w < wall_index.size(); ++w) {
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -277,7 +274,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       mean /= n;
       const Eigen::Vector3d change = mean - wall_start[w];
       const double horizontal = std::hypot(change.x(), change.y());
-      const double ratio = std::abs(steady.mean) > 0 ? horizontal / std::abs(steady.mean) : 0.0;
+      const double ratio =
+          std::abs(steady.draft_N) > 0 ? horizontal / std::abs(steady.draft_N) : 0.0;
       sum.max_wall_force_ratio = std::max(sum.max_wall_force_ratio, ratio);
       if (ratio > s.wall_force_ratio) {
         sum.warnings.push_back(fmt::format(
@@ -289,131 +287,32 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
     }
   }
 
-  // Rupture at the measuring cross-section(s).
-  const auto& p = sim->particles();
-  const double half = 0.5 * s.SliceThickness(), thr = s.LoosenedDisplacement();
-  const double margin = s.WallMargin();
-  std::vector<char> loosened(p.size(), 0);
-  double min_y = s.width, max_y = 0, min_z = s.height, max_x = 0;
-  int loosened_total = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double dx = p.x[i] - p.x0[i], dy = p.y[i] - p.y0[i], dz = p.z[i] - p.z0[i];
-    const bool loose = std::sqrt(dx * dx + dy * dy + dz * dz) > thr;
-    if (loose) {
-      loosened[i] = 1;
-      ++loosened_total;
-      min_y = std::min(min_y, p.y0[i]);
-      max_y = std::max(max_y, p.y0[i]);
-      min_z = std::min(min_z, p.z0[i]);
-      max_x = std::max(max_x, p.x0[i]);
-    }
+  // Rupture at the measuring cross-section(s), from where every particle started and ended.
+  {
+    const auto& p = sim->particles();
+    ParticleMotion motion;
+    motion.x0.assign(p.x0.begin(), p.x0.end());
+    motion.y0.assign(p.y0.begin(), p.y0.end());
+    motion.z0.assign(p.z0.begin(), p.z0.end());
+    motion.x.assign(p.x.begin(), p.x.end());
+    motion.y.assign(p.y.begin(), p.y.end());
+    motion.z.assign(p.z.begin(), p.z.end());
+    motion.radius.assign(p.radius.begin(), p.radius.end());
+    BinRupture rupture = AnalyzeBinRupture(s, motion);
+    sum.rupture_found = rupture.found;
+    sum.rupture_reason = rupture.reason;
+    sum.rupture_mm2 = rupture.rupture_mm2;
+    sum.width_mm = rupture.width_mm;
+    sum.height_mm = rupture.height_mm;
+    sum.section_particles = rupture.section_particles;
+    sum.loosened_particles = rupture.loosened_particles;
+    sum.section_x_m = rupture.section_x_m;
+    sum.section_area_mm2 = rupture.section_area_mm2;
+    sum.rupture_sections_found = rupture.sections_found;
+    sum.rupture_section_sd_mm2 = rupture.section_sd_mm2;
+    sum.warnings.insert(sum.warnings.end(), rupture.warnings.begin(), rupture.warnings.end());
+    prof = std::move(rupture.profile);
   }
-  // Domain check on where the loosened particles came from.
-  if (loosened_total > 0) {
-    if (min_y < margin || max_y > s.width - margin) {
-      sum.warnings.push_back(fmt::format(
-          "loosened particles reach a side wall (y from {:.1f} to {:.1f} mm, bin {:.0f} mm wide): "
-          "widen the bin",
-          1e3 * min_y, 1e3 * max_y, 1e3 * s.width));
-    }
-    if (min_z < margin) {
-      sum.warnings.push_back(fmt::format(
-          "loosened particles reach the bottom (from z = {:.1f} mm): deepen the bed", 1e3 * min_z));
-    }
-    if (max_x > s.length - margin) {
-      sum.warnings.push_back(fmt::format(
-          "loosened particles reach the end wall (x up to {:.1f} mm of {:.0f} mm): lengthen the "
-          "bin or shorten the travel",
-          1e3 * max_x, 1e3 * s.length));
-    }
-  }
-  // One section: the undisturbed particles' upper envelope and the photographs' routine.
-  struct Section {
-    double x = 0;
-    int particles = 0, loosened = 0;
-    bool found = false;
-    std::string reason;
-    double area = 0, width = 0, height = 0;
-    std::vector<profile::ProfilePoint> profile;
-  };
-  auto analyze = [&](double xs) {
-    Section sec;
-    sec.x = xs;
-    std::vector<profile::ProfilePoint> undisturbed;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (std::abs(p.x[i] - xs) > half) continue;
-      ++sec.particles;
-      if (loosened[i]) {
-        ++sec.loosened;
-        continue;
-      }
-      undisturbed.push_back({1e3 * (p.y[i] - 0.5 * s.width), 1e3 * (p.z[i] + p.radius[i])});
-    }
-    profile::EnvelopeOptions eo;
-    eo.bin_mm = 1e3 * s.particle_diameter;
-    eo.x_min_mm = -500 * s.width;
-    eo.x_max_mm = 500 * s.width;
-    auto env = profile::UpperEnvelope(undisturbed, eo);
-    if (!env.ok()) {
-      sec.reason = env.status().message();
-      return sec;
-    }
-    sec.profile = *env;
-    profile::RuptureOptions ro;
-    ro.boundary_resolution_mm = 1e3 * s.particle_diameter;
-    auto rup = profile::AnalyzeRupture(sec.profile, ro);
-    if (rup.ok()) {
-      sec.found = true;
-      sec.area = rup->area_mm2;
-      sec.width = rup->width_mm;
-      sec.height = rup->depth_mm;
-    } else {
-      sec.reason = rup.status().message();
-    }
-    return sec;
-  };
-  const std::vector<double> xs_all = s.SectionPositions();
-  std::vector<Section> sections;
-  for (double x : xs_all) sections.push_back(analyze(x));
-  // The profile written (and drawn) is the section nearest SectionX(); with several sections
-  // the area, width and height are the means over the sections with a rupture.
-  std::size_t centre = 0;
-  for (std::size_t k = 1; k < sections.size(); ++k) {
-    if (std::abs(sections[k].x - s.SectionX()) < std::abs(sections[centre].x - s.SectionX()))
-      centre = k;
-  }
-  std::vector<double> areas;
-  for (const auto& sec : sections) {
-    sum.section_particles += sec.particles;
-    sum.loosened_particles += sec.loosened;
-    sum.section_x_m.push_back(sec.x);
-    sum.section_area_mm2.push_back(sec.found ? sec.area : kNaN);
-    if (!sec.found) continue;
-    areas.push_back(sec.area);
-    sum.width_mm += sec.width;
-    sum.height_mm += sec.height;
-  }
-  sum.rupture_sections_found = static_cast<int>(areas.size());
-  if (!areas.empty()) {
-    sum.rupture_found = true;
-    for (double a : areas) sum.rupture_mm2 += a;
-    sum.rupture_mm2 /= static_cast<double>(areas.size());
-    sum.width_mm /= static_cast<double>(areas.size());
-    sum.height_mm /= static_cast<double>(areas.size());
-    if (sections.size() == 1) {  // Exactly the single section's numbers.
-      sum.rupture_mm2 = sections[0].area;
-      sum.width_mm = sections[0].width;
-      sum.height_mm = sections[0].height;
-    }
-    if (areas.size() > 1) {
-      double ss = 0;
-      for (double a : areas) ss += (a - sum.rupture_mm2) * (a - sum.rupture_mm2);
-      sum.rupture_section_sd_mm2 = std::sqrt(ss / static_cast<double>(areas.size() - 1));
-    }
-  } else {
-    sum.rupture_reason = sections[centre].reason;
-  }
-  const std::vector<profile::ProfilePoint>& prof = sections[centre].profile;
   {
     std::string csv = "y_mm,z_mm\n";
     for (const auto& q : prof) csv += fmt::format("{},{}\n", Num(q.x_mm), Num(q.z_mm));
