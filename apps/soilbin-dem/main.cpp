@@ -29,8 +29,10 @@
 
 #include <boost/program_options.hpp>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -232,7 +234,7 @@ int RunExportLiggghtsCommand(const po::variables_map& vm) {
   if (ranks == 0) return kExitOk;
   soil_bin::LiggghtsRunOptions lo;
   lo.ranks = ranks;
-  auto run = soil_bin::RunLiggghtsDeck(*deck, s->steady, lo);
+  auto run = soil_bin::RunLiggghtsDeck(*deck, *s, lo);
   if (!run.ok()) return ReportAndExit(kTool, run.status());
   LogInfo("{}", run->ToString());
   return run->steady_found ? kExitOk : kExitFailure;
@@ -248,19 +250,21 @@ int RunSweepCommand(const po::variables_map& vm) {
   if (!sched.ok()) return ReportAndExit(kTool, Usage(sched.status().message()));
   const bool task_mode = sched->task_mode();
   // --engine liggghts --ranks N: each unit a LIGGGHTS deck run over MPI (docs/scale-out.md).
-  const std::string engine = vm.count("engine") ? vm["engine"].as<std::string>() : "soilbin";
-  if (engine != "soilbin" && engine != "liggghts") {
-    return ReportAndExit(kTool,
-                         Usage("--engine: expected soilbin or liggghts, found '" + engine + "'"));
+  soil_bin::Engine engine = soil_bin::Engine::kSoilbin;
+  if (vm.count("engine")) {
+    auto e = soil_bin::EngineFromString(vm["engine"].as<std::string>());
+    if (!e.ok()) return ReportAndExit(kTool, Usage(e.status().message()));
+    engine = *e;
   }
+  const bool on_liggghts = engine == soil_bin::Engine::kLiggghts;
   soil_bin::LiggghtsRunOptions liggghts;
   if (vm.count("ranks")) {
-    if (engine != "liggghts") return ReportAndExit(kTool, Usage("--ranks needs --engine liggghts"));
+    if (!on_liggghts) return ReportAndExit(kTool, Usage("--ranks needs --engine liggghts"));
     liggghts.ranks = vm["ranks"].as<int>();
     if (liggghts.ranks < 1) return ReportAndExit(kTool, Usage("--ranks must be >= 1"));
   }
   // A LIGGGHTS unit's mpirun needs its ranks as Slurm tasks (slots) of the array task.
-  if (engine == "liggghts") sched->slurm.ntasks = liggghts.ranks;
+  if (on_liggghts) sched->slurm.ntasks = liggghts.ranks;
   const fs::path file = vm["scenario"].as<std::string>();
   const bool progress = GetVerbosity() != Verbosity::kQuiet;
   const bool has_conditions = vm.count("conditions") > 0;
@@ -350,7 +354,7 @@ int RunSweepCommand(const po::variables_map& vm) {
     sweeps[k].options = so;
     sweeps[k].options.state_directory = out / "state" / f->variants[k].name;
     sweeps[k].options.fingerprint = soil_bin::SweepFingerprint(*s, *bed, f->variants[k]);
-    if (engine == "liggghts") {
+    if (on_liggghts) {
       sweeps[k].options.fingerprint =
           soil_bin::LiggghtsFingerprint(sweeps[k].options.fingerprint, liggghts);
     }
@@ -366,7 +370,7 @@ int RunSweepCommand(const po::variables_map& vm) {
       const int parallel = std::min<int>(so.max_parallel, static_cast<int>(mine->size()));
       threads = std::max(1, so.max_parallel / std::max(1, parallel));
     }
-    const auto fn = engine == "liggghts"
+    const auto fn = on_liggghts
                         ? soil_bin::MakeLiggghtsUnitFunction(*s, *bed, f->variants, liggghts)
                         : soil_bin::MakeBinUnitFunction(*s, *bed, f->variants, threads);
     int task_failed = 0;
@@ -406,9 +410,8 @@ int RunSweepCommand(const po::variables_map& vm) {
     // a failure (rerunning the command resubmits only those).
     for (auto& sw : sweeps) sw.options.run_missing = false;
   }
-  const auto fn = engine == "liggghts"
-                      ? soil_bin::MakeLiggghtsUnitFunction(*s, *bed, f->variants, liggghts)
-                      : soil_bin::MakeBinUnitFunction(*s, *bed, f->variants, threads);
+  const auto fn = on_liggghts ? soil_bin::MakeLiggghtsUnitFunction(*s, *bed, f->variants, liggghts)
+                              : soil_bin::MakeBinUnitFunction(*s, *bed, f->variants, threads);
   int failed = 0;
   for (std::size_t k = 0; k < f->variants.size(); ++k) {
     const std::vector<sweep::Unit>& vu = sweeps[k].units;
@@ -523,6 +526,65 @@ int RunResolutionCommand(int argc, char** argv) {
                           [&] { return RunResolution(f); });
 }
 
+// The flags each subcommand of the shared option list takes (besides -h, -q, -v and SCENARIO).
+const std::map<std::string, std::set<std::string>>& SubcommandFlags() {
+  static const auto* flags = [] {
+    const std::set<std::string> model = {"seed", "effect-override", "bed-cache", "output-dir"};
+    auto* m = new std::map<std::string, std::set<std::string>>{
+        {"run", {"output-dir", "threads", "restart", "steps", "summary-json"}},
+        {"validate", {}},
+        {"hash", {}},
+        {"effects", {"json"}},
+        {"shank", {"output", "rake-deg", "thickness", "fore-aft-width", "length", "tip"}},
+        {"bin", {"speed", "depth", "threads"}},
+        {"export-liggghts", {"speed", "depth", "ranks"}},
+        {"sweep",
+         {"conditions",
+          "table",
+          "max-parallel",
+          "threads",
+          "engine",
+          "ranks",
+          "scheduler",
+          "slurm-partition",
+          "slurm-account",
+          "slurm-time",
+          "slurm-mem",
+          "slurm-cpus-per-task",
+          "slurm-max-concurrent",
+          "slurm-units-per-task",
+          "slurm-sbatch",
+          "dry-run",
+          "no-wait",
+          "slurm-collect",
+          "slurm-task-file",
+          "slurm-task"}}};
+    for (const char* c : {"bin", "export-liggghts", "sweep"})
+      (*m)[c].insert(model.begin(), model.end());
+    return m;
+  }();
+  return *flags;
+}
+
+Status CheckFlagsBelong(const std::string& cmd, const po::variables_map& vm) {
+  const auto it = SubcommandFlags().find(cmd);
+  if (it == SubcommandFlags().end()) return Status::Ok();  // Unknown: reported later.
+  for (const auto& [name, value] : vm) {
+    if (value.defaulted() || name == "help" || name == "quiet" || name == "verbose" ||
+        name == "scenario" || it->second.count(name)) {
+      continue;
+    }
+    std::string owners;
+    for (const auto& [other, names] : SubcommandFlags()) {
+      if (names.count(name)) owners += (owners.empty() ? "" : ", ") + other;
+    }
+    const std::string shown = cmd == "export-liggghts" ? "export liggghts" : cmd;
+    return Usage(fmt::format("--{} is not a flag of `soilbin-dem {}`{}", name, shown,
+                             owners.empty() ? "" : " (it belongs to: " + owners + ")"));
+  }
+  return Status::Ok();
+}
+
 int Run(int argc, char** argv) {
   if (argc < 2) return ReportAndExit(kTool, Usage("missing command"));
   g_command_line = {cli::ThisProgram(argv[0])};
@@ -595,6 +657,8 @@ int Run(int argc, char** argv) {
     std::cout << kUsage << opts;
     return kExitOk;
   }
+  // A flag of another subcommand is a usage error, not silently ignored.
+  if (const Status st = CheckFlagsBelong(cmd, vm); !st.ok()) return ReportAndExit(kTool, st);
   if (vm.count("quiet")) SetVerbosity(Verbosity::kQuiet);
   if (vm.count("verbose")) SetVerbosity(Verbosity::kVerbose);
 

@@ -463,6 +463,21 @@ TEST(SweepFlagsCliTest, BadInputIsRefusedBeforeAnyDemWork) {
       2);
   EXPECT_TRUE(Has(output, "--seed: expected")) << output;
   EXPECT_FALSE(fs::exists(dir / "out"));
+  // A flag of another subcommand is a usage error naming the subcommand it belongs to.
+  const std::vector<Case> foreign = {
+      {"bin " + bin + " --speed 450 --depth 25 --conditions " + good.string(), 2,
+       "--conditions is not a flag of `soilbin-dem bin` (it belongs to: sweep)"},
+      {"sweep " + bin + " --conditions " + good.string() + " --rake-deg 30", 2,
+       "--rake-deg is not a flag of `soilbin-dem sweep` (it belongs to: shank)"},
+      {"export liggghts " + bin + " --speed 450 --depth 25 --table t.csv", 2,
+       "--table is not a flag of `soilbin-dem export liggghts`"},
+      {"validate " + bin + " --speed 450", 2, "--speed is not a flag of `soilbin-dem validate`"},
+  };
+  for (const auto& c : foreign) {
+    EXPECT_EQ(testing::RunCommand(tool + " " + c.args + " -q", &output), c.exit) << c.args;
+    EXPECT_TRUE(Has(output, c.message)) << c.args << "\n" << output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace
