@@ -6,13 +6,21 @@
 #   WORKLOADS="W1:20k:0 W2:20k:0" benchmarks/dem/run_vs_liggghts.sh   a subset
 #   BASELINE=build/old benchmarks/dem/run_vs_liggghts.sh build/ci   also an older build, same run
 #   REPS=3 benchmarks/dem/run_vs_liggghts.sh          best of 3 interleaved repetitions (default 1)
+#   NPS=1 ...                                           only 1 rank / thread (default "1 2")
+#   SKIP_LIGGGHTS=1 ...                                 soilbin-dem only (compare with LIGGGHTS
+#                                   figures measured before, e.g. ../shared/bench/README.md)
+#   EPSD_STIFFNESS=7.224 WORKLOADS="W2:20k:1" ...       soilbin's rolling_epsd with this
+#                                   stiffness_factor (7.224 is LIGGGHTS epsd2's spring on this
+#                                   material, docs/dem-effects.md; default 2.25, LIGGGHTS epsd)
 #
 # Workloads (../shared/bench/README.md): W1 = the settled bed (20k or 100k spheres), W2 = a 45 deg
 # plate pulled through the 20k bed at 0.45 m/s; roll 0 = Hertz-Mindlin, 1 = + EPSD rolling
 # (LIGGGHTS epsd2, soilbin rolling_epsd). Each workload runs LIGGGHTS (1 and 2 MPI ranks, via the
 # shared peer.sh, which installs the Debian package `liggghts` when missing and builds the beds
 # once, ~10 min) and then soilbin-dem (1 and 2 threads), interleaved, and prints
-# particle-steps per second = N x steps / loop time (setup excluded) for both and the ratio.
+# particle-steps per second = N x steps / loop time (setup excluded) for both and the ratio; for
+# W2 also the tool's mean Fx over the second half of the run in each code (lig_fx_N: LIGGGHTS'
+# instantaneous samples every 100 steps; tool_fx_N: soilbin's, the same sampling).
 # soilbin-dem runs with track_energy off, like LIGGGHTS (which computes no energy budget).
 # With BASELINE (another build dir) its soilbin-dem runs right after each of ours (same workload,
 # same thread count) and the columns before/ratio_before/speedup compare the two builds.
@@ -58,7 +66,7 @@ pairs:
     restitution: 0.1
     friction: 0.21
     rolling_friction: 0.41
-$( [ "$roll" = 1 ] && echo "    effects: [{name: rolling_epsd}]" )
+$( [ "$roll" = 1 ] && echo "    effects: [{name: rolling_epsd, parameters: {stiffness_factor: ${EPSD_STIFFNESS:-2.25}}}]" )
 particles:
   - liggghts_dump: {file: bed_$bed.txt, material: m}
 geometry:
@@ -95,8 +103,8 @@ PY
 }
 
 echo "# $(date -u +%FT%TZ) $(nproc) cores; $(liggghts -h 2>/dev/null | grep -m1 -o 'LIGGGHTS[^,]*' || echo LIGGGHTS)"
-printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" workload bed roll np N steps \
-  liggghts soilbin ratio B/part tool_fx_N
+printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s %-9s" workload bed roll np N steps \
+  liggghts soilbin ratio B/part tool_fx_N lig_fx_N
 [ -n "$BASE_DEM" ] && printf " %11s %12s %7s %9s" before ratio_before speedup B/p_before
 echo
 best() { python3 -c "import sys; v=[float(x) for x in sys.argv[1:] if x not in ('', '?')]; print('%.4e' % max(v) if v else '?')" "$@"; }
@@ -106,8 +114,10 @@ for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
   steps=${STEPS:-5000}; [ "$bed" = 100k ] && [ -z "${STEPS:-}" ] && steps=2000
   declare -A L=() S=() B=() N=() BY=() FX=() BBY=()
   for rep in $(seq "${REPS:-1}"); do
-    lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | grep "^$wl $bed $roll ")
-    for np in 1 2; do
+    lig=""
+    [ -n "${SKIP_LIGGGHTS:-}" ] || \
+      lig=$(STEPS=$steps ONLY="$wl $bed $roll" bash "$PEER/peer.sh" "$WORK/liggghts" | grep "^$wl $bed $roll ")
+    for np in ${NPS:-1 2}; do
       L[$np]="${L[$np]:-} $(echo "$lig" | awk -v np=$np '$4 == np {print $8}')"
       read -r pss n bytes fx <<< "$(ours "$wl" "$bed" "$roll" "$np" "$steps")"
       S[$np]="${S[$np]:-} $pss"; N[$np]=$n; BY[$np]=$bytes; FX[$np]=$fx
@@ -117,10 +127,13 @@ for w in ${WORKLOADS:-W1:20k:0 W1:20k:1 W2:20k:0 W2:20k:1 W1:100k:0}; do
       fi
     done
   done
-  for np in 1 2; do
+  for np in ${NPS:-1 2}; do
     l=$(best ${L[$np]}); pss=$(best ${S[$np]})
-    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s" "$wl" "$bed" "$roll" "$np" \
-      "${N[$np]}" "$steps" "$l" "$pss" "$(ratio "$pss" "$l")" "${BY[$np]}" "${FX[$np]}"
+    lfx=""
+    lf="$WORK/liggghts/force_${wl}_${bed}_r${roll}_np${np}.txt"
+    [ "$wl" = W2 ] && [ -f "$lf" ] && lfx=$(awk '!/^#/ {s[n++] = $2} END {for (i = int(n / 2); i < n; ++i) {t += s[i]; m++} if (m) printf "%.3f", t / m}' "$lf")
+    printf "%-4s %-5s %-4s %-4s %-7s %-6s %11s %11s %7s %9s %-9s %-9s" "$wl" "$bed" "$roll" "$np" \
+      "${N[$np]}" "$steps" "$l" "$pss" "$(ratio "$pss" "$l")" "${BY[$np]}" "${FX[$np]}" "$lfx"
     if [ -n "$BASE_DEM" ]; then
       bpss=$(best ${B[$np]})
       printf " %11s %12s %7s %9s" "$bpss" "$(ratio "$bpss" "$l")" "$(ratio "$pss" "$bpss")" "${BBY[$np]}"
