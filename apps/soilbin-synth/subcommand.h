@@ -10,7 +10,7 @@
 
 namespace soilbin::synth_cli {
 
-// argv[0] is "soilbin-synth <name>"; returns the process exit code (core/cli.h).
+// argv[0] is "soilbin-synth <name>"; returns the process exit code (cli::ParseAndRun: 0, 1, 2).
 using RunFunction = int (*)(int argc, char** argv);
 
 struct Subcommand {
