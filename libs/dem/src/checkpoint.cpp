@@ -125,6 +125,8 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
   w.Block("mesh_disp_build", mesh_disp);
   std::vector<std::int64_t> st = {stats_.steps, stats_.neighbor_rebuilds, stats_.resorts};
   w.Block("stats", st);
+  // The active zone's frozen flags (all zero without it; the wake marks are clear between steps).
+  w.Block("frozen", m.frozen);
   return WriteFileAtomically(path, w.str());
 }
 
@@ -293,6 +295,15 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   stats_.neighbor_rebuilds = st[1];
   stats_.resorts = st[2];
   stats_.neighbor_pairs = m.nl_j.size();
+  // The active zone's frozen flags: optional (a file without the block has none frozen).
+  m.frozen.assign(n, 0);
+  m.wake.assign(n, 0);
+  if (const auto it = blocks.find("frozen"); it != blocks.end()) {
+    if (it->second.size() != n) return ParseError(where + ": inconsistent block sizes (frozen)");
+    for (std::size_t i = 0; i < n; ++i) m.frozen[i] = it->second[i] != 0 ? 1 : 0;
+  }
+  m.num_frozen = static_cast<std::size_t>(std::count(m.frozen.begin(), m.frozen.end(), 1));
+  stats_.frozen_particles = m.num_frozen;
   // Cells are rebuilt at the next neighbour build; the cell assignment is needed only there.
   return Status::Ok();
 }

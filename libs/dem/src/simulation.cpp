@@ -54,6 +54,11 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (!(max_speed > 0) || !(runaway_factor > 1)) return fail("max_speed > 0, runaway_factor > 1");
   if (!(domain_max.array() > domain_min.array()).all())
     return fail("domain_max must exceed domain_min");
+  if (active_zone.enabled &&
+      (!(active_zone.rest_speed > 0) || !(active_zone.wake_distance >= 0) ||
+       !std::isfinite(active_zone.wake_distance) || active_zone.interval < 1)) {
+    return fail("active_zone: rest_speed > 0, wake_distance >= 0 and interval >= 1");
+  }
   return true;
 }
 
@@ -226,6 +231,8 @@ Status Simulation::Step(std::int64_t steps) {
 }
 
 EnergyBudget Simulation::Energy() const { return impl_->Energy(this); }
+
+const std::vector<std::uint8_t>& Simulation::frozen() const { return impl_->frozen; }
 
 double Simulation::BytesPerParticle() const {
   if (p_.size() == 0) return 0.0;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -159,6 +160,9 @@ Status Simulation::Impl::Setup(Simulation* s) {
   st_eff.assign(n * kMaxActiveEffects, 0.0);
   nl_offset.assign(n + 1, 0);
   mesh_disp_build.assign(s->geometries_.size(), Eigen::Vector3d::Zero());
+  frozen.assign(n, 0);
+  wake.assign(n, 0);
+  num_frozen = 0;
   return BuildNeighbors(s, s->options_.sort_interval > 0);
 }
 
@@ -179,6 +183,8 @@ void Simulation::Impl::Permute(Simulation* s, const std::vector<std::uint32_t>& 
   if (eff_stride > 0) ApplyOrder(wall_eff, order, kMaxWallContacts * eff_stride);
   ApplyOrder(wall_count, order, 1);
   if (!wall_energy.empty()) ApplyOrder(wall_energy, order, kMaxWallContacts);
+  ApplyOrder(frozen, order, 1);
+  ApplyOrder(wake, order, 1);
 }
 
 Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
@@ -477,6 +483,12 @@ void Simulation::Impl::PairForces(Simulation* s) {
   double* const rbuf = rev_buf.data();
   ContactState* const nstate = nl_state.data();
   const PairModel& pm0 = mt.model(0, 0);
+  // Active zone: pairs of two frozen particles are skipped (their history and reverse slot keep
+  // what they held); a frozen owner's own sums are not written (it keeps the force it froze with).
+  const bool zone = ZoneActive(s);
+  const std::uint8_t* const fr = frozen.data();
+  std::uint8_t* const wk = wake.data();
+  const double rest2 = s->options_.active_zone.rest_speed * s->options_.active_zone.rest_speed;
   constexpr std::uint32_t kListBlock = 64;  // Pairs tested per block of i's list.
   std::size_t touching = 0;
   // Pass 1, each pair once (by the particle with the smaller id): the force and torque on i are
@@ -494,6 +506,7 @@ void Simulation::Impl::PairForces(Simulation* s) {
       const double imi = ui.inv_mass;
       const Eigen::Vector3d v_i(ui.vx, ui.vy, ui.vz);
       const Eigen::Vector3d w_i(ui.wx, ui.wy, ui.wz);
+      const bool fi = zone && fr[i] != 0;
       double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
       int c = 0;
       double e_norm = 0, e_tang = 0, e_damp = 0, e_fric = 0;
@@ -518,8 +531,9 @@ void Simulation::Impl::PairForces(Simulation* s) {
           sep[nk][1] = dy;
           sep[nk][2] = dz;
           sep[nk][3] = qj.r;
-          nk += static_cast<std::uint32_t>((dx * dx + dy * dy + dz * dz < cut * cut) |
-                                           (ntouch[k] != 0) | any_effects);
+          nk += static_cast<std::uint32_t>(
+              ((dx * dx + dy * dy + dz * dz < cut * cut) | (ntouch[k] != 0) | any_effects) &
+              !(fi && fr[nj[k]] != 0));
         }
         for (std::uint32_t a = 0; a < nk; ++a) {
           const std::uint32_t k = keep[a];
@@ -565,6 +579,13 @@ void Simulation::Impl::PairForces(Simulation* s) {
             continue;
           }
           const bool over = d2 < cut * cut;
+          if (zone && over && fi != (fr[j] != 0)) {
+            // A frozen particle touched by one that moves faster than the rest speed wakes.
+            const double v2 = fi ? in.v_j.squaredNorm() : in.v_i.squaredNorm();
+            if (v2 > rest2) {
+              std::atomic_ref<std::uint8_t>(wk[fi ? i : j]).store(1, std::memory_order_relaxed);
+            }
+          }
           const std::uint8_t t = over ? 2 : 1;
           ntouch[k] = t;
           rtouch[rp] = t;
@@ -596,21 +617,27 @@ void Simulation::Impl::PairForces(Simulation* s) {
           }
         }
       }
-      pfx[i] = fx;
-      pfy[i] = fy;
-      pfz[i] = fz;
-      ptx[i] = tx;
-      pty[i] = ty;
-      ptz[i] = tz;
-      pcon[i] = c;
+      if (!fi) {
+        pfx[i] = fx;
+        pfy[i] = fy;
+        pfz[i] = fz;
+        ptx[i] = tx;
+        pty[i] = ty;
+        ptz[i] = tz;
+        pcon[i] = c;
+      }
       if constexpr (kEnergy) {
-        st_norm[i] = e_norm;
-        st_tang[i] = e_tang;
+        // A frozen owner keeps the stored energy it froze with (its pairs with frozen particles
+        // are not evaluated); what its pairs with moving ones dissipate is booked.
+        if (!fi) {
+          st_norm[i] = e_norm;
+          st_tang[i] = e_tang;
+        }
         acc_damp[i] += e_damp;
         acc_fric[i] += e_fric;
         for (int e = 0; e < num_active; ++e) {
           acc_eff[i * kMaxActiveEffects + e] += e_eff_w[e];
-          st_eff[i * kMaxActiveEffects + e] = e_eff_s[e];
+          if (!fi) st_eff[i * kMaxActiveEffects + e] = e_eff_s[e];
         }
       }
     }
@@ -646,6 +673,7 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
   }
   const std::size_t nchunks = (n + kChunk - 1) / kChunk;
   chunk_loads.assign(nchunks * ng * 8, 0.0);
+  const bool zone = ZoneActive(s);
   chunk_split.Prepare(nchunks, threads);
 #pragma omp parallel num_threads(threads)
   {
@@ -655,6 +683,22 @@ void Simulation::Impl::GeometryForces(Simulation* s, double kick) {
       double* loads = chunk_loads.data() + ch * ng * 8;  // Empty without geometry.
       const std::size_t end = std::min(n, (ch + 1) * kChunk);
       for (std::size_t i = ch * kChunk; i < end; ++i) {
+        if (zone && frozen[i]) {
+          // Frozen: its geometry contacts still load the walls, but it keeps its own force.
+          if (ng > 0 && (near_geom[i] || wall_count[i])) {
+            const double f6[6] = {p.fx[i], p.fy[i], p.fz[i], p.tx[i], p.ty[i], p.tz[i]};
+            const int c = p.contacts[i];
+            GeometryContacts<kEnergy>(s, i, disp, vel, loads);
+            p.fx[i] = f6[0];
+            p.fy[i] = f6[1];
+            p.fz[i] = f6[2];
+            p.tx[i] = f6[3];
+            p.ty[i] = f6[4];
+            p.tz[i] = f6[5];
+            p.contacts[i] = c;
+          }
+          continue;
+        }
         GatherReverse(p, i);
         if (ng > 0 && (near_geom[i] || wall_count[i])) {
           GeometryContacts<kEnergy>(s, i, disp, vel, loads);
@@ -924,8 +968,10 @@ Status Simulation::Impl::Advance(Simulation* s) {
                gz = s->options_.gravity.z();
   const int threads = Threads(s->options_, s->p_.size());
   double max_d2 = 0.0;
+  const bool zone = ZoneActive(s);
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(max : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
+    if (zone && frozen[i]) continue;  // Not integrated (at rest, at its frozen position).
     HalfKick(p, i, h, gx, gy, gz);
     p.x[i] += dt * p.vx[i];
     p.y[i] += dt * p.vy[i];
@@ -948,7 +994,90 @@ Status Simulation::Impl::Advance(Simulation* s) {
   }
   // Forces, then the second half kick, fused into the particle loop that gathers them.
   ComputeForces(s, /*accumulate=*/true, /*kick=*/h);
+  if (s->options_.active_zone.enabled) {
+    UpdateZone(s, (s->step_ + 1) % s->options_.active_zone.interval == 0);
+  }
   return Status::Ok();
+}
+
+void Simulation::Impl::UpdateZone(Simulation* s, bool check) {
+  ParticleArrays& p = s->p_;
+  const std::size_t n = p.size();
+  const ActiveZoneOptions& az = s->options_.active_zone;
+  const double rest2 = az.rest_speed * az.rest_speed;
+  // The moving meshes now: displacement and bounding box grown by the wake distance (a quick
+  // reject before the distance to the mesh's triangles).
+  struct Moving {
+    const TriangleMesh* mesh;
+    Eigen::Vector3d disp, lo, hi;
+  };
+  std::vector<Moving> moving;
+  if (check) {
+    for (int g : mesh_ids) {
+      const Geometry& geo = s->geometries_[g];
+      if (geo.motion.is_static()) continue;
+      const Eigen::Vector3d d = geo.motion.Displacement(s->time_);
+      const Eigen::Vector3d pad = Eigen::Vector3d::Constant(az.wake_distance);
+      moving.push_back(
+          {geo.mesh.get(), d, geo.mesh->min_corner() + d - pad, geo.mesh->max_corner() + d + pad});
+    }
+  }
+  const double wake2 = az.wake_distance * az.wake_distance;
+  // Within the wake distance of a moving mesh's surface (or inside its box when it is closer).
+  auto near_mesh = [&](const Eigen::Vector3d& x) {
+    for (const Moving& m : moving) {
+      if ((x.array() < m.lo.array()).any() || (x.array() > m.hi.array()).any()) continue;
+      const Eigen::Vector3d xl = x - m.disp;
+      for (int t = 0; t < m.mesh->num_triangles(); ++t) {
+        const auto& v = m.mesh->triangle_vertices(t);
+        MeshFeature f;
+        int idx;
+        const Eigen::Vector3d c = ClosestPointOnTriangle(
+            xl, m.mesh->vertex(v[0]), m.mesh->vertex(v[1]), m.mesh->vertex(v[2]), &f, &idx);
+        if ((xl - c).squaredNorm() < wake2) return true;
+      }
+    }
+    return false;
+  };
+  const double gx = s->options_.gravity.x(), gy = s->options_.gravity.y(),
+               gz = s->options_.gravity.z();
+  const double g2 = s->options_.gravity.squaredNorm();
+  const double a_rest = g2 > 0 ? 0.1 * std::sqrt(g2) : az.rest_speed / (az.interval * s->dt_);
+  const double a_rest2 = a_rest * a_rest;
+  const int threads = Threads(s->options_, n);
+  std::size_t count = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : count)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint8_t f = frozen[i];
+    if (f && wake[i]) f = 0;
+    wake[i] = 0;
+    if (check) {
+      const bool near = near_mesh(Eigen::Vector3d(p.x[i], p.y[i], p.z[i]));
+      if (f && near) {
+        f = 0;
+      } else if (!f && !near) {
+        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        const double w2 =
+            (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]) * p.radius[i] * p.radius[i];
+        // In equilibrium too (a particle released at rest is not at rest): the net acceleration
+        // below a tenth of gravity (without gravity: below rest_speed per check interval).
+        const double im = p.inv_mass[i];
+        const double ax = p.fx[i] * im + gx, ay = p.fy[i] * im + gy, az2 = p.fz[i] * im + gz;
+        const double a2 = ax * ax + ay * ay + az2 * az2;
+        if (v2 < rest2 && w2 < rest2 && a2 < a_rest2) {
+          f = 1;
+          p.vx[i] = p.vy[i] = p.vz[i] = 0.0;
+          p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
+          Pack(p, i);
+        }
+      }
+    }
+    frozen[i] = f;
+    count += f;
+  }
+  num_frozen = count;
+  s->stats_.frozen_particles = count;
+  s->stats_.frozen_particle_steps += static_cast<std::int64_t>(count);
 }
 
 Status Simulation::Impl::CheckHealth(Simulation* s) {
@@ -1046,7 +1175,7 @@ std::size_t Simulation::Impl::Bytes(const Simulation* s) const {
   b += (acc_damp.capacity() + acc_fric.capacity() + acc_wgeom.capacity() + acc_eff.capacity() +
         st_norm.capacity() + st_tang.capacity() + st_eff.capacity()) *
        8;
-  b += near_geom.capacity();
+  b += near_geom.capacity() + frozen.capacity() + wake.capacity();
   b += (cell_start.capacity() + cell_list.capacity() + cell_of.capacity() + perm.capacity()) * 4;
   b += tri_offset.capacity() * 4 + tri_entry.capacity() * 8;
   return b;

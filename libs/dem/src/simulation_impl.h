@@ -125,6 +125,18 @@ struct Simulation::Impl {
   // where the ranges fall changes no bit of the output.
   LoopSplit pair_split;   // Over particles: the pair loop.
   LoopSplit chunk_split;  // Over chunks of kChunk particles: the gather, geometry and kick loop.
+  // Active zone (SimulationOptions::active_zone): 1 where a particle is frozen; `wake` marks the
+  // frozen particles a moving one touched this step (set by the pair loop, any thread, as a set:
+  // relaxed atomic stores of 1), applied and cleared at the end of the step by UpdateZone.
+  std::vector<std::uint8_t> frozen, wake;
+  std::size_t num_frozen = 0;
+  // True while the active zone is on and something is frozen (the loops' frozen tests).
+  bool ZoneActive(const Simulation* s) const {
+    return s->options().active_zone.enabled && num_frozen > 0;
+  }
+  // End of a step: contact wakes; every `interval` steps (check) also the freeze and the wake by
+  // distance to the moving meshes.
+  void UpdateZone(Simulation* s, bool check);
 
   Status Setup(Simulation* s);
   Status BuildNeighbors(Simulation* s, bool sort);

@@ -80,6 +80,26 @@ struct Geometry {
   Eigen::Vector3d reference_point = Eigen::Vector3d::Zero();
 };
 
+// The active zone (docs/dem-engine.md, "Active zone"): particles at rest far from every moving
+// mesh are frozen: not integrated (position fixed, velocity and spin zero), their contacts with
+// other frozen particles not computed (the history and the stored energy kept as they were), their
+// geometry contacts still computed (so the loads on walls stay whole) but not applied. A frozen
+// particle keeps the force it had when it froze (at rest: its weight's reaction). It wakes when a
+// particle moving faster than rest_speed touches it (applied at the end of that step), or, at each
+// check, when its centre lies within wake_distance of a moving mesh's surface. Every `interval`
+// steps an active particle freezes when its speed and its spin times its radius are below
+// rest_speed, its net acceleration |F/m + g| below a tenth of gravity (in equilibrium: a particle
+// released at rest is not at rest) and it lies farther than wake_distance from every moving
+// mesh. Decisions are
+// per particle from this step's state (the contact wakes are a set), so results stay
+// bit-identical for any thread count; the frozen flags are checkpointed.
+struct ActiveZoneOptions {
+  bool enabled = false;
+  double rest_speed = 0.005;   // m/s, > 0.
+  double wake_distance = 0.1;  // m, >= 0.
+  int interval = 50;           // Steps between freeze checks, >= 1.
+};
+
 struct SimulationOptions {
   double time_step = 0;                // s; 0 means rayleigh_fraction x the Rayleigh step.
   double rayleigh_fraction = 0.2;      // Used when time_step = 0.
@@ -107,6 +127,7 @@ struct SimulationOptions {
   // Domain (for the cell grid); particles leaving it are an error naming the particle.
   Eigen::Vector3d domain_min{-1, -1, -1};
   Eigen::Vector3d domain_max{1, 1, 1};
+  ActiveZoneOptions active_zone;
   bool IsValid(std::string* error) const;
 };
 
@@ -137,8 +158,10 @@ struct SimulationStats {
   std::int64_t steps = 0;
   std::int64_t neighbor_rebuilds = 0;
   std::int64_t resorts = 0;
-  std::size_t neighbor_pairs = 0;  // Pairs in the current Verlet list.
-  std::size_t touching_pairs = 0;  // Particle-particle contacts in the last evaluation.
+  std::size_t neighbor_pairs = 0;          // Pairs in the current Verlet list.
+  std::size_t touching_pairs = 0;          // Particle-particle contacts in the last evaluation.
+  std::size_t frozen_particles = 0;        // Frozen by the active zone now.
+  std::int64_t frozen_particle_steps = 0;  // Sum over the steps of the frozen particles.
 };
 
 class Simulation {
@@ -166,6 +189,8 @@ class Simulation {
   // the step that rayleigh_fraction and max_rayleigh_fraction apply to.
   double stable_time_step() const { return stable_dt_; }
   const ParticleArrays& particles() const { return p_; }
+  // 1 where the active zone has particle i frozen now (the order of particles()).
+  const std::vector<std::uint8_t>& frozen() const;
   const std::vector<Geometry>& geometries() const { return geometries_; }
   const std::vector<GeometryLoad>& geometry_loads() const { return loads_; }
   EnergyBudget Energy() const;
