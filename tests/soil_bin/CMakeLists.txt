@@ -22,3 +22,5 @@ soilbin_test(NAME soil_bin_resolution_cli_test SOURCES resolution_cli_test.cpp
 if(TARGET soil_bin_resolution_cli_test)
   add_dependencies(soil_bin_resolution_cli_test soilbin-dem)
 endif()
+soilbin_test(NAME soil_bin_mirror_plane_test SOURCES mirror_plane_test.cpp
+             DEPS soilbin::soil_bin soilbin::dem soilbin::core)

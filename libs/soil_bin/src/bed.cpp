@@ -23,11 +23,13 @@ using nlohmann::json;
 
 namespace {
 
-// The model at the run's particle size (IsValid has checked that it scales).
+// The model at the run's particle size (IsValid has checked that it scales), with the mirror
+// plane's material when the bin has one.
 dem::Scenario RunSizePhysics(const BinSettings& s) {
   dem::Scenario sc = s.physics;
   const Status st = ToRunSize(s, &sc);
   SOILBIN_CHECK(st.ok()) << st.ToString();
+  AddMirrorMaterial(s, &sc);
   return sc;
 }
 
@@ -56,15 +58,17 @@ dem::Scenario SettleScenario(const BinSettings& s, double solid_density) {
     }
   }
   const double m = MeanParticleMass(s, solid_density);
-  const long long n = std::llround(s.target_bulk_density * s.length * s.width * s.bed_height / m);
+  const long long n =
+      std::llround(s.target_bulk_density * s.length * s.SimulatedWidth() * s.bed_height / m);
   const double a = 1.13 * dmax;
-  const long long per_layer = static_cast<long long>(std::floor((s.length - 0.5 * a) / a)) *
-                              static_cast<long long>(std::floor((s.width - 0.5 * a) / a));
+  const long long per_layer =
+      static_cast<long long>(std::floor((s.length - 0.5 * a) / a)) *
+      static_cast<long long>(std::floor((s.SimulatedWidth() - 0.5 * a) / a));
   const long long layers = (n + per_layer - 1) / std::max(1LL, per_layer);
   dem::ParticleSourceSpec src;
   src.kind = dem::ParticleSourceSpec::Kind::kLattice;
   src.material = s.soil_material;
-  src.min = Eigen::Vector3d(0.25 * a, 0.25 * a, 0.25 * a);
+  src.min = Eigen::Vector3d(0.25 * a, s.YMin() + 0.25 * a, 0.25 * a);
   src.max = Eigen::Vector3d(s.length - 0.25 * a, s.width - 0.25 * a, (layers + 0.5) * a);
   src.count = static_cast<int>(n);
   src.diameter.distribution = dem::SizeDistribution::kUniform;
@@ -73,14 +77,8 @@ dem::Scenario SettleScenario(const BinSettings& s, double solid_density) {
   src.diameter.value = d;
   src.jitter = 0.02 * d;
   sc.particles.push_back(src);
-  dem::GeometrySpec box;
-  box.name = "bin";
-  box.kind = dem::GeometrySpec::Kind::kBox;
-  box.material = s.tool_material;
-  box.box_min = Eigen::Vector3d::Zero();
-  box.box_max = Eigen::Vector3d(s.length, s.width, std::max(s.height, src.max.z() + a));
-  sc.geometry.push_back(box);
-  sc.options.domain_min = Eigen::Vector3d::Constant(-2 * dmax);
+  sc.geometry = BinWalls(s, std::max(s.height, src.max.z() + a));
+  sc.options.domain_min = Eigen::Vector3d(-2 * dmax, s.YMin() - 2 * dmax, -2 * dmax);
   sc.options.domain_max =
       Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, src.max.z() + 1.0);
   sc.duration = s.settle_time;
@@ -106,14 +104,15 @@ BedMeasure MeasureBed(const dem::ParticleArrays& p, const BinSettings& s, double
   BedMeasure m;
   const double cell = s.particle_diameter;
   const int nx = std::max(1, static_cast<int>(s.length / cell));
-  const int ny = std::max(1, static_cast<int>(s.width / cell));
+  const double y_min = s.YMin(), width = s.SimulatedWidth();
+  const int ny = std::max(1, static_cast<int>(width / cell));
   std::vector<double> top(static_cast<std::size_t>(nx) * ny, -1.0);
   double mass = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = p.radius[i];
     mass += solid_density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const int cx = std::clamp(static_cast<int>(p.x[i] / cell), 0, nx - 1);
-    const int cy = std::clamp(static_cast<int>(p.y[i] / cell), 0, ny - 1);
+    const int cy = std::clamp(static_cast<int>((p.y[i] - y_min) / cell), 0, ny - 1);
     double& t = top[static_cast<std::size_t>(cy) * nx + cx];
     t = std::max(t, p.z[i] + r);
   }
@@ -127,10 +126,10 @@ BedMeasure MeasureBed(const dem::ParticleArrays& p, const BinSettings& s, double
   }
   m.mass = mass;
   m.surface_height = cols > 0 ? sum / cols : 0.0;
-  m.bulk_density = m.surface_height > 0 ? mass / (s.length * s.width * m.surface_height) : 0.0;
+  m.bulk_density = m.surface_height > 0 ? mass / (s.length * width * m.surface_height) : 0.0;
   // Core: the middle half in x and y, 20-80 % of the height; particles by their centres.
-  const double x0 = 0.25 * s.length, x1 = 0.75 * s.length, y0 = 0.25 * s.width, y1 = 0.75 * s.width,
-               z0 = 0.2 * m.surface_height, z1 = 0.8 * m.surface_height;
+  const double x0 = 0.25 * s.length, x1 = 0.75 * s.length, y0 = y_min + 0.25 * width,
+               y1 = y_min + 0.75 * width, z0 = 0.2 * m.surface_height, z1 = 0.8 * m.surface_height;
   double core = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.x[i] >= x0 && p.x[i] < x1 && p.y[i] >= y0 && p.y[i] < y1 && p.z[i] >= z0 && p.z[i] < z1) {
@@ -241,7 +240,7 @@ Result<BedSummary> PrepareBed(const BinSettings& s, const fs::path& cache_dir, b
     // first press goes to the height where the particle mass gives the target density; the bed
     // springs back a little, so while the density is short of the target by more than
     // density_tolerance the next press goes deeper in proportion, h <- h rho_b / rho_target.
-    double h_press = m.mass / (s.target_bulk_density * s.length * s.width);
+    double h_press = m.mass / (s.target_bulk_density * s.length * s.SimulatedWidth());
     while (presses < s.max_presses) {
       ++presses;
       const double z_top = [&] {

@@ -27,6 +27,16 @@ dem::ShankParameters ShankAt(const BinSettings& s, const BedSummary& bed, const 
 bool InsideOrTouching(const std::vector<dem::Triangle>& tris, const Eigen::Vector3d& x,
                       double radius);
 
+// The bin's walls up to `top`: the open box (bin.0 bottom, bin.1 back x = 0, bin.2 front end
+// x = L, bin.3 side y = 0, bin.4 side y = W) in the tool's material; with the mirror plane the
+// box's y = 0 side is replaced by the plane "mirror" at y = W / 2 (normal +y) in the plane's own
+// material, and bin.3 is absent (bin_walls.cpp).
+std::vector<dem::GeometrySpec> BinWalls(const BinSettings& s, double top);
+// With the mirror plane: adds its material (the soil's density and Poisson's ratio, 1e6 x the
+// stiffest material's shear modulus: rigid) and its pairs (with the soil: the soil-soil pair's
+// restitution, no friction, no rolling resistance, no effects) to `model`. Nothing without it.
+void AddMirrorMaterial(const BinSettings& s, dem::Scenario* model);
+
 }  // namespace soilbin::soil_bin
 
 #endif  // SOILBIN_SOIL_BIN_SRC_INTERNAL_H_

@@ -122,6 +122,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   sc.name = fmt::format("{}_{}_v{:g}_d{:g}", s.name, variant.name, c.speed_mm_s, c.depth_mm);
   SOILBIN_RETURN_IF_ERROR(ApplyVariant(variant, &sc));
   SOILBIN_RETURN_IF_ERROR(ToRunSize(s, &sc));
+  AddMirrorMaterial(s, &sc);
   if (o.num_threads >= 0)
     sc.options.num_threads = o.num_threads;
   else
@@ -153,12 +154,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   src.material = s.soil_material;
   src.file = fs::absolute(out_dir / "bed.dump");
   sc.particles.push_back(src);
-  dem::GeometrySpec box;
-  box.name = "bin";
-  box.kind = dem::GeometrySpec::Kind::kBox;
-  box.material = s.tool_material;
-  box.box_max = Eigen::Vector3d(s.length, s.width, s.height);
-  sc.geometry.push_back(box);
+  sc.geometry = BinWalls(s, s.height);
   dem::GeometrySpec tool;
   tool.name = "shank";
   tool.kind = dem::GeometrySpec::Kind::kShank;
@@ -168,8 +164,14 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   tool.motion_times = {0.0, s.ramp_time};
   tool.motion_velocities = {Eigen::Vector3d::Zero(), Eigen::Vector3d(speed, 0, 0)};
   sc.geometry.push_back(tool);
+  if (s.active_zone) {
+    sc.options.active_zone.enabled = true;
+    sc.options.active_zone.rest_speed = s.RestSpeed(speed);
+    sc.options.active_zone.wake_distance = s.WakeDistance();
+    sc.options.active_zone.interval = s.zone_interval;
+  }
   const double dmax = s.particle_diameter * (1 + s.diameter_spread);
-  sc.options.domain_min = Eigen::Vector3d(-2 * dmax, -2 * dmax, -2 * dmax);
+  sc.options.domain_min = Eigen::Vector3d(-2 * dmax, s.YMin() - 2 * dmax, -2 * dmax);
   sc.options.domain_max = Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, s.height + 1.0);
   SOILBIN_ASSIGN_OR_RETURN(auto sim, dem::BuildSimulation(sc));
   fs::remove(out_dir / "bed.dump", ec);
@@ -181,7 +183,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       std::max<std::int64_t>(1, std::llround(s.force_interval_s / sim->time_step()));
   const auto energy_every =
       std::max<std::int64_t>(1, std::llround(s.energy_interval_s / sim->time_step()));
-  // Geometry indices: bin.0 bottom, bin.1 back (x = 0), bin.2 front end (x = L), bin.3/4 sides.
+  // Geometry indices: bin.0 bottom, bin.1 back (x = 0), bin.2 front end (x = L), bin.3/4 sides
+  // (no bin.3 with the mirror plane, BinWalls).
   int shank_index = -1;
   std::vector<int> wall_index;
   for (std::size_t g = 0; g < sim->geometries().size(); ++g) {
@@ -207,6 +210,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   std::vector<Eigen::Vector3d> wall_acc(wall_index.size(), Eigen::Vector3d::Zero());
   double contacts_acc = 0;
   std::int64_t in_acc = 0;
+  const double load = s.LoadFactor();
   std::optional<ProgressBar> bar;
   if (o.progress) bar.emplace(steps, "steps");
   for (std::int64_t k = 1; k <= steps; ++k) {
@@ -222,11 +226,15 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       const Eigen::Vector3d f = acc / static_cast<double>(in_acc);
       const double t = sim->time() - 0.5 * (in_acc - 1) * sim->time_step();
       trace.time_s.push_back(t);
-      trace.draft_N.push_back(-f.x());
-      trace.vertical_N.push_back(-f.z());
-      trace.lateral_N.push_back(f.y());
-      forces += fmt::format("{},{},{},{},{:.3g}", Num(t), Num(-f.x()), Num(-f.z()), Num(f.y()),
-                            contacts_acc / static_cast<double>(in_acc));
+      // The full tool's forces: with the mirror plane the simulated half carries half the draft
+      // and half the vertical force, and the halves' lateral forces cancel.
+      const double draft = load * -f.x(), vertical = load * -f.z();
+      const double lateral = s.mirror_plane ? 0.0 : f.y();
+      trace.draft_N.push_back(draft);
+      trace.vertical_N.push_back(vertical);
+      trace.lateral_N.push_back(lateral);
+      forces += fmt::format("{},{},{},{},{:.3g}", Num(t), Num(draft), Num(vertical), Num(lateral),
+                            load * contacts_acc / static_cast<double>(in_acc));
       for (std::size_t w = 0; w < wall_index.size(); ++w) {
         const Eigen::Vector3d fw = wall_acc[w] / static_cast<double>(in_acc);
         wall_trace[w].push_back(fw);
@@ -243,6 +251,10 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   }
   bar.reset();
   sum.steps = sim->step_count();
+  if (sum.steps > 0 && sum.particles > 0) {
+    sum.frozen_fraction = static_cast<double>(sim->stats().frozen_particle_steps) /
+                          (static_cast<double>(sum.steps) * static_cast<double>(sum.particles));
+  }
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "forces.csv", forces));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "energy.csv", energy));
   sum.outputs = {out_dir / "forces.csv", out_dir / "energy.csv"};
@@ -276,7 +288,10 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       if (n == 0) continue;
       mean /= n;
       const Eigen::Vector3d change = mean - wall_start[w];
-      const double horizontal = std::hypot(change.x(), change.y());
+      // With the mirror plane the full bin's bottom and end wall carry twice the half's change;
+      // its side wall bin.4 is the same wall.
+      const bool own_wall = sim->geometries()[wall_index[w]].name == "bin.4";
+      const double horizontal = (own_wall ? 1.0 : load) * std::hypot(change.x(), change.y());
       const double ratio = std::abs(steady.mean) > 0 ? horizontal / std::abs(steady.mean) : 0.0;
       sum.max_wall_force_ratio = std::max(sum.max_wall_force_ratio, ratio);
       if (ratio > s.wall_force_ratio) {
@@ -310,7 +325,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   }
   // Domain check on where the loosened particles came from.
   if (loosened_total > 0) {
-    if (min_y < margin || max_y > s.width - margin) {
+    // With the mirror plane the centreline is no wall: only the far side is checked.
+    if ((!s.mirror_plane && min_y < margin) || max_y > s.width - margin) {
       sum.warnings.push_back(fmt::format(
           "loosened particles reach a side wall (y from {:.1f} to {:.1f} mm, bin {:.0f} mm wide): "
           "widen the bin",
@@ -325,6 +341,54 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
           "loosened particles reach the end wall (x up to {:.1f} mm of {:.0f} mm): lengthen the "
           "bin or shorten the travel",
           1e3 * max_x, 1e3 * s.length));
+    }
+  }
+  // The active zone is wide enough when no loosened particle started outside it: farther than
+  // wake_distance - wall_margin from the shank at every point of its path (sampled every half
+  // margin). Beyond that the soil was frozen until something woke it, so a loosened particle
+  // there means the disturbance outran the zone.
+  if (s.active_zone && loosened_total > 0) {
+    const auto& tool_geo = sim->geometries()[shank_index];
+    const Eigen::Vector3d d_end = tool_geo.motion.Displacement(sim->time());
+    const double reach = std::max(0.0, s.WakeDistance() - margin);
+    const int samples = 1 + static_cast<int>(std::ceil(d_end.norm() / (0.5 * margin)));
+    int outside = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!loosened[i]) continue;
+      const Eigen::Vector3d x0(p.x0[i], p.y0[i], p.z0[i]);
+      bool inside = false;
+      for (int k = 0; k <= samples && !inside; ++k) {
+        const Eigen::Vector3d xl = x0 - d_end * (static_cast<double>(k) / samples);
+        for (const auto& t : tris) {
+          dem::MeshFeature f;
+          int idx;
+          const Eigen::Vector3d c =
+              dem::ClosestPointOnTriangle(xl, t.v[0], t.v[1], t.v[2], &f, &idx);
+          if ((xl - c).norm() < reach) {
+            inside = true;
+            break;
+          }
+        }
+      }
+      outside += inside ? 0 : 1;
+    }
+    if (outside > 0) {
+      sum.warnings.push_back(fmt::format(
+          "{} loosened particle(s) started beyond the active zone (farther than wake_distance "
+          "{:.0f} mm less the margin from the shank's path): raise active_zone.wake_distance",
+          outside, 1e3 * s.WakeDistance()));
+    }
+  }
+  // The mirror plane holds when no particle has been pushed through it (a centre behind the plane
+  // means an overlap above a radius: a time step or a load the rigid plane cannot carry).
+  if (s.mirror_plane) {
+    int through = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) through += p.y[i] < s.YMin() ? 1 : 0;
+    if (through > 0) {
+      sum.warnings.push_back(fmt::format(
+          "{} particle(s) pushed through the mirror plane (centre at y < {:.1f} mm): the half bin "
+          "is not symmetric; shorten the time step",
+          through, 1e3 * s.YMin()));
     }
   }
   // One section: the undisturbed particles' upper envelope and the photographs' routine.
@@ -347,7 +411,10 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
         ++sec.loosened;
         continue;
       }
-      undisturbed.push_back({1e3 * (p.y[i] - 0.5 * s.width), 1e3 * (p.z[i] + p.radius[i])});
+      const double yc = 1e3 * (p.y[i] - 0.5 * s.width), top = 1e3 * (p.z[i] + p.radius[i]);
+      undisturbed.push_back({yc, top});
+      // The mirror half: the profile of the full tool is the simulated half and its image.
+      if (s.mirror_plane && yc > 0) undisturbed.push_back({-yc, top});
     }
     profile::EnvelopeOptions eo;
     eo.bin_mm = 1e3 * s.particle_diameter;
@@ -438,6 +505,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
             {"bed_hash", fmt::format("{:016x}", bed.bed_hash)},
             {"bed_bulk_density_kg_m3", bed.bulk_density},
             {"particles", sum.particles},
+            {"mirror_plane", s.mirror_plane},
             {"steps", sum.steps},
             {"time_step_s", sum.time_step},
             {"steady_found", sum.steady_found},
@@ -462,6 +530,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
             {"section_particles", sum.section_particles},
             {"loosened_in_section", sum.loosened_particles},
             {"max_wall_force_ratio", sum.max_wall_force_ratio},
+            {"active_zone", s.active_zone},
+            {"frozen_fraction", sum.frozen_fraction},
             {"warnings", sum.warnings},
             {"wall_seconds", sum.wall_seconds}};
   for (const auto& [n, v] : sum.Outputs()) j[n] = std::isfinite(v) ? json(v) : json(nullptr);

@@ -45,6 +45,13 @@ double BinSettings::WallMargin() const {
   return std::isnan(wall_margin) ? 1.5 * particle_diameter : wall_margin;
 }
 
+double BinSettings::RestSpeed(double speed_m_s) const {
+  return std::isnan(rest_speed) ? 0.01 * speed_m_s : rest_speed;
+}
+double BinSettings::WakeDistance() const {
+  return std::isnan(wake_distance) ? 2.0 * bed_height : wake_distance;
+}
+
 double BinSettings::CoarseGrainingFactor() const {
   return calibrated_diameter > 0 ? particle_diameter / calibrated_diameter : 1.0;
 }
@@ -72,6 +79,9 @@ bool BinSettings::IsValid(std::string* error) const {
   need(start_x > 0 && travel > 0 && ramp_time >= 0, "tool start_x and travel must be positive");
   need(force_interval_s > 0 && energy_interval_s > 0, "output intervals must be positive");
   need(wall_force_ratio > 0, "domain_check.wall_force_ratio must be positive");
+  need(std::isnan(rest_speed) || rest_speed > 0, "active_zone.rest_speed must be positive");
+  need(std::isnan(wake_distance) || wake_distance >= 0, "active_zone.wake_distance must be >= 0");
+  need(zone_interval >= 1, "active_zone.interval must be >= 1");
   need(SliceThickness() > 0 && LoosenedDisplacement() > 0, "rupture settings must be positive");
   need(SectionX() > 0 && SectionX() < length, "rupture.section_x must lie inside the bin");
   need(rupture_sections >= 1 && rupture_sections <= 100, "rupture.sections must be in [1, 100]");
@@ -90,6 +100,15 @@ bool BinSettings::IsValid(std::string* error) const {
     tool |= m.name == tool_material;
   }
   need(soil, "the model has no material '" + soil_material + "'");
+  if (mirror_plane) {
+    for (const auto& m : physics.materials) {
+      need(m.name != kMirrorMaterial,
+           "bin.mirror_plane: the model must not have a material named '" +
+               std::string(kMirrorMaterial) + "' (the plane's own)");
+    }
+    need(2 * particle_diameter < 0.5 * width - 0.5 * shank.thickness,
+         "bin.mirror_plane: the half bin must be wider than the half shank plus two diameters");
+  }
   need(tool, "the model has no material '" + tool_material + "'");
   need(calibrated_diameter >= 0, "particles.calibrated_diameter must be >= 0");
   if (e.empty() && calibrated_diameter > 0) {
@@ -119,7 +138,11 @@ std::string BinSettings::CanonicalText() const {
          (calibrated_diameter > 0 ? fmt::format("\ncoarse_graining={}", calibrated_diameter)
                                   : std::string()) +
          (rupture_sections > 1 ? fmt::format("\nsections={},{}", rupture_sections, SectionSpan())
-                               : std::string());
+                               : std::string()) +
+         (mirror_plane ? std::string("\nmirror_plane=1") : std::string()) +
+         (active_zone
+              ? fmt::format("\nactive_zone={},{},{}", rest_speed, WakeDistance(), zone_interval)
+              : std::string());
 }
 
 std::string Variant::CanonicalText() const {
@@ -230,6 +253,7 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
   s.length = b["length"].get<double>();
   s.width = b["width"].get<double>();
   s.height = b["height"].get<double>();
+  s.mirror_plane = b.value("mirror_plane", s.mirror_plane);
   const json& p = j["particles"];
   s.particle_diameter = p["diameter"].get<double>();
   s.diameter_spread = Num(p, "spread", s.diameter_spread);
@@ -274,6 +298,13 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
     const json& d = j["domain_check"];
     s.wall_margin = Num(d, "wall_margin", s.wall_margin);
     s.wall_force_ratio = Num(d, "wall_force_ratio", s.wall_force_ratio);
+  }
+  if (j.contains("active_zone")) {
+    const json& z = j["active_zone"];
+    s.active_zone = z.value("enabled", true);
+    s.rest_speed = Num(z, "rest_speed", s.rest_speed);
+    s.wake_distance = Num(z, "wake_distance", s.wake_distance);
+    s.zone_interval = z.value("interval", s.zone_interval);
   }
   if (j.contains("steady")) {
     const json& st = j["steady"];

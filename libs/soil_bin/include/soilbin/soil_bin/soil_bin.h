@@ -45,6 +45,9 @@
 
 namespace soilbin::soil_bin {
 
+// The mirror plane's material (added to the model when BinSettings::mirror_plane is set).
+inline constexpr char kMirrorMaterial[] = "mirror_plane";
+
 struct BinSettings {
   std::string name = "soil_bin";
   // Materials, pairs, time step, damping, gravity and seed of the DEM model (its particles,
@@ -54,6 +57,14 @@ struct BinSettings {
   std::string tool_material = "steel";  // Shank, walls and compaction plate.
   // The box (m), origin at the back-bottom-left corner; travel along +x, y across, z up.
   double length = 0.40, width = 0.24, height = 0.16;
+  // Mirror plane on the shank's centreline y = width / 2 (docs/soil-bin.md, "Mirror plane"): the
+  // bed fills only y in [width / 2, width] against a rigid, frictionless plane (restitution of
+  // the soil-soil pair, no rolling resistance, no effects), the plane a particle would meet its
+  // own mirror image on: for a sphere and its image the Hertz force and its damping equal those
+  // of a rigid wall of the same restitution, and the tangential slip at that contact is zero by
+  // symmetry. The outputs are the full tool's: draft and vertical force doubled, the lateral
+  // force 0 (symmetry), the rupture profile mirrored about the centreline before its area.
+  bool mirror_plane = false;
   // Particles: uniform diameters in [d (1 - spread), d (1 + spread)] (m). The article's 3 mm
   // is already coarse-grained 3x from D60 = 0.98 mm; larger d coarse-grains further.
   double particle_diameter = 0.010;
@@ -96,6 +107,15 @@ struct BinSettings {
   // Domain check. NaN: 1.5 d.
   double wall_margin = std::numeric_limits<double>::quiet_NaN();
   double wall_force_ratio = 0.10;
+  // Active zone (docs/soil-bin.md, "Active zone"; dem::ActiveZoneOptions): particles at rest
+  // (speed and spin x radius below rest_speed, in equilibrium) farther than wake_distance from
+  // the shank's surface are frozen, checked every zone_interval steps, and wake when the shank
+  // comes within wake_distance or a moving particle touches them. NaN: rest_speed 1 % of the travel
+  // speed, wake_distance twice the bed height.
+  bool active_zone = false;
+  double rest_speed = std::numeric_limits<double>::quiet_NaN();
+  double wake_distance = std::numeric_limits<double>::quiet_NaN();
+  int zone_interval = 50;
   signal::SteadyStateOptions steady;  // Default: soilbin-draft's defaults.
   int num_threads = 0;                // DEM threads per run (0: all cores).
   bool figures = true;                // Velocity views and energy plot (gnuplot).
@@ -106,6 +126,13 @@ struct BinSettings {
   double SectionSpan() const;
   std::vector<double> SectionPositions() const;  // x of each section (m), back to front.
   double WallMargin() const;
+  double RestSpeed(double speed_m_s) const;
+  double WakeDistance() const;
+  // The simulated part of the bin across: [YMin(), width] (YMin() = width / 2 with the mirror).
+  double YMin() const { return mirror_plane ? 0.5 * width : 0.0; }
+  double SimulatedWidth() const { return width - YMin(); }
+  // 2 with the mirror plane (the simulated half carries half of the tool's load), else 1.
+  double LoadFactor() const { return mirror_plane ? 2.0 : 1.0; }
   // s = particle_diameter / calibrated_diameter (1 without coarse graining).
   double CoarseGrainingFactor() const;
   bool IsValid(std::string* error) const;
@@ -191,6 +218,8 @@ struct BinRunSummary {
   int rupture_sections_found = 0;
   double rupture_section_sd_mm2 = std::numeric_limits<double>::quiet_NaN();  // >= 2 found.
   double max_wall_force_ratio = 0;
+  // Active zone: the mean fraction of the particles frozen over the run's steps (0 without it).
+  double frozen_fraction = 0;
   std::vector<std::string> warnings;  // Domain too tight, and the like.
   double wall_seconds = 0;
   std::vector<std::filesystem::path> outputs;
