@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The active zone against the same bin without it (docs/soil-bin.md, "Active zone"): one
+# The active zone against the same bin without it (docs/resolution.md, "Active zone"): one
 # condition on a long bin, several seeds, interleaved (off, on, per seed) so both see the same
 # machine load; prints per run the steady draft, vertical force, rupture area, the mean frozen
 # fraction and the wall time, then the seed means, SDs and CVs and the wall-time ratio off / on

@@ -1,4 +1,4 @@
-# The active-zone benchmark bin (benchmarks/dem/active_zone.sh, docs/soil-bin.md "Active
+# The active-zone benchmark bin (benchmarks/dem/active_zone.sh, docs/resolution.md "Active
 # zone"): bin_mirror.yaml made twice as long (900 mm, 600 mm of travel) and run as a half against
 # the mirror plane, so that most of the bed lies far ahead of or behind the tool at any time.
 # A reduced bin (12 mm particles, the shank about two particles wide). The script runs it with

@@ -1,4 +1,4 @@
-# The mirror-plane benchmark bin (benchmarks/dem/mirror_plane.sh, docs/soil-bin.md "Mirror
+# The mirror-plane benchmark bin (benchmarks/dem/mirror_plane.sh, docs/resolution.md "Mirror
 # plane"): the CI bin's model and 12 mm particles (tests/data/pipeline/bin_e2e.yaml) in a box
 # made long enough for a steady window (450 mm, 300 mm of travel) and wide enough that the
 # loosened zone stays off the side walls at 40 mm depth. A reduced bin: the shank is about two

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The mirror plane against the full bin (docs/soil-bin.md, "Mirror plane"): one condition on the
+# The mirror plane against the full bin (docs/resolution.md, "Mirror plane"): one condition on the
 # same bin run full and as a half against the symmetry plane, for several seeds, interleaved
 # (full, mirror, per seed) so both see the same machine load; prints per run the steady draft,
 # vertical force, rupture area, particles and wall time, then the seed means, SDs and CVs and the

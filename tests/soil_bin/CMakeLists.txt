@@ -24,3 +24,8 @@ if(TARGET soil_bin_resolution_cli_test)
 endif()
 soilbin_test(NAME soil_bin_mirror_plane_test SOURCES mirror_plane_test.cpp
              DEPS soilbin::soil_bin soilbin::dem soilbin::core)
+soilbin_test(NAME soil_bin_mirror_zone_test SOURCES mirror_zone_test.cpp
+             DEPS soilbin::soil_bin soilbin::core LABELS long)
+if(TARGET soil_bin_mirror_zone_test)
+  add_dependencies(soil_bin_mirror_zone_test soilbin-dem)
+endif()

@@ -1,4 +1,4 @@
-// The mirror plane on the shank's centreline (BinSettings::mirror_plane, docs/soil-bin.md): its
+// The mirror plane on the shank's centreline (BinSettings::mirror_plane, docs/resolution.md): its
 // settings and walls, and the boundary condition against the physics it stands for: a sphere
 // hitting the rigid, frictionless plane moves exactly as a sphere hitting its own mirror image.
 #include <gtest/gtest.h>

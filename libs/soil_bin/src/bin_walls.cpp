@@ -1,4 +1,4 @@
-// The bin's walls and the mirror plane on the shank's centreline (internal.h, docs/soil-bin.md).
+// The bin's walls and the mirror plane on the shank's centreline (internal.h, docs/resolution.md).
 #include <algorithm>
 
 #include "internal.h"
@@ -57,7 +57,7 @@ void AddMirrorMaterial(const BinSettings& s, dem::Scenario* model) {
   for (const auto& m : model->materials) others.push_back(m.name);
   model->materials.push_back(mirror);
   // Soil against the plane: its image slides with it (no tangential slip at that contact in a
-  // symmetric field), so no friction; no rolling resistance and no effects (docs/soil-bin.md
+  // symmetric field), so no friction; no rolling resistance and no effects (docs/resolution.md
   // says what that leaves out). The other pairs never meet (geometry against geometry).
   for (const auto& name : others) {
     dem::Scenario::Pair p;

@@ -57,7 +57,7 @@ struct BinSettings {
   std::string tool_material = "steel";  // Shank, walls and compaction plate.
   // The box (m), origin at the back-bottom-left corner; travel along +x, y across, z up.
   double length = 0.40, width = 0.24, height = 0.16;
-  // Mirror plane on the shank's centreline y = width / 2 (docs/soil-bin.md, "Mirror plane"): the
+  // Mirror plane on the shank's centreline y = width / 2 (docs/resolution.md, "Mirror plane"): the
   // bed fills only y in [width / 2, width] against a rigid, frictionless plane (restitution of
   // the soil-soil pair, no rolling resistance, no effects), the plane a particle would meet its
   // own mirror image on: for a sphere and its image the Hertz force and its damping equal those
@@ -107,7 +107,7 @@ struct BinSettings {
   // Domain check. NaN: 1.5 d.
   double wall_margin = std::numeric_limits<double>::quiet_NaN();
   double wall_force_ratio = 0.10;
-  // Active zone (docs/soil-bin.md, "Active zone"; dem::ActiveZoneOptions): particles at rest
+  // Active zone (docs/resolution.md, "Active zone"; dem::ActiveZoneOptions): particles at rest
   // (speed and spin x radius below rest_speed, in equilibrium) farther than wake_distance from
   // the shank's surface are frozen, checked every zone_interval steps, and wake when the shank
   // comes within wake_distance or a moving particle touches them. NaN: rest_speed 1 % of the travel
