@@ -62,6 +62,13 @@ TEST(LiggghtsDeckTest, WhatLiggghtsCannotRunIsRefused) {
     if (e.name == "rolling_epsd") e.given.push_back({"stiffness_factor", 0.5});
   }
   EXPECT_NE(Refusal(soft).find("below the 1 that LIGGGHTS' epsd3 accepts"), std::string::npos);
+  // A half bin against the mirror plane, or frozen soil, has no counterpart in the full-box deck.
+  BinSettings half = Tiny();
+  half.mirror_plane = true;
+  EXPECT_NE(Refusal(half).find("bin.mirror_plane"), std::string::npos) << Refusal(half);
+  BinSettings zone = Tiny();
+  zone.active_zone = true;
+  EXPECT_NE(Refusal(zone).find("active_zone"), std::string::npos) << Refusal(zone);
 }
 
 // The rupture of a LIGGGHTS run, from bed.data and the end dump, without LIGGGHTS: a synthetic

@@ -67,7 +67,8 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
   }
   // Domain check on where the loosened particles came from.
   if (loosened_total > 0) {
-    if (min_y < margin || max_y > s.width - margin) {
+    // With the mirror plane the centreline is no wall: only the far side is checked.
+    if ((!s.mirror_plane && min_y < margin) || max_y > s.width - margin) {
       out.warnings.push_back(fmt::format(
           "loosened particles reach a side wall (y from {:.1f} to {:.1f} mm, bin {:.0f} mm wide): "
           "widen the bin",
@@ -82,6 +83,18 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
           "loosened particles reach the end wall (x up to {:.1f} mm of {:.0f} mm): lengthen the "
           "bin or shorten the travel",
           1e3 * max_x, 1e3 * s.length));
+    }
+  }
+  // The mirror plane holds when no particle has been pushed through it (a centre behind the plane
+  // means an overlap above a radius: a time step or a load the rigid plane cannot carry).
+  if (s.mirror_plane) {
+    int through = 0;
+    for (std::size_t i = 0; i < n; ++i) through += p.y[i] < s.YMin() ? 1 : 0;
+    if (through > 0) {
+      out.warnings.push_back(fmt::format(
+          "{} particle(s) pushed through the mirror plane (centre at y < {:.1f} mm): the half bin "
+          "is not symmetric; shorten the time step",
+          through, 1e3 * s.YMin()));
     }
   }
   // One section: the undisturbed particles' upper envelope and the photographs' routine.
@@ -104,7 +117,10 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
         ++sec.loosened;
         continue;
       }
-      undisturbed.push_back({1e3 * (p.y[i] - 0.5 * s.width), 1e3 * (p.z[i] + p.radius[i])});
+      const double yc = 1e3 * (p.y[i] - 0.5 * s.width), top = 1e3 * (p.z[i] + p.radius[i]);
+      undisturbed.push_back({yc, top});
+      // The mirror half: the profile of the full tool is the simulated half and its image.
+      if (s.mirror_plane && yc > 0) undisturbed.push_back({-yc, top});
     }
     profile::EnvelopeOptions eo;
     eo.bin_mm = 1e3 * s.particle_diameter;
@@ -168,6 +184,8 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
     out.reason = sections[centre].reason;
   }
   out.profile = std::move(sections[centre].profile);
+  out.loosened = std::move(loosened);
+  out.loosened_total = loosened_total;
   return out;
 }
 

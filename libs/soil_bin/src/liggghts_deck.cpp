@@ -96,6 +96,18 @@ Result<PairMap> MapPair(const dem::Scenario& sc, const std::string& a, const std
 Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& bed,
                                        const Condition& c, const Variant& variant,
                                        const fs::path& directory) {
+  // The deck is the full box: a half bin against the mirror plane, or frozen soil, has no
+  // counterpart in it (the bed would be half a bed in a whole box).
+  if (s.mirror_plane) {
+    return InvalidArgumentError(
+        "the bin file sets bin.mirror_plane: the LIGGGHTS deck has no symmetry plane; run the "
+        "full bin (mirror_plane: false) on LIGGGHTS");
+  }
+  if (s.active_zone) {
+    return InvalidArgumentError(
+        "the bin file sets active_zone: LIGGGHTS integrates every particle; switch it off for the "
+        "LIGGGHTS deck");
+  }
   dem::Scenario sc = s.physics;
   SOILBIN_RETURN_IF_ERROR(ApplyVariant(variant, &sc));
   // The model at the run's particle size, as RunBin uses it (coarse-graining rules).

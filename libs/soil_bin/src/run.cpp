@@ -123,6 +123,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   sc.name = fmt::format("{}_{}_v{:g}_d{:g}", s.name, variant.name, c.speed_mm_s, c.depth_mm);
   SOILBIN_RETURN_IF_ERROR(ApplyVariant(variant, &sc));
   SOILBIN_RETURN_IF_ERROR(ToRunSize(s, &sc));
+  AddMirrorMaterial(s, &sc);
   if (o.num_threads >= 0)
     sc.options.num_threads = o.num_threads;
   else
@@ -154,12 +155,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   src.material = s.soil_material;
   src.file = fs::absolute(out_dir / "bed.dump");
   sc.particles.push_back(src);
-  dem::GeometrySpec box;
-  box.name = "bin";
-  box.kind = dem::GeometrySpec::Kind::kBox;
-  box.material = s.tool_material;
-  box.box_max = Eigen::Vector3d(s.length, s.width, s.height);
-  sc.geometry.push_back(box);
+  sc.geometry = BinWalls(s, s.height);
   dem::GeometrySpec tool;
   tool.name = "shank";
   tool.kind = dem::GeometrySpec::Kind::kShank;
@@ -169,8 +165,14 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   tool.motion_times = {0.0, s.ramp_time};
   tool.motion_velocities = {Eigen::Vector3d::Zero(), Eigen::Vector3d(speed, 0, 0)};
   sc.geometry.push_back(tool);
+  if (s.active_zone) {
+    sc.options.active_zone.enabled = true;
+    sc.options.active_zone.rest_speed = s.RestSpeed(speed);
+    sc.options.active_zone.wake_distance = s.WakeDistance();
+    sc.options.active_zone.interval = s.zone_interval;
+  }
   const double dmax = s.particle_diameter * (1 + s.diameter_spread);
-  sc.options.domain_min = Eigen::Vector3d(-2 * dmax, -2 * dmax, -2 * dmax);
+  sc.options.domain_min = Eigen::Vector3d(-2 * dmax, s.YMin() - 2 * dmax, -2 * dmax);
   sc.options.domain_max = Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, s.height + 1.0);
   SOILBIN_ASSIGN_OR_RETURN(auto sim, dem::BuildSimulation(sc));
   fs::remove(out_dir / "bed.dump", ec);
@@ -182,7 +184,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       std::max<std::int64_t>(1, std::llround(s.force_interval_s / sim->time_step()));
   const auto energy_every =
       std::max<std::int64_t>(1, std::llround(s.energy_interval_s / sim->time_step()));
-  // Geometry indices: bin.0 bottom, bin.1 back (x = 0), bin.2 front end (x = L), bin.3/4 sides.
+  // Geometry indices: bin.0 bottom, bin.1 back (x = 0), bin.2 front end (x = L), bin.3/4 sides
+  // (no bin.3 with the mirror plane, BinWalls).
   int shank_index = -1;
   std::vector<int> wall_index;
   for (std::size_t g = 0; g < sim->geometries().size(); ++g) {
@@ -208,6 +211,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   std::vector<Eigen::Vector3d> wall_acc(wall_index.size(), Eigen::Vector3d::Zero());
   double contacts_acc = 0;
   std::int64_t in_acc = 0;
+  const double load = s.LoadFactor();
   std::optional<ProgressBar> bar;
   if (o.progress) bar.emplace(steps, "steps");
   for (std::int64_t k = 1; k <= steps; ++k) {
@@ -223,11 +227,15 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       const Eigen::Vector3d f = acc / static_cast<double>(in_acc);
       const double t = sim->time() - 0.5 * (in_acc - 1) * sim->time_step();
       trace.time_s.push_back(t);
-      trace.draft_N.push_back(-f.x());
-      trace.vertical_N.push_back(-f.z());
-      trace.lateral_N.push_back(f.y());
-      forces += fmt::format("{},{},{},{},{:.3g}", Num(t), Num(-f.x()), Num(-f.z()), Num(f.y()),
-                            contacts_acc / static_cast<double>(in_acc));
+      // The full tool's forces: with the mirror plane the simulated half carries half the draft
+      // and half the vertical force, and the halves' lateral forces cancel.
+      const double draft = load * -f.x(), vertical = load * -f.z();
+      const double lateral = s.mirror_plane ? 0.0 : f.y();
+      trace.draft_N.push_back(draft);
+      trace.vertical_N.push_back(vertical);
+      trace.lateral_N.push_back(lateral);
+      forces += fmt::format("{},{},{},{},{:.3g}", Num(t), Num(draft), Num(vertical), Num(lateral),
+                            load * contacts_acc / static_cast<double>(in_acc));
       for (std::size_t w = 0; w < wall_index.size(); ++w) {
         const Eigen::Vector3d fw = wall_acc[w] / static_cast<double>(in_acc);
         wall_trace[w].push_back(fw);
@@ -244,6 +252,10 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   }
   bar.reset();
   sum.steps = sim->step_count();
+  if (sum.steps > 0 && sum.particles > 0) {
+    sum.frozen_fraction = static_cast<double>(sim->stats().frozen_particle_steps) /
+                          (static_cast<double>(sum.steps) * static_cast<double>(sum.particles));
+  }
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "forces.csv", forces));
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "energy.csv", energy));
   sum.outputs = {out_dir / "forces.csv", out_dir / "energy.csv"};
@@ -273,7 +285,10 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       if (n == 0) continue;
       mean /= n;
       const Eigen::Vector3d change = mean - wall_start[w];
-      const double horizontal = std::hypot(change.x(), change.y());
+      // With the mirror plane the full bin's bottom and end wall carry twice the half's change;
+      // its side wall bin.4 is the same wall.
+      const bool own_wall = sim->geometries()[wall_index[w]].name == "bin.4";
+      const double horizontal = (own_wall ? 1.0 : load) * std::hypot(change.x(), change.y());
       const double ratio =
           std::abs(steady.draft_N) > 0 ? horizontal / std::abs(steady.draft_N) : 0.0;
       sum.max_wall_force_ratio = std::max(sum.max_wall_force_ratio, ratio);
@@ -288,6 +303,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   }
 
   // Rupture at the measuring cross-section(s), from where every particle started and ended.
+  std::vector<char> loosened;
+  int loosened_total = 0;
   {
     const auto& p = sim->particles();
     ParticleMotion motion;
@@ -312,6 +329,46 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
     sum.rupture_section_sd_mm2 = rupture.section_sd_mm2;
     sum.warnings.insert(sum.warnings.end(), rupture.warnings.begin(), rupture.warnings.end());
     prof = std::move(rupture.profile);
+    loosened = std::move(rupture.loosened);
+    loosened_total = rupture.loosened_total;
+  }
+  // The active zone is wide enough when no loosened particle started outside it: farther than
+  // wake_distance - wall_margin from the shank at every point of its path (sampled every half
+  // margin). Beyond that the soil was frozen until something woke it, so a loosened particle
+  // there means the disturbance outran the zone.
+  if (s.active_zone && loosened_total > 0) {
+    const auto& p = sim->particles();
+    const double margin = s.WallMargin();
+    const auto& tool_geo = sim->geometries()[shank_index];
+    const Eigen::Vector3d d_end = tool_geo.motion.Displacement(sim->time());
+    const double reach = std::max(0.0, s.WakeDistance() - margin);
+    const int samples = 1 + static_cast<int>(std::ceil(d_end.norm() / (0.5 * margin)));
+    int outside = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!loosened[i]) continue;
+      const Eigen::Vector3d x0(p.x0[i], p.y0[i], p.z0[i]);
+      bool inside = false;
+      for (int k = 0; k <= samples && !inside; ++k) {
+        const Eigen::Vector3d xl = x0 - d_end * (static_cast<double>(k) / samples);
+        for (const auto& t : tris) {
+          dem::MeshFeature f;
+          int idx;
+          const Eigen::Vector3d c =
+              dem::ClosestPointOnTriangle(xl, t.v[0], t.v[1], t.v[2], &f, &idx);
+          if ((xl - c).norm() < reach) {
+            inside = true;
+            break;
+          }
+        }
+      }
+      outside += inside ? 0 : 1;
+    }
+    if (outside > 0) {
+      sum.warnings.push_back(fmt::format(
+          "{} loosened particle(s) started beyond the active zone (farther than wake_distance "
+          "{:.0f} mm less the margin from the shank's path): raise active_zone.wake_distance",
+          outside, 1e3 * s.WakeDistance()));
+    }
   }
   {
     std::string csv = "y_mm,z_mm\n";
@@ -337,6 +394,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
             {"bed_hash", fmt::format("{:016x}", bed.bed_hash)},
             {"bed_bulk_density_kg_m3", bed.bulk_density},
             {"particles", sum.particles},
+            {"mirror_plane", s.mirror_plane},
             {"steps", sum.steps},
             {"time_step_s", sum.time_step},
             {"steady_found", sum.steady_found},
@@ -361,6 +419,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
             {"section_particles", sum.section_particles},
             {"loosened_in_section", sum.loosened_particles},
             {"max_wall_force_ratio", sum.max_wall_force_ratio},
+            {"active_zone", s.active_zone},
+            {"frozen_fraction", sum.frozen_fraction},
             {"warnings", sum.warnings},
             {"wall_seconds", sum.wall_seconds}};
   for (const auto& [n, v] : sum.Outputs()) j[n] = std::isfinite(v) ? json(v) : json(nullptr);

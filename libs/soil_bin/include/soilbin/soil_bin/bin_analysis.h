@@ -59,6 +59,8 @@ struct BinRupture {
   double section_sd_mm2 = std::numeric_limits<double>::quiet_NaN();  // With >= 2 found.
   std::vector<profile::ProfilePoint> profile;  // The section nearest SectionX() (mm).
   std::vector<std::string> warnings;           // The domain check.
+  std::vector<char> loosened;                  // Per particle: moved beyond the threshold.
+  int loosened_total = 0;
 };
 
 // CHECK: the ParticleMotion's columns have equal lengths.
