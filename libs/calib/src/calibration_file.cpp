@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "soilbin/core/file_util.h"
+#include "soilbin/core/utf8.h"
 #include "soilbin/dem_scenario/scenario_file.h"
 
 namespace soilbin::calib {
@@ -57,6 +58,7 @@ Result<CalibrationFile> LoadCalibrationFile(const std::filesystem::path& path) {
 Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
                                              const std::filesystem::path& source) {
   const std::string file = source.string();
+  SOILBIN_RETURN_IF_ERROR(CheckUtf8(yaml, file));  // Every string it holds goes into JSON.
   YAML::Node root;
   try {
     root = YAML::Load(yaml);

@@ -8,6 +8,7 @@
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/utf8.h"
 
 namespace soilbin::dem {
 namespace {
@@ -23,7 +24,11 @@ json ToJson(const YAML::Node& n, const std::string& path,
     case YAML::NodeType::Map: {
       json o = json::object();
       for (const auto& kv : n) {
-        const std::string key = kv.first.as<std::string>();
+        // A key that is a map or a list has no string form (yaml-cpp would throw BadConversion).
+        if (!kv.first.IsScalar())
+          throw YAML::ParserException(kv.first.Mark(),
+                                      "a key must be a single value, not a map or a list");
+        const std::string key = kv.first.Scalar();
         o[key] = ToJson(kv.second, path.empty() ? key : path + "." + key, marks);
       }
       return o;
@@ -171,14 +176,14 @@ Status ValidateJson(std::string_view document_json, std::string_view schema_json
 
 Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem::path& source) {
   const std::string name = source.string();
-  YAML::Node root;
+  SOILBIN_RETURN_IF_ERROR(CheckUtf8(yaml, name));  // Every string it holds goes into JSON.
+  std::map<std::string, std::string> marks;
+  json j;
   try {
-    root = YAML::Load(std::string(yaml));
+    j = ToJson(YAML::Load(std::string(yaml)), "", &marks);
   } catch (const YAML::Exception& e) {
     return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
-  std::map<std::string, std::string> marks;
-  const json j = ToJson(root, "", &marks);
   static const json schema = json::parse(ScenarioSchemaText());
   Status valid = Validator(schema).Check(j, schema, "");
   if (!valid.ok()) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "soilbin/core/file_util.h"
 
@@ -71,7 +72,7 @@ Result<Manifest> ParseManifest(std::string_view text, const fs::path& path) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range: a number overflows.
     return ParseError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
   }
   if (!j.is_object()) return ctx.Error("/", "expected a JSON object");
@@ -80,8 +81,7 @@ Result<Manifest> ParseManifest(std::string_view text, const fs::path& path) {
       "baseline_scenario", "baseline_seeds", "candidates",          "confirmation",
       "command_template",  "description",    "baseline_resolution", "lab_preparations"};
   for (const auto& [key, value] : j.items())
-    if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; }) ==
-        std::end(kKeys))
+    if (std::find(std::begin(kKeys), std::end(kKeys), std::string_view(key)) == std::end(kKeys))
       return ctx.Error("/" + key, "unknown key");
   const fs::path base = path.parent_path();
   Manifest m;

@@ -47,7 +47,7 @@ Result<TableSchema> ParseTableSchema(std::string_view json_text, std::string sou
   json doc;
   try {
     doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range: a number overflows.
     return ParseError(fmt::format("{}: not valid JSON: {}", source_name, e.what()));
   }
   auto fail = [&](const std::string& path, const std::string& what) {

@@ -18,6 +18,7 @@
 #include "manifest_schema_text.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/utf8.h"
 
 namespace soilbin::session {
 namespace {
@@ -522,6 +523,7 @@ Result<SessionManifest> ParseSessionManifest(std::string_view yaml_text, const f
   std::string error;
   if (!options.IsValid(&error)) return InvalidArgumentError(error);
   const std::string source = path.string();
+  SOILBIN_RETURN_IF_ERROR(CheckUtf8(yaml_text, source));  // Every string goes into JSON.
 
   // 1. YAML -> located JSON.
   LocatedDocument doc;

@@ -71,6 +71,8 @@ Result<EffectOverride> ParseEffectOverride(std::string_view json_text, const fs:
   } catch (const json::parse_error& e) {
     return ParseError(fmt::format("{}:{}: not valid JSON: {}", file,
                                   LineColumn(json_text, e.byte > 0 ? e.byte - 1 : 0), e.what()));
+  } catch (const json::exception& e) {  // out_of_range: a number overflows a double.
+    return ParseError(fmt::format("{}: not valid JSON: {}", file, e.what()));
   }
   auto bad = [&](const std::string& path, const std::string& what) {
     return DataError(fmt::format("{}: {}: {}", file, path, what));

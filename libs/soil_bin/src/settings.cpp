@@ -9,6 +9,7 @@
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/utf8.h"
 #include "soilbin/dem/coarse_graining.h"
 #include "soilbin/dem_scenario/scenario_file.h"
 #include "soilbin/io/csv_table.h"
@@ -190,14 +191,14 @@ fs::path Resolve(const fs::path& p, const fs::path& source) {
 Result<json> LoadValidatedYaml(std::string_view yaml, const fs::path& source,
                                const std::string& schema) {
   const std::string name = source.string();
-  YAML::Node root;
+  SOILBIN_RETURN_IF_ERROR(CheckUtf8(yaml, name));  // Every string it holds goes into JSON.
+  std::map<std::string, std::string> marks;
+  json j;
   try {
-    root = YAML::Load(std::string(yaml));
+    j = YamlToJson(YAML::Load(std::string(yaml)), "", &marks);
   } catch (const YAML::Exception& e) {
     return ParseError(fmt::format("{}:{}:{}: {}", name, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
-  std::map<std::string, std::string> marks;
-  json j = YamlToJson(root, "", &marks);
   const Status valid = dem::ValidateJson(j.dump(), schema);
   if (!valid.ok()) {
     std::string path = valid.message().substr(0, valid.message().find(':'));

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "soilbin/core/strings.h"
 
 namespace soilbin::soil_bin {
@@ -13,7 +15,11 @@ nlohmann::json YamlToJson(const YAML::Node& n, const std::string& path,
   if (n.IsMap()) {
     nlohmann::json o = nlohmann::json::object();
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      // A key that is a map or a list has no string form (yaml-cpp would throw BadConversion).
+      if (!kv.first.IsScalar())
+        throw YAML::ParserException(kv.first.Mark(),
+                                    "a key must be a single value, not a map or a list");
+      const std::string k = kv.first.Scalar();
       o[k] = YamlToJson(kv.second, path.empty() ? k : path + "." + k, marks);
     }
     return o;
@@ -32,7 +38,8 @@ nlohmann::json YamlToJson(const YAML::Node& n, const std::string& path,
     if (s == "false") return false;
     if (const auto d = ParseDouble(s)) {
       if (s.find_first_not_of("+-0123456789") == std::string::npos) {
-        return static_cast<long long>(*d);
+        // Only where it fits (a cast of a larger double is undefined); else the double.
+        if (std::fabs(*d) < 9.2e18) return static_cast<long long>(*d);
       }
       return *d;
     }
