@@ -15,3 +15,6 @@ soilbin_test(NAME dem_resume_test SOURCES dem_resume_test.cpp DEPS soilbin::core
 if(TARGET dem_resume_test)
   add_dependencies(dem_resume_test soilbin-dem)
 endif()
+
+soilbin_test(NAME checkpoint_restart_test SOURCES checkpoint_restart_test.cpp
+             DEPS soilbin::dem soilbin::core)

@@ -51,6 +51,212 @@ struct Reader {
   }
 };
 
+// The checks of LoadCheckpoint on what it read, before the engine uses it: every block has the
+// size the particle count and the scenario give it, and every number that indexes an array
+// (neighbour lists, reverse lists, mesh candidates, geometry contacts, materials) points inside
+// it and agrees with the lists it is derived from. The first violation is named by its block and
+// entry ("corrupt checkpoint: block 'nl_j' entry 17: ...").
+Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
+                           const Simulation::Impl& m, const std::vector<Geometry>& geometries,
+                           int num_materials, const std::vector<double>& scalars,
+                           const std::vector<double>& mesh_disp,
+                           const std::vector<std::int64_t>& stats) {
+  auto bad = [&](std::string_view block, std::string_view what) {
+    return ParseError(fmt::format("{}: corrupt checkpoint: block '{}': {}", where, block, what));
+  };
+  auto bad_entry = [&](std::string_view block, std::size_t k, std::string_view what) {
+    return ParseError(
+        fmt::format("{}: corrupt checkpoint: block '{}' entry {}: {}", where, block, k, what));
+  };
+  const std::size_t n = p.id.size();
+  const std::size_t ng = geometries.size();
+  const std::size_t es = static_cast<std::size_t>(std::max(0, m.eff_stride));
+  // Sizes: per particle, per particle slot, per list entry.
+  auto size_is = [&](std::string_view block, std::size_t have, std::size_t want) -> Status {
+    if (have == want) return Status::Ok();
+    return bad(block, fmt::format("{} entries, expected {}", have, want));
+  };
+  const std::pair<const char*, const std::vector<double>*> per_particle[] = {
+      {"radius", &p.radius},
+      {"inv_mass", &p.inv_mass},
+      {"inv_inertia", &p.inv_inertia},
+      {"x", &p.x},
+      {"y", &p.y},
+      {"z", &p.z},
+      {"vx", &p.vx},
+      {"vy", &p.vy},
+      {"vz", &p.vz},
+      {"wx", &p.wx},
+      {"wy", &p.wy},
+      {"wz", &p.wz},
+      {"fx", &p.fx},
+      {"fy", &p.fy},
+      {"fz", &p.fz},
+      {"tx", &p.tx},
+      {"ty", &p.ty},
+      {"tz", &p.tz},
+      {"x0", &p.x0},
+      {"y0", &p.y0},
+      {"z0", &p.z0},
+      {"xr", &m.xr},
+      {"yr", &m.yr},
+      {"zr", &m.zr},
+      {"acc_damp", &m.acc_damp},
+      {"acc_fric", &m.acc_fric},
+      {"acc_wgeom", &m.acc_wgeom},
+      {"st_norm", &m.st_norm},
+      {"st_tang", &m.st_tang}};
+  for (const auto& [name, v] : per_particle) SOILBIN_RETURN_IF_ERROR(size_is(name, v->size(), n));
+  SOILBIN_RETURN_IF_ERROR(size_is("material", p.material.size(), n));
+  SOILBIN_RETURN_IF_ERROR(size_is("contacts", p.contacts.size(), n));
+  SOILBIN_RETURN_IF_ERROR(size_is("acc_eff", m.acc_eff.size(), n * kMaxActiveEffects));
+  SOILBIN_RETURN_IF_ERROR(size_is("st_eff", m.st_eff.size(), n * kMaxActiveEffects));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_offset", m.nl_offset.size(), n + 1));
+  SOILBIN_RETURN_IF_ERROR(size_is("rev_offset", m.rev_offset.size(), n + 1));
+  SOILBIN_RETURN_IF_ERROR(size_is("tri_offset", m.tri_offset.size(), n + 1));
+  SOILBIN_RETURN_IF_ERROR(size_is("wall", m.wall.size(), n * kMaxWallContacts));
+  SOILBIN_RETURN_IF_ERROR(size_is("wall_count", m.wall_count.size(), n));
+  SOILBIN_RETURN_IF_ERROR(size_is("wall_effect", m.wall_eff.size(), m.wall.size() * es));
+  if (!m.wall_energy.empty()) {
+    SOILBIN_RETURN_IF_ERROR(size_is("wall_energy", m.wall_energy.size(), m.wall.size()));
+  }
+  SOILBIN_RETURN_IF_ERROR(size_is("mesh_disp_build", mesh_disp.size(), 3 * ng));
+  SOILBIN_RETURN_IF_ERROR(size_is("stats", stats.size(), 3));
+  // Scalars: time step, time, step count, initial energy, last sort step (the geometry count
+  // was checked by the caller). The step counts become integers, so they must fit one exactly.
+  constexpr double kMaxStep = 9007199254740992.0;  // 2^53.
+  if (!(std::isfinite(scalars[0]) && scalars[0] > 0)) {
+    return bad("scalars", fmt::format("time step {} s, expected a finite step > 0", scalars[0]));
+  }
+  if (!std::isfinite(scalars[1]) || !std::isfinite(scalars[3])) {
+    return bad("scalars", "non-finite time or initial energy");
+  }
+  if (!(scalars[2] >= 0 && scalars[2] <= kMaxStep && scalars[2] == std::floor(scalars[2])) ||
+      !(scalars[4] >= -1 && scalars[4] <= scalars[2] && scalars[4] == std::floor(scalars[4]))) {
+    return bad("scalars", fmt::format("step {} and last sort step {}, expected whole numbers "
+                                      "0 <= step < 2^53 and -1 <= last sort <= step",
+                                      scalars[2], scalars[4]));
+  }
+  for (std::size_t k = 0; k < mesh_disp.size(); ++k) {
+    if (!std::isfinite(mesh_disp[k])) return bad_entry("mesh_disp_build", k, "not finite");
+  }
+  // Particles: a material of this scenario, a finite state, radius and inverse mass > 0, and a
+  // unique id (the neighbour list is a half list ordered by id).
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.material[i] < 0 || p.material[i] >= num_materials) {
+      return bad_entry(
+          "material", i,
+          fmt::format("material {}, this scenario's table has {}", p.material[i], num_materials));
+    }
+    if (!(std::isfinite(p.radius[i]) && p.radius[i] > 0)) {
+      return bad_entry("radius", i, fmt::format("radius {} m, expected finite > 0", p.radius[i]));
+    }
+    if (!(std::isfinite(p.inv_mass[i]) && p.inv_mass[i] > 0) ||
+        !(std::isfinite(p.inv_inertia[i]) && p.inv_inertia[i] > 0)) {
+      return bad_entry("inv_mass", i, "inverse mass and inertia must be finite and > 0");
+    }
+    if (p.contacts[i] < 0) return bad_entry("contacts", i, "a negative contact count");
+    for (const auto& [name, v] : per_particle) {
+      if (!std::isfinite((*v)[i])) return bad_entry(name, i, "not finite");
+    }
+  }
+  {
+    std::vector<std::int64_t> ids = p.id;
+    std::sort(ids.begin(), ids.end());
+    if (const auto it = std::adjacent_find(ids.begin(), ids.end()); it != ids.end()) {
+      return bad("id", fmt::format("particle id {} appears more than once", *it));
+    }
+  }
+  // Neighbour half list: offsets from 0, non-decreasing, ending at the list's size; each pair
+  // (i, j) has j a particle with a larger id than i, and its stored id is j's.
+  if (m.nl_offset[0] != 0) return bad_entry("nl_offset", 0, "the list does not start at 0");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m.nl_offset[i + 1] < m.nl_offset[i]) return bad_entry("nl_offset", i + 1, "decreasing");
+  }
+  const std::size_t pairs = m.nl_offset[n];
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_j", m.nl_j.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_jid", m.nl_jid.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_state", m.nl_state.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_touch", m.nl_touch.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("rev_pos", m.rev_pos.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_effect", m.nl_eff.size(), pairs * es));
+  if (!m.nl_energy.empty()) {
+    SOILBIN_RETURN_IF_ERROR(size_is("nl_energy", m.nl_energy.size(), pairs));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = m.nl_offset[i]; k < m.nl_offset[i + 1]; ++k) {
+      const std::uint32_t j = m.nl_j[k];
+      if (j >= n) {
+        return bad_entry("nl_j", k, fmt::format("particle index {}, there are {}", j, n));
+      }
+      if (p.id[j] <= p.id[i] || m.nl_jid[k] != p.id[j]) {
+        return bad_entry("nl_j", k,
+                         fmt::format("pair ({}, {}) with ids {} and {} (stored {}): not a pair of "
+                                     "the half list ordered by id",
+                                     i, j, p.id[i], p.id[j], m.nl_jid[k]));
+      }
+      if (m.nl_touch[k] > 2) return bad_entry("nl_touch", k, "expected 0, 1 or 2");
+    }
+  }
+  // Reverse lists: derived from the half list (BuildNeighbors), so they must be exactly what it
+  // gives: slots counted per j, filled in list order.
+  std::vector<std::uint32_t> rev_offset(n + 1, 0);
+  for (std::size_t k = 0; k < pairs; ++k) ++rev_offset[m.nl_j[k] + 1];
+  for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
+  for (std::size_t i = 0; i <= n; ++i) {
+    if (m.rev_offset[i] != rev_offset[i]) {
+      return bad_entry(
+          "rev_offset", i,
+          fmt::format("{}, the neighbour list gives {}", m.rev_offset[i], rev_offset[i]));
+    }
+  }
+  {
+    std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = m.nl_offset[i]; k < m.nl_offset[i + 1]; ++k) {
+        const std::uint32_t want = fill[m.nl_j[k]]++;
+        if (m.rev_pos[k] != want) {
+          return bad_entry("rev_pos", k,
+                           fmt::format("{}, the neighbour list gives {}", m.rev_pos[k], want));
+        }
+      }
+    }
+  }
+  // Mesh candidates: offsets as the neighbour list's; each entry a triangle of a mesh geometry.
+  if (m.tri_offset[0] != 0) return bad_entry("tri_offset", 0, "the list does not start at 0");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m.tri_offset[i + 1] < m.tri_offset[i]) return bad_entry("tri_offset", i + 1, "decreasing");
+  }
+  SOILBIN_RETURN_IF_ERROR(size_is("tri_entry", m.tri_entry.size(), m.tri_offset[n]));
+  for (std::size_t k = 0; k < m.tri_entry.size(); ++k) {
+    const std::uint64_t g = m.tri_entry[k] >> 32;
+    const std::uint64_t tri = m.tri_entry[k] & 0xffffffffu;
+    if (g >= ng || geometries[g].kind != Geometry::Kind::kMesh || !geometries[g].mesh ||
+        tri >= static_cast<std::uint64_t>(geometries[g].mesh->num_triangles())) {
+      return bad_entry("tri_entry", k,
+                       fmt::format("geometry {} triangle {}: not a triangle of a mesh of this "
+                                   "scenario",
+                                   g, tri));
+    }
+  }
+  // Geometry contacts: at most kMaxWallContacts per particle, each on a geometry of this
+  // scenario (the key's top bits).
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m.wall_count[i] > kMaxWallContacts) {
+      return bad_entry("wall_count", i,
+                       fmt::format("{} contacts, at most {}", m.wall_count[i], kMaxWallContacts));
+    }
+    for (int q = 0; q < m.wall_count[i]; ++q) {
+      const std::size_t slot = i * kMaxWallContacts + static_cast<std::size_t>(q);
+      if ((m.wall[slot].key >> 40) >= ng) {
+        return bad_entry("wall", slot,
+                         fmt::format("a contact with geometry {}, the scenario has {}",
+                                     m.wall[slot].key >> 40, ng));
+      }
+    }
+  }
+  return Status::Ok();
+}
 }  // namespace
 
 Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
@@ -245,21 +451,12 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   std::vector<std::int64_t> st;
   get("stats", &st);
   if (!status.ok()) return status;
+  // Everything read is checked before any of it is used: the scenario hash says which scenario
+  // wrote the file, not that its bytes are intact (a bit flip on disk, a copy cut short and
+  // padded), and the engine indexes its arrays by these numbers without checking them again.
+  SOILBIN_RETURN_IF_ERROR(ValidateLoadedState(where, p_, m, geometries_, materials_.num_materials(),
+                                              scalars, mesh_disp, st));
   const std::size_t n = p_.id.size();
-  for (int k : p_.material) {
-    if (k < 0 || k >= materials_.num_materials()) {
-      return FailedPreconditionError(where + ": particle material not in this scenario's table");
-    }
-  }
-  if (p_.x.size() != n || m.nl_offset.size() != n + 1 || m.wall.size() != n * kMaxWallContacts ||
-      m.acc_eff.size() != n * kMaxActiveEffects || mesh_disp.size() != 3 * geometries_.size() ||
-      m.nl_j.size() != m.nl_offset[n] || m.rev_pos.size() != m.nl_j.size() ||
-      m.nl_state.size() != m.nl_j.size() ||
-      m.nl_eff.size() != m.nl_j.size() * static_cast<std::size_t>(m.eff_stride) ||
-      m.wall_eff.size() != m.wall.size() * static_cast<std::size_t>(m.eff_stride) ||
-      (!m.nl_energy.empty() && m.nl_energy.size() != m.nl_j.size()) || st.size() != 3) {
-    return ParseError(where + ": inconsistent block sizes");
-  }
   dt_ = scalars[0];
   time_ = scalars[1];
   step_ = static_cast<std::int64_t>(scalars[2]);

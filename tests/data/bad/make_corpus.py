@@ -223,6 +223,23 @@ def checkpoints():
     # written by `soilbin-dem run` with output.checkpoint set) cut inside a block.
     ckpt = read("tests/fuzz/seeds/checkpoint/tiny27.ckpt", "rb")
     write("checkpoint/truncated.ckpt", ckpt[:40000])
+    # The same checkpoint, whole and of the right scenario, with one index damaged (a bit flip on
+    # disk): the second entry of the neighbour-list offsets set past the list's end.
+    write("checkpoint/damaged_index.ckpt", patch_block(ckpt, "nl_offset", 4, struct.pack("<I", 0xFFFFFFF0)))
+
+
+def patch_block(ckpt, name, at, data):
+    # The blocks after the 28-byte header: uint32 name length, name, uint64 byte count, bytes.
+    pos = 28
+    while pos < len(ckpt):
+        (n,) = struct.unpack_from("<I", ckpt, pos)
+        block = ckpt[pos + 4:pos + 4 + n].decode()
+        (size,) = struct.unpack_from("<Q", ckpt, pos + 4 + n)
+        pos += 12 + n
+        if block == name:
+            return ckpt[:pos + at] + data + ckpt[pos + at + len(data):]
+        pos += size
+    raise KeyError(name)
 
 
 def yaml_json():
