@@ -8,14 +8,11 @@
 //  - a full disk (a small tmpfs; and a file-size limit where mounting is not allowed) gives a
 //    clear error, and the archive is intact and usable once there is space again.
 // SOILBIN_KILL_TRIALS raises the number of kill trials (benchmarks/archive/kill_trials.sh).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sqlite3.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -30,11 +27,10 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/sha256.h"
 #include "test_util.h"
-
-extern char** environ;
 
 namespace soilbin {
 namespace {
@@ -104,26 +100,16 @@ std::string IntegrityCheck(const fs::path& db) {
 
 // soilbin-archive with `args`, started without waiting; its output goes to `log`.
 pid_t Spawn(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> argv = {BinaryPath("soilbin-archive").string()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> raw;
-  for (auto& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, raw[0], &fa, nullptr, raw.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
+  return testing::SpawnTool("soilbin-archive", args, log);
 }
+using testing::WaitChild;
 
-int Wait(pid_t pid, bool* signalled = nullptr) {
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  if (signalled) *signalled = WIFSIGNALED(status);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+// `soilbin-archive add FOLDER --archive DB` run to its end: the set-up of most tests.
+::testing::AssertionResult Add(const fs::path& db, const fs::path& folder) {
+  std::string out;
+  const int rc = RunCommand(Tool() + " add " + Q(folder) + " -q --archive " + Q(db), &out);
+  if (rc == 0) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "add " << folder << ": exit " << rc << "\n" << out;
 }
 
 TEST(ArchiveFaultsTest, FourProcessesAddingAtOnceAllLand) {
@@ -137,7 +123,7 @@ TEST(ArchiveFaultsTest, FourProcessesAddingAtOnceAllLand) {
     ASSERT_GT(pids.back(), 0);
   }
   for (std::size_t i = 0; i < ids.size(); ++i)
-    EXPECT_EQ(Wait(pids[i]), 0) << Log(dir / (ids[i] + ".log"));
+    EXPECT_EQ(WaitChild(pids[i]), 0) << Log(dir / (ids[i] + ".log"));
   int rc = 0;
   const std::string list = List(db, &rc);
   ASSERT_EQ(rc, 0) << list;
@@ -145,9 +131,7 @@ TEST(ArchiveFaultsTest, FourProcessesAddingAtOnceAllLand) {
   EXPECT_EQ(IntegrityCheck(db), "ok");
   // Each is complete: the same content as the same session added alone.
   const fs::path alone = dir / "alone.sqlite";
-  std::string out;
-  ASSERT_EQ(RunCommand(Tool() + " add " + Q(dir / "s-c") + " -q --archive " + Q(alone), &out), 0)
-      << out;
+  ASSERT_TRUE(Add(alone, dir / "s-c"));
   EXPECT_EQ(Show(db, "s-c"), Show(alone, "s-c"));
 }
 
@@ -157,11 +141,7 @@ TEST(ArchiveFaultsTest, AWriterPastTheWaitIsRefusedAndChangesNothing) {
   ScratchDir dir;
   const fs::path db = dir / "lab.sqlite";
   std::string out;
-  ASSERT_EQ(
-      RunCommand(Tool() + " add " + Q(MakeSession(dir.path(), "first")) + " -q --archive " + Q(db),
-                 &out),
-      0)
-      << out;
+  ASSERT_TRUE(Add(db, MakeSession(dir.path(), "first")));
   int rc = 0;
   const std::string before = List(db, &rc);
   sqlite3* holder = nullptr;
@@ -192,7 +172,7 @@ TEST(ArchiveFaultsTest, AWriterPastTheWaitIsRefusedAndChangesNothing) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   sqlite3_exec(holder, "COMMIT", nullptr, nullptr, nullptr);
   sqlite3_close(holder);
-  EXPECT_EQ(Wait(pid), 0) << Log(dir / "second.log");
+  EXPECT_EQ(WaitChild(pid), 0) << Log(dir / "second.log");
   EXPECT_NE(List(db, &rc).find("second"), std::string::npos);
 }
 
@@ -206,12 +186,7 @@ TEST(ArchiveFaultsTest, KillNineAtRandomPointsNeverLeavesHalfASession) {
   ScratchDir dir;
   const fs::path base = dir / "base.sqlite";
   const fs::path folder = MakeSession(dir.path(), "killed");
-  std::string out;
-  ASSERT_EQ(
-      RunCommand(Tool() + " add " + Q(MakeSession(dir.path(), "kept")) + " -q --archive " + Q(base),
-                 &out),
-      0)
-      << out;
+  ASSERT_TRUE(Add(base, MakeSession(dir.path(), "kept")));
   int rc = 0;
   const std::string base_list = List(base, &rc);
   // The reference: the session added without interruption; and how long an add takes.
@@ -222,7 +197,7 @@ TEST(ArchiveFaultsTest, KillNineAtRandomPointsNeverLeavesHalfASession) {
     const auto t0 = std::chrono::steady_clock::now();
     const pid_t pid =
         Spawn({"add", folder.string(), "-q", "--archive", ref.string()}, dir / "ref.log");
-    ASSERT_EQ(Wait(pid), 0) << Log(dir / "ref.log");
+    ASSERT_EQ(WaitChild(pid), 0) << Log(dir / "ref.log");
     add_s = std::max(add_s,
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -242,7 +217,7 @@ TEST(ArchiveFaultsTest, KillNineAtRandomPointsNeverLeavesHalfASession) {
     std::this_thread::sleep_for(std::chrono::duration<double>(delay(rng)));
     ::kill(pid, SIGKILL);
     bool signalled = false;
-    const int code = Wait(pid, &signalled);
+    const int code = WaitChild(pid, &signalled);
     (signalled ? killed : finished) += 1;
     if (!signalled) {
       ASSERT_EQ(code, 0) << Log(dir / "t.log");
@@ -306,11 +281,7 @@ TEST(ArchiveFaultsTest, FullDiskGivesAClearErrorAndAnIntactArchive) {
     GTEST_SKIP() << "mounting a tmpfs needs root (the file-size test below runs)";
   const fs::path db = dir / "disk/lab.sqlite";
   std::string out;
-  ASSERT_EQ(
-      RunCommand(Tool() + " add " + Q(MakeSession(dir.path(), "first")) + " -q --archive " + Q(db),
-                 &out),
-      0)
-      << out;
+  ASSERT_TRUE(Add(db, MakeSession(dir.path(), "first")));
   int rc = 0;
   const std::string before = List(db, &rc);
   const std::string first = Show(db, "first");
@@ -326,8 +297,7 @@ TEST(ArchiveFaultsTest, FullDiskGivesAClearErrorAndAnIntactArchive) {
   EXPECT_EQ(rc, 0);
   EXPECT_EQ(IntegrityCheck(db), "ok");
   EXPECT_EQ(Show(db, "first"), first);
-  EXPECT_EQ(RunCommand(Tool() + " add " + Q(dir / "second") + " -q --archive " + Q(db), &out), 0)
-      << out;
+  EXPECT_TRUE(Add(db, dir / "second"));
 }
 
 // The same without a mount: the add runs under a file-size limit at the archive's current size,
@@ -335,12 +305,7 @@ TEST(ArchiveFaultsTest, FullDiskGivesAClearErrorAndAnIntactArchive) {
 TEST(ArchiveFaultsTest, FileSizeLimitGivesAClearErrorAndAnIntactArchive) {
   ScratchDir dir;
   const fs::path db = dir / "lab.sqlite";
-  std::string out;
-  ASSERT_EQ(
-      RunCommand(Tool() + " add " + Q(MakeSession(dir.path(), "first")) + " -q --archive " + Q(db),
-                 &out),
-      0)
-      << out;
+  ASSERT_TRUE(Add(db, MakeSession(dir.path(), "first")));
   int rc = 0;
   const std::string before = List(db, &rc);
   const fs::path folder = MakeSession(dir.path(), "second");
@@ -359,7 +324,7 @@ TEST(ArchiveFaultsTest, FileSizeLimitGivesAClearErrorAndAnIntactArchive) {
             static_cast<char*>(nullptr));
     _exit(127);
   }
-  EXPECT_EQ(Wait(pid), 1);
+  EXPECT_EQ(WaitChild(pid), 1);
   const std::string log = Log(dir / "limited.log");
   EXPECT_TRUE(std::regex_search(log, std::regex("lab\\.sqlite.*nothing was changed"))) << log;
   EXPECT_EQ(List(db, &rc), before);

@@ -5,12 +5,9 @@
 //  - soilbin-dem sweep, killed after its first condition finished: the rerun keeps that unit,
 //    runs the rest and writes a simulation table byte-identical to an uninterrupted sweep's.
 // On the smallest bin (tests/data/soil_bin/bin_tiny.yaml, about 3,500 particles; `long`).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -18,10 +15,9 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.h"
 #include "soilbin/core/file_util.h"
 #include "test_util.h"
-
-extern char** environ;
 
 namespace soilbin {
 namespace {
@@ -36,32 +32,16 @@ std::string Read(const fs::path& p) {
   return t.ok() ? *t : "<" + t.status().ToString() + ">";
 }
 
-pid_t Spawn(std::vector<std::string> argv, const fs::path& log) {
-  argv.insert(argv.begin(), BinaryPath("soilbin-dem").string());
-  std::vector<char*> raw;
-  for (auto& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, raw[0], &fa, nullptr, raw.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
+// soilbin-dem with `argv`, its output appended to `log` (a rerun adds to the killed run's log).
+pid_t Spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  return testing::SpawnTool("soilbin-dem", argv, log, testing::LogMode::kAppend);
 }
-
-// Exit code, or 128 + signal.
-int Wait(pid_t pid) {
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using testing::WaitChild;
 
 // Runs to the end; the wall seconds.
 double RunToEnd(const std::vector<std::string>& argv, const fs::path& log) {
   const auto t0 = Clock::now();
-  const int rc = Wait(Spawn(argv, log));
+  const int rc = WaitChild(Spawn(argv, log));
   EXPECT_EQ(rc, 0) << Read(log);
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -79,7 +59,7 @@ bool KillWhen(const std::vector<std::string>& argv, const fs::path& log, Ready r
   }
   std::this_thread::sleep_for(std::chrono::duration<double>(extra_s));
   ::kill(pid, SIGKILL);
-  return Wait(pid) == 128 + SIGKILL;
+  return WaitChild(pid) == 128 + SIGKILL;
 }
 
 bool AnyFile(const fs::path& dir, const std::string& ext) {
