@@ -2,6 +2,7 @@
 # Runs every libFuzzer harness (tests/fuzz, preset fuzz) single-process for a time limit or a
 # number of executions and prints a table: harness, seconds, executions, exec/s, corpus, crashes.
 #   benchmarks/fuzz/run.sh [--build DIR] [--seconds S] [--runs N] [--only a,b] [--work DIR]
+#                          [--seed N]
 #     --build    the fuzz build folder (default build/fuzz; cmake --preset fuzz &&
 #                cmake --build --preset fuzz)
 #     --seconds  time limit per harness (default 60)
@@ -9,6 +10,8 @@
 #     --only     a comma list of harness names
 #     --work     where the growing corpora and crash inputs live (default build/fuzz/work);
 #                a later run starts from the corpus an earlier one grew
+#     --seed     libFuzzer's random seed (default 0: a new one each run); the CI smoke run
+#                (scripts/test --fuzz) uses a fixed one, so a red run can be repeated
 # Each corpus starts from the harness's seeds (sample_data, tests/data, tests/data/bad) and
 # tests/fuzz/regressions/<harness>/ (the crashes found and fixed). A crash input is left as
 # WORK/crashes/<harness>/crash-<sha1>: fix the parser, then copy it into
@@ -21,6 +24,7 @@ seconds=60
 runs=0
 only=""
 work=""
+seed=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build=$2; shift ;;
@@ -28,7 +32,8 @@ while [[ $# -gt 0 ]]; do
     --runs) runs=$2; shift ;;
     --only) only=$2; shift ;;
     --work) work=$2; shift ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    --seed) seed=$2; shift ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -62,6 +67,7 @@ for bin in "${fuzzers[@]}"; do
   [[ -d $regressions ]] && extra=("$regressions")
   limit=(-max_total_time="$seconds")
   [[ $runs -gt 0 ]] && limit+=(-runs="$runs")
+  [[ $seed -gt 0 ]] && limit+=(-seed="$seed")
   log=$work/$name.log
   t0=$(date +%s.%N)
   set +e
