@@ -28,7 +28,13 @@ json ToJson(const YAML::Node& n) {
     }
     case YAML::NodeType::Map: {
       json o = json::object();
-      for (const auto& kv : n) o[kv.first.as<std::string>()] = ToJson(kv.second);
+      for (const auto& kv : n) {
+        // A key that is a map or a list has no string form (yaml-cpp would throw BadConversion).
+        if (!kv.first.IsScalar())
+          throw YAML::ParserException(kv.first.Mark(),
+                                      "a key must be a single value, not a map or a list");
+        o[kv.first.Scalar()] = ToJson(kv.second);
+      }
       return o;
     }
     case YAML::NodeType::Scalar: {
@@ -59,13 +65,12 @@ Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
                                              const std::filesystem::path& source) {
   const std::string file = source.string();
   SOILBIN_RETURN_IF_ERROR(CheckUtf8(yaml, file));  // Every string it holds goes into JSON.
-  YAML::Node root;
+  json j;
   try {
-    root = YAML::Load(yaml);
+    j = ToJson(YAML::Load(yaml));
   } catch (const YAML::Exception& e) {
     return ParseError(fmt::format("{}:{}:{}: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
-  const json j = ToJson(root);
   if (Status st = dem::ValidateJson(j.dump(), CalibrationSchemaText()); !st.ok())
     return ParseError(fmt::format("{}: {}", file, st.message()));
 
