@@ -20,6 +20,7 @@
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/utf8.h"
 
 namespace soilbin::io {
 namespace {
@@ -527,6 +528,10 @@ Result<ConfigDocument> ParseConfigText(std::string_view text, const std::string&
                                        ConfigSyntax syntax) {
   ConfigDocument doc;
   doc.source = source;
+  // Every string the file holds goes into JSON, whose writer throws on bytes that are not UTF-8;
+  // a NUL makes yaml-cpp decode the stream as UTF-16/32. Both are refused at their byte (found
+  // by the fuzzers: tests/fuzz/regressions/{bin,scenario,sweep}).
+  SOILBIN_RETURN_IF_ERROR(CheckUtf8(text, source));
   if (syntax == ConfigSyntax::kJson) {
     try {
       doc.root = json::parse(text);
@@ -536,6 +541,8 @@ Result<ConfigDocument> ParseConfigText(std::string_view text, const std::string&
       if (const auto at = what.find("syntax error"); at != std::string::npos)
         what = what.substr(at);
       return ParseError(fmt::format("{}:{}:{}: invalid JSON ({})", source, p.line, p.column, what));
+    } catch (const json::exception& e) {  // out_of_range: a number too large for a double.
+      return ParseError(fmt::format("{}: invalid JSON ({})", source, e.what()));
     }
     JsonPositionScanner(text, &doc).Scan();
     return doc;
