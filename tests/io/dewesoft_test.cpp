@@ -216,5 +216,49 @@ TEST(DewesoftTimingTest, GapsDuplicatesAndBackwardsStepsArePositioned) {
   ExpectMessage(CheckTiming(*log, at50).status(), "g.csv", "expected 50 Hz");
 }
 
+// A MAT-file v4 (no header): per variable five little-endian int32 (type 0 = IEEE little-endian
+// doubles, rows, columns, imaginary flag, name length with its NUL), the name, the doubles.
+std::string V4Matrix(const std::string& name, const std::vector<double>& values,
+                     std::int32_t rows_declared = -1) {
+  auto i32 = [](std::int32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::string out = i32(0) +
+                    i32(rows_declared >= 0 ? rows_declared : static_cast<int>(values.size())) +
+                    i32(1) + i32(0) + i32(static_cast<int>(name.size()) + 1);
+  out += name;
+  out.push_back('\0');
+  out.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
+  return out;
+}
+
+TEST(DewesoftMatTest, ReadsAVersion4File) {
+  testing::ScratchDir dir;
+  const std::vector<double> fx = {10.0, 12.5, 11.0, 13.0};
+  const std::vector<double> t = {0.0, 0.01, 0.02, 0.03};
+  const auto path = dir / "v4.mat";
+  SOILBIN_ASSERT_OK(WriteFileAtomically(
+      path, V4Matrix("Data1_AI_1_Draft_Fx", fx) + V4Matrix("Data1_time_AI_1_Draft_Fx", t)));
+  const auto log = ReadDewesoftMat(path);
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  ASSERT_EQ(log->channels.size(), 1u);
+  EXPECT_EQ(log->channels[0].name, "AI_1_Draft_Fx");
+  EXPECT_EQ(log->channels[0].values, fx);
+  EXPECT_EQ(log->time_s, t);
+}
+
+// matio allocates a v4 matrix from its header before reading it: a row count the file cannot
+// hold (a flipped bit) is refused with the byte, not handed over.
+TEST(DewesoftMatTest, Version4HeaderLargerThanTheFileIsRefused) {
+  testing::ScratchDir dir;
+  const auto path = dir / "v4_huge.mat";
+  SOILBIN_ASSERT_OK(
+      WriteFileAtomically(path, V4Matrix("Data1_AI_1_Draft_Fx", {1.0, 2.0}, 0x40000000)));
+  ExpectMessage(ReadDewesoftMat(path).status(), "v4_huge.mat",
+                "truncated: the MAT-file v4 matrix at byte 0 needs 8589934612 bytes");
+  // Neither a v5 header nor a v4 matrix header: named as such.
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "text.mat", "Time (s),Fx\n0,1\n0.01,2\n"));
+  ExpectMessage(ReadDewesoftMat(dir / "text.mat").status(), "text.mat",
+                "not a MAT-file: no v5 header");
+}
+
 }  // namespace
 }  // namespace soilbin::io

@@ -86,6 +86,18 @@ def logs():
     head = head.ljust(512, b"\0")
     write("logs/v73_garbage.mat", head + b"\x89HDF\r\n\x1a\n" + b"\xff" * 600)
     write("logs/text_named.mat", "".join(lines[:50]))
+    # Damaged sizes inside the first variable (an miMATRIX at byte 128: flags at 136, dimensions
+    # at 152 with the row count at 160, the name's tag at 168), which matio would allocate from
+    # before reading a byte: a row count of 2^31-1; the same under a damaged descriptive text
+    # (matio goes by the endian indicator, not the text); a name 4 GB long.
+    huge = bytearray(mat)
+    huge[160:164] = struct.pack("<I", 0x7FFFFFFF)
+    write("logs/huge_dims.mat", bytes(huge))
+    huge[2] = ord("V")  # "MAVLAB": not the text a MATLAB export starts with.
+    write("logs/damaged_text_huge_dims.mat", bytes(huge))
+    long_name = bytearray(mat)
+    long_name[172:176] = struct.pack("<I", 0xFF000019)
+    write("logs/huge_name_length.mat", bytes(long_name))
     write("logs/native.dxd", b"DEWESoft binary data file (placeholder bytes of a .dxd)\0" * 4)
 
 
