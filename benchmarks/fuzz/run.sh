@@ -2,7 +2,7 @@
 # Runs every libFuzzer harness (tests/fuzz, preset fuzz) single-process for a time limit or a
 # number of executions and prints a table: harness, seconds, executions, exec/s, corpus, crashes.
 #   benchmarks/fuzz/run.sh [--build DIR] [--seconds S] [--runs N] [--only a,b] [--work DIR]
-#                          [--seed N]
+#                          [--seed N] [--deterministic]
 #     --build    the fuzz build folder (default build/fuzz; cmake --preset fuzz &&
 #                cmake --build --preset fuzz)
 #     --seconds  time limit per harness (default 60)
@@ -12,6 +12,11 @@
 #                a later run starts from the corpus an earlier one grew
 #     --seed     libFuzzer's random seed (default 0: a new one each run); the CI smoke run
 #                (scripts/test --fuzz) uses a fixed one, so a red run can be repeated
+#     --deterministic  the same executions on every machine (the CI smoke run, scripts/test
+#                --fuzz-runs): needs --runs and --seed; no time limit; a fresh corpus folder; the
+#                seeds and regressions handed over as one sorted list (-seed_inputs, -shuffle=0),
+#                so neither the directory order of the file system nor the machine's speed
+#                changes what is run
 # Each corpus starts from the harness's seeds (sample_data, tests/data, tests/data/bad) and
 # tests/fuzz/regressions/<harness>/ (the crashes found and fixed). A crash input is left as
 # WORK/crashes/<harness>/crash-<sha1>: fix the parser, then copy it into
@@ -25,6 +30,7 @@ runs=0
 only=""
 work=""
 seed=0
+deterministic=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) build=$2; shift ;;
@@ -33,14 +39,20 @@ while [[ $# -gt 0 ]]; do
     --only) only=$2; shift ;;
     --work) work=$2; shift ;;
     --seed) seed=$2; shift ;;
+    --deterministic) deterministic=1 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
 work=${work:-$build/work}
-# A huge allocation returns NULL, as glibc's malloc does (matio asks for one on a corrupt
-# dimension and handles the NULL); without this ASan reports allocation-size-too-big.
+if [[ $deterministic -eq 1 && ( $runs -le 0 || $seed -le 0 ) ]]; then
+  echo "run.sh: --deterministic needs --runs N and --seed N" >&2
+  exit 2
+fi
+# A huge allocation returns NULL, as glibc's malloc does, instead of ASan's
+# allocation-size-too-big report (libFuzzer's -rss_limit_mb still flags any malloc over 2 GiB as
+# out-of-memory: a parser must not ask for one on a damaged size field).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-allocator_may_return_null=1}
 shopt -s nullglob
 fuzzers=("$build"/fuzz/soilbin_fuzz_*)
@@ -55,19 +67,29 @@ for bin in "${fuzzers[@]}"; do
   if [[ -n $only && ",$only," != *",$name,"* ]]; then continue; fi
   corpus=$work/corpus/$name
   crashes=$work/crashes/$name
+  if [[ $deterministic -eq 1 ]]; then rm -rf "$corpus" "$crashes"; fi
   mkdir -p "$corpus" "$crashes"
-  # Seeds, flattened into the corpus under their path (files only; folders recursively).
-  while IFS= read -r seed; do
-    find "$seed" -type f -print0 2>/dev/null | while IFS= read -r -d '' f; do
-      cp -n "$f" "$corpus/seed_$(echo "$f" | tr '/' '_')"
-    done
-  done < <(SOILBIN_FUZZ_LIST_SEEDS=1 "$bin")
   regressions=tests/fuzz/regressions/$name
   extra=()
-  [[ -d $regressions ]] && extra=("$regressions")
-  limit=(-max_total_time="$seconds")
-  [[ $runs -gt 0 ]] && limit+=(-runs="$runs")
-  [[ $seed -gt 0 ]] && limit+=(-seed="$seed")
+  if [[ $deterministic -eq 1 ]]; then
+    # Every seed and regression file, in byte order of the path, as one list.
+    list=$work/$name.seeds
+    { SOILBIN_FUZZ_LIST_SEEDS=1 "$bin"; [[ -d $regressions ]] && echo "$regressions"; } |
+      while IFS= read -r seed_path; do find "$seed_path" -type f 2>/dev/null; done |
+      LC_ALL=C sort -u | paste -sd, >"$list"
+    limit=(-runs="$runs" -seed="$seed" -shuffle=0 -seed_inputs=@"$list")
+  else
+    # Seeds, flattened into the corpus under their path (files only; folders recursively).
+    while IFS= read -r seed_path; do
+      find "$seed_path" -type f -print0 2>/dev/null | while IFS= read -r -d '' f; do
+        cp -n "$f" "$corpus/seed_$(echo "$f" | tr '/' '_')"
+      done
+    done < <(SOILBIN_FUZZ_LIST_SEEDS=1 "$bin")
+    [[ -d $regressions ]] && extra=("$regressions")
+    limit=(-max_total_time="$seconds")
+    [[ $runs -gt 0 ]] && limit+=(-runs="$runs")
+    [[ $seed -gt 0 ]] && limit+=(-seed="$seed")
+  fi
   log=$work/$name.log
   t0=$(date +%s.%N)
   set +e
