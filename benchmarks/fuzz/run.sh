@@ -74,7 +74,7 @@ for bin in "${fuzzers[@]}"; do
   if [[ $deterministic -eq 1 ]]; then
     # Every seed and regression file, in byte order of the path, as one list.
     list=$work/$name.seeds
-    { SOILBIN_FUZZ_LIST_SEEDS=1 "$bin"; [[ -d $regressions ]] && echo "$regressions"; } |
+    { SOILBIN_FUZZ_LIST_SEEDS=1 "$bin"; if [[ -d $regressions ]]; then echo "$regressions"; fi; } |
       while IFS= read -r seed_path; do find "$seed_path" -type f 2>/dev/null; done |
       LC_ALL=C sort -u | paste -sd, >"$list"
     limit=(-runs="$runs" -seed="$seed" -shuffle=0 -seed_inputs=@"$list")
