@@ -112,5 +112,22 @@ TEST(TineCli, StrengthFromDirectShearAndBounds) {
   EXPECT_EQ(RunCommand(Tool() + " strength", &out), 2) << out;
 }
 
+// Each subcommand has its own flags: one of another subcommand's is a usage error (exit 2).
+TEST(TineCli, AFlagOfAnotherSubcommandIsAUsageError) {
+  std::string out;
+  EXPECT_EQ(RunCommand(Tool() + " predict --out /dev/null", &out), 2) << out;
+  EXPECT_NE(out.find("out"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Tool() + " predict --conditions x.csv", &out), 2) << out;
+  EXPECT_EQ(RunCommand(Tool() + " strength --repose-deg 38 --model godwin-spoor", &out), 2) << out;
+  EXPECT_EQ(
+      RunCommand(Tool() + " table --speeds 400 --depths 150 -o /dev/null --candidates x", &out), 2)
+      << out;
+  EXPECT_EQ(
+      RunCommand(Tool() + " fingerprints --speeds 400 --depths 150 -o /tmp/x --speed 400", &out), 2)
+      << out;
+  // The same flags where they belong.
+  EXPECT_EQ(RunCommand(Tool() + " strength --repose-deg 38", &out), 0) << out;
+}
+
 }  // namespace
 }  // namespace soilbin
