@@ -1,3 +1,4 @@
+# soilbin-doe: designs of experiments and response-surface fits; the commands are libs/optimize
+# (doe_commands.h).
 soilbin_app(NAME soilbin-doe SOURCES main.cpp
-            DEPS soilbin::cli soilbin::stats soilbin::io soilbin::core Boost::program_options
-                 nlohmann_json::nlohmann_json)
+            DEPS soilbin::optimize soilbin::cli soilbin::core Boost::program_options)

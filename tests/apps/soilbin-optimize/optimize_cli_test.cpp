@@ -26,6 +26,13 @@ nlohmann::json ReadJson(const std::filesystem::path& p) {
   return nlohmann::json::parse(ReadFileToString(p).value());
 }
 
+TEST(OptimizeCliTest, HelpAndUsage) {
+  std::string out;
+  EXPECT_EQ(RunCommand(Optimize() + " --help", &out), 0);
+  EXPECT_NE(out.find("--problem"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Optimize(), &out), 2) << out;  // --problem is required.
+}
+
 TEST(OptimizeCliTest, ArticleOptimisationAndItsReportedOptimum) {
   ScratchDir dir;
   std::string out;

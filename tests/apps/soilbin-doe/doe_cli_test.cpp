@@ -1,6 +1,5 @@
 // soilbin-doe end to end: the article's Table 3 from one command line, a fit written and read
-// back, usage and data errors with their exit codes (soilbin-optimize's usage errors too; its own
-// tests are in tests/apps/soilbin-optimize).
+// back, usage and data errors with their exit codes, and a flag of the other subcommand.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -21,7 +20,6 @@ using testing::SampleDataPath;
 using testing::ScratchDir;
 
 std::string Doe() { return BinaryPath("soilbin-doe").string(); }
-std::string Optimize() { return BinaryPath("soilbin-optimize").string(); }
 std::string Sample(const std::string& f) { return SampleDataPath("doe/" + f).string(); }
 
 nlohmann::json ReadJson(const std::filesystem::path& p) {
@@ -51,8 +49,6 @@ TEST(DoeCliTest, HelpAndUsageErrors) {
             2);
   EXPECT_NE(out.find("low (1) must be below high (0)"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
-  EXPECT_EQ(RunCommand(Optimize() + " --help", &out), 0);
-  EXPECT_EQ(RunCommand(Optimize(), &out), 2);
 }
 
 TEST(DoeCliTest, OneLineReproducesTable3AsASet) {
@@ -139,6 +135,30 @@ TEST(DoeCliTest, FitWritesTablesThatMatchTheLibrary) {
                  &out),
       1);
   EXPECT_NE(out.find("temp"), std::string::npos) << out;
+}
+
+// Each subcommand has its own flags: one of the other subcommand's is a usage error (exit 2),
+// named in the message, and nothing is written.
+TEST(DoeCliTest, AFlagOfTheOtherSubcommandIsAUsageError) {
+  ScratchDir dir;
+  const std::string out_csv = (dir / "x.csv").string();
+  std::string out;
+  EXPECT_EQ(RunCommand(Doe() + " design --factor a:-:0:1 --out " + out_csv + " --data d.csv", &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("data"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Doe() + " design --factor a:-:0:1 --out " + out_csv + " --backward", &out),
+            2)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(out_csv));
+  EXPECT_EQ(RunCommand(Doe() + " fit --data " + Sample("table6_draft.csv") +
+                           " --response exp_mean_N --factor-columns speed_mm_s,depth_mm -o " +
+                           (dir / "fit").string() + " --type ccd",
+                       &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("type"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "fit"));
 }
 
 }  // namespace
