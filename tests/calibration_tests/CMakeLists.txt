@@ -1,10 +1,11 @@
-# The virtual tests run DEM physics for seconds each: label long (the sanitizer pass skips them).
-soilbin_test(NAME calibration_tests_test
-             SOURCES compression_test.cpp cone_test.cpp repose_test.cpp
+# The calibration virtual tests. Files ending in _long_test.cpp run DEM physics for seconds each
+# (cone, compression, repose; the coarse-graining check of the compression curve and the angle of
+# repose at two particle sizes): they form calibration_tests_long_test, labelled long (the
+# sanitizer pass skips them). The others (soilbin-labtests' commands, no physics) are unit tests.
+file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+file(GLOB _long_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_long_test.cpp")
+list(REMOVE_ITEM _tests ${_long_tests})
+soilbin_test(NAME calibration_tests_test SOURCES ${_tests}
+             DEPS soilbin::calibration_tests soilbin::io)
+soilbin_test(NAME calibration_tests_long_test SOURCES ${_long_tests}
              DEPS soilbin::calibration_tests soilbin::dem LABELS long)
-# Coarse graining: the compression curve and the angle of repose at two particle sizes.
-soilbin_test(NAME calibration_scale_invariance_test SOURCES scale_invariance_test.cpp
-             DEPS soilbin::calibration_tests soilbin::dem LABELS long)
-# The tool's usage, errors and table: no physics.
-soilbin_test(NAME labtests_cli_test SOURCES labtests_cli_test.cpp DEPS soilbin::core)
-add_dependencies(labtests_cli_test soilbin-labtests)

@@ -1,5 +1,3 @@
-#include "soilbin/calibration_tests/cone.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,6 +5,7 @@
 #include <vector>
 
 #include "soil_models.h"
+#include "soilbin/calibration_tests/cone.h"
 #include "test_util.h"
 
 namespace soilbin::calibration_tests {

@@ -1,5 +1,3 @@
-#include "soilbin/calibration_tests/repose.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +5,7 @@
 #include <vector>
 
 #include "soil_models.h"
+#include "soilbin/calibration_tests/repose.h"
 #include "test_util.h"
 
 namespace soilbin::calibration_tests {

@@ -86,5 +86,24 @@ TEST(LabtestsCliTest, TableGathersTheResultRowsInTheValidateLayout) {
   EXPECT_NE(out.find("twice"), std::string::npos) << out;
 }
 
+// Each subcommand has its own flags: one of another subcommand's is a usage error (exit 2), found
+// before any DEM runs.
+TEST(LabtestsCliTest, AFlagOfAnotherSubcommandIsAUsageError) {
+  ScratchDir dir;
+  const std::string model = SampleDataPath("calibration/soil_model.yaml").string();
+  const std::string o = " -o " + (dir / "o").string();
+  std::string out;
+  EXPECT_EQ(
+      RunCommand(Tool() + " table --results " + dir.path().string() + o + " --scenario " + model,
+                 &out),
+      2)
+      << out;
+  EXPECT_EQ(RunCommand(Tool() + " cone " + model + o + " --travel 0.01", &out), 2) << out;
+  EXPECT_NE(out.find("travel"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Tool() + " compression " + model + o + " --lift-speed 0.1", &out), 2) << out;
+  EXPECT_EQ(RunCommand(Tool() + " repose " + model + o + " --report-depths 0.1", &out), 2) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+}
+
 }  // namespace
 }  // namespace soilbin

@@ -1,5 +1,3 @@
-#include "soilbin/calibration_tests/compression.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "soil_models.h"
+#include "soilbin/calibration_tests/compression.h"
 #include "test_util.h"
 
 namespace soilbin::calibration_tests {
