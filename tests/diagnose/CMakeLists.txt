@@ -1,5 +1,3 @@
-soilbin_test(NAME diagnose_test SOURCES diagnosis_test.cpp manifest_test.cpp noise_model_test.cpp
-             plan_execute_test.cpp
-             DEPS soilbin::diagnose)
-soilbin_test(NAME diagnose_cli_test SOURCES diagnose_cli.cpp DEPS soilbin::core soilbin::io)
-add_dependencies(diagnose_cli_test soilbin-diagnose)
+file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+soilbin_test(NAME diagnose_test SOURCES ${_tests}
+             DEPS soilbin::diagnose nlohmann_json::nlohmann_json)

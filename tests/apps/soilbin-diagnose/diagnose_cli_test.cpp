@@ -167,5 +167,21 @@ TEST(DiagnoseCli, AnalyzeWritesTheOutputsAndNeverTheInputs) {
   EXPECT_NE(out.find("nonsense"), std::string::npos);
 }
 
+// Each subcommand has its own flags: one of the other subcommand's is a usage error (exit 2), and
+// nothing is written.
+TEST(DiagnoseCli, AFlagOfTheOtherSubcommandIsAUsageError) {
+  testing::ScratchDir dir;
+  const std::string m = " --manifest " + SampleDataPath("diagnose/manifest.json").string() +
+                        " -o " + (dir / "o").string();
+  std::string out;
+  EXPECT_EQ(RunCommand(Tool() + " analyze" + m + " --no-report --seeds 1", &out), 2) << out;
+  EXPECT_NE(out.find("seeds"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Tool() + " analyze" + m + " --no-report --scheduler slurm", &out), 2) << out;
+  EXPECT_EQ(RunCommand(Tool() + " plan" + m + " --prior uniform", &out), 2) << out;
+  EXPECT_NE(out.find("prior"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Tool() + " plan" + m + " --no-report", &out), 2) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+}
+
 }  // namespace
 }  // namespace soilbin
