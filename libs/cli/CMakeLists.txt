@@ -1,4 +1,5 @@
 # cli: the command-line conventions every tool in apps/ shares (Boost.Program_options is its API),
-# and the scheduler flags of the tools that run sweeps (hence soilbin::sweep).
+# the commands that share one flag table (command_set.h), optional and parsed flag values
+# (optional_value.h), and the scheduler flags of the tools that run sweeps (hence soilbin::sweep).
 soilbin_library(NAME cli PUBLIC_DEPS soilbin::core soilbin::sweep Boost::program_options
                 PRIVATE_DEPS fmt::fmt)

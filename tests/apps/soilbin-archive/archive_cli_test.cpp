@@ -62,6 +62,25 @@ TEST_F(ArchiveCliTest, UsageErrorsExitTwo) {
   EXPECT_NE(out.find("2025-06-12-bayer-shank"), std::string::npos);  // Still there.
 }
 
+TEST_F(ArchiveCliTest, AFlagOfAnotherCommandIsAUsageErrorNamingIt) {
+  std::string out;
+  ASSERT_EQ(Cmd("add -q " + Example(), &out), 0) << out;
+  const auto before = Sha256File(dir_ / "lab.sqlite");
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"add " + Example() + " --format json", "--format does not apply to 'add'"},
+           {"list --replace", "--replace does not apply to 'list'"},
+           {"show 2025-06-12-bayer-shank --soil x", "--soil does not apply to 'show'"},
+           {"show 2025-06-12-bayer-shank --responses draft_N",
+            "--responses does not apply to 'show'"},
+           {"export --yes", "--yes does not apply to 'export'"},
+           {"remove 2025-06-12-bayer-shank --yes --output x.csv",
+            "--output does not apply to 'remove'"}}) {
+    EXPECT_EQ(Cmd(args, &out), 2) << args;
+    EXPECT_NE(out.find("soilbin-archive: usage error: " + message), std::string::npos) << out;
+  }
+  EXPECT_EQ(*Sha256File(dir_ / "lab.sqlite"), *before);  // Not even remove --yes ran.
+}
+
 TEST_F(ArchiveCliTest, AddTwiceIsRefusedAndLeavesTheArchiveAsItWas) {
   std::string out;
   ASSERT_EQ(Cmd("add " + Example(), &out), 0) << out;

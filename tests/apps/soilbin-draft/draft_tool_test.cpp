@@ -327,6 +327,24 @@ TEST(DraftToolTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(RunCommand(Synth() + " log --variant xlsx --out /tmp/x", &out), 2);
 }
 
+TEST(DraftToolTest, AFlagOfTheOtherCommandIsAUsageErrorNamingIt) {
+  testing::ScratchDir dir;
+  std::string out;
+  // --config belongs to the lab-log command, --list to dem-traces.
+  EXPECT_EQ(RunCommand(
+                Draft() + " dem-traces --list l.csv --out " + Q(dir / "s.csv") + " --config c.json",
+                &out),
+            2);
+  EXPECT_NE(out.find("usage error"), std::string::npos) << out;
+  EXPECT_NE(out.find("--config"), std::string::npos) << out;
+  EXPECT_EQ(RunCommand(Draft() + " --draft-channel a --list l.csv --out " + Q(dir / "o") + " " +
+                           Q(testing::SampleDataPath("draft/run_350_150_r1_csv.csv")),
+                       &out),
+            2);
+  EXPECT_NE(out.find("--list"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));  // Nothing ran.
+}
+
 TEST(DraftToolTest, ConfigErrorsNameTheFileAndPlace) {
   testing::ScratchDir dir;
   std::string out;

@@ -46,6 +46,21 @@ TEST(ValidateCliTest, UsageErrorsExitTwo) {
       RunCommand(Tool() + ArticleArgs() + " --formats md,pdf -o " + dir.path().string(), &out), 2);
 }
 
+TEST(ValidateCliTest, AFlagOfAnotherToolIsAUsageErrorNamingIt) {
+  std::string out;
+  ScratchDir dir;
+  // --replace is soilbin-archive's, --config soilbin-draft's: neither belongs here.
+  for (const char* flag : {"--replace", "--config x.json"}) {
+    EXPECT_EQ(RunCommand(Tool() + ArticleArgs() + " -o " + dir.path().string() + " " + flag, &out),
+              2)
+        << flag;
+    EXPECT_NE(out.find("usage error"), std::string::npos) << out;
+    EXPECT_NE(out.find(std::string(flag).substr(0, std::string(flag).find(' '))), std::string::npos)
+        << out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "validation.md"));  // Nothing was written.
+}
+
 TEST(ValidateCliTest, MissingInputExitsOneAndNamesIt) {
   ScratchDir dir;
   std::string out;
