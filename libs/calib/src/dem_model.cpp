@@ -1,4 +1,4 @@
-#include "dem_model.h"
+#include "soilbin/calib/dem_model.h"
 
 #include <fmt/format.h>
 
@@ -9,25 +9,17 @@
 #include <type_traits>
 
 #include "soilbin/calib/problem.h"
+#include "soilbin/calibration_tests/compression.h"
+#include "soilbin/calibration_tests/cone.h"
+#include "soilbin/calibration_tests/repose.h"
 #include "soilbin/core/logging.h"
 #include "soilbin/core/sha256.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/dem_scenario/scenario_file.h"
-
-#if SOILBIN_CALIBRATE_WITH_DEM
-#include "soilbin/calibration_tests/compression.h"
-#include "soilbin/calibration_tests/cone.h"
 #include "soilbin/sweep/slurm.h"
 #include "soilbin/sweep/sweep.h"
-#if __has_include("soilbin/calibration_tests/repose.h")
-#include "soilbin/calibration_tests/repose.h"
-#define SOILBIN_CALIBRATE_WITH_REPOSE 1
-#endif
-#endif
 
-namespace soilbin::calibrate_app {
-
-#if SOILBIN_CALIBRATE_WITH_DEM
+namespace soilbin::calib {
 namespace {
 
 namespace ct = calibration_tests;
@@ -97,19 +89,16 @@ bool FullSize(const std::vector<std::pair<std::string, double>>& given) {
 // The sweep value naming a replicate of a point already in the batch (see EvaluateBatch).
 constexpr char kReplicate[] = "replicate";
 
-class SweepDemModel : public calib::ResponseModel {
+class SweepDemModel : public ResponseModel {
  public:
-  SweepDemModel(calib::CalibrationFile file, dem::Scenario soil, DemModelOptions options)
+  SweepDemModel(CalibrationFile file, dem::Scenario soil, DemModelOptions options)
       : file_(std::move(file)), soil_(std::move(soil)), options_(std::move(options)) {}
 
   std::string Describe() const override { return "DEM virtual tests (libs/calibration_tests)"; }
 
   Status Check() const {
     for (const auto& t : file_.problem.targets) {
-      if (t.test == "compression" || t.test == "cone") continue;
-#ifdef SOILBIN_CALIBRATE_WITH_REPOSE
-      if (t.test == "repose") continue;
-#endif
+      if (t.test == "compression" || t.test == "cone" || t.test == "repose") continue;
       return FailedPreconditionError(fmt::format(
           "target '{}': virtual test '{}' is not available in this build (available: {})", t.name,
           t.test, AvailableDemTests()));
@@ -146,7 +135,7 @@ class SweepDemModel : public calib::ResponseModel {
     so.max_parallel = options_.max_parallel;
     so.progress = options_.progress;
     so.fingerprint = Fingerprint();
-    const cli::SchedulerFlags& sched = options_.scheduler;
+    const sweep::SchedulingOptions& sched = options_.scheduling;
     const std::filesystem::path job_dir =
         options_.state_directory / "slurm" / fmt::format("batch_{}", batch_++);
     if (sched.task_mode() &&
@@ -201,7 +190,7 @@ class SweepDemModel : public calib::ResponseModel {
   // the process; the submitting command assembles the batch and goes on.
   [[noreturn]] void RunTaskShareAndExit(const std::vector<sweep::Unit>& units,
                                         sweep::SweepOptions so) const {
-    const cli::SchedulerFlags& sched = options_.scheduler;
+    const sweep::SchedulingOptions& sched = options_.scheduling;
     auto mine = sweep::ReadSlurmTask(*sched.task_file, sched.task, {so});
     int code = 0;
     if (!mine.ok()) {
@@ -250,9 +239,8 @@ class SweepDemModel : public calib::ResponseModel {
     }
     for (const auto& t : file_.problem.targets) f += t.name + t.test;
     for (const auto& p : file_.problem.parameters)
-      f +=
-          fmt::format("{}:{}:{}:{}:{}:{}", p.name, calib::ToString(p.mapping.kind),
-                      p.mapping.material, p.mapping.effect, p.mapping.effect_name, p.mapping.scale);
+      f += fmt::format("{}:{}:{}:{}:{}:{}", p.name, ToString(p.mapping.kind), p.mapping.material,
+                       p.mapping.effect, p.mapping.effect_name, p.mapping.scale);
     return Sha256Hex(f);
   }
 
@@ -262,7 +250,7 @@ class SweepDemModel : public calib::ResponseModel {
     std::vector<double> values;
     for (const auto& p : file_.problem.parameters)
       values.push_back(sweep::Get(unit.values, p.name));
-    SOILBIN_RETURN_IF_ERROR(calib::ApplyParameters(file_.problem.parameters, values, &s));
+    SOILBIN_RETURN_IF_ERROR(ApplyParameters(file_.problem.parameters, values, &s));
     std::uint64_t replicate = 0;
     for (const auto& [k, v] : unit.values)
       if (k == kReplicate) replicate = static_cast<std::uint64_t>(v);
@@ -286,7 +274,6 @@ class SweepDemModel : public calib::ResponseModel {
         r.outputs.emplace_back("max_stress_kPa", c.max_stress_kpa);
         r.outputs.emplace_back("compression_particles", static_cast<double>(c.particles));
       } else if (test == "repose") {
-#ifdef SOILBIN_CALIBRATE_WITH_REPOSE
         ct::ReposeOptions o = FullSize(given) ? ct::ReposeOptions() : ct::ReposeOptions::Reduced();
         SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
         if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
@@ -296,7 +283,6 @@ class SweepDemModel : public calib::ResponseModel {
         SOILBIN_ASSIGN_OR_RETURN(const ct::ReposeSummary c, ct::RunAngleOfRepose(s, o));
         r.outputs.emplace_back("repose_deg", c.repose_deg);
         r.outputs.emplace_back("repose_se_deg", c.repose_se_deg);
-#endif
       } else if (test == "cone") {
         ct::ConeOptions o = FullSize(given) ? ct::ConeOptions() : ct::ConeOptions::Reduced();
         SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
@@ -323,30 +309,18 @@ class SweepDemModel : public calib::ResponseModel {
     return r;
   }
 
-  calib::CalibrationFile file_;
+  CalibrationFile file_;
   dem::Scenario soil_;
   DemModelOptions options_;
   int batch_ = 0;  // Batches this command has evaluated so far (each its own Slurm job).
 };
 
 }  // namespace
-#endif
 
-std::string AvailableDemTests() {
-#if SOILBIN_CALIBRATE_WITH_DEM
-#ifdef SOILBIN_CALIBRATE_WITH_REPOSE
-  return "repose, compression, cone";
-#else
-  return "compression, cone";
-#endif
-#else
-  return "none";
-#endif
-}
+std::string AvailableDemTests() { return "repose, compression, cone"; }
 
-Result<std::unique_ptr<calib::ResponseModel>> MakeDemModel(const calib::CalibrationFile& file,
-                                                           const DemModelOptions& options) {
-#if SOILBIN_CALIBRATE_WITH_DEM
+Result<std::unique_ptr<ResponseModel>> MakeDemModel(const CalibrationFile& file,
+                                                    const DemModelOptions& options) {
   if (file.soil_model.empty())
     return InvalidArgumentError(
         fmt::format("{}: the DEM model needs 'soil_model'", file.source.string()));
@@ -356,18 +330,11 @@ Result<std::unique_ptr<calib::ResponseModel>> MakeDemModel(const calib::Calibrat
     std::vector<double> centre;
     for (const auto& p : file.problem.parameters)
       centre.push_back(p.fixed ? p.fixed_value : p.AsFactor().centre());
-    SOILBIN_RETURN_IF_ERROR(calib::ApplyParameters(file.problem.parameters, centre, &probe));
+    SOILBIN_RETURN_IF_ERROR(ApplyParameters(file.problem.parameters, centre, &probe));
   }
   auto m = std::make_unique<SweepDemModel>(file, std::move(soil), options);
   SOILBIN_RETURN_IF_ERROR(m->Check());
-  return std::unique_ptr<calib::ResponseModel>(std::move(m));
-#else
-  (void)options;
-  return FailedPreconditionError(fmt::format(
-      "{}: this build of soilbin-calibrate has no DEM virtual tests (libs/calibration_tests and "
-      "libs/sweep); use --model synthetic",
-      file.source.string()));
-#endif
+  return std::unique_ptr<ResponseModel>(std::move(m));
 }
 
-}  // namespace soilbin::calibrate_app
+}  // namespace soilbin::calib

@@ -1,0 +1,50 @@
+// Helpers for a tool's typed flags structs (one per subcommand, the structs in the libraries that
+// run the subcommands): a flag bound to a std::optional, the scheduler flags (scheduler_flags.h)
+// as the sweep libraries take them (sweep/scheduling.h), and a flag of another subcommand as a
+// usage error that names the subcommands it belongs to.
+#ifndef SOILBIN_CLI_FLAGS_H_
+#define SOILBIN_CLI_FLAGS_H_
+
+#include <boost/program_options.hpp>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "soilbin/cli/scheduler_flags.h"
+#include "soilbin/core/status.h"
+#include "soilbin/sweep/scheduling.h"
+
+namespace soilbin::cli {
+
+// A flag whose value goes into `*target` only when it is given (std::nullopt stays "not given").
+template <typename T>
+boost::program_options::typed_value<T>* Optional(std::optional<T>* target) {
+  return boost::program_options::value<T>()->notifier([target](const T& v) { *target = v; });
+}
+
+// ResolveSchedulerFlags, typed as sweep::SchedulingOptions.
+Result<sweep::SchedulingOptions> ResolveScheduling(const SchedulerFlagValues& values,
+                                                   std::vector<std::string> command_line);
+
+// This program's absolute path followed by `argv[0..argc)` (a subcommand's argv starts at its
+// name): the command line a Slurm array task runs again.
+std::vector<std::string> TaskCommandLine(int argc, char** argv);
+
+// `tool command` with its own flags `own`: the first `--NAME` (or `--NAME=VALUE`) in
+// argv[1..argc) that `own` does not define is a usage error naming the subcommands of `commands`
+// that define it (`describe(c, &d)` adds the flags of subcommand c to d): "TOOL: usage error:
+// --NAME is not a flag of `TOOL COMMAND` (it belongs to: a, b)" on stderr, and the return value
+// is 2 (exit usage). Returns 0 when every flag is the command's own or nobody's (the parser then
+// reports an unknown flag as it does).
+int RejectForeignFlags(
+    const std::string& tool, const std::string& command, int argc, char** argv,
+    const boost::program_options::options_description& own,
+    const std::vector<std::string>& commands,
+    const std::function<void(const std::string&, boost::program_options::options_description*)>&
+        describe);
+
+}  // namespace soilbin::cli
+
+#endif  // SOILBIN_CLI_FLAGS_H_
