@@ -10,8 +10,6 @@
 // analytic model of known truth (synthetic_model.h). The flags of each subcommand; the commands
 // are libs/calib (calibrate_command.h, dem_model.h). Flags, outputs and the method are documented
 // in docs/soilbin-calibrate.md and docs/identifiability.md. Exit codes: 0 ok, 1 failure, 2 usage.
-#include <fmt/format.h>
-
 #include <boost/program_options.hpp>
 #include <string>
 #include <vector>
@@ -78,22 +76,15 @@ void AddFlags(CalibrateCommand cmd, po::options_description& d, calib::Calibrate
 int SubMain(CalibrateCommand cmd, int argc, char** argv) {
   calib::CalibrateFlags f;
   cli::SchedulerFlagValues scheduler;
-  po::options_description desc(fmt::format("{} {} options", kTool, calib::ToString(cmd)));
-  AddFlags(cmd, desc, &f, &scheduler);
-  // A flag of another subcommand is a usage error that names its subcommands.
-  calib::CalibrateFlags other;
-  cli::SchedulerFlagValues other_scheduler;
-  auto describe = [&](const std::string& c, po::options_description* d) {
-    AddFlags(*calib::CalibrateCommandFromString(c), *d, &other, &other_scheduler);
-  };
-  const std::vector<std::string> all = {"design", "sequential", "identify", "compare", "evaluate"};
-  if (const int code =
-          cli::RejectForeignFlags(kTool, calib::ToString(cmd), argc, argv, desc, all, describe))
-    return code;
   // argv starts at the subcommand's name: a Slurm task runs this program with the same words.
   const std::vector<std::string> command_line = cli::TaskCommandLine(argc, argv);
-  return cli::ParseAndRun(
-      std::string(kTool) + " " + calib::ToString(cmd), argc, argv, desc, nullptr, [&] {
+  return cli::ParseSubcommand(
+      kTool, calib::ToString(cmd), argc, argv,
+      {"design", "sequential", "identify", "compare", "evaluate"},
+      [&](const std::string& c, po::options_description* d, po::positional_options_description*) {
+        AddFlags(*calib::CalibrateCommandFromString(c), *d, &f, &scheduler);
+      },
+      [&] {
         f.scheduler = scheduler.scheduler;
         f.scheduling = [&] { return cli::ResolveScheduling(scheduler, command_line); };
         return calib::RunCalibrateCommand(cmd, f);

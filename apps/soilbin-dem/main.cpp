@@ -149,19 +149,12 @@ int SubMain(const std::string& cmd, int argc, char** argv) {
     --argc, ++argv;
   }
   Flags f;
-  po::options_description desc(std::string(kTool) + " " + cmd + " options");
-  po::positional_options_description pos;
-  Describe(cmd, desc, &f, &pos);
-  Flags other;
-  po::positional_options_description other_pos;
-  auto describe = [&](const std::string& c, po::options_description* d) {
-    Describe(c, *d, &other, &other_pos);
-  };
-  if (const int code = cli::RejectForeignFlags(kTool, cmd, argc, argv, desc, kCommands, describe))
-    return code;
   f.sweep.scheduling = [&] { return cli::ResolveScheduling(f.scheduler, command_line); };
-  return cli::ParseAndRun(std::string(kTool) + " " + cmd, argc, argv, desc, &pos,
-                          [&] { return Run(cmd, f); });
+  return cli::ParseSubcommand(
+      kTool, cmd, argc, argv, kCommands,
+      [&f](const std::string& c, po::options_description* d,
+           po::positional_options_description* pos) { Describe(c, *d, &f, pos); },
+      [&] { return Run(cmd, f); });
 }
 
 }  // namespace

@@ -28,14 +28,14 @@ std::vector<std::string> TaskCommandLine(int argc, char** argv) {
   return line;
 }
 
-int RejectForeignFlags(
-    const std::string& tool, const std::string& command, int argc, char** argv,
-    const boost::program_options::options_description& own,
-    const std::vector<std::string>& commands,
-    const std::function<void(const std::string&, boost::program_options::options_description*)>&
-        describe) {
+int RejectForeignFlags(const std::string& tool, const std::string& command, int argc, char** argv,
+                       const boost::program_options::options_description& own,
+                       const std::vector<std::string>& commands, const DescribeFlags& describe) {
   std::deque<boost::program_options::options_description> flags;
-  for (const std::string& c : commands) describe(c, &flags.emplace_back());
+  for (const std::string& c : commands) {
+    boost::program_options::positional_options_description unused;
+    describe(c, &flags.emplace_back(), &unused);
+  }
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--") break;  // The rest are positional.
@@ -60,6 +60,18 @@ int RejectForeignFlags(
     return 2;
   }
   return 0;
+}
+
+int ParseSubcommand(const std::string& tool, const std::string& command, int argc, char** argv,
+                    const std::vector<std::string>& commands, const DescribeFlags& describe,
+                    const std::function<Status()>& run) {
+  boost::program_options::options_description desc(fmt::format("{} {} options", tool, command));
+  boost::program_options::positional_options_description positional;
+  describe(command, &desc, &positional);
+  if (const int code = RejectForeignFlags(tool, command, argc, argv, desc, commands, describe)) {
+    return code;
+  }
+  return ParseAndRun(tool + " " + command, argc, argv, desc, &positional, run);
 }
 
 }  // namespace soilbin::cli

@@ -1,5 +1,3 @@
-# A 120-particle scenario of 300 steps with a shank: tests/dem_scenario (schema, hash) and
-# tests/apps/soilbin-dem (run, restart identity).
 name: tiny
 seed: 7
 steps: 300
@@ -29,3 +27,6 @@ geometry:
     motion: {profile: [[0, 0, 0, 0], [0.002, 0.2, 0, 0]]}
     carve_distance: 0.0017
 output: {energy_interval: 50, force_interval: 50, vtk_interval: 150}
+# A 120-particle scenario of 300 steps with a shank: tests/dem_scenario (schema, hash; the
+# line numbers above are part of its expected messages) and tests/apps/soilbin-dem (run,
+# restart identity).

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "soilbin/cli/cli.h"
 #include "soilbin/cli/scheduler_flags.h"
 #include "soilbin/core/status.h"
 #include "soilbin/sweep/scheduling.h"
@@ -32,18 +33,28 @@ Result<sweep::SchedulingOptions> ResolveScheduling(const SchedulerFlagValues& va
 // name): the command line a Slurm array task runs again.
 std::vector<std::string> TaskCommandLine(int argc, char** argv);
 
+// Declares the flags of subcommand `command` (options and positional arguments), bound to the
+// caller's flags struct. Declaring another subcommand's flags over the same struct is harmless:
+// only the declarations that are parsed write to it.
+using DescribeFlags =
+    std::function<void(const std::string& command, boost::program_options::options_description*,
+                       boost::program_options::positional_options_description*)>;
+
 // `tool command` with its own flags `own`: the first `--NAME` (or `--NAME=VALUE`) in
-// argv[1..argc) that `own` does not define is a usage error naming the subcommands of `commands`
-// that define it (`describe(c, &d)` adds the flags of subcommand c to d): "TOOL: usage error:
-// --NAME is not a flag of `TOOL COMMAND` (it belongs to: a, b)" on stderr, and the return value
-// is 2 (exit usage). Returns 0 when every flag is the command's own or nobody's (the parser then
-// reports an unknown flag as it does).
-int RejectForeignFlags(
-    const std::string& tool, const std::string& command, int argc, char** argv,
-    const boost::program_options::options_description& own,
-    const std::vector<std::string>& commands,
-    const std::function<void(const std::string&, boost::program_options::options_description*)>&
-        describe);
+// argv[1..argc) that `own` does not define is a usage error naming those of `commands` whose
+// flags (`describe`) define it: "TOOL: usage error: --NAME is not a flag of `TOOL COMMAND` (it
+// belongs to: a, b)" on stderr, and the return value is 2 (exit usage). Returns 0 when every flag
+// is the command's own or nobody's (the parser then reports an unknown flag as it does).
+int RejectForeignFlags(const std::string& tool, const std::string& command, int argc, char** argv,
+                       const boost::program_options::options_description& own,
+                       const std::vector<std::string>& commands, const DescribeFlags& describe);
+
+// `tool command [flags]`, argv from the subcommand's name on: the command's flags as `describe`
+// declares them, a flag of another of `commands` refused by name (RejectForeignFlags), then
+// ParseAndRun with `run`. Returns the exit code.
+int ParseSubcommand(const std::string& tool, const std::string& command, int argc, char** argv,
+                    const std::vector<std::string>& commands, const DescribeFlags& describe,
+                    const std::function<Status()>& run);
 
 }  // namespace soilbin::cli
 
