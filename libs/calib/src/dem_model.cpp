@@ -86,6 +86,22 @@ bool FullSize(const std::vector<std::pair<std::string, double>>& given) {
   return false;
 }
 
+// A test's options for one unit: the reduced size unless `full_size`, the file's options, the
+// unit's threads unless the file gives them, the bed's seed moved by the replicate number, the
+// unit's folder, no figure.
+template <typename Options>
+Result<Options> UnitOptions(const std::vector<std::pair<std::string, double>>& given,
+                            const std::string& test, int threads, std::uint64_t replicate,
+                            const std::filesystem::path& dir) {
+  Options o = FullSize(given) ? Options() : Options::Reduced();
+  SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
+  if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
+  o.bed.seed += replicate;
+  o.output_directory = dir / test;
+  o.write_figure = false;
+  return o;
+}
+
 // The sweep value naming a replicate of a point already in the batch (see EvaluateBatch).
 constexpr char kReplicate[] = "replicate";
 
@@ -262,34 +278,21 @@ class SweepDemModel : public ResponseModel {
     for (const std::string& test : tests) {
       const auto& given = TestOptions(test);
       if (test == "compression") {
-        ct::CompressionOptions o =
-            FullSize(given) ? ct::CompressionOptions() : ct::CompressionOptions::Reduced();
-        SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
-        if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
-        o.bed.seed += replicate;
-        o.output_directory = dir / "compression";
-        o.write_figure = false;
+        SOILBIN_ASSIGN_OR_RETURN(const auto o, UnitOptions<ct::CompressionOptions>(
+                                                   given, test, threads, replicate, dir));
         SOILBIN_ASSIGN_OR_RETURN(const ct::CompressionSummary c, ct::RunConfinedCompression(s, o));
         r.outputs.emplace_back("compaction_energy_J", c.compaction_energy_j);
         r.outputs.emplace_back("max_stress_kPa", c.max_stress_kpa);
         r.outputs.emplace_back("compression_particles", static_cast<double>(c.particles));
       } else if (test == "repose") {
-        ct::ReposeOptions o = FullSize(given) ? ct::ReposeOptions() : ct::ReposeOptions::Reduced();
-        SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
-        if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
-        o.bed.seed += replicate;
-        o.output_directory = dir / "repose";
-        o.write_figure = false;
+        SOILBIN_ASSIGN_OR_RETURN(
+            const auto o, UnitOptions<ct::ReposeOptions>(given, test, threads, replicate, dir));
         SOILBIN_ASSIGN_OR_RETURN(const ct::ReposeSummary c, ct::RunAngleOfRepose(s, o));
         r.outputs.emplace_back("repose_deg", c.repose_deg);
         r.outputs.emplace_back("repose_se_deg", c.repose_se_deg);
       } else if (test == "cone") {
-        ct::ConeOptions o = FullSize(given) ? ct::ConeOptions() : ct::ConeOptions::Reduced();
-        SOILBIN_RETURN_IF_ERROR(ApplyTestOptions(given, test, &o));
-        if (o.numerics.num_threads == 0) o.numerics.num_threads = threads;
-        o.bed.seed += replicate;
-        o.output_directory = dir / "cone";
-        o.write_figure = false;
+        SOILBIN_ASSIGN_OR_RETURN(
+            const auto o, UnitOptions<ct::ConeOptions>(given, test, threads, replicate, dir));
         SOILBIN_ASSIGN_OR_RETURN(const ct::ConeSummary c, ct::RunConePenetrometer(s, o));
         r.outputs.emplace_back("max_cone_index_kPa", c.max_cone_index_kpa);
         r.outputs.emplace_back("cone_particles", static_cast<double>(c.particles));
