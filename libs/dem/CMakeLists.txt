@@ -23,5 +23,8 @@ endif()
 # The inner loops take many square roots; without errno they compile to the bare instruction
 # (same, correctly rounded result). Portable: no -march, no fast-math.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/simulation_impl.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  set_source_files_properties(
+    src/simulation_impl.cpp src/neighbor_list.cpp src/wall_contacts.cpp src/pair_forces.cpp
+    src/integrator.cpp src/active_zone.cpp src/energy_ledger.cpp PROPERTIES COMPILE_OPTIONS
+    -fno-math-errno)
 endif()

@@ -17,6 +17,9 @@
 namespace soilbin::dem {
 namespace {
 
+using internal::kMaxActiveEffects;
+using internal::kMaxWallContacts;
+
 constexpr char kMagic[17] = "SOILBIN-DEM-CKPT";
 constexpr std::uint32_t kVersion = 3;
 
@@ -80,32 +83,32 @@ void ForEachStateBlock(P& p, M& m, Visit&& visit) {
   visit("x0", p.x0);
   visit("y0", p.y0);
   visit("z0", p.z0);
-  visit("xr", m.xr);
-  visit("yr", m.yr);
-  visit("zr", m.zr);
-  visit("acc_damp", m.acc_damp);
-  visit("acc_fric", m.acc_fric);
-  visit("acc_wgeom", m.acc_wgeom);
-  visit("acc_eff", m.acc_eff);
-  visit("st_norm", m.st_norm);
-  visit("st_tang", m.st_tang);
-  visit("st_eff", m.st_eff);
+  visit("xr", m.neighbors.xr);
+  visit("yr", m.neighbors.yr);
+  visit("zr", m.neighbors.zr);
+  visit("acc_damp", m.ledger.acc_damp);
+  visit("acc_fric", m.ledger.acc_fric);
+  visit("acc_wgeom", m.ledger.acc_wgeom);
+  visit("acc_eff", m.ledger.acc_eff);
+  visit("st_norm", m.ledger.st_norm);
+  visit("st_tang", m.ledger.st_tang);
+  visit("st_eff", m.ledger.st_eff);
   visit("contacts", p.contacts);
-  visit("nl_offset", m.nl_offset);
-  visit("nl_j", m.nl_j);
-  visit("nl_jid", m.nl_jid);
-  visit("nl_state", m.nl_state);
-  visit("nl_effect", m.nl_eff);
-  visit("nl_touch", m.nl_touch);
-  visit("rev_offset", m.rev_offset);
-  visit("rev_pos", m.rev_pos);
-  visit("nl_energy", m.nl_energy);
-  visit("tri_offset", m.tri_offset);
-  visit("tri_entry", m.tri_entry);
-  visit("wall", m.wall);
-  visit("wall_effect", m.wall_eff);
-  visit("wall_count", m.wall_count);
-  visit("wall_energy", m.wall_energy);
+  visit("nl_offset", m.neighbors.nl_offset);
+  visit("nl_j", m.neighbors.nl_j);
+  visit("nl_jid", m.neighbors.nl_jid);
+  visit("nl_state", m.neighbors.nl_state);
+  visit("nl_effect", m.neighbors.nl_eff);
+  visit("nl_touch", m.neighbors.nl_touch);
+  visit("rev_offset", m.neighbors.rev_offset);
+  visit("rev_pos", m.neighbors.rev_pos);
+  visit("nl_energy", m.neighbors.nl_energy);
+  visit("tri_offset", m.walls.tri_offset);
+  visit("tri_entry", m.walls.tri_entry);
+  visit("wall", m.walls.wall);
+  visit("wall_effect", m.walls.wall_eff);
+  visit("wall_count", m.walls.wall_count);
+  visit("wall_energy", m.walls.wall_energy);
 }
 
 // The checks of LoadCheckpoint on what it read, before the engine uses it: every block has the
@@ -127,7 +130,7 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
   };
   const std::size_t n = p.id.size();
   const std::size_t ng = geometries.size();
-  const std::size_t es = static_cast<std::size_t>(std::max(0, m.eff_stride));
+  const std::size_t es = static_cast<std::size_t>(std::max(0, m.reach.eff_stride));
   // Sizes: per particle, per particle slot, per list entry.
   auto size_is = [&](std::string_view block, std::size_t have, std::size_t want) -> Status {
     if (have == want) return Status::Ok();
@@ -155,27 +158,29 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
       {"x0", &p.x0},
       {"y0", &p.y0},
       {"z0", &p.z0},
-      {"xr", &m.xr},
-      {"yr", &m.yr},
-      {"zr", &m.zr},
-      {"acc_damp", &m.acc_damp},
-      {"acc_fric", &m.acc_fric},
-      {"acc_wgeom", &m.acc_wgeom},
-      {"st_norm", &m.st_norm},
-      {"st_tang", &m.st_tang}};
+      {"xr", &m.neighbors.xr},
+      {"yr", &m.neighbors.yr},
+      {"zr", &m.neighbors.zr},
+      {"acc_damp", &m.ledger.acc_damp},
+      {"acc_fric", &m.ledger.acc_fric},
+      {"acc_wgeom", &m.ledger.acc_wgeom},
+      {"st_norm", &m.ledger.st_norm},
+      {"st_tang", &m.ledger.st_tang}};
   for (const auto& [name, v] : per_particle) SOILBIN_RETURN_IF_ERROR(size_is(name, v->size(), n));
   SOILBIN_RETURN_IF_ERROR(size_is("material", p.material.size(), n));
   SOILBIN_RETURN_IF_ERROR(size_is("contacts", p.contacts.size(), n));
-  SOILBIN_RETURN_IF_ERROR(size_is("acc_eff", m.acc_eff.size(), n * kMaxActiveEffects));
-  SOILBIN_RETURN_IF_ERROR(size_is("st_eff", m.st_eff.size(), n * kMaxActiveEffects));
-  SOILBIN_RETURN_IF_ERROR(size_is("nl_offset", m.nl_offset.size(), n + 1));
-  SOILBIN_RETURN_IF_ERROR(size_is("rev_offset", m.rev_offset.size(), n + 1));
-  SOILBIN_RETURN_IF_ERROR(size_is("tri_offset", m.tri_offset.size(), n + 1));
-  SOILBIN_RETURN_IF_ERROR(size_is("wall", m.wall.size(), n * kMaxWallContacts));
-  SOILBIN_RETURN_IF_ERROR(size_is("wall_count", m.wall_count.size(), n));
-  SOILBIN_RETURN_IF_ERROR(size_is("wall_effect", m.wall_eff.size(), m.wall.size() * es));
-  if (!m.wall_energy.empty()) {
-    SOILBIN_RETURN_IF_ERROR(size_is("wall_energy", m.wall_energy.size(), m.wall.size()));
+  SOILBIN_RETURN_IF_ERROR(size_is("acc_eff", m.ledger.acc_eff.size(), n * kMaxActiveEffects));
+  SOILBIN_RETURN_IF_ERROR(size_is("st_eff", m.ledger.st_eff.size(), n * kMaxActiveEffects));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_offset", m.neighbors.nl_offset.size(), n + 1));
+  SOILBIN_RETURN_IF_ERROR(size_is("rev_offset", m.neighbors.rev_offset.size(), n + 1));
+  SOILBIN_RETURN_IF_ERROR(size_is("tri_offset", m.walls.tri_offset.size(), n + 1));
+  SOILBIN_RETURN_IF_ERROR(size_is("wall", m.walls.wall.size(), n * kMaxWallContacts));
+  SOILBIN_RETURN_IF_ERROR(size_is("wall_count", m.walls.wall_count.size(), n));
+  SOILBIN_RETURN_IF_ERROR(
+      size_is("wall_effect", m.walls.wall_eff.size(), m.walls.wall.size() * es));
+  if (!m.walls.wall_energy.empty()) {
+    SOILBIN_RETURN_IF_ERROR(
+        size_is("wall_energy", m.walls.wall_energy.size(), m.walls.wall.size()));
   }
   SOILBIN_RETURN_IF_ERROR(size_is("mesh_disp_build", mesh_disp.size(), 3 * ng));
   SOILBIN_RETURN_IF_ERROR(size_is("stats", stats.size(), 3));
@@ -226,68 +231,72 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
   }
   // Neighbour half list: offsets from 0, non-decreasing, ending at the list's size; each pair
   // (i, j) has j a particle with a larger id than i, and its stored id is j's.
-  if (m.nl_offset[0] != 0) return bad_entry("nl_offset", 0, "the list does not start at 0");
+  if (m.neighbors.nl_offset[0] != 0)
+    return bad_entry("nl_offset", 0, "the list does not start at 0");
   for (std::size_t i = 0; i < n; ++i) {
-    if (m.nl_offset[i + 1] < m.nl_offset[i]) return bad_entry("nl_offset", i + 1, "decreasing");
+    if (m.neighbors.nl_offset[i + 1] < m.neighbors.nl_offset[i])
+      return bad_entry("nl_offset", i + 1, "decreasing");
   }
-  const std::size_t pairs = m.nl_offset[n];
-  SOILBIN_RETURN_IF_ERROR(size_is("nl_j", m.nl_j.size(), pairs));
-  SOILBIN_RETURN_IF_ERROR(size_is("nl_jid", m.nl_jid.size(), pairs));
-  SOILBIN_RETURN_IF_ERROR(size_is("nl_state", m.nl_state.size(), pairs));
-  SOILBIN_RETURN_IF_ERROR(size_is("nl_touch", m.nl_touch.size(), pairs));
-  SOILBIN_RETURN_IF_ERROR(size_is("rev_pos", m.rev_pos.size(), pairs));
-  SOILBIN_RETURN_IF_ERROR(size_is("nl_effect", m.nl_eff.size(), pairs * es));
-  if (!m.nl_energy.empty()) {
-    SOILBIN_RETURN_IF_ERROR(size_is("nl_energy", m.nl_energy.size(), pairs));
+  const std::size_t pairs = m.neighbors.nl_offset[n];
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_j", m.neighbors.nl_j.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_jid", m.neighbors.nl_jid.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_state", m.neighbors.nl_state.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_touch", m.neighbors.nl_touch.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("rev_pos", m.neighbors.rev_pos.size(), pairs));
+  SOILBIN_RETURN_IF_ERROR(size_is("nl_effect", m.neighbors.nl_eff.size(), pairs * es));
+  if (!m.neighbors.nl_energy.empty()) {
+    SOILBIN_RETURN_IF_ERROR(size_is("nl_energy", m.neighbors.nl_energy.size(), pairs));
   }
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t k = m.nl_offset[i]; k < m.nl_offset[i + 1]; ++k) {
-      const std::uint32_t j = m.nl_j[k];
+    for (std::uint32_t k = m.neighbors.nl_offset[i]; k < m.neighbors.nl_offset[i + 1]; ++k) {
+      const std::uint32_t j = m.neighbors.nl_j[k];
       if (j >= n) {
         return bad_entry("nl_j", k, fmt::format("particle index {}, there are {}", j, n));
       }
-      if (p.id[j] <= p.id[i] || m.nl_jid[k] != p.id[j]) {
+      if (p.id[j] <= p.id[i] || m.neighbors.nl_jid[k] != p.id[j]) {
         return bad_entry("nl_j", k,
                          fmt::format("pair ({}, {}) with ids {} and {} (stored {}): not a pair of "
                                      "the half list ordered by id",
-                                     i, j, p.id[i], p.id[j], m.nl_jid[k]));
+                                     i, j, p.id[i], p.id[j], m.neighbors.nl_jid[k]));
       }
-      if (m.nl_touch[k] > 2) return bad_entry("nl_touch", k, "expected 0, 1 or 2");
+      if (m.neighbors.nl_touch[k] > 2) return bad_entry("nl_touch", k, "expected 0, 1 or 2");
     }
   }
   // Reverse lists: derived from the half list (BuildNeighbors), so they must be exactly what it
   // gives: slots counted per j, filled in list order.
   std::vector<std::uint32_t> rev_offset(n + 1, 0);
-  for (std::size_t k = 0; k < pairs; ++k) ++rev_offset[m.nl_j[k] + 1];
+  for (std::size_t k = 0; k < pairs; ++k) ++rev_offset[m.neighbors.nl_j[k] + 1];
   for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
   for (std::size_t i = 0; i <= n; ++i) {
-    if (m.rev_offset[i] != rev_offset[i]) {
+    if (m.neighbors.rev_offset[i] != rev_offset[i]) {
       return bad_entry(
           "rev_offset", i,
-          fmt::format("{}, the neighbour list gives {}", m.rev_offset[i], rev_offset[i]));
+          fmt::format("{}, the neighbour list gives {}", m.neighbors.rev_offset[i], rev_offset[i]));
     }
   }
   {
     std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = m.nl_offset[i]; k < m.nl_offset[i + 1]; ++k) {
-        const std::uint32_t want = fill[m.nl_j[k]]++;
-        if (m.rev_pos[k] != want) {
-          return bad_entry("rev_pos", k,
-                           fmt::format("{}, the neighbour list gives {}", m.rev_pos[k], want));
+      for (std::uint32_t k = m.neighbors.nl_offset[i]; k < m.neighbors.nl_offset[i + 1]; ++k) {
+        const std::uint32_t want = fill[m.neighbors.nl_j[k]]++;
+        if (m.neighbors.rev_pos[k] != want) {
+          return bad_entry(
+              "rev_pos", k,
+              fmt::format("{}, the neighbour list gives {}", m.neighbors.rev_pos[k], want));
         }
       }
     }
   }
   // Mesh candidates: offsets as the neighbour list's; each entry a triangle of a mesh geometry.
-  if (m.tri_offset[0] != 0) return bad_entry("tri_offset", 0, "the list does not start at 0");
+  if (m.walls.tri_offset[0] != 0) return bad_entry("tri_offset", 0, "the list does not start at 0");
   for (std::size_t i = 0; i < n; ++i) {
-    if (m.tri_offset[i + 1] < m.tri_offset[i]) return bad_entry("tri_offset", i + 1, "decreasing");
+    if (m.walls.tri_offset[i + 1] < m.walls.tri_offset[i])
+      return bad_entry("tri_offset", i + 1, "decreasing");
   }
-  SOILBIN_RETURN_IF_ERROR(size_is("tri_entry", m.tri_entry.size(), m.tri_offset[n]));
-  for (std::size_t k = 0; k < m.tri_entry.size(); ++k) {
-    const std::uint64_t g = m.tri_entry[k] >> 32;
-    const std::uint64_t tri = m.tri_entry[k] & 0xffffffffu;
+  SOILBIN_RETURN_IF_ERROR(size_is("tri_entry", m.walls.tri_entry.size(), m.walls.tri_offset[n]));
+  for (std::size_t k = 0; k < m.walls.tri_entry.size(); ++k) {
+    const std::uint64_t g = m.walls.tri_entry[k] >> 32;
+    const std::uint64_t tri = m.walls.tri_entry[k] & 0xffffffffu;
     if (g >= ng || geometries[g].kind != Geometry::Kind::kMesh || !geometries[g].mesh ||
         tri >= static_cast<std::uint64_t>(geometries[g].mesh->num_triangles())) {
       return bad_entry("tri_entry", k,
@@ -299,16 +308,17 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
   // Geometry contacts: at most kMaxWallContacts per particle, each on a geometry of this
   // scenario (the key's top bits).
   for (std::size_t i = 0; i < n; ++i) {
-    if (m.wall_count[i] > kMaxWallContacts) {
-      return bad_entry("wall_count", i,
-                       fmt::format("{} contacts, at most {}", m.wall_count[i], kMaxWallContacts));
+    if (m.walls.wall_count[i] > kMaxWallContacts) {
+      return bad_entry(
+          "wall_count", i,
+          fmt::format("{} contacts, at most {}", m.walls.wall_count[i], kMaxWallContacts));
     }
-    for (int q = 0; q < m.wall_count[i]; ++q) {
+    for (int q = 0; q < m.walls.wall_count[i]; ++q) {
       const std::size_t slot = i * kMaxWallContacts + static_cast<std::size_t>(q);
-      if ((m.wall[slot].key >> 40) >= ng) {
+      if ((m.walls.wall[slot].key >> 40) >= ng) {
         return bad_entry("wall", slot,
                          fmt::format("a contact with geometry {}, the scenario has {}",
-                                     m.wall[slot].key >> 40, ng));
+                                     m.walls.wall[slot].key >> 40, ng));
       }
     }
   }
@@ -328,17 +338,18 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
                                        time_,
                                        static_cast<double>(step_),
                                        initial_energy_,
-                                       static_cast<double>(m.last_sort_step),
+                                       static_cast<double>(m.neighbors.last_sort_step),
                                        static_cast<double>(geometries_.size())};
   w.Block("scalars", scalars);
   ForEachStateBlock(p_, m, [&w](const char* name, const auto& v) { w.Block(name, v); });
   std::vector<double> mesh_disp;
-  for (const auto& d : m.mesh_disp_build) mesh_disp.insert(mesh_disp.end(), {d.x(), d.y(), d.z()});
+  for (const auto& d : m.walls.mesh_disp_build)
+    mesh_disp.insert(mesh_disp.end(), {d.x(), d.y(), d.z()});
   w.Block("mesh_disp_build", mesh_disp);
   std::vector<std::int64_t> st = {stats_.steps, stats_.neighbor_rebuilds, stats_.resorts};
   w.Block("stats", st);
   // The active zone's frozen flags (all zero without it; the wake marks are clear between steps).
-  w.Block("frozen", m.frozen);
+  w.Block("frozen", m.zone.frozen);
   return WriteFileAtomically(path, w.str());
 }
 
@@ -418,44 +429,43 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   time_ = scalars[1];
   step_ = static_cast<std::int64_t>(scalars[2]);
   initial_energy_ = scalars[3];
-  m.last_sort_step = static_cast<std::int64_t>(scalars[4]);
+  m.neighbors.last_sort_step = static_cast<std::int64_t>(scalars[4]);
   for (std::size_t g = 0; g < geometries_.size(); ++g) {
-    m.mesh_disp_build[g] =
+    m.walls.mesh_disp_build[g] =
         Eigen::Vector3d(mesh_disp[3 * g], mesh_disp[3 * g + 1], mesh_disp[3 * g + 2]);
   }
   // A checkpoint written without energy tracking restarts the contacts' energy histories.
   if (!options_.track_energy) {
-    m.nl_energy.clear();
-    m.wall_energy.clear();
+    m.neighbors.nl_energy.clear();
+    m.walls.wall_energy.clear();
   } else {
-    if (m.nl_energy.size() != m.nl_j.size()) {
-      m.nl_energy.assign(m.nl_j.size(), internal::ContactEnergyState{});
+    if (m.neighbors.nl_energy.size() != m.neighbors.nl_j.size()) {
+      m.neighbors.nl_energy.assign(m.neighbors.nl_j.size(), internal::ContactEnergyState{});
     }
-    if (m.wall_energy.size() != m.wall.size()) {
-      m.wall_energy.assign(m.wall.size(), internal::ContactEnergyState{});
+    if (m.walls.wall_energy.size() != m.walls.wall.size()) {
+      m.walls.wall_energy.assign(m.walls.wall.size(), internal::ContactEnergyState{});
     }
   }
-  m.near_geom.assign(n, 1);  // Until the next build every particle checks its geometry.
-  m.pk_pos.resize(n);
-  m.pk_vel.resize(n);
-  for (std::size_t i = 0; i < n; ++i) m.Pack(p_, i);
-  m.rev_buf.assign(6 * m.nl_j.size(), 0.0);
-  m.rev_touch.assign(m.nl_j.size(), 0);
-  m.r_max = 0;
-  for (double rr : p_.radius) m.r_max = std::max(m.r_max, rr);
+  m.walls.near_geom.assign(n, 1);  // Until the next build every particle checks its geometry.
+  m.pairs.PackAll(p_, 1);
+  m.neighbors.rev_buf.assign(6 * m.neighbors.nl_j.size(), 0.0);
+  m.neighbors.rev_touch.assign(m.neighbors.nl_j.size(), 0);
+  m.reach.r_max = 0;
+  for (double rr : p_.radius) m.reach.r_max = std::max(m.reach.r_max, rr);
   stats_.steps = st[0];
   stats_.neighbor_rebuilds = st[1];
   stats_.resorts = st[2];
-  stats_.neighbor_pairs = m.nl_j.size();
+  stats_.neighbor_pairs = m.neighbors.nl_j.size();
   // The active zone's frozen flags: optional (a file without the block has none frozen).
-  m.frozen.assign(n, 0);
-  m.wake.assign(n, 0);
+  m.zone.frozen.assign(n, 0);
+  m.zone.wake.assign(n, 0);
   if (const auto it = blocks.find("frozen"); it != blocks.end()) {
     if (it->second.size() != n) return ParseError(where + ": inconsistent block sizes (frozen)");
-    for (std::size_t i = 0; i < n; ++i) m.frozen[i] = it->second[i] != 0 ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) m.zone.frozen[i] = it->second[i] != 0 ? 1 : 0;
   }
-  m.num_frozen = static_cast<std::size_t>(std::count(m.frozen.begin(), m.frozen.end(), 1));
-  stats_.frozen_particles = m.num_frozen;
+  m.zone.num_frozen =
+      static_cast<std::size_t>(std::count(m.zone.frozen.begin(), m.zone.frozen.end(), 1));
+  stats_.frozen_particles = m.zone.num_frozen;
   // Cells are rebuilt at the next neighbour build; the cell assignment is needed only there.
   return Status::Ok();
 }

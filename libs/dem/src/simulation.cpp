@@ -232,7 +232,7 @@ Status Simulation::Step(std::int64_t steps) {
 
 EnergyBudget Simulation::Energy() const { return impl_->Energy(this); }
 
-const std::vector<std::uint8_t>& Simulation::frozen() const { return impl_->frozen; }
+const std::vector<std::uint8_t>& Simulation::frozen() const { return impl_->zone.frozen; }
 
 double Simulation::BytesPerParticle() const {
   if (p_.size() == 0) return 0.0;

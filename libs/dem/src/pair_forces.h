@@ -1,0 +1,71 @@
+// The pair forces (docs/dem-engine.md "Pair loop"): the contact law over the neighbour list,
+// each pair once, by the particle with the smaller id.
+//
+// Contract:
+// - Reads positions, radii, velocities and inverse masses from the packed copies (Pack, refreshed
+//   by the integrator's drift and at each neighbour build), materials from the particles.
+// - Writes the force, torque and contact count of each owner i (in list order, replacing last
+//   step's), j's side of each pair to the neighbour list's reverse buffer (zeros for a pair that
+//   does not act), each pair's history and touch flag, and with kEnergy the owner's energy tally
+//   to the ledger. Every write is to the owner's entries or the pair's slot, so the result does
+//   not depend on the thread count or on where the balanced thread ranges fall.
+// - A pair that stops interacting is released: history cleared, the energy its tangential spring
+//   held booked as friction loss.
+// - Active zone: pairs of two frozen particles are skipped (their history and reverse slot keep
+//   what they held); a frozen owner's own sums are not written.
+#ifndef SOILBIN_DEM_SRC_PAIR_FORCES_H_
+#define SOILBIN_DEM_SRC_PAIR_FORCES_H_
+
+#include <cstddef>
+#include <vector>
+
+#include "active_zone.h"
+#include "energy_ledger.h"
+#include "engine_common.h"
+#include "neighbor_list.h"
+#include "soilbin/dem/material.h"
+#include "soilbin/dem/simulation.h"
+
+namespace soilbin::dem::internal {
+
+// What the pair loop reads of a neighbour j, packed (one or two cache lines instead of eleven
+// arrays): position and radius for every listed pair, velocities and inverse mass for the
+// touching ones. Copies of ParticleArrays.
+struct alignas(32) PackedPosition {
+  double x, y, z, r;
+};
+struct alignas(64) PackedVelocity {
+  double vx, vy, vz, wx, wy, wz, inv_mass, unused;
+};
+
+class PairForces {
+ public:
+  // Refreshes particle i's packed copies from the arrays.
+  void Pack(const ParticleArrays& p, std::size_t i) {
+    pos_[i] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
+    vel_[i] = {p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.inv_mass[i], 0.0};
+  }
+  // Resizes the copies to the particle count and refreshes them all.
+  void PackAll(const ParticleArrays& p, int threads);
+  // Forces of all pairs (see the contract); returns the number of overlapping pairs.
+  // `range_pad`: the reach's (contact acting apart when > 0 with effects enabled).
+  template <bool kEnergy>
+  std::size_t Compute(ParticleArrays& p, const MaterialTable& mt, const SimulationOptions& options,
+                      double dt, double range_pad, int threads, NeighborList* nl, ActiveZone* zone,
+                      EnergyLedger* ledger);
+  std::size_t Bytes() const {
+    return pos_.capacity() * sizeof(PackedPosition) + vel_.capacity() * sizeof(PackedVelocity);
+  }
+
+ private:
+  std::vector<PackedPosition> pos_;
+  std::vector<PackedVelocity> vel_;
+  // Thread ranges over the owners, balanced by the time each thread took last step (a settled
+  // bed sorted by cell has its dense, floor-touching layers at the low indices, so equal counts
+  // leave one thread waiting).
+  LoopSplit split_;
+};
+
+}  // namespace soilbin::dem::internal
+
+#endif  // SOILBIN_DEM_SRC_PAIR_FORCES_H_
