@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "effects/rolling_epsd.h"
 #include "soilbin/dem/effect.h"
 #include "soilbin/dem/material.h"
 
@@ -216,8 +217,13 @@ template <bool kEnergy, bool kEffects>
       terms.coulomb_normal = std::fabs(fn);
       const double fn_before = terms.fn_extra;
       const Eigen::Vector3d t_before = terms.torque_i;
-      b.effect->Apply(frame, b.params.data(), effect_state + b.state_offset, &terms,
-                      &eff_energy[k]);
+      if (b.kernel == EffectKernel::kRollingEpsd) {
+        rolling_epsd::Apply<kEnergy>(frame, b.params.data(), effect_state + b.state_offset, &terms,
+                                     &eff_energy[k]);
+      } else {
+        b.effect->Apply(frame, b.params.data(), effect_state + b.state_offset, &terms,
+                        &eff_energy[k]);
+      }
       if constexpr (kEnergy) {
         // The work done on the effect by the particles, from the force and torque it added:
         // trapezoidal over the step, with the half-step normal and angular relative velocity.

@@ -172,6 +172,8 @@ Status MaterialTable::Finalize(DampingCalibration calibration) {
         }
         EffectBinding& bnd = m.effects[m.num_effects++];
         bnd.effect = e;
+        bnd.kernel =
+            e->info().name == "rolling_epsd" ? EffectKernel::kRollingEpsd : EffectKernel::kVirtual;
         bnd.catalogue_index = idx;
         bnd.state_offset = state_offset;
         state_offset += e->info().state_size;

@@ -51,8 +51,15 @@ struct PairProperties {
 };
 
 // One bound effect of a pair, with resolved parameters.
+// How the contact law calls a bound effect: through ContactEffect::Apply (any effect), or, for
+// the built-ins on the hot path of the usual bed, an inline copy of the same arithmetic with the
+// energy terms compiled out when the ledger is off (set by MaterialTable::Finalize by name; the
+// results are the same bits either way).
+enum class EffectKernel { kVirtual, kRollingEpsd };
+
 struct EffectBinding {
   const ContactEffect* effect = nullptr;
+  EffectKernel kernel = EffectKernel::kVirtual;
   int catalogue_index = -1;
   int state_offset = 0;  // Into the contact's effect state.
   std::array<double, kMaxEffectParams> params{};
