@@ -46,7 +46,10 @@ mkdir -p "$WORK/dem" "$WORK/liggghts"
 for b in 20k 100k; do
   [ -f "$WORK/dem/bed_$b.txt" ] || gunzip -c "$PEER/bed_$b.particles.txt.gz" > "$WORK/dem/bed_$b.txt"
 done
-cp -f "$PEER/tool_plate.stl" "$WORK/dem/"
+# The plate: the shared copy, or the repository's (tests/data/dem, the same file) where the shared
+# folder lacks it.
+if [ -f "$PEER/tool_plate.stl" ]; then cp -f "$PEER/tool_plate.stl" "$WORK/dem/"
+else cp -f "$ROOT/tests/data/dem/tool_plate.stl" "$WORK/dem/"; fi
 
 box() { case $1 in 20k) echo "0.15 0.06";; 100k) echo "0.30 0.15";; esac; }
 
