@@ -262,8 +262,8 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
       if (m.neighbors.nl_touch[k] > 2) return bad_entry("nl_touch", k, "expected 0, 1 or 2");
     }
   }
-  // Reverse lists: derived from the half list (BuildNeighbors), so they must be exactly what it
-  // gives: slots counted per j, filled in list order.
+  // Reverse lists: derived from the half list (NeighborList::BuildReverse), so they must be exactly
+  // what it gives: slots counted per j, filled in list order.
   std::vector<std::uint32_t> rev_offset(n + 1, 0);
   for (std::size_t k = 0; k < pairs; ++k) ++rev_offset[m.neighbors.nl_j[k] + 1];
   for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];

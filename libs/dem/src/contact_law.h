@@ -33,7 +33,7 @@ namespace soilbin::dem::internal {
 
 // Persistent per-contact history of the base law: the tangential spring force (N). The effects'
 // state (EffectInfo::state_size doubles per effect) lives in a separate array sized by the table
-// (Simulation::Impl::eff_stride), so pairs without effects carry 24 bytes of history.
+// (ContactReach::eff_stride, engine_common.h), so pairs without effects carry 24 bytes of history.
 struct ContactState {
   double shear[3];
   void Clear() { std::memset(this, 0, sizeof(*this)); }
