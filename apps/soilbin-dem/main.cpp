@@ -35,15 +35,17 @@ struct Flags {
   soil_bin::ResolutionFlags resolution;
 };
 
-using cli::Optional;
+using cli::OptionalValue;
 
 void AddModelFlags(po::options_description& d, soil_bin::ModelFlags* m, const char* out) {
   // clang-format off
   d.add_options()
-      ("output-dir", Optional(&m->output_dir), out)
-      ("bed-cache", Optional(&m->bed_cache), "folder of prepared beds (default: OUTPUT_DIR/beds)")
-      ("seed", Optional(&m->seed), "the DEM model's seed (the bed's packing; default: the bin file's)")
-      ("effect-override", Optional(&m->effect_override),
+      ("output-dir", OptionalValue(&m->output_dir), out)
+      ("bed-cache", OptionalValue(&m->bed_cache),
+       "folder of prepared beds (default: OUTPUT_DIR/beds)")
+      ("seed", OptionalValue(&m->seed),
+       "the DEM model's seed (the bed's packing; default: the bin file's)")
+      ("effect-override", OptionalValue(&m->effect_override),
        "effects to switch on over every variant (soilbin-effect-override/1 JSON)");
 }
 
@@ -54,15 +56,17 @@ void Describe(const std::string& cmd, po::options_description& d, Flags* f,
   std::string* positional = nullptr;
   if (cmd == "run") {
     positional = &f->run.scenario;
-    add("output-dir", Optional(&f->run.output_dir), "output directory (default: the scenario's)")
-       ("threads", Optional(&f->run.threads), "OpenMP threads (0: all cores; default: the scenario's)")
-       ("restart", Optional(&f->run.restart), "continue from a checkpoint of this scenario")
-       ("steps", Optional(&f->run.steps), "total steps (overrides duration)")
-       ("summary-json", Optional(&f->run.summary_json), "write the run summary as JSON");
+    add("output-dir", OptionalValue(&f->run.output_dir),
+        "output directory (default: the scenario's)")
+       ("threads", OptionalValue(&f->run.threads),
+        "OpenMP threads (0: all cores; default: the scenario's)")
+       ("restart", OptionalValue(&f->run.restart), "continue from a checkpoint of this scenario")
+       ("steps", OptionalValue(&f->run.steps), "total steps (overrides duration)")
+       ("summary-json", OptionalValue(&f->run.summary_json), "write the run summary as JSON");
   } else if (cmd == "validate" || cmd == "hash") {
     positional = &f->scenario;
   } else if (cmd == "effects") {
-    add("json", Optional(&f->effects.json), "write the catalogue as JSON");
+    add("json", OptionalValue(&f->effects.json), "write the catalogue as JSON");
   } else if (cmd == "shank") {
     dem::ShankFlags& s = f->shank;
     add("output,o", po::value(&s.output), "STL file to write")
@@ -73,27 +77,31 @@ void Describe(const std::string& cmd, po::options_description& d, Flags* f,
        ("tip", po::value(&s.tip)->default_value(s.tip), "lowest point X,Y,Z (m)");
   } else if (cmd == "bin") {
     positional = &f->bin.bin;
-    add("speed", Optional(&f->bin.speed_mm_s), "travel speed (mm/s)")
-       ("depth", Optional(&f->bin.depth_mm), "working depth (mm)")
-       ("threads", Optional(&f->bin.threads), "DEM threads (default: the bin file's)");
+    add("speed", OptionalValue(&f->bin.speed_mm_s), "travel speed (mm/s)")
+       ("depth", OptionalValue(&f->bin.depth_mm), "working depth (mm)")
+       ("threads", OptionalValue(&f->bin.threads), "DEM threads (default: the bin file's)");
     AddModelFlags(d, &f->bin.model, "output directory (default: BIN_NAME_out)");
   } else if (cmd == "export liggghts") {
     soil_bin::ExportLiggghtsFlags& e = f->export_liggghts;
     positional = &e.bin;
-    add("speed", Optional(&e.speed_mm_s), "travel speed (mm/s)")
-       ("depth", Optional(&e.depth_mm), "working depth (mm)")
-       ("ranks", Optional(&e.ranks), "also run the deck with mpirun -np N and read the draft back");
+    add("speed", OptionalValue(&e.speed_mm_s), "travel speed (mm/s)")
+       ("depth", OptionalValue(&e.depth_mm), "working depth (mm)")
+       ("ranks", OptionalValue(&e.ranks),
+        "also run the deck with mpirun -np N and read the draft back");
     AddModelFlags(d, &e.model, "output directory (default: NAME_liggghts_vSPEED_dDEPTH)");
   } else if (cmd == "sweep") {
     soil_bin::SweepFlags& s = f->sweep;
     positional = &s.scenario;
-    add("conditions", Optional(&s.conditions), "CSV of conditions (speed_mm_s, depth_mm) for the grid")
-       ("table", Optional(&s.table), "also the simulation table here (one variant; output folder: "
+    add("conditions", OptionalValue(&s.conditions),
+        "CSV of conditions (speed_mm_s, depth_mm) for the grid")
+       ("table", OptionalValue(&s.table),
+        "also the simulation table here (one variant; output folder: "
         "FILE without extension + _sweep)")
-       ("max-parallel", Optional(&s.max_parallel), "conditions at once (0: the cores)")
-       ("threads", Optional(&s.threads), "DEM threads per condition (default: the file's)")
-       ("engine", Optional(&s.engine), "soilbin (the bundled core, default) or liggghts (MPI decks)")
-       ("ranks", Optional(&s.ranks), "--engine liggghts: MPI ranks per condition (default 1)");
+       ("max-parallel", OptionalValue(&s.max_parallel), "conditions at once (0: the cores)")
+       ("threads", OptionalValue(&s.threads), "DEM threads per condition (default: the file's)")
+       ("engine", OptionalValue(&s.engine),
+        "soilbin (the bundled core, default) or liggghts (MPI decks)")
+       ("ranks", OptionalValue(&s.ranks), "--engine liggghts: MPI ranks per condition (default 1)");
     AddModelFlags(d, &s.model, "output directory (default: SWEEP_NAME_out)");
     cli::AddSchedulerFlags(&d, &f->scheduler, /*with_no_wait=*/true);
   } else if (cmd == "resolution") {

@@ -18,9 +18,9 @@ struct Flags {
 };
 
 void Describe(const std::string& c, po::options_description* d, Flags* f) {
-  d->add_options()("speed", Optional(&f->speed), "mm/s");
-  if (c == "a") d->add_options()("depth", Optional(&f->depth), "mm");
-  if (c == "b") d->add_options()("table", Optional(&f->table), "file");
+  d->add_options()("speed", OptionalValue(&f->speed), "mm/s");
+  if (c == "a") d->add_options()("depth", OptionalValue(&f->depth), "mm");
+  if (c == "b") d->add_options()("table", OptionalValue(&f->table), "file");
 }
 
 // Runs `tool <command> args...`; `ran` tells whether the command's work ran.

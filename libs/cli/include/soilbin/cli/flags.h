@@ -1,29 +1,24 @@
 // Helpers for a tool's typed flags structs (one per subcommand, the structs in the libraries that
-// run the subcommands): a flag bound to a std::optional, the scheduler flags (scheduler_flags.h)
-// as the sweep libraries take them (sweep/scheduling.h), and a flag of another subcommand as a
-// usage error that names the subcommands it belongs to.
+// run the subcommands): the scheduler flags (scheduler_flags.h) as the sweep libraries take them
+// (sweep/scheduling.h), and a subcommand's own flags parsed with a flag of another subcommand as
+// a usage error that names the subcommands it belongs to. A flag bound to a std::optional is
+// OptionalValue (optional_value.h, included here).
 #ifndef SOILBIN_CLI_FLAGS_H_
 #define SOILBIN_CLI_FLAGS_H_
 
 #include <boost/program_options.hpp>
 #include <functional>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "soilbin/cli/cli.h"
+#include "soilbin/cli/optional_value.h"
 #include "soilbin/cli/scheduler_flags.h"
 #include "soilbin/core/status.h"
 #include "soilbin/sweep/scheduling.h"
 
 namespace soilbin::cli {
-
-// A flag whose value goes into `*target` only when it is given (std::nullopt stays "not given").
-template <typename T>
-boost::program_options::typed_value<T>* Optional(std::optional<T>* target) {
-  return boost::program_options::value<T>()->notifier([target](const T& v) { *target = v; });
-}
 
 // ResolveSchedulerFlags, typed as sweep::SchedulingOptions.
 Result<sweep::SchedulingOptions> ResolveScheduling(const SchedulerFlagValues& values,
