@@ -31,24 +31,39 @@ class ArchiveCliTest : public ::testing::Test {
 TEST_F(ArchiveCliTest, HelpListsEveryCommandAndFlag) {
   std::string out;
   ASSERT_EQ(RunCommand(Tool() + " --help", &out), 0);
-  for (const char* word :
-       {"add FOLDER", "list",      "show SESSION_ID", "export",   "remove SESSION_ID", "--archive",
-        "--replace",  "--session", "--soil",          "--tool",   "--speed",           "--depth",
-        "--from",     "--to",      "--format",        "--output", "--responses",       "--yes",
-        "--quiet",    "--verbose", "SOILBIN_ARCHIVE"})
+  for (const char* word : {"add", "FOLDER", "list", "show", "SESSION_ID", "export", "remove"})
     EXPECT_NE(out.find(word), std::string::npos) << word;
+  // Each command's --help lists its own flags and the common ones.
+  for (const auto& [command, words] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"add", {"--replace"}},
+           {"list",
+            {"--session", "--soil", "--tool", "--speed", "--depth", "--from", "--to", "--format",
+             "--output"}},
+           {"show", {"--format", "--output"}},
+           {"export", {"--session", "--speed", "--format", "--output", "--responses"}},
+           {"remove", {"--yes"}}}) {
+    ASSERT_EQ(RunCommand(Tool() + " " + command + " --help", &out), 0) << command;
+    for (const std::string& word : words) EXPECT_NE(out.find(word), std::string::npos) << word;
+    for (const char* word : {"--archive", "SOILBIN_ARCHIVE", "--wait-s", "--quiet", "--verbose"})
+      EXPECT_NE(out.find(word), std::string::npos) << command << ": " << word;
+  }
 }
 
 TEST_F(ArchiveCliTest, UsageErrorsExitTwo) {
   std::string out;
   EXPECT_EQ(RunCommand(Tool(), &out), 2) << out;
-  EXPECT_NE(out.find("missing COMMAND"), std::string::npos) << out;
+  EXPECT_NE(out.find("Usage: soilbin-archive add|list|show|export|remove"), std::string::npos)
+      << out;
   EXPECT_EQ(Cmd("bogus", &out), 2);
   EXPECT_NE(out.find("unknown command 'bogus'"), std::string::npos) << out;
   EXPECT_EQ(Cmd("add", &out), 2);
   EXPECT_NE(out.find("'add' needs a FOLDER"), std::string::npos) << out;
   EXPECT_EQ(Cmd("list --yes", &out), 2);
-  EXPECT_NE(out.find("--yes does not apply to 'list'"), std::string::npos) << out;
+  EXPECT_NE(out.find("--yes is not a flag of `soilbin-archive list` (it belongs to: remove)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(Cmd("show", &out), 2);
+  EXPECT_NE(out.find("'show' needs a SESSION_ID"), std::string::npos) << out;
   EXPECT_EQ(Cmd("list extra", &out), 2);
   EXPECT_EQ(Cmd("list --bogus", &out), 2);
   ASSERT_EQ(Cmd("add " + Example(), &out), 0) << out;
@@ -67,14 +82,19 @@ TEST_F(ArchiveCliTest, AFlagOfAnotherCommandIsAUsageErrorNamingIt) {
   ASSERT_EQ(Cmd("add -q " + Example(), &out), 0) << out;
   const auto before = Sha256File(dir_ / "lab.sqlite");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
-           {"add " + Example() + " --format json", "--format does not apply to 'add'"},
-           {"list --replace", "--replace does not apply to 'list'"},
-           {"show 2025-06-12-bayer-shank --soil x", "--soil does not apply to 'show'"},
+           {"add " + Example() + " --format json",
+            "--format is not a flag of `soilbin-archive add` (it belongs to: list, show, export)"},
+           {"list --replace",
+            "--replace is not a flag of `soilbin-archive list` (it belongs to: add)"},
+           {"show 2025-06-12-bayer-shank --soil x",
+            "--soil is not a flag of `soilbin-archive show` (it belongs to: list, export)"},
            {"show 2025-06-12-bayer-shank --responses draft_N",
-            "--responses does not apply to 'show'"},
-           {"export --yes", "--yes does not apply to 'export'"},
+            "--responses is not a flag of `soilbin-archive show` (it belongs to: export)"},
+           {"export --yes",
+            "--yes is not a flag of `soilbin-archive export` (it belongs to: remove)"},
            {"remove 2025-06-12-bayer-shank --yes --output x.csv",
-            "--output does not apply to 'remove'"}}) {
+            "--output is not a flag of `soilbin-archive remove` (it belongs to: list, show, "
+            "export)"}}) {
     EXPECT_EQ(Cmd(args, &out), 2) << args;
     EXPECT_NE(out.find("soilbin-archive: usage error: " + message), std::string::npos) << out;
   }

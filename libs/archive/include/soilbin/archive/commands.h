@@ -1,5 +1,5 @@
 // The commands of soilbin-archive (add, list, show, export, remove) as library calls: each takes
-// its typed flags (registered by apps/soilbin-archive through libs/cli's command_set.h) and
+// its typed flags (parsed by apps/soilbin-archive, each command its own, with libs/cli flags.h) and
 // returns the Status the tool turns into its exit code (InvalidArgument: a usage error, exit 2).
 // Machine-readable output goes to `output` (written atomically) or, empty or "-", to stdout;
 // messages go to the log (stderr). Every command and flag is documented in
