@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "soilbin/cli/cli.h"
-#include "soilbin/core/cli.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/optimize/problem.h"
 #include "soilbin/optimize/solve.h"

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "soilbin/core/cli.h"
+#include "soilbin/cli/exit_code.h"
 #include "soilbin/core/logging.h"
 
 namespace soilbin::cli {

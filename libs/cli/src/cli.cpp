@@ -4,7 +4,6 @@
 
 #include <iostream>
 
-#include "soilbin/core/cli.h"
 #include "soilbin/core/logging.h"
 #include "soilbin/core/version.h"
 

@@ -1,9 +1,11 @@
 // The command-line conventions of every soilbin tool, in one place:
 //  - long flags (Boost.Program_options), `--help`/`-h` on every tool and subcommand, `--version`;
 //  - `-q`/`--quiet` (errors only) and `-v`/`--verbose` on stderr (core/logging.h);
-//  - exit codes 0 ok, 1 failure, 2 usage (core/cli.h): a flag the parser rejects, a missing
+//  - exit codes 0 ok, 1 failure, 2 usage (exit_code.h): a flag the parser rejects, a missing
 //    required flag or an unknown subcommand is a usage error; a Status from the work is mapped by
-//    ReportAndExit (kInvalidArgument → 2, anything else → 1).
+//    ReportAndExit (kInvalidArgument → 2, anything else → 1);
+//  - a tool with subcommands dispatches with RunSubcommands and parses each subcommand's own
+//    flags with ParseSubcommand (flags.h): a flag of another subcommand is a usage error.
 #ifndef SOILBIN_CLI_CLI_H_
 #define SOILBIN_CLI_CLI_H_
 
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "soilbin/cli/exit_code.h"
 #include "soilbin/core/status.h"
 
 namespace soilbin::cli {

@@ -1,10 +1,10 @@
-#include "soilbin/core/cli.h"
+#include "soilbin/cli/exit_code.h"
 
 #include <fmt/format.h>
 
 #include <cstdio>
 
-namespace soilbin {
+namespace soilbin::cli {
 
 int ReportAndExit(const char* tool, const Status& status) {
   if (status.ok()) return kExitOk;
@@ -12,4 +12,4 @@ int ReportAndExit(const char* tool, const Status& status) {
   return status.code() == StatusCode::kInvalidArgument ? kExitUsage : kExitFailure;
 }
 
-}  // namespace soilbin
+}  // namespace soilbin::cli
