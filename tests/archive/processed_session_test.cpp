@@ -216,5 +216,24 @@ TEST(ProcessedSessionTest, ProvenanceProblems) {
   EXPECT_NE(syntax.status().message().find("p.json: JSON syntax error at byte"), std::string::npos);
 }
 
+TEST(ProcessedSessionTest, ANumberPastTheDoubleRangeIsAnErrorNotAnException) {
+  // nlohmann throws out_of_range.406 (not parse_error) for 1e999; it used to escape.
+  const auto big = ParseProvenanceJson(
+      "{\"soilbin_version\": \"0.1.0\",\n \"settings\": {\"tare\": 1e999}, \"inputs\": []}",
+      "p.json");
+  ASSERT_FALSE(big.ok());
+  EXPECT_EQ(big.status().code(), StatusCode::kParseError);
+  EXPECT_NE(big.status().message().find("p.json:2:23: invalid JSON"), std::string::npos)
+      << big.status().message();
+  const auto m = session::LoadSessionManifest(testing::TestDataPath("session/session.yaml"));
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  const auto settings = MakeProvenance(*m, R"({"tare": 1e999})");
+  ASSERT_FALSE(settings.ok());
+  EXPECT_EQ(settings.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(settings.status().message().find("provenance settings: invalid JSON"),
+            std::string::npos)
+      << settings.status().message();
+}
+
 }  // namespace
 }  // namespace soilbin::archive

@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "archive_schema_text.h"
+#include "schemas/session_conditions_schema.h"
+#include "schemas/session_runs_schema.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/sha256.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/text_position.h"
 #include "soilbin/core/version.h"
 #include "soilbin/io/csv_table.h"
 #include "soilbin/io/table_schema.h"
@@ -258,8 +260,8 @@ Status CrossCheck(const ProcessedSession& s, const io::CsvTable& runs_table,
 
 }  // namespace
 
-std::string_view RunsTableSchemaJson() { return kRunsTableSchemaText; }
-std::string_view ConditionsTableSchemaJson() { return kConditionsTableSchemaText; }
+std::string_view RunsTableSchemaJson() { return schemas::kSessionRunsSchema; }
+std::string_view ConditionsTableSchemaJson() { return schemas::kSessionConditionsSchema; }
 
 const char* ToString(RunStatus s) {
   switch (s) {
@@ -287,6 +289,11 @@ Result<Provenance> ParseProvenanceJson(std::string_view text, const std::string&
   } catch (const json::parse_error& e) {
     return ParseError(
         fmt::format("{}: JSON syntax error at byte {}: {}", source, e.byte, e.what()));
+  } catch (const json::exception& e) {  // out_of_range.406: a number past the double range.
+    return ParseError(
+        fmt::format("{}{}: invalid JSON ({}): expected the provenance.json that "
+                    "soilbin-session process writes",
+                    source, WhereQuotedTokenIs(text, e.what()), e.what()));
   }
   if (!doc.is_object()) return ParseError(source + ": expected a JSON object");
   Provenance p;
@@ -426,6 +433,8 @@ Result<Provenance> MakeProvenance(const session::SessionManifest& manifest,
     p.settings_json = settings.dump();
   } catch (const json::parse_error& e) {
     return InvalidArgumentError(std::string("provenance settings: JSON syntax error: ") + e.what());
+  } catch (const json::exception& e) {  // out_of_range.406: a number past the double range.
+    return InvalidArgumentError(std::string("provenance settings: invalid JSON: ") + e.what());
   }
   std::vector<fs::path> files = {manifest.path};
   if (!manifest.acquisition.tare.zero_file.empty())

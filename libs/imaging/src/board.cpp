@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "soilbin/core/file_util.h"
+#include "soilbin/core/text_position.h"
 
 namespace soilbin::imaging {
 namespace {
@@ -529,6 +530,11 @@ Result<CameraModel> ReadCameraModel(const std::filesystem::path& path) {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     return ParseError(fmt::format("{}: not valid JSON: {}", src, e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    // out_of_range.406: a number past the range of a double ("1e999"), which nlohmann reports
+    // without a position; the quoted token locates it.
+    return ParseError(fmt::format("{}{}: not valid JSON ({}): expected a camera calibration file",
+                                  src, WhereQuotedTokenIs(text, e.what()), e.what()));
   }
   CameraModel c;
   try {
