@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "test_util.h"
 
@@ -153,6 +156,64 @@ TEST(ConfigFileTest, KeyPathsOfPointers) {
   EXPECT_EQ(KeyPathOfPointer(root, "/x/y"), "x.y");
   EXPECT_EQ(KeyPathOfPointer(root, ""), "");
   EXPECT_EQ(EscapePointerToken("a/b~c"), "a~1b~0c");
+}
+
+TEST(ConfigFileTest, ANumberPastTheDoubleRangeNamesItsLineAndColumn) {
+  // nlohmann reports 1e999 as out_of_range.406 with no position: the loader locates the token.
+  const auto js = ParseConfigText("{\n  \"name\": \"bin\",\n  \"rate_hz\": 1e999\n}", "big.json",
+                                  ConfigSyntax::kJson);
+  ASSERT_FALSE(js.ok());
+  EXPECT_EQ(js.status().code(), StatusCode::kParseError);
+  EXPECT_NE(js.status().message().find("big.json:3:14: invalid JSON"), std::string::npos)
+      << js.status().message();
+  EXPECT_NE(js.status().message().find("expected a number within the range of a double"),
+            std::string::npos)
+      << js.status().message();
+}
+
+// The compiled schemas are cached by their text: the same buffer holding another schema later,
+// or two schemas used in turn, must each validate against what the text says now.
+TEST(ConfigFileTest, TheSchemaCacheFollowsTheTextNotItsAddress) {
+  const std::string number_schema =
+      R"({"type": "object", "properties": {"a": {"type": "number"}}})";
+  const std::string string_schema =
+      R"({"type": "object", "properties": {"a": {"type": "string"}}})";
+  ASSERT_EQ(number_schema.size(), string_schema.size());
+  const auto doc = ParseConfigText("a: 12\n", "c.yaml");
+  ASSERT_TRUE(doc.ok());
+  std::string buffer = number_schema;
+  for (int round = 0; round < 3; ++round) {
+    buffer.replace(0, buffer.size(), number_schema);  // Same address, other text.
+    EXPECT_TRUE(ValidateConfig(*doc, buffer, Options()).ok());
+    buffer.replace(0, buffer.size(), string_schema);
+    const Status s = ValidateConfig(*doc, buffer, Options());
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message().find("c.yaml:1:4: a: expected a text, found 12"), std::string::npos)
+        << s.message();
+  }
+}
+
+TEST(ConfigFileTest, ValidationFromManyThreadsAtOnceAgrees) {
+  const auto good = ParseConfigText("name: bin\nruns:\n  - depth_mm: 150\n", "g.yaml");
+  const auto bad = ParseConfigText("name: bin\nruns:\n  - depth_mm: -1\n", "b.yaml");
+  ASSERT_TRUE(good.ok() && bad.ok());
+  // A schema no other test uses, so the threads race to compile it first.
+  const std::string schema = std::string(kSchema) + " ";
+  std::vector<std::thread> threads;
+  std::atomic<int> wrong{0};
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < 20; ++i) {
+        if (!ValidateConfig(*good, schema, Options()).ok()) ++wrong;
+        const Status s = ValidateConfig(*bad, schema, Options());
+        if (s.ok() || s.message().find("b.yaml:3:15: runs[0].depth_mm: expected a number ≥ 0") ==
+                          std::string::npos)
+          ++wrong;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(wrong.load(), 0);
 }
 
 }  // namespace

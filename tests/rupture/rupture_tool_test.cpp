@@ -166,18 +166,31 @@ TEST(RuptureToolTest, BrokenFramesFailAloneAndTheRestGoOn) {
 TEST(RuptureToolTest, BadSettingsAreUsageOrParseErrors) {
   ScratchDir dir;
   std::string log;
+  // A value the schema refuses (an unknown key, a value out of range) is a usage error, exit 2;
+  // a file that is not JSON a parse error, exit 1 (docs/soilbin-rupture.md).
   SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "typo.json", R"({"aruco": {"marker_sid_mm": 50}})"));
   EXPECT_EQ(RunCommand(Tool() + " analyze -s " + (dir / "typo.json").string() + " -o " +
                            (dir / "o").string() + " x.jpg",
                        &log),
-            1);
-  EXPECT_NE(log.find("unknown key 'marker_sid_mm'"), std::string::npos) << log;
+            2);
+  EXPECT_NE(log.find("typo.json:1:12: aruco.marker_sid_mm: unknown key 'marker_sid_mm'"),
+            std::string::npos)
+      << log;
   SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "bad.json", R"({"aruco": {"marker_side_mm": -5}})"));
   EXPECT_EQ(RunCommand(Tool() + " analyze -s " + (dir / "bad.json").string() + " -o " +
                            (dir / "o").string() + " x.jpg",
                        &log),
             2);
-  EXPECT_NE(log.find("marker_side_mm must be > 0"), std::string::npos) << log;
+  EXPECT_NE(log.find("bad.json:1:30: aruco.marker_side_mm: expected a number > 0, found -5"),
+            std::string::npos)
+      << log;
+  SOILBIN_ASSERT_OK(WriteFileAtomically(dir / "cut.json", R"({"aruco": {"marker_side_mm": )"));
+  EXPECT_EQ(RunCommand(Tool() + " analyze -s " + (dir / "cut.json").string() + " -o " +
+                           (dir / "o").string() + " x.jpg",
+                       &log),
+            1);
+  EXPECT_NE(log.find("cut.json:1:"), std::string::npos) << log;
+  EXPECT_NE(log.find("invalid JSON"), std::string::npos) << log;
   // An ArUco settings file has no scale: --calibration scale must not measure at a made-up one.
   EXPECT_EQ(RunCommand(Tool() + " analyze -s " +
                            soilbin::testing::SampleDataPath("rupture/settings.json").string() +

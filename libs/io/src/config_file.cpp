@@ -9,8 +9,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -20,6 +23,7 @@
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/core/text_position.h"
 #include "soilbin/core/utf8.h"
 
 namespace soilbin::io {
@@ -541,8 +545,14 @@ Result<ConfigDocument> ParseConfigText(std::string_view text, const std::string&
       if (const auto at = what.find("syntax error"); at != std::string::npos)
         what = what.substr(at);
       return ParseError(fmt::format("{}:{}:{}: invalid JSON ({})", source, p.line, p.column, what));
-    } catch (const json::exception& e) {  // out_of_range: a number too large for a double.
-      return ParseError(fmt::format("{}: invalid JSON ({})", source, e.what()));
+    } catch (const json::exception& e) {
+      // out_of_range.406: a number past the range of a double ("1e999"), reported without a
+      // position; the token it quotes locates it.
+      return ParseError(fmt::format("{}{}: invalid JSON ({}){}", source,
+                                    WhereQuotedTokenIs(text, e.what()), e.what(),
+                                    e.id == 406 ? ": expected a number within the range of a "
+                                                  "double (about ±1.8e308)"
+                                                : ""));
     }
     JsonPositionScanner(text, &doc).Scan();
     return doc;
@@ -569,21 +579,53 @@ bool ValidateOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// A schema text parsed and compiled by valijson. Immutable once built, so any number of
+// threads validate against one at once (each with its own valijson::Validator).
+struct CompiledSchema {
+  json schema_json;  // Kept for the messages (DescribeViolations reads titles and enums).
+  valijson::Schema schema;
+};
+
+// The compiled form of `schema_text`, built once per distinct text and process. Parsing and
+// compiling a schema cost more than validating a document against it (the session manifest's:
+// about 60 % of ValidateConfig, docs/reliability.md), and every loader validates against one of
+// a few embedded texts, so each load paid it again. Keyed by the text
+// itself (not its address: a caller may pass a temporary); at most kMaxCached texts are kept
+// (past that the cache starts over, for callers that validate against many generated schemas).
+Result<std::shared_ptr<const CompiledSchema>> CompileSchema(std::string_view schema_text,
+                                                            const std::string& schema_name) {
+  constexpr std::size_t kMaxCached = 64;
+  static std::mutex mutex;
+  // Never destroyed: a loader may run during the destruction of other statics.
+  static auto* cache = new std::unordered_map<std::string, std::shared_ptr<const CompiledSchema>>;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = cache->find(std::string(schema_text)); it != cache->end()) return it->second;
+  auto compiled = std::make_shared<CompiledSchema>();
+  try {
+    compiled->schema_json = json::parse(schema_text);
+    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
+    valijson::adapters::NlohmannJsonAdapter schema_adapter(compiled->schema_json);
+    parser.populateSchema(schema_adapter, compiled->schema);
+  } catch (const std::exception& e) {
+    return InternalError(fmt::format("the schema {} is invalid: {}", schema_name, e.what()));
+  }
+  if (cache->size() >= kMaxCached) cache->clear();
+  cache->emplace(std::string(schema_text), compiled);
+  return std::shared_ptr<const CompiledSchema>(std::move(compiled));
+}
+
+}  // namespace
+
 Status ValidateConfig(const ConfigDocument& doc, std::string_view schema_text,
                       const ValidateOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) return InvalidArgumentError(error);
-  json schema_json;
-  valijson::Schema schema;
-  try {
-    schema_json = json::parse(schema_text);
-    valijson::SchemaParser parser(valijson::SchemaParser::kDraft7);
-    valijson::adapters::NlohmannJsonAdapter schema_adapter(schema_json);
-    parser.populateSchema(schema_adapter, schema);
-  } catch (const std::exception& e) {
-    return InternalError(
-        fmt::format("the schema {} is invalid: {}", options.schema_name, e.what()));
-  }
+  SOILBIN_ASSIGN_OR_RETURN(const std::shared_ptr<const CompiledSchema> compiled,
+                           CompileSchema(schema_text, options.schema_name));
+  const valijson::Schema& schema = compiled->schema;
+  const json& schema_json = compiled->schema_json;
   valijson::Validator validator;
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter document(doc.root);

@@ -2,172 +2,120 @@
 
 #include <fmt/format.h>
 
-#include <set>
+#include <cstdint>
+#include <limits>
 
+#include "schemas/rupture_settings_schema.h"
 #include "soilbin/core/file_util.h"
+#include "soilbin/io/config_file.h"
 
 namespace soilbin::rupture {
 namespace {
 
 using nlohmann::json;
 
-Status CheckKeys(const json& obj, const std::string& where, const std::set<std::string>& allowed) {
-  if (!obj.is_object()) return ParseError(fmt::format("{}: expected an object", where));
-  for (const auto& [key, value] : obj.items()) {
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      return ParseError(
-          fmt::format("{}: unknown key '{}' (expected one of: {})", where, key, list));
-    }
-  }
-  return Status::Ok();
+constexpr const char* kSchemaName = "data_schema/rupture_settings.schema.json";
+
+// The schema has checked every key, type and range: these only copy what is there.
+void GetNumber(const json& obj, const char* key, double* out) {
+  if (obj.contains(key)) *out = obj[key].get<double>();
 }
 
-Status GetNumber(const json& obj, const char* key, const std::string& where, double* out) {
+// An integer the schema has accepted may still be past the range of an int (the schema gives
+// most of them no upper bound).
+Status GetInt(const io::ConfigDocument& d, const json& obj, const std::string& pointer,
+              const char* key, int* out) {
   if (!obj.contains(key)) return Status::Ok();
-  if (!obj[key].is_number()) {
+  const json& v = obj[key];
+  const bool fits = v.is_number_unsigned()
+                        ? v.get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                        : v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                              v.get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) {
     return ParseError(
-        fmt::format("{}.{}: expected a number, found {}", where, key, obj[key].dump()));
+        d.Message(pointer + "/" + key, fmt::format("expected an integer of at most {}, found {}",
+                                                   std::numeric_limits<int>::max(), v.dump())));
   }
-  *out = obj[key].get<double>();
+  *out = v.get<int>();
   return Status::Ok();
 }
 
-Status GetInt(const json& obj, const char* key, const std::string& where, int* out) {
-  if (!obj.contains(key)) return Status::Ok();
-  if (!obj[key].is_number_integer()) {
-    return ParseError(
-        fmt::format("{}.{}: expected an integer, found {}", where, key, obj[key].dump()));
-  }
-  *out = obj[key].get<int>();
-  return Status::Ok();
-}
-
-}  // namespace
-
-Result<Settings> ParseSettings(const json& doc, const std::string& source) {
+// The settings from a document the schema has accepted.
+Result<Settings> ReadValidated(const io::ConfigDocument& d) {
+  const json& doc = d.root;
+  const std::string& source = d.source;
   Settings s;
-  SOILBIN_RETURN_IF_ERROR(
-      CheckKeys(doc, source,
-                {"$schema", "description", "calibration", "aruco", "checkerboard", "scale", "roi",
-                 "px_per_mm", "surface", "segmentation", "video", "camera_calibration"}));
   auto& cal = s.frame.calibration;
   if (doc.contains("calibration")) {
-    if (!doc["calibration"].is_string()) {
-      return ParseError(
-          fmt::format("{}: calibration: expected \"aruco\", \"checkerboard\" or "
-                      "\"scale\"",
-                      source));
-    }
-    const auto m = imaging::CalibrationMethodFromString(doc["calibration"].get<std::string>());
-    if (!m) {
-      return ParseError(fmt::format(
-          "{}: calibration: expected \"aruco\", \"checkerboard\" or \"scale\", found {}", source,
-          doc["calibration"].dump()));
-    }
-    cal.method = *m;
+    cal.method = *imaging::CalibrationMethodFromString(doc["calibration"].get<std::string>());
   }
   if (doc.contains("aruco")) {
     const json& a = doc["aruco"];
-    const std::string w = source + ": aruco";
-    SOILBIN_RETURN_IF_ERROR(CheckKeys(a, w,
-                                      {"dictionary", "marker_side_mm", "marker_dx_mm",
-                                       "marker_dy_mm", "min_markers", "detect_max_width_px"}));
-    if (a.contains("dictionary") && a["dictionary"] != "DICT_4X4_50") {
-      return ParseError(fmt::format("{}.dictionary: only \"DICT_4X4_50\" is supported, found {}", w,
-                                    a["dictionary"].dump()));
-    }
-    SOILBIN_RETURN_IF_ERROR(GetNumber(a, "marker_side_mm", w, &cal.aruco.marker_side_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(a, "marker_dx_mm", w, &cal.aruco.marker_dx_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(a, "marker_dy_mm", w, &cal.aruco.marker_dy_mm));
-    SOILBIN_RETURN_IF_ERROR(GetInt(a, "min_markers", w, &cal.aruco.min_markers));
-    SOILBIN_RETURN_IF_ERROR(GetInt(a, "detect_max_width_px", w, &cal.aruco.detect_max_width_px));
+    GetNumber(a, "marker_side_mm", &cal.aruco.marker_side_mm);
+    GetNumber(a, "marker_dx_mm", &cal.aruco.marker_dx_mm);
+    GetNumber(a, "marker_dy_mm", &cal.aruco.marker_dy_mm);
+    SOILBIN_RETURN_IF_ERROR(GetInt(d, a, "/aruco", "min_markers", &cal.aruco.min_markers));
+    SOILBIN_RETURN_IF_ERROR(
+        GetInt(d, a, "/aruco", "detect_max_width_px", &cal.aruco.detect_max_width_px));
   }
   if (doc.contains("checkerboard")) {
     const json& c = doc["checkerboard"];
-    const std::string w = source + ": checkerboard";
-    SOILBIN_RETURN_IF_ERROR(CheckKeys(c, w, {"inner_corners_x", "inner_corners_y", "square_mm"}));
-    SOILBIN_RETURN_IF_ERROR(GetInt(c, "inner_corners_x", w, &cal.checkerboard.inner_corners_x));
-    SOILBIN_RETURN_IF_ERROR(GetInt(c, "inner_corners_y", w, &cal.checkerboard.inner_corners_y));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "square_mm", w, &cal.checkerboard.square_mm));
+    SOILBIN_RETURN_IF_ERROR(
+        GetInt(d, c, "/checkerboard", "inner_corners_x", &cal.checkerboard.inner_corners_x));
+    SOILBIN_RETURN_IF_ERROR(
+        GetInt(d, c, "/checkerboard", "inner_corners_y", &cal.checkerboard.inner_corners_y));
+    GetNumber(c, "square_mm", &cal.checkerboard.square_mm);
   }
   if (doc.contains("scale")) {
     const json& c = doc["scale"];
-    const std::string w = source + ": scale";
-    SOILBIN_RETURN_IF_ERROR(CheckKeys(c, w, {"mm_per_px", "origin_u_px", "origin_v_px"}));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "mm_per_px", w, &cal.scale.mm_per_px));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "origin_u_px", w, &cal.scale.origin_u_px));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "origin_v_px", w, &cal.scale.origin_v_px));
+    GetNumber(c, "mm_per_px", &cal.scale.mm_per_px);
+    GetNumber(c, "origin_u_px", &cal.scale.origin_u_px);
+    GetNumber(c, "origin_v_px", &cal.scale.origin_v_px);
   }
   s.frame.roi = imaging::DefaultRegionOfInterest(cal.aruco);
   if (doc.contains("roi")) {
     const json& r = doc["roi"];
-    const std::string w = source + ": roi";
-    SOILBIN_RETURN_IF_ERROR(CheckKeys(r, w, {"x_min_mm", "x_max_mm", "z_top_mm", "z_bottom_mm"}));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(r, "x_min_mm", w, &s.frame.roi.x_min_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(r, "x_max_mm", w, &s.frame.roi.x_max_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(r, "z_top_mm", w, &s.frame.roi.z_top_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(r, "z_bottom_mm", w, &s.frame.roi.z_bottom_mm));
+    GetNumber(r, "x_min_mm", &s.frame.roi.x_min_mm);
+    GetNumber(r, "x_max_mm", &s.frame.roi.x_max_mm);
+    GetNumber(r, "z_top_mm", &s.frame.roi.z_top_mm);
+    GetNumber(r, "z_bottom_mm", &s.frame.roi.z_bottom_mm);
     s.roi_given = true;
   }
-  SOILBIN_RETURN_IF_ERROR(GetNumber(doc, "px_per_mm", source, &s.frame.px_per_mm));
+  GetNumber(doc, "px_per_mm", &s.frame.px_per_mm);
   if (doc.contains("surface")) {
     const json& c = doc["surface"];
-    const std::string w = source + ": surface";
-    SOILBIN_RETURN_IF_ERROR(
-        CheckKeys(c, w, {"mode", "side_fraction", "min_depth_mm", "refit_margin_mm"}));
     if (c.contains("mode")) {
-      const auto m = c["mode"].is_string()
-                         ? profile::SurfaceModeFromString(c["mode"].get<std::string>())
-                         : std::nullopt;
-      if (!m) {
-        return ParseError(fmt::format("{}.mode: expected \"fit-sides\" or \"endpoints\", found {}",
-                                      w, c["mode"].dump()));
-      }
-      s.frame.rupture.surface_mode = *m;
+      s.frame.rupture.surface_mode = *profile::SurfaceModeFromString(c["mode"].get<std::string>());
     }
-    SOILBIN_RETURN_IF_ERROR(
-        GetNumber(c, "side_fraction", w, &s.frame.rupture.surface.side_fraction));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "min_depth_mm", w, &s.frame.rupture.min_depth_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "refit_margin_mm", w, &s.frame.rupture.refit_margin_mm));
+    GetNumber(c, "side_fraction", &s.frame.rupture.surface.side_fraction);
+    GetNumber(c, "min_depth_mm", &s.frame.rupture.min_depth_mm);
+    GetNumber(c, "refit_margin_mm", &s.frame.rupture.refit_margin_mm);
   }
   if (doc.contains("segmentation")) {
     const json& c = doc["segmentation"];
-    const std::string w = source + ": segmentation";
     auto& g = s.frame.segmentation;
-    SOILBIN_RETURN_IF_ERROR(CheckKeys(
-        c, w,
-        {"blur_mm", "texture_window_mm", "chroma_weight", "texture_weight", "morph_mm",
-         "min_soil_run_mm", "refine_window_mm", "max_board_texture", "max_board_chroma"}));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "blur_mm", w, &g.blur_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "texture_window_mm", w, &g.texture_window_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "chroma_weight", w, &g.chroma_weight));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "texture_weight", w, &g.texture_weight));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "morph_mm", w, &g.morph_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "min_soil_run_mm", w, &g.min_soil_run_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "refine_window_mm", w, &g.refine_window_mm));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "max_board_texture", w, &g.max_board_texture));
-    SOILBIN_RETURN_IF_ERROR(GetNumber(c, "max_board_chroma", w, &g.max_board_chroma));
+    GetNumber(c, "blur_mm", &g.blur_mm);
+    GetNumber(c, "texture_window_mm", &g.texture_window_mm);
+    GetNumber(c, "chroma_weight", &g.chroma_weight);
+    GetNumber(c, "texture_weight", &g.texture_weight);
+    GetNumber(c, "morph_mm", &g.morph_mm);
+    GetNumber(c, "min_soil_run_mm", &g.min_soil_run_mm);
+    GetNumber(c, "refine_window_mm", &g.refine_window_mm);
+    GetNumber(c, "max_board_texture", &g.max_board_texture);
+    GetNumber(c, "max_board_chroma", &g.max_board_chroma);
   }
   if (doc.contains("video")) {
     const json& c = doc["video"];
-    const std::string w = source + ": video";
-    SOILBIN_RETURN_IF_ERROR(CheckKeys(c, w, {"frames", "min_separation_frames", "stride"}));
-    SOILBIN_RETURN_IF_ERROR(GetInt(c, "frames", w, &s.video.num_frames));
-    SOILBIN_RETURN_IF_ERROR(GetInt(c, "min_separation_frames", w, &s.video.min_separation_frames));
-    SOILBIN_RETURN_IF_ERROR(GetInt(c, "stride", w, &s.video.stride));
+    SOILBIN_RETURN_IF_ERROR(GetInt(d, c, "/video", "frames", &s.video.num_frames));
+    SOILBIN_RETURN_IF_ERROR(
+        GetInt(d, c, "/video", "min_separation_frames", &s.video.min_separation_frames));
+    SOILBIN_RETURN_IF_ERROR(GetInt(d, c, "/video", "stride", &s.video.stride));
   }
   if (doc.contains("camera_calibration")) {
-    if (!doc["camera_calibration"].is_string()) {
-      return ParseError(fmt::format(
-          "{}: camera_calibration: expected the path of a camera calibration file, found {}",
-          source, doc["camera_calibration"].dump()));
-    }
     std::filesystem::path p = doc["camera_calibration"].get<std::string>();
     if (p.is_relative()) p = std::filesystem::path(source).parent_path() / p;
     auto camera = imaging::ReadCameraModel(p);
-    if (!camera.ok()) return camera.status().WithContext(source + ": camera_calibration");
+    if (!camera.ok()) return camera.status().WithContext(d.Where("/camera_calibration"));
     cal.camera = *camera;
     s.camera_calibration = p.string();
   }
@@ -184,15 +132,23 @@ Result<Settings> ParseSettings(const json& doc, const std::string& source) {
   return s;
 }
 
+}  // namespace
+
+Result<Settings> ParseSettingsText(std::string_view text, const std::string& source) {
+  io::ValidateOptions validate;
+  validate.schema_name = kSchemaName;
+  // An invalid settings value is a usage error (exit 2, docs/soilbin-rupture.md), as the frame
+  // options' IsValid has always made it; a syntax error stays a parse error (exit 1).
+  validate.code = StatusCode::kInvalidArgument;
+  SOILBIN_ASSIGN_OR_RETURN(const io::ConfigDocument doc,
+                           io::LoadConfig(text, source, schemas::kRuptureSettingsSchema, validate,
+                                          io::ConfigSyntax::kJson));
+  return ReadValidated(doc);
+}
+
 Result<Settings> ReadSettings(const std::filesystem::path& path) {
-  SOILBIN_ASSIGN_OR_RETURN(std::string text, ReadFileToString(path));
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return ParseError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
-  }
-  return ParseSettings(doc, path.string());
+  SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
+  return ParseSettingsText(text, path.string());
 }
 
 json SettingsToJson(const Settings& s) {

@@ -250,6 +250,25 @@ def yaml_json():
     write("calibration/bad_yaml.yaml", cal + "\n  broken: [unclosed\n")
 
 
+def rupture_settings():
+    # soilbin-rupture settings: a number past the double range (nlohmann's out_of_range, which
+    # used to escape the reader), a value the schema refuses (3 or 4 markers), and a camera
+    # calibration file named by the settings with a number past the range.
+    good = read("sample_data/rupture/settings.json")
+    write("rupture/number_overflow.json", good.replace('"px_per_mm": 2.0', '"px_per_mm": 2e999'))
+    write("rupture/deep_violation.json", good.replace('"min_markers": 4', '"min_markers": 2'))
+    write("rupture/camera_overflow.json", good.replace(
+        '"px_per_mm": 2.0',
+        '"px_per_mm": 2.0,\n  "camera_calibration": "overflow_camera.json"'))
+    write("rupture/overflow_camera.json", """{
+  "image_width_px": 1200,
+  "image_height_px": 800,
+  "camera_matrix": [[1e999, 0, 599.5], [0, 1000, 399.5], [0, 0, 1]],
+  "distortion": {"k1": -0.1, "k2": 0.01, "p1": 0, "p2": 0, "k3": 0}
+}
+""")
+
+
 logs()
 frames()
 draft_config()
@@ -261,3 +280,4 @@ traces()
 tables()
 checkpoints()
 yaml_json()
+rupture_settings()
