@@ -3,9 +3,4 @@
 soilbin_library(NAME calib PUBLIC_DEPS soilbin::core soilbin::stats soilbin::dem Eigen3::Eigen
                 PRIVATE_DEPS soilbin::dem_scenario soilbin::io Ceres::ceres yaml-cpp
                              nlohmann_json::nlohmann_json)
-file(READ "${PROJECT_SOURCE_DIR}/data_schema/calibration.schema.json" SOILBIN_CALIB_SCHEMA)
-configure_file("${CMAKE_CURRENT_SOURCE_DIR}/src/schema_text.cpp.in"
-               "${CMAKE_CURRENT_BINARY_DIR}/generated/schema_text.cpp" @ONLY)
-target_sources(soilbin_calib PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated/schema_text.cpp")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             "${PROJECT_SOURCE_DIR}/data_schema/calibration.schema.json")
+soilbin_embed_schema(TARGET soilbin_calib SCHEMA calibration CONSTANT kCalibrationSchema)

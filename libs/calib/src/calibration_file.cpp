@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "schemas/calibration_schema.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/io/config_file.h"
 
@@ -144,6 +145,11 @@ Result<CalibrationFile> ParseCalibrationYaml(const std::string& yaml,
       return InvalidArgumentError(fmt::format("{}: sequential: {}", file, error));
   }
   return c;
+}
+
+const std::string& CalibrationSchemaText() {
+  static const std::string kText(schemas::kCalibrationSchema);
+  return kText;
 }
 
 }  // namespace soilbin::calib

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "schemas/dem_scenario_schema.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/io/config_file.h"
@@ -190,6 +191,11 @@ Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem:
 Result<Scenario> LoadScenarioFile(const std::filesystem::path& path) {
   SOILBIN_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(path));
   return ParseScenarioYaml(text, path);
+}
+
+const std::string& ScenarioSchemaText() {
+  static const std::string kText(schemas::kDemScenarioSchema);
+  return kText;
 }
 
 }  // namespace soilbin::dem

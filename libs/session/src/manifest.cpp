@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "manifest_schema_text.h"
+#include "schemas/session_manifest_schema.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/io/config_file.h"
@@ -53,7 +53,7 @@ E EnumOr(const json& o, const char* key, E fallback, std::optional<E> (*from)(st
 
 }  // namespace
 
-std::string_view SessionManifestSchemaJson() { return kSessionManifestSchemaText; }
+std::string_view SessionManifestSchemaJson() { return schemas::kSessionManifestSchema; }
 
 const char* ToString(MarkerMethod m) {
   switch (m) {

@@ -6,6 +6,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "schemas/soil_bin_schema.h"
+#include "schemas/sweep_schema.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/dem/coarse_graining.h"
@@ -461,6 +463,16 @@ Result<std::vector<Condition>> LoadConditionsCsv(const fs::path& path) {
     lines.push_back(t.line_of_row(r));
   }
   return out;
+}
+
+const std::string& BinSchemaText() {
+  static const std::string kText(schemas::kSoilBinSchema);
+  return kText;
+}
+
+const std::string& SweepSchemaText() {
+  static const std::string kText(schemas::kSweepSchema);
+  return kText;
 }
 
 }  // namespace soilbin::soil_bin
