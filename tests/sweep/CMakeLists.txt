@@ -1,4 +1,7 @@
-soilbin_test(NAME sweep_runner_test SOURCES sweep_test.cpp slurm_test.cpp
+# The sweep runner and the Slurm layer without daemons (every *_test.cpp but the cluster test).
+file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+list(REMOVE_ITEM _tests "${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.cpp")
+soilbin_test(NAME sweep_runner_test SOURCES ${_tests}
              DEPS soilbin::sweep soilbin::core nlohmann_json::nlohmann_json)
 
 # soilbin-dem sweep --scheduler slurm on real daemons (a one-node cluster on this machine,

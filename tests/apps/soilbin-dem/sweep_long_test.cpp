@@ -3,7 +3,7 @@
 // (tests/data/soil_bin/bin_tiny.yaml, about 3,500 particles): resuming, the baseline override,
 // no stale reuse under another override, the physical direction of an effect, and a failed
 // condition. The bed (seed 7, the physics file's own) is cached under the build tree and shared
-// with soil_bin_physics_test.
+// with soil_bin_long_test (tests/soil_bin/bin_physics_long_test.cpp).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
