@@ -1,7 +1,7 @@
 // The LIGGGHTS deck of the virtual soil bin (soil_bin/liggghts_deck.h). Fast: what the export
 // refuses, before any file is read, and the rupture read from a run's files. Long
-// (liggghts_cross_engine_long_test.cpp): the deck run by LIGGGHTS against the bundled engine on the tiny
-// bin.
+// (liggghts_cross_engine_long_test.cpp): the deck run by LIGGGHTS against the bundled engine on the
+// tiny bin.
 #include "soilbin/soil_bin/liggghts_deck.h"
 
 #include <fmt/format.h>
