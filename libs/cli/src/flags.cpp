@@ -64,14 +64,16 @@ int RejectForeignFlags(const std::string& tool, const std::string& command, int 
 
 int ParseSubcommand(const std::string& tool, const std::string& command, int argc, char** argv,
                     const std::vector<std::string>& commands, const DescribeFlags& describe,
-                    const std::function<Status()>& run) {
-  boost::program_options::options_description desc(fmt::format("{} {} options", tool, command));
+                    const std::function<Status()>& run, const SubcommandText& text) {
+  boost::program_options::options_description desc(
+      text.caption.empty() ? fmt::format("{} {} options", tool, command) : text.caption);
   boost::program_options::positional_options_description positional;
   describe(command, &desc, &positional);
   if (const int code = RejectForeignFlags(tool, command, argc, argv, desc, commands, describe)) {
     return code;
   }
-  return ParseAndRun(tool + " " + command, argc, argv, desc, &positional, run);
+  return ParseAndRun(text.prefix.empty() ? tool + " " + command : text.prefix, argc, argv, desc,
+                     &positional, run);
 }
 
 }  // namespace soilbin::cli

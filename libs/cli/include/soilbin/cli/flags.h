@@ -44,12 +44,18 @@ int RejectForeignFlags(const std::string& tool, const std::string& command, int 
                        const boost::program_options::options_description& own,
                        const std::vector<std::string>& commands, const DescribeFlags& describe);
 
+// How a subcommand presents itself where a tool keeps its own words (empty: the default).
+struct SubcommandText {
+  std::string caption;  // First line(s) of its --help; default "TOOL COMMAND options".
+  std::string prefix;   // Before its parser and run errors; default "TOOL COMMAND".
+};
+
 // `tool command [flags]`, argv from the subcommand's name on: the command's flags as `describe`
 // declares them, a flag of another of `commands` refused by name (RejectForeignFlags), then
 // ParseAndRun with `run`. Returns the exit code.
 int ParseSubcommand(const std::string& tool, const std::string& command, int argc, char** argv,
                     const std::vector<std::string>& commands, const DescribeFlags& describe,
-                    const std::function<Status()>& run);
+                    const std::function<Status()>& run, const SubcommandText& text = {});
 
 }  // namespace soilbin::cli
 
