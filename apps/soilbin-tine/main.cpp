@@ -7,10 +7,12 @@
 // The flags of each subcommand; the commands are libs/tine (commands.h). Every flag is documented
 // in docs/tine-model.md.
 #include <boost/program_options.hpp>
+#include <functional>
 #include <iostream>
 #include <string>
 
 #include "soilbin/cli/cli.h"
+#include "soilbin/cli/flags.h"
 #include "soilbin/tine/commands.h"
 
 namespace soilbin {
@@ -53,76 +55,103 @@ void AddConditionFlags(po::options_description* d, tine::ConditionFlags* f) {
       "depths", po::value(&f->depths), "grid depths (mm, comma-separated)");
 }
 
+// Every subcommand's flags, so that a flag of another subcommand is refused by name.
+struct Flags {
+  tine::PredictFlags predict;
+  tine::TableFlags table;
+  tine::FingerprintsFlags fingerprints;
+  tine::StrengthFlags strength;
+};
+
+void Describe(const std::string& command, po::options_description* d, Flags* all) {
+  if (command == "predict") {
+    tine::PredictFlags& f = all->predict;
+    AddModelFlags(d, &f.model);
+    d->add_options()("speed", po::value(&f.speed_mm_s)->default_value(f.speed_mm_s),
+                     "speed (mm/s)")("depth", po::value(&f.depth_mm)->default_value(f.depth_mm),
+                                     "working depth (mm)");
+  } else if (command == "table") {
+    tine::TableFlags& f = all->table;
+    AddModelFlags(d, &f.model);
+    AddConditionFlags(d, &f.conditions);
+    d->add_options()("out,o", po::value(&f.out)->required(), "simulation table to write (CSV)");
+  } else if (command == "fingerprints") {
+    tine::FingerprintsFlags& f = all->fingerprints;
+    AddModelFlags(d, &f.model);
+    AddConditionFlags(d, &f.conditions);
+    // clang-format off
+    d->add_options()
+        ("out-dir,o", po::value(&f.out_dir)->required(),
+         "where baseline.csv, fp_<term>.csv and manifest.json go")
+        ("candidates", po::value(&f.candidates)->default_value(f.candidates),
+         "terms to diagnose (switched off in the baseline)")
+        ("outputs", po::value(&f.outputs)->default_value(f.outputs), "outputs the manifest names")
+        ("experiment", po::value(&f.experiment), "experiment table the manifest names (optional)")
+        ("reference-cohesion-kpa", po::value(&f.reference_cohesion_kpa),
+         "cohesion of its fingerprint (default: --cohesion-kpa, or 5)")
+        ("reference-adhesion-kpa", po::value(&f.reference_adhesion_kpa),
+         "adhesion of its fingerprint (default: --adhesion-kpa, or 2)")
+        ("reference-inertia-factor", po::value(&f.reference_inertia), "inertia factor (default 1)")
+        ("reference-lateral-share", po::value(&f.reference_lateral), "lateral share (default 1)");
+    // clang-format on
+  } else if (command == "strength") {
+    tine::StrengthFlags& f = all->strength;
+    // clang-format off
+    d->add_options()
+        ("direct-shear", po::value(&f.direct_shear),
+         "CSV with normal_stress_kPa, shear_stress_kPa per specimen")
+        ("friction-deg", po::value(&f.friction_deg)->default_value(f.friction_deg),
+         "friction angle for the bounds (deg; the direct shear fit's when given)")
+        ("bulk-density", po::value(&f.bulk_density)->default_value(f.bulk_density), "kg/m3")
+        ("cone-index-kpa", po::value(&f.cone_index_kpa), "cone index (kPa)")
+        ("cone-depth-mm", po::value(&f.cone_depth_mm)->default_value(f.cone_depth_mm),
+         "depth of the cone base at that index (mm)")
+        ("cone-diameter-mm", po::value(&f.cone_diameter_mm)->default_value(f.cone_diameter_mm),
+         "cone base diameter (mm; ASABE small cone 15.88)")
+        ("compression-energy-j", po::value(&f.energy_j), "confined compression energy (J)")
+        ("compression-travel-mm", po::value(&f.travel_mm)->default_value(f.travel_mm),
+         "plunger travel over which that energy was spent (mm)")
+        ("plunger-diameter-mm", po::value(&f.plunger_mm)->default_value(f.plunger_mm), "mm")
+        ("repose-deg", po::value(&f.repose_deg), "angle of repose (deg)");
+    // clang-format on
+  }
+}
+
+// `soilbin-tine COMMAND`: its flags (ParseSubcommand) under its own --help caption.
+int SubMain(const std::string& command, const std::string& caption, int argc, char** argv,
+            const std::function<Status(const Flags&)>& run) {
+  Flags f;
+  return cli::ParseSubcommand(
+      kTool, command, argc, argv, {"predict", "table", "fingerprints", "strength"},
+      [&](const std::string& c, po::options_description* d, po::positional_options_description*) {
+        Describe(c, d, &f);
+      },
+      [&] { return run(f); }, {.caption = caption, .prefix = ""});
+}
+
 int PredictMain(int argc, char** argv) {
-  tine::PredictFlags f;
-  po::options_description d("soilbin-tine predict --speed MM_S --depth MM [model options]");
-  AddModelFlags(&d, &f.model);
-  d.add_options()("speed", po::value(&f.speed_mm_s)->default_value(f.speed_mm_s), "speed (mm/s)")(
-      "depth", po::value(&f.depth_mm)->default_value(f.depth_mm), "working depth (mm)");
-  return cli::ParseAndRun(std::string(kTool) + " predict", argc, argv, d, nullptr,
-                          [&] { return tine::RunPredict(f, std::cout); });
+  return SubMain("predict", "soilbin-tine predict --speed MM_S --depth MM [model options]", argc,
+                 argv, [](const Flags& f) { return tine::RunPredict(f.predict, std::cout); });
 }
 
 int TableMain(int argc, char** argv) {
-  tine::TableFlags f;
-  po::options_description d(
-      "soilbin-tine table (--conditions CSV | --speeds A,B --depths X,Y) --out FILE [model "
-      "options]");
-  AddModelFlags(&d, &f.model);
-  AddConditionFlags(&d, &f.conditions);
-  d.add_options()("out,o", po::value(&f.out)->required(), "simulation table to write (CSV)");
-  return cli::ParseAndRun(std::string(kTool) + " table", argc, argv, d, nullptr,
-                          [&] { return tine::RunTable(f); });
+  return SubMain("table",
+                 "soilbin-tine table (--conditions CSV | --speeds A,B --depths X,Y) --out FILE "
+                 "[model options]",
+                 argc, argv, [](const Flags& f) { return tine::RunTable(f.table); });
 }
 
 int FingerprintsMain(int argc, char** argv) {
-  tine::FingerprintsFlags f;
-  po::options_description d(
-      "soilbin-tine fingerprints (--conditions CSV | --speeds --depths) --out-dir DIR [options]");
-  AddModelFlags(&d, &f.model);
-  AddConditionFlags(&d, &f.conditions);
-  // clang-format off
-  d.add_options()
-      ("out-dir,o", po::value(&f.out_dir)->required(),
-       "where baseline.csv, fp_<term>.csv and manifest.json go")
-      ("candidates", po::value(&f.candidates)->default_value(f.candidates),
-       "terms to diagnose (switched off in the baseline)")
-      ("outputs", po::value(&f.outputs)->default_value(f.outputs), "outputs the manifest names")
-      ("experiment", po::value(&f.experiment), "experiment table the manifest names (optional)")
-      ("reference-cohesion-kpa", po::value(&f.reference_cohesion_kpa),
-       "cohesion of its fingerprint (default: --cohesion-kpa, or 5)")
-      ("reference-adhesion-kpa", po::value(&f.reference_adhesion_kpa),
-       "adhesion of its fingerprint (default: --adhesion-kpa, or 2)")
-      ("reference-inertia-factor", po::value(&f.reference_inertia), "inertia factor (default 1)")
-      ("reference-lateral-share", po::value(&f.reference_lateral), "lateral share (default 1)");
-  // clang-format on
-  return cli::ParseAndRun(std::string(kTool) + " fingerprints", argc, argv, d, nullptr,
-                          [&] { return tine::RunFingerprints(f); });
+  return SubMain(
+      "fingerprints",
+      "soilbin-tine fingerprints (--conditions CSV | --speeds --depths) --out-dir DIR [options]",
+      argc, argv, [](const Flags& f) { return tine::RunFingerprints(f.fingerprints); });
 }
 
 int StrengthMain(int argc, char** argv) {
-  tine::StrengthFlags f;
-  po::options_description d("soilbin-tine strength [--direct-shear CSV] [--cone-index-kpa X] ...");
-  // clang-format off
-  d.add_options()
-      ("direct-shear", po::value(&f.direct_shear),
-       "CSV with normal_stress_kPa, shear_stress_kPa per specimen")
-      ("friction-deg", po::value(&f.friction_deg)->default_value(f.friction_deg),
-       "friction angle for the bounds (deg; the direct shear fit's when given)")
-      ("bulk-density", po::value(&f.bulk_density)->default_value(f.bulk_density), "kg/m3")
-      ("cone-index-kpa", po::value(&f.cone_index_kpa), "cone index (kPa)")
-      ("cone-depth-mm", po::value(&f.cone_depth_mm)->default_value(f.cone_depth_mm),
-       "depth of the cone base at that index (mm)")
-      ("cone-diameter-mm", po::value(&f.cone_diameter_mm)->default_value(f.cone_diameter_mm),
-       "cone base diameter (mm; ASABE small cone 15.88)")
-      ("compression-energy-j", po::value(&f.energy_j), "confined compression energy (J)")
-      ("compression-travel-mm", po::value(&f.travel_mm)->default_value(f.travel_mm),
-       "plunger travel over which that energy was spent (mm)")
-      ("plunger-diameter-mm", po::value(&f.plunger_mm)->default_value(f.plunger_mm), "mm")
-      ("repose-deg", po::value(&f.repose_deg), "angle of repose (deg)");
-  // clang-format on
-  return cli::ParseAndRun(std::string(kTool) + " strength", argc, argv, d, nullptr,
-                          [&] { return tine::RunStrength(f, std::cout); });
+  return SubMain("strength", "soilbin-tine strength [--direct-shear CSV] [--cone-index-kpa X] ...",
+                 argc, argv,
+                 [](const Flags& f) { return tine::RunStrength(f.strength, std::cout); });
 }
 
 }  // namespace

@@ -116,7 +116,9 @@ TEST(TineCli, StrengthFromDirectShearAndBounds) {
 TEST(TineCli, AFlagOfAnotherSubcommandIsAUsageError) {
   std::string out;
   EXPECT_EQ(RunCommand(Tool() + " predict --out /dev/null", &out), 2) << out;
-  EXPECT_NE(out.find("out"), std::string::npos) << out;
+  EXPECT_NE(out.find("--out is not a flag of `soilbin-tine predict` (it belongs to: table)"),
+            std::string::npos)
+      << out;
   EXPECT_EQ(RunCommand(Tool() + " predict --conditions x.csv", &out), 2) << out;
   EXPECT_EQ(RunCommand(Tool() + " strength --repose-deg 38 --model godwin-spoor", &out), 2) << out;
   EXPECT_EQ(
