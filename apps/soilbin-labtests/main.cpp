@@ -9,6 +9,7 @@
 
 #include "soilbin/calibration_tests/commands.h"
 #include "soilbin/cli/cli.h"
+#include "soilbin/cli/flags.h"
 
 namespace soilbin {
 namespace {
@@ -47,51 +48,73 @@ void AddCommon(po::options_description* d, calibration_tests::CommonFlags* f) {
   // clang-format on
 }
 
-// The scenario may also be given as the first positional argument.
-int RunTest(const char* name, int argc, char** argv, po::options_description& d,
-            const std::function<Status()>& run) {
-  po::positional_options_description pos;
-  pos.add("scenario", 1);
-  return cli::ParseAndRun(std::string(kLabtestsTool) + " " + name, argc, argv, d, &pos, run);
+// Every subcommand's flags, so that a flag of another subcommand is refused by name.
+struct Flags {
+  calibration_tests::ConeFlags cone;
+  calibration_tests::CompressionFlags compression;
+  calibration_tests::ReposeFlags repose;
+  calibration_tests::TableFlags table;
+};
+
+// The scenario of a virtual test may also be given as the first positional argument.
+void Describe(const std::string& command, po::options_description* d,
+              po::positional_options_description* pos, Flags* all) {
+  if (command == "cone") {
+    calibration_tests::ConeFlags& f = all->cone;
+    AddCommon(d, &f.common);
+    d->add_options()("max-depth", po::value(&f.max_depth), "final depth of the cone base (m)")(
+        "report-depths", po::value(&f.report_depths),
+        "depths (m, comma-separated) to report CI at");
+  } else if (command == "compression") {
+    calibration_tests::CompressionFlags& f = all->compression;
+    AddCommon(d, &f.common);
+    d->add_options()("travel", po::value(&f.travel), "plunger displacement into the soil (m)");
+  } else if (command == "repose") {
+    calibration_tests::ReposeFlags& f = all->repose;
+    AddCommon(d, &f.common);
+    d->add_options()("lift-speed", po::value(&f.lift_speed), "tube lift speed (m/s)")(
+        "max-time", po::value(&f.max_time), "longest wait for the pile to rest after the lift (s)")(
+        "floor", po::value(&f.floor), "floor material (default: the soil)");
+  } else if (command == "table") {
+    calibration_tests::TableFlags& f = all->table;
+    d->add_options()("results", po::value(&f.results)->required(),
+                     "directories holding *_result.csv (comma-separated)")(
+        "output,o", po::value(&f.output)->required(), "simulation table to write (CSV)");
+    return;
+  }
+  pos->add("scenario", 1);
+}
+
+// `soilbin-labtests COMMAND`: its flags (ParseSubcommand) under its own --help caption.
+int SubMain(const std::string& command, const std::string& caption, int argc, char** argv,
+            const std::function<Status(const Flags&)>& run) {
+  Flags f;
+  return cli::ParseSubcommand(
+      kLabtestsTool, command, argc, argv, {"cone", "compression", "repose", "table"},
+      [&](const std::string& c, po::options_description* d,
+          po::positional_options_description* pos) { Describe(c, d, pos, &f); },
+      [&] { return run(f); }, {.caption = caption, .prefix = ""});
 }
 
 int ConeMain(int argc, char** argv) {
-  calibration_tests::ConeFlags f;
-  po::options_description d("soilbin-labtests cone --scenario SOIL.yaml --out-dir DIR [options]");
-  AddCommon(&d, &f.common);
-  d.add_options()("max-depth", po::value(&f.max_depth), "final depth of the cone base (m)")(
-      "report-depths", po::value(&f.report_depths), "depths (m, comma-separated) to report CI at");
-  return RunTest("cone", argc, argv, d, [&] { return calibration_tests::RunCone(f); });
+  return SubMain("cone", "soilbin-labtests cone --scenario SOIL.yaml --out-dir DIR [options]", argc,
+                 argv, [](const Flags& f) { return calibration_tests::RunCone(f.cone); });
 }
 
 int CompressionMain(int argc, char** argv) {
-  calibration_tests::CompressionFlags f;
-  po::options_description d(
-      "soilbin-labtests compression --scenario SOIL.yaml --out-dir DIR [options]");
-  AddCommon(&d, &f.common);
-  d.add_options()("travel", po::value(&f.travel), "plunger displacement into the soil (m)");
-  return RunTest("compression", argc, argv, d,
-                 [&] { return calibration_tests::RunCompression(f); });
+  return SubMain(
+      "compression", "soilbin-labtests compression --scenario SOIL.yaml --out-dir DIR [options]",
+      argc, argv, [](const Flags& f) { return calibration_tests::RunCompression(f.compression); });
 }
 
 int ReposeMain(int argc, char** argv) {
-  calibration_tests::ReposeFlags f;
-  po::options_description d("soilbin-labtests repose --scenario SOIL.yaml --out-dir DIR [options]");
-  AddCommon(&d, &f.common);
-  d.add_options()("lift-speed", po::value(&f.lift_speed), "tube lift speed (m/s)")(
-      "max-time", po::value(&f.max_time), "longest wait for the pile to rest after the lift (s)")(
-      "floor", po::value(&f.floor), "floor material (default: the soil)");
-  return RunTest("repose", argc, argv, d, [&] { return calibration_tests::RunRepose(f); });
+  return SubMain("repose", "soilbin-labtests repose --scenario SOIL.yaml --out-dir DIR [options]",
+                 argc, argv, [](const Flags& f) { return calibration_tests::RunRepose(f.repose); });
 }
 
 int TableMain(int argc, char** argv) {
-  calibration_tests::TableFlags f;
-  po::options_description d("soilbin-labtests table --results DIR[,DIR...] --output FILE");
-  d.add_options()("results", po::value(&f.results)->required(),
-                  "directories holding *_result.csv (comma-separated)")(
-      "output,o", po::value(&f.output)->required(), "simulation table to write (CSV)");
-  return cli::ParseAndRun(std::string(kLabtestsTool) + " table", argc, argv, d, nullptr,
-                          [&] { return calibration_tests::RunResultTable(f); });
+  return SubMain("table", "soilbin-labtests table --results DIR[,DIR...] --output FILE", argc, argv,
+                 [](const Flags& f) { return calibration_tests::RunResultTable(f.table); });
 }
 
 }  // namespace

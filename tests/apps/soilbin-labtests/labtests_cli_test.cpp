@@ -99,7 +99,10 @@ TEST(LabtestsCliTest, AFlagOfAnotherSubcommandIsAUsageError) {
       2)
       << out;
   EXPECT_EQ(RunCommand(Tool() + " cone " + model + o + " --travel 0.01", &out), 2) << out;
-  EXPECT_NE(out.find("travel"), std::string::npos) << out;
+  EXPECT_NE(
+      out.find("--travel is not a flag of `soilbin-labtests cone` (it belongs to: compression)"),
+      std::string::npos)
+      << out;
   EXPECT_EQ(RunCommand(Tool() + " compression " + model + o + " --lift-speed 0.1", &out), 2) << out;
   EXPECT_EQ(RunCommand(Tool() + " repose " + model + o + " --report-depths 0.1", &out), 2) << out;
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
