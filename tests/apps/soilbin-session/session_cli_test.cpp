@@ -48,6 +48,11 @@ TEST(SessionCliTest, CheckAndUsage) {
   EXPECT_NE(out.find("4 run(s)"), std::string::npos) << out;
   EXPECT_EQ(RunCommand(Session() + " process " + Q(dir) + " --bogus", &out), 2) << out;
   EXPECT_EQ(RunCommand(Session() + " frobnicate", &out), 2) << out;
+  // A flag of the other subcommand is refused by name.
+  EXPECT_EQ(RunCommand(Session() + " check " + Q(dir) + " --jobs 2", &out), 2) << out;
+  EXPECT_NE(out.find("--jobs is not a flag of `soilbin-session check` (it belongs to: process)"),
+            std::string::npos)
+      << out;
   EXPECT_EQ(RunCommand(Session() + " process --help", &out), 0) << out;
   EXPECT_NE(out.find("--jobs"), std::string::npos);
   // A schema violation: exit 1 with the line and the key path.
