@@ -146,7 +146,9 @@ TEST(DoeCliTest, AFlagOfTheOtherSubcommandIsAUsageError) {
   EXPECT_EQ(RunCommand(Doe() + " design --factor a:-:0:1 --out " + out_csv + " --data d.csv", &out),
             2)
       << out;
-  EXPECT_NE(out.find("data"), std::string::npos) << out;
+  EXPECT_NE(out.find("--data is not a flag of `soilbin-doe design` (it belongs to: fit)"),
+            std::string::npos)
+      << out;
   EXPECT_EQ(RunCommand(Doe() + " design --factor a:-:0:1 --out " + out_csv + " --backward", &out),
             2)
       << out;
