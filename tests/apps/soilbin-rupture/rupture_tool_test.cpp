@@ -78,6 +78,13 @@ TEST(RuptureToolTest, HelpAndUsageErrors) {
   EXPECT_EQ(RunCommand(Tool() + " analyze -o " + (dir / "o").string() + " x.jpg", &out), 2);
   EXPECT_NE(out.find("--settings is required"), std::string::npos) << out;
   EXPECT_EQ(RunCommand(Tool() + " synth -o " + dir.path().string() + " --count 0", &out), 2);
+  // A flag of another subcommand is refused by name, before anything runs.
+  EXPECT_EQ(RunCommand(Tool() + " analyze -o " + (dir / "o").string() + " --count 3 x.jpg", &out),
+            2);
+  EXPECT_NE(out.find("--count is not a flag of `soilbin-rupture analyze` (it belongs to: synth)"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
 
 // The synth subcommand writes frames with known truth; analyze must recover it: area within
