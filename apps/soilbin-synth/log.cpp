@@ -22,8 +22,6 @@ namespace fs = std::filesystem;
 namespace soilbin::synth_cli {
 namespace {
 
-constexpr char kTool[] = "soilbin-synth log";
-
 Result<std::vector<double>> ParseList(const std::string& flag, const std::string& text) {
   std::vector<double> out;
   for (std::string_view part : Split(text, ',')) {
@@ -134,14 +132,10 @@ Status Log(const LogFlags& f) {
   return Status::Ok();
 }
 
-int RunLog(int argc, char** argv) {
-  LogFlags f;
-  po::options_description desc(
-      "Usage: soilbin-synth log --out DIR [options]\n"
-      "Writes synthetic DEWESoft exports with a known truth, plus truth.json,\n"
-      "manifest.csv and channels.json for soilbin-draft (docs/soilbin-synth.md).\n\nOptions");
+void Describe(po::options_description* d, LogFlags* flags) {
+  LogFlags& f = *flags;
   // clang-format off
-  desc.add_options()
+  d->add_options()
       ("out", po::value(&f.out_dir), "output folder (required)")
       ("variant", po::value(&f.variants), ("export variants, comma-separated, or 'all': " +
                                          synth::ExportVariantNames()).c_str())
@@ -171,12 +165,24 @@ int RunLog(int argc, char** argv) {
       ("seed", po::value(&f.base.seed), "random seed of the first run")
       ("prefix", po::value(&f.prefix), "file-name prefix");
   // clang-format on
-  return cli::ParseAndRun(kTool, argc, argv, desc, nullptr, [&] { return Log(f); });
+}
+
+int RunLog(int argc, char** argv) {
+  LogFlags f;
+  return ParseSubcommand(
+      "log",
+      "Usage: soilbin-synth log --out DIR [options]\n"
+      "Writes synthetic DEWESoft exports with a known truth, plus truth.json,\n"
+      "manifest.csv and channels.json for soilbin-draft (docs/soilbin-synth.md).\n\nOptions",
+      argc, argv, [&](po::options_description* d) { Describe(d, &f); }, [&] { return Log(f); });
 }
 
 }  // namespace
 
 SOILBIN_SYNTH_SUBCOMMAND(log, "synthetic DEWESoft load-cell exports (every variant) with truth",
-                         RunLog);
+                         RunLog, [](po::options_description* d) {
+                           static LogFlags unused;
+                           Describe(d, &unused);
+                         });
 
 }  // namespace soilbin::synth_cli

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "soilbin/cli/cli.h"
+#include "soilbin/cli/flags.h"
 #include "subcommand.h"
 
 namespace soilbin::synth_cli {
@@ -28,8 +29,26 @@ const std::vector<Subcommand>& Subcommands() {
   return r;
 }
 
-Registrar::Registrar(const char* name, const char* summary, RunFunction run) {
-  Registry().push_back({name, summary, run});
+Registrar::Registrar(const char* name, const char* summary, RunFunction run,
+                     DescribeFunction describe) {
+  Registry().push_back({name, summary, run, describe});
+}
+
+int ParseSubcommand(const std::string& command, const std::string& caption, int argc, char** argv,
+                    const std::function<void(boost::program_options::options_description*)>& own,
+                    const std::function<Status()>& run) {
+  const std::vector<Subcommand>& all = Subcommands();
+  std::vector<std::string> names;
+  for (const Subcommand& s : all) names.push_back(s.name);
+  return cli::ParseSubcommand(
+      "soilbin-synth", command, argc, argv, names,
+      [&](const std::string& c, boost::program_options::options_description* d,
+          boost::program_options::positional_options_description*) {
+        if (c == command) return own(d);
+        for (const Subcommand& s : all)
+          if (s.name == c) s.describe(d);
+      },
+      run, {.caption = caption, .prefix = ""});
 }
 
 }  // namespace soilbin::synth_cli

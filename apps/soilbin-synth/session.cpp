@@ -18,8 +18,6 @@ namespace fs = std::filesystem;
 namespace soilbin::synth_cli {
 namespace {
 
-constexpr char kTool[] = "soilbin-synth session";
-
 // The flags of `soilbin-synth session` (docs/soilbin-synth.md).
 struct SessionFlags {
   std::string out_dir;
@@ -55,14 +53,10 @@ Status Session(SessionFlags f) {
   return Status::Ok();
 }
 
-int RunSession(int argc, char** argv) {
-  SessionFlags f;
-  po::options_description desc(
-      "Usage: soilbin-synth session --out DIR --conditions FILE [options]\n"
-      "Writes a synthetic lab session (session.yaml, logs/, frames/) with its truth\n"
-      "(truth.csv, truth_conditions.csv) for soilbin-session (docs/soilbin-synth.md).\n\nOptions");
+void Describe(po::options_description* d, SessionFlags* flags) {
+  SessionFlags& f = *flags;
   // clang-format off
-  desc.add_options()
+  d->add_options()
       ("out", po::value(&f.out_dir), "output session folder (required)")
       ("conditions", po::value(&f.conditions_file),
        "per-condition truth (CSV: speed_mm_s, depth_mm, draft_N[_mean], rupture_mm2[_mean], "
@@ -89,12 +83,24 @@ int RunSession(int argc, char** argv) {
        "largest camera yaw (pitch up to 0.6 of it)")
       ("seed", po::value(&f.o.seed)->default_value(f.o.seed), "random seed");
   // clang-format on
-  return cli::ParseAndRun(kTool, argc, argv, desc, nullptr, [&] { return Session(f); });
+}
+
+int RunSession(int argc, char** argv) {
+  SessionFlags f;
+  return ParseSubcommand(
+      "session",
+      "Usage: soilbin-synth session --out DIR --conditions FILE [options]\n"
+      "Writes a synthetic lab session (session.yaml, logs/, frames/) with its truth\n"
+      "(truth.csv, truth_conditions.csv) for soilbin-session (docs/soilbin-synth.md).\n\nOptions",
+      argc, argv, [&](po::options_description* d) { Describe(d, &f); }, [&] { return Session(f); });
 }
 
 }  // namespace
 
 SOILBIN_SYNTH_SUBCOMMAND(session, "a synthetic lab session: manifest, logs, frames and truth",
-                         RunSession);
+                         RunSession, [](po::options_description* d) {
+                           static SessionFlags unused;
+                           Describe(d, &unused);
+                         });
 
 }  // namespace soilbin::synth_cli
