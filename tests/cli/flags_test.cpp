@@ -1,5 +1,6 @@
 // cli/flags.h: a subcommand's own flags parse, a flag of another subcommand is a usage error
-// naming the subcommands it belongs to, and a flag bound to a std::optional is set only when given.
+// naming the subcommands it belongs to, a caller keeps its own --help caption and error prefix, and
+// a flag bound to a std::optional is set only when given.
 #include "soilbin/cli/flags.h"
 
 #include <gtest/gtest.h>
@@ -23,14 +24,16 @@ void Describe(const std::string& c, po::options_description* d, Flags* f) {
   if (c == "b") d->add_options()("table", OptionalValue(&f->table), "file");
 }
 
-// Runs `tool <command> args...`; `ran` tells whether the command's work ran.
+// Runs `tool <command> args...`; `ran` tells whether the command's work ran; `out` (when given)
+// gets stdout.
 int RunSub(const std::string& command, std::vector<std::string> args, Flags* f, bool* ran,
-           std::string* err) {
+           std::string* err, const SubcommandText& text = {}, std::string* out = nullptr) {
   args.insert(args.begin(), command);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   *ran = false;
   ::testing::internal::CaptureStderr();
+  if (out != nullptr) ::testing::internal::CaptureStdout();
   const int rc = ParseSubcommand(
       "tool", command, static_cast<int>(argv.size()), argv.data(), {"a", "b"},
       [f](const std::string& c, po::options_description* d, po::positional_options_description*) {
@@ -39,7 +42,9 @@ int RunSub(const std::string& command, std::vector<std::string> args, Flags* f, 
       [ran] {
         *ran = true;
         return Status::Ok();
-      });
+      },
+      text);
+  if (out != nullptr) *out = ::testing::internal::GetCapturedStdout();
   *err = ::testing::internal::GetCapturedStderr();
   return rc;
 }
@@ -70,6 +75,29 @@ TEST(FlagsTest, AFlagOfAnotherSubcommandIsAUsageErrorNamingIt) {
   // A flag of nobody is the parser's unknown option, still a usage error.
   EXPECT_EQ(RunSub("a", {"--nope", "1"}, &f, &ran, &err), 2);
   EXPECT_EQ(err.find("belongs to"), std::string::npos) << err;
+  EXPECT_FALSE(ran);
+}
+
+// A tool may keep its own --help caption and error prefix; the foreign-flag message is the same.
+TEST(FlagsTest, TheCaptionAndThePrefixAreTheCallersWhenGiven) {
+  Flags f;
+  bool ran = false;
+  std::string err, out;
+  EXPECT_EQ(RunSub("a", {"--help"}, &f, &ran, &err, {}, &out), 0);
+  EXPECT_EQ(out.rfind("tool a options:\n", 0), 0u) << out;
+  EXPECT_EQ(RunSub("a", {"--speed", "x"}, &f, &ran, &err), 2);
+  EXPECT_EQ(err.rfind("tool a: usage error: ", 0), 0u) << err;
+  const SubcommandText text{.caption = "Usage: tool a --speed MM_S", .prefix = "tool"};
+  EXPECT_EQ(RunSub("a", {"--help"}, &f, &ran, &err, text, &out), 0);
+  EXPECT_EQ(out.rfind("Usage: tool a --speed MM_S:\n", 0), 0u) << out;
+  EXPECT_FALSE(ran);
+  EXPECT_EQ(RunSub("a", {"--speed", "x"}, &f, &ran, &err, text), 2);
+  EXPECT_EQ(err.rfind("tool: usage error: ", 0), 0u) << err;
+  EXPECT_NE(err.find("(see tool --help)"), std::string::npos) << err;
+  EXPECT_EQ(RunSub("a", {"--table", "t.csv"}, &f, &ran, &err, text), 2);
+  EXPECT_NE(err.find("tool: usage error: --table is not a flag of `tool a` (it belongs to: b)"),
+            std::string::npos)
+      << err;
   EXPECT_FALSE(ran);
 }
 
