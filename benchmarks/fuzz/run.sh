@@ -76,7 +76,12 @@ for bin in "${fuzzers[@]}"; do
     list=$work/$name.seeds
     { SOILBIN_FUZZ_LIST_SEEDS=1 "$bin"; if [[ -d $regressions ]]; then echo "$regressions"; fi; } |
       while IFS= read -r seed_path; do find "$seed_path" -type f 2>/dev/null; done |
-      LC_ALL=C sort -u | paste -sd, >"$list"
+      LC_ALL=C sort -u >"$list.lines"
+    if grep -q , "$list.lines"; then  # libFuzzer splits the list at commas.
+      echo "run.sh: a seed path holds a comma, which -seed_inputs cannot take: $(grep -m1 , "$list.lines")" >&2
+      exit 2
+    fi
+    paste -sd, "$list.lines" >"$list"
     limit=(-runs="$runs" -seed="$seed" -shuffle=0 -seed_inputs=@"$list")
   else
     # Seeds, flattened into the corpus under their path (files only; folders recursively).
