@@ -14,9 +14,10 @@
 #                (scripts/test --fuzz) uses a fixed one, so a red run can be repeated
 #     --deterministic  the same executions on every machine (the CI smoke run, scripts/test
 #                --fuzz-runs): needs --runs and --seed; no time limit; a fresh corpus folder; the
-#                seeds and regressions handed over as one sorted list (-seed_inputs, -shuffle=0),
-#                so neither the directory order of the file system nor the machine's speed
-#                changes what is run
+#                seeds and regressions handed over as one sorted list (-seed_inputs, -shuffle=0);
+#                no address randomisation (setarch -R, where the system allows it), so neither
+#                the file system's directory order, the machine's speed nor the load addresses
+#                change what is run
 # Each corpus starts from the harness's seeds (sample_data, tests/data, tests/data/bad) and
 # tests/fuzz/regressions/<harness>/ (the crashes found and fixed). A crash input is left as
 # WORK/crashes/<harness>/crash-<sha1>: fix the parser, then copy it into
@@ -71,6 +72,7 @@ for bin in "${fuzzers[@]}"; do
   mkdir -p "$corpus" "$crashes"
   regressions=tests/fuzz/regressions/$name
   extra=()
+  launch=()
   if [[ $deterministic -eq 1 ]]; then
     # Every seed and regression file, in byte order of the path, as one list.
     list=$work/$name.seeds
@@ -82,7 +84,12 @@ for bin in "${fuzzers[@]}"; do
       exit 2
     fi
     paste -sd, "$list.lines" >"$list"
-    limit=(-runs="$runs" -seed="$seed" -shuffle=0 -seed_inputs=@"$list")
+    # -reload=0: libFuzzer rereads its corpus folder every second by default, a clock in the run.
+    limit=(-runs="$runs" -seed="$seed" -shuffle=0 -reload=0 -seed_inputs=@"$list")
+    # Address randomisation changes what the instrumented code runs (hash tables and orders over
+    # addresses), so two runs of one binary grew different corpora; without it they do not.
+    launch=()
+    if setarch "$(uname -m)" -R true 2>/dev/null; then launch=(setarch "$(uname -m)" -R); fi
   else
     # Seeds, flattened into the corpus under their path (files only; folders recursively).
     while IFS= read -r seed_path; do
@@ -98,7 +105,7 @@ for bin in "${fuzzers[@]}"; do
   log=$work/$name.log
   t0=$(date +%s.%N)
   set +e
-  "$bin" "${limit[@]}" -timeout=20 -rss_limit_mb=2048 -max_len=131072 -print_final_stats=1 \
+  "${launch[@]}" "$bin" "${limit[@]}" -timeout=20 -rss_limit_mb=2048 -max_len=131072 -print_final_stats=1 \
     -artifact_prefix="$crashes/" "$corpus" "${extra[@]}" >"$log" 2>&1
   rc=$?
   set -e

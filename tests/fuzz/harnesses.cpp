@@ -69,10 +69,15 @@ namespace fs = std::filesystem;
   return true;
 }
 
-// The parsers that take a path get the bytes through a file of this process.
+// The parsers that take a path get the bytes through a file of this process. The process id is
+// written with a fixed width: the path goes into the parsers' messages, and a path whose length
+// changed with the id would change the code they run (the deterministic smoke run,
+// benchmarks/fuzz/run.sh --deterministic, must run the same on every machine).
 [[maybe_unused]] fs::path ScratchFile(const char* name) {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("soilbin-fuzz." + std::to_string(::getpid()));
+    char id[32];
+    std::snprintf(id, sizeof(id), "soilbin-fuzz.%010ld", static_cast<long>(::getpid()));
+    const fs::path d = fs::temp_directory_path() / id;
     fs::create_directories(d);
     return d;
   }();
