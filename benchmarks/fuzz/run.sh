@@ -12,7 +12,7 @@
 #                a later run starts from the corpus an earlier one grew
 #     --seed     libFuzzer's random seed (default 0: a new one each run); the CI smoke run
 #                (scripts/test --fuzz) uses a fixed one, so a red run can be repeated
-#     --deterministic  the same executions on every machine (the CI smoke run, scripts/test
+#     --deterministic  the same executions on every run of one build (the CI smoke run, scripts/test
 #                --fuzz-runs): needs --runs and --seed; no time limit; a fresh corpus folder; the
 #                seeds and regressions handed over as one sorted list (-seed_inputs, -shuffle=0);
 #                no address randomisation (setarch -R, where the system allows it), so neither
