@@ -78,6 +78,12 @@ int main(int argc, char** argv) {
     return soilbin::archive::LoadExperimentTable(f.experiment_archive, filter, names);
   };
   return soilbin::cli::ParseAndRun(val::kValidateTool, argc, argv, desc, nullptr, [&]() -> Status {
+    // The --archive-* filters select sessions of the archive; with a CSV experiment they would be
+    // ignored without a word, so they are a usage error there.
+    if (f.experiment_archive.empty() &&
+        (!sessions.empty() || !filter.soil.empty() || !filter.tool.empty() ||
+         !filter.date_from.empty() || !filter.date_to.empty()))
+      return soilbin::InvalidArgumentError("the --archive-* filters need --experiment-archive");
     f.spec.factors = soilbin::SplitList(factors);
     f.spec.responses = soilbin::SplitList(responses);
     SOILBIN_ASSIGN_OR_RETURN(f.spec.denominator,

@@ -46,6 +46,19 @@ TEST(ValidateCliTest, UsageErrorsExitTwo) {
       RunCommand(Tool() + ArticleArgs() + " --formats md,pdf -o " + dir.path().string(), &out), 2);
 }
 
+TEST(ValidateCliTest, AnArchiveFilterWithACsvExperimentIsAUsageError) {
+  std::string out;
+  ScratchDir dir;
+  for (const char* flag :
+       {"--archive-soil loam", "--archive-session s1", "--archive-from 2026-01-01"}) {
+    EXPECT_EQ(RunCommand(Tool() + ArticleArgs() + " -o " + dir.path().string() + " " + flag, &out),
+              2)
+        << flag;
+    EXPECT_NE(out.find("need --experiment-archive"), std::string::npos) << out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "validation.md"));
+}
+
 TEST(ValidateCliTest, AFlagOfAnotherToolIsAUsageErrorNamingIt) {
   std::string out;
   ScratchDir dir;
