@@ -14,6 +14,7 @@
 
 #include "soilbin/cli/cli.h"
 #include "soilbin/cli/flags.h"
+#include "soilbin/cli/optional_value.h"
 #include "soilbin/optimize/doe_commands.h"
 
 namespace soilbin {
@@ -34,14 +35,14 @@ void Describe(const std::string& command, po::options_description* d, Flags* all
     optimize::DesignFlags& f = all->design;
     // clang-format off
     d->add_options()
-        ("type", po::value(&f.type)->default_value(f.type),
+        ("type", cli::ParsedValue(&f.type, stats::DesignKindFromString)->default_value("ccd"),
          "ccd, factorial, fractional, box-behnken, plackett-burman or lhs")
         ("factors", po::value(&f.factors_file),
          "factors table (CSV): name|parameter, unit, low|minimum, high|maximum")
         ("factor", po::value(&f.factor)->composing(), "a factor NAME:UNIT:LOW:HIGH (repeatable)")
         ("generator", po::value(&f.generator)->composing(),
          "fraction generator, e.g. E=-ABCD (repeatable; letters A..H, J.. in factor order)")
-        ("alpha", po::value(&f.alpha)->default_value(f.alpha),
+        ("alpha", cli::ParsedValue(&f.alpha, optimize::AxialSettingFromString)->default_value("face"),
          "CCD axial distance: face, rotatable, orthogonal or a number")
         ("inscribed", po::bool_switch(&f.inscribed),
          "CCD: scale so the axial points sit on the factor limits")
@@ -60,7 +61,7 @@ void Describe(const std::string& command, po::options_description* d, Flags* all
         ("summary", po::value(&f.summary), "design summary to write (JSON)")
         ("compare", po::value(&f.compare),
          "a published design (CSV) to compare with as a set of runs; exit 1 if it differs")
-        ("check-model", po::value(&f.check_model),
+        ("check-model", cli::ParsedValue(&f.check_model, stats::ModelOrderFromString),
          "fail unless the design supports this model: linear, 2fi or quadratic");
     // clang-format on
   } else if (command == "fit") {
@@ -74,7 +75,8 @@ void Describe(const std::string& command, po::options_description* d, Flags* all
         ("factor", po::value(&f.factor)->composing(), "a factor NAME:UNIT:LOW:HIGH (repeatable)")
         ("factor-columns", po::value(&f.factor_columns),
          "factor columns when no ranges are given (coded by the observed ranges)")
-        ("model", po::value(&f.model)->default_value(f.model), "linear, 2fi or quadratic")
+        ("model", cli::ParsedValue(&f.model, stats::ModelOrderFromString)->default_value("quadratic"),
+         "linear, 2fi or quadratic")
         ("backward", po::bool_switch(&f.backward), "backward elimination of terms")
         ("alpha-out", po::value(&f.alpha_out)->default_value(f.alpha_out),
          "backward elimination: remove terms with p above this")

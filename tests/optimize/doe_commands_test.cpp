@@ -54,7 +54,7 @@ TEST(DoeCommandsTest, FaceCentredCcdAndItsComparisonAsASet) {
   f.centre = 3;
   f.out = (dir / "runs.csv").string();
   f.summary = (dir / "design.json").string();
-  f.check_model = "quadratic";
+  f.check_model = stats::ModelOrder::kQuadratic;
   SOILBIN_ASSERT_OK(RunDesign(f));
   auto t = io::ReadCsvFile(f.out);
   ASSERT_TRUE(t.ok());
@@ -78,9 +78,14 @@ TEST(DoeCommandsTest, FaceCentredCcdAndItsComparisonAsASet) {
   DesignFlags none;
   none.out = (dir / "x.csv").string();
   EXPECT_EQ(RunDesign(none).code(), StatusCode::kInvalidArgument);
-  none.factor = {"a:-:0:1"};
-  none.alpha = "custom";
-  EXPECT_EQ(RunDesign(none).code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(AxialSettingFromString("custom").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(AxialSettingFromString("-1").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(AxialSettingFromString("wide").status().code(), StatusCode::kInvalidArgument);
+  const auto custom = AxialSettingFromString("1.5");
+  ASSERT_TRUE(custom.ok());
+  EXPECT_EQ(custom->rule, stats::AxialDistance::kCustom);
+  EXPECT_EQ(custom->alpha, 1.5);
+  EXPECT_EQ(AxialSettingFromString("rotatable")->rule, stats::AxialDistance::kRotatable);
 }
 
 TEST(DoeCommandsTest, FitRecoversAKnownQuadratic) {

@@ -141,9 +141,28 @@ Result<std::vector<stats::Factor>> GatherFactors(const std::string& file,
 
 // ---------------------------------------------------------------------------------- design
 
+Result<AxialSetting> AxialSettingFromString(std::string_view text) {
+  AxialSetting a;
+  if (const auto value = ParseDouble(std::string(text))) {
+    if (!(*value > 0.0))
+      return InvalidArgumentError(fmt::format("--alpha {}: expected a positive number", text));
+    a.rule = stats::AxialDistance::kCustom;
+    a.alpha = *value;
+    return a;
+  }
+  const auto rule = stats::AxialDistanceFromString(text);
+  if (!rule.ok())
+    return InvalidArgumentError(fmt::format(
+        "--alpha '{}': expected face, rotatable, orthogonal or a positive number", text));
+  if (*rule == stats::AxialDistance::kCustom)
+    return InvalidArgumentError("--alpha custom: give the number itself, e.g. --alpha 1.5");
+  a.rule = *rule;
+  return a;
+}
+
 Status RunDesign(const DesignFlags& flags) {
   stats::DesignOptions o;
-  SOILBIN_ASSIGN_OR_RETURN(o.kind, stats::DesignKindFromString(flags.type));
+  o.kind = flags.type;
   SOILBIN_ASSIGN_OR_RETURN(o.factors, GatherFactors(flags.factors_file, flags.factor));
   if (o.factors.empty())
     return InvalidArgumentError("no factors: give --factors FILE or --factor NAME:UNIT:LOW:HIGH");
@@ -152,14 +171,8 @@ Status RunDesign(const DesignFlags& flags) {
                              stats::ParseGenerator(g, static_cast<int>(o.factors.size())));
     o.generators.push_back(gen);
   }
-  if (const auto a = ParseDouble(flags.alpha)) {
-    o.axial = stats::AxialDistance::kCustom;
-    o.alpha = *a;
-  } else {
-    SOILBIN_ASSIGN_OR_RETURN(o.axial, stats::AxialDistanceFromString(flags.alpha));
-    if (o.axial == stats::AxialDistance::kCustom)
-      return InvalidArgumentError("--alpha custom: give the number itself, e.g. --alpha 1.5");
-  }
+  o.axial = flags.alpha.rule;
+  o.alpha = flags.alpha.alpha;
   o.inscribed = flags.inscribed;
   o.centre_points = flags.centre;
   o.levels = flags.levels;
@@ -173,11 +186,11 @@ Status RunDesign(const DesignFlags& flags) {
   SOILBIN_ASSIGN_OR_RETURN(const stats::Design d, stats::GenerateDesign(o));
   for (const auto& note : d.notes) LogWarning("{}", note);
 
-  if (!flags.check_model.empty()) {
+  if (flags.check_model) {
     stats::FitOptions fo;
-    SOILBIN_ASSIGN_OR_RETURN(fo.order, stats::ModelOrderFromString(flags.check_model));
+    fo.order = *flags.check_model;
     SOILBIN_RETURN_IF_ERROR(stats::CheckModelSupported(d.factors, d.NaturalMatrix(), fo));
-    LogInfo("the design supports the {} model ({} terms, {} runs)", flags.check_model,
+    LogInfo("the design supports the {} model ({} terms, {} runs)", stats::ToString(fo.order),
             stats::ModelTerms(static_cast<int>(d.factors.size()), fo.order).size(), d.num_runs());
   }
 
@@ -258,7 +271,7 @@ Status RunDesign(const DesignFlags& flags) {
 Status RunFit(const FitFlags& flags, std::ostream* print) {
   if (flags.grid == 1 || flags.grid < 0) return InvalidArgumentError("--grid must be 0 or ≥ 2");
   stats::FitOptions fo;
-  SOILBIN_ASSIGN_OR_RETURN(fo.order, stats::ModelOrderFromString(flags.model));
+  fo.order = flags.model;
   fo.backward_elimination = flags.backward;
   fo.alpha_to_remove = flags.alpha_out;
   fo.hierarchical = !flags.no_hierarchy;

@@ -14,12 +14,15 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "soilbin/core/status.h"
 #include "soilbin/stats/design.h"
+#include "soilbin/stats/response_surface.h"
 
 namespace soilbin::optimize {
 
@@ -36,12 +39,22 @@ Result<stats::Factor> ParseFactorFlag(const std::string& text);
 Result<std::vector<stats::Factor>> GatherFactors(const std::string& file,
                                                  const std::vector<std::string>& flags);
 
+// The CCD axial distance of `--alpha`: a rule ("face", "rotatable", "orthogonal") or a number
+// (kCustom with that alpha, in coded units).
+struct AxialSetting {
+  stats::AxialDistance rule = stats::AxialDistance::kFaceCentred;
+  double alpha = 1.0;  // Used when rule == kCustom.
+};
+// "face", "rotatable", "orthogonal" or a positive number; InvalidArgument otherwise ("custom"
+// itself is refused: the number is the custom value).
+Result<AxialSetting> AxialSettingFromString(std::string_view text);
+
 struct DesignFlags {
-  std::string type = "ccd";  // stats::DesignKindFromString.
+  stats::DesignKind type = stats::DesignKind::kCentralComposite;
   std::string factors_file;
   std::vector<std::string> factor;     // NAME:UNIT:LOW:HIGH.
   std::vector<std::string> generator;  // E.g. "E=-ABCD".
-  std::string alpha = "face";          // face, rotatable, orthogonal or a number.
+  AxialSetting alpha;
   bool inscribed = false;
   int centre = 0;
   int levels = 2;
@@ -50,10 +63,11 @@ struct DesignFlags {
   int lhs_candidates = 1;
   bool randomise = false;
   std::uint64_t seed = 1;
-  std::string out;          // Design table (CSV), required.
-  std::string summary;      // Design summary (JSON), optional.
-  std::string compare;      // A published design (CSV) to compare with, optional.
-  std::string check_model;  // linear, 2fi or quadratic: fail unless the design supports it.
+  std::string out;      // Design table (CSV), required.
+  std::string summary;  // Design summary (JSON), optional.
+  std::string compare;  // A published design (CSV) to compare with, optional.
+  // Fail unless the design supports this model (absent: no check).
+  std::optional<stats::ModelOrder> check_model;
 };
 Status RunDesign(const DesignFlags& flags);
 
@@ -63,7 +77,7 @@ struct FitFlags {
   std::vector<std::string> factor;
   std::string factor_columns;  // Coded by the observed ranges when no ranges are given.
   std::string responses;       // Comma-separated; each is fitted on its own.
-  std::string model = "quadratic";
+  stats::ModelOrder model = stats::ModelOrder::kQuadratic;
   bool backward = false;
   double alpha_out = 0.10;
   bool no_hierarchy = false;
