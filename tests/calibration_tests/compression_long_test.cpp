@@ -13,6 +13,7 @@
 namespace soilbin::calibration_tests {
 namespace {
 
+using testing::MeanOver;
 using testing::SoilKnobs;
 using testing::SoilModel;
 
@@ -25,19 +26,6 @@ CompressionOptions TestOptions() {
   o.speed_up = 40;
   o.travel = 0.008;
   return o;
-}
-
-// Mean of y over samples with x in [x0, x1).
-double MeanOver(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1) {
-  double s = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] >= x0 && x[i] < x1) {
-      s += y[i];
-      ++n;
-    }
-  }
-  return n ? s / n : NAN;
 }
 
 TEST(LabCompressionTest, ForceRisesWithDisplacementAndEnergyIsTheIntegralOfTheWrittenCurve) {

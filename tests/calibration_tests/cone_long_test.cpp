@@ -11,6 +11,7 @@
 namespace soilbin::calibration_tests {
 namespace {
 
+using testing::MeanOver;
 using testing::SoilKnobs;
 using testing::SoilModel;
 
@@ -37,18 +38,6 @@ SoilKnobs TestSoil() {
   k.shear_modulus = 2e6;
   k.plasticity = 0.7;
   return k;
-}
-
-double MeanOver(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1) {
-  double s = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] >= x0 && x[i] < x1) {
-      s += y[i];
-      ++n;
-    }
-  }
-  return n ? s / n : NAN;
 }
 
 TEST(LabConeTest, ConeIndexRisesWithDepthInASettledBed) {

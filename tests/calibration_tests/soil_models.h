@@ -4,6 +4,10 @@
 #ifndef SOILBIN_TESTS_CALIBRATION_TESTS_SOIL_MODELS_H_
 #define SOILBIN_TESTS_CALIBRATION_TESTS_SOIL_MODELS_H_
 
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
 #include "soilbin/dem/scenario.h"
 
 namespace soilbin::testing {
@@ -18,6 +22,20 @@ struct SoilKnobs {
   bool eepa = true;
   double restitution = 0.01;
 };
+
+// Mean of y over the samples with x in [x0, x1) (a curve's level over a window); NaN if none.
+inline double MeanOver(const std::vector<double>& x, const std::vector<double>& y, double x0,
+                       double x1) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] >= x0 && x[i] < x1) {
+      sum += y[i];
+      ++n;
+    }
+  }
+  return n ? sum / n : NAN;
+}
 
 inline dem::Scenario SoilModel(const SoilKnobs& k = {}) {
   dem::Scenario s;
