@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
+#include "soilbin/core/file_util.h"
 #include "soilbin/soil_bin/liggghts_deck.h"
 #include "soilbin/soil_bin/soil_bin.h"
 #include "test_util.h"
@@ -49,6 +51,35 @@ TEST(LiggghtsCrossEngineTest, TheTinyBinOnLiggghtsAgreesWithTheBundledEngine) {
   EXPECT_DOUBLE_EQ(deck->time_step, ours->time_step);
   EXPECT_EQ(deck->steps, ours->steps);
   EXPECT_TRUE(deck->rolling);  // The bin's model has rolling_epsd: exported as epsd3.
+  {
+    // A variant of the soil-tool pair changes the shank (type 2), never the bin walls (type 3),
+    // which keep the physics file's soil-tool contact, as in the bundled engine's runs.
+    double tool_friction = 0;
+    for (const auto& p : s->physics.pairs) {
+      if ((p.a == s->soil_material && p.b == s->tool_material) ||
+          (p.b == s->soil_material && p.a == s->tool_material))
+        tool_friction = p.properties.friction;
+    }
+    ASSERT_GT(tool_friction, 0);
+    Variant v;
+    v.name = "tool_friction_up";
+    v.pairs.push_back({s->soil_material, s->tool_material, {{"friction", 0.77}}, {}, {}});
+    auto varied = WriteLiggghtsDeck(*s, *bed, c, v, dir / "varied");
+    ASSERT_TRUE(varied.ok()) << varied.status().ToString();
+    const std::string in = ReadFileToString(varied->input).value();
+    const auto at = in.find("coefficientFriction peratomtypepair 3 ");
+    ASSERT_NE(at, std::string::npos) << in;
+    std::istringstream row(
+        in.substr(at + std::string("coefficientFriction peratomtypepair 3 ").size()));
+    double m[9];
+    for (double& x : m) row >> x;
+    EXPECT_EQ(m[1], 0.77);  // soil-tool
+    EXPECT_EQ(m[3], 0.77);
+    EXPECT_EQ(m[2], tool_friction);  // soil-walls
+    EXPECT_EQ(m[6], tool_friction);
+    EXPECT_NE(in.find("primitive type 3 zplane"), std::string::npos);
+    EXPECT_NE(in.find("shank.stl type 2"), std::string::npos);
+  }
   for (int ranks : {1, 2}) {
     LiggghtsRunOptions lo;
     lo.ranks = ranks;

@@ -77,7 +77,7 @@ dem::Scenario SettleScenario(const BinSettings& s, double solid_density) {
   src.diameter.value = d;
   src.jitter = 0.02 * d;
   sc.particles.push_back(src);
-  sc.geometry = BinWalls(s, std::max(s.height, src.max.z() + a));
+  sc.geometry = BinWalls(s, std::max(s.height, src.max.z() + a), s.tool_material);
   sc.options.domain_min = Eigen::Vector3d(-2 * dmax, s.YMin() - 2 * dmax, -2 * dmax);
   sc.options.domain_max =
       Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, src.max.z() + 1.0);

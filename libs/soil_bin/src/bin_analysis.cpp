@@ -66,9 +66,11 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
     }
   }
   // Domain check on where the loosened particles came from.
+  bool reaches_side = false;
   if (loosened_total > 0) {
     // With the mirror plane the centreline is no wall: only the far side is checked.
-    if ((!s.mirror_plane && min_y < margin) || max_y > s.width - margin) {
+    reaches_side = (!s.mirror_plane && min_y < margin) || max_y > s.width - margin;
+    if (reaches_side) {
       out.warnings.push_back(fmt::format(
           "loosened particles reach a side wall (y from {:.1f} to {:.1f} mm, bin {:.0f} mm wide): "
           "widen the bin",
@@ -182,6 +184,14 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
     }
   } else {
     out.reason = sections[centre].reason;
+    // The surface is fitted to the outer parts of the section: when the disturbed soil spans
+    // the bin, those parts are heaved soil, the fit's scatter is large and even a deep cavity
+    // is "no rupture". Say why, so the user widens the bin instead of doubting the physics.
+    if (reaches_side) {
+      out.reason +=
+          "; the loosened soil reaches the side walls, so the section has no undisturbed surface "
+          "on its sides to measure the rupture from: widen the bin";
+    }
   }
   out.profile = std::move(sections[centre].profile);
   out.loosened = std::move(loosened);

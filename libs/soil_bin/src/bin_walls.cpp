@@ -5,11 +5,12 @@
 
 namespace soilbin::soil_bin {
 
-std::vector<dem::GeometrySpec> BinWalls(const BinSettings& s, double top) {
+std::vector<dem::GeometrySpec> BinWalls(const BinSettings& s, double top,
+                                        const std::string& material) {
   dem::GeometrySpec box;
   box.name = "bin";
   box.kind = dem::GeometrySpec::Kind::kBox;
-  box.material = s.tool_material;
+  box.material = material;
   box.box_min = Eigen::Vector3d::Zero();
   box.box_max = Eigen::Vector3d(s.length, s.width, top);
   if (!s.mirror_plane) return {box};
@@ -25,11 +26,34 @@ std::vector<dem::GeometrySpec> BinWalls(const BinSettings& s, double top) {
     return g;
   };
   const Eigen::Vector3d lo(0, s.YMin(), 0), hi(s.length, s.width, top);
-  return {plane("bin.0", lo, Eigen::Vector3d::UnitZ(), s.tool_material),
-          plane("bin.1", lo, Eigen::Vector3d::UnitX(), s.tool_material),
-          plane("bin.2", hi, -Eigen::Vector3d::UnitX(), s.tool_material),
-          plane("bin.4", hi, -Eigen::Vector3d::UnitY(), s.tool_material),
+  return {plane("bin.0", lo, Eigen::Vector3d::UnitZ(), material),
+          plane("bin.1", lo, Eigen::Vector3d::UnitX(), material),
+          plane("bin.2", hi, -Eigen::Vector3d::UnitX(), material),
+          plane("bin.4", hi, -Eigen::Vector3d::UnitY(), material),
           plane("mirror", lo, Eigen::Vector3d::UnitY(), kMirrorMaterial)};
+}
+
+void AddWallMaterial(const BinSettings& s, dem::Scenario* model) {
+  const auto tool = std::find_if(model->materials.begin(), model->materials.end(),
+                                 [&](const dem::Material& m) { return m.name == s.tool_material; });
+  SOILBIN_CHECK(tool != model->materials.end()) << "no tool material " << s.tool_material;
+  dem::Material wall = *tool;
+  wall.name = kWallMaterial;
+  std::vector<dem::Scenario::Pair> copies;
+  for (const auto& p : model->pairs) {
+    if (p.a != s.tool_material && p.b != s.tool_material) continue;
+    dem::Scenario::Pair q = p;
+    if (q.a == s.tool_material) q.a = kWallMaterial;
+    if (q.b == s.tool_material) q.b = kWallMaterial;
+    copies.push_back(q);
+    if (p.a == s.tool_material && p.b == s.tool_material) {  // Tool against the walls.
+      dem::Scenario::Pair r = p;
+      r.b = kWallMaterial;
+      copies.push_back(r);
+    }
+  }
+  model->materials.push_back(wall);
+  model->pairs.insert(model->pairs.end(), copies.begin(), copies.end());
 }
 
 void AddMirrorMaterial(const BinSettings& s, dem::Scenario* model) {

@@ -28,10 +28,17 @@ bool InsideOrTouching(const std::vector<dem::Triangle>& tris, const Eigen::Vecto
                       double radius);
 
 // The bin's walls up to `top`: the open box (bin.0 bottom, bin.1 back x = 0, bin.2 front end
-// x = L, bin.3 side y = 0, bin.4 side y = W) in the tool's material; with the mirror plane the
-// box's y = 0 side is replaced by the plane "mirror" at y = W / 2 (normal +y) in the plane's own
-// material, and bin.3 is absent (bin_walls.cpp).
-std::vector<dem::GeometrySpec> BinWalls(const BinSettings& s, double top);
+// x = L, bin.3 side y = 0, bin.4 side y = W) in `material`; with the mirror plane the box's y = 0
+// side is replaced by the plane "mirror" at y = W / 2 (normal +y) in the plane's own material,
+// and bin.3 is absent (bin_walls.cpp). A run's walls are kWallMaterial (AddWallMaterial); the
+// bed's preparation, which never has a variant, keeps the tool material (and so its bed hash).
+std::vector<dem::GeometrySpec> BinWalls(const BinSettings& s, double top,
+                                        const std::string& material);
+// Adds kWallMaterial to `model`: a copy of the tool material, and a copy of every pair with the
+// tool material in which the tool is replaced by the walls (the soil-walls pair is the soil-tool
+// pair as `model` has it; a tool-tool pair gives tool-walls and walls-walls). Call it on the
+// physics as written, before ApplyVariant, so that the walls keep the baseline contact.
+void AddWallMaterial(const BinSettings& s, dem::Scenario* model);
 // With the mirror plane: adds its material (the soil's density and Poisson's ratio, 1e6 x the
 // stiffest material's shear modulus: rigid) and its pairs (with the soil: the soil-soil pair's
 // restitution, no friction, no rolling resistance, no effects) to `model`. Nothing without it.

@@ -109,6 +109,9 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
         "LIGGGHTS deck");
   }
   dem::Scenario sc = s.physics;
+  // The walls' own type with the physics file's soil-tool contact, as RunBin does
+  // (AddWallMaterial): the variant changes the tool, not the bin.
+  AddWallMaterial(s, &sc);
   SOILBIN_RETURN_IF_ERROR(ApplyVariant(variant, &sc));
   // The model at the run's particle size, as RunBin uses it (coarse-graining rules).
   SOILBIN_RETURN_IF_ERROR(ToRunSize(s, &sc));
@@ -122,8 +125,9 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
   if (!soil || !tool) return InvalidArgumentError("the model lacks the soil or tool material");
   SOILBIN_ASSIGN_OR_RETURN(const PairMap ss, MapPair(sc, s.soil_material, s.soil_material));
   SOILBIN_ASSIGN_OR_RETURN(const PairMap st, MapPair(sc, s.soil_material, s.tool_material));
+  SOILBIN_ASSIGN_OR_RETURN(const PairMap sw, MapPair(sc, s.soil_material, kWallMaterial));
   // Tool-tool contacts never happen (one rigid shank, fixed walls) but LIGGGHTS wants every
-  // type pair: the model's, else the soil-tool one.
+  // type pair: the model's, else the soil-tool one (also for tool-walls and walls-walls).
   PairMap tt = st;
   if (FindPair(sc, s.tool_material, s.tool_material)) {
     SOILBIN_ASSIGN_OR_RETURN(tt, MapPair(sc, s.tool_material, s.tool_material));
@@ -177,27 +181,42 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
 
   const std::string data = fmt::format(
       "LIGGGHTS data file of soil bin {} (soilbin-dem export liggghts): the bed {:016x} less the "
-      "shank's start position\n\n{} atoms\n2 atom types\n\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} "
+      "shank's start position\n\n{} atoms\n3 atom types\n\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} "
       "zlo zhi\n\nAtoms\n\n{}",
       s.name, bed.bed_hash, kept, Num(lo.x()), Num(hi.x()), Num(lo.y()), Num(hi.y()), Num(lo.z()),
       Num(hi.z()), atoms);
 
-  auto pair3 = [](double a11, double a12, double a22) {
-    return fmt::format("{} {} {} {}", Num(a11), Num(a12), Num(a12), Num(a22));
+  // Types 1 soil, 2 tool (the shank), 3 the bin walls: a symmetric 3 x 3 matrix, row by row.
+  auto pair3 = [](double ss_v, double st_v, double sw_v, double tt_v) {
+    return fmt::format("{0} {1} {2} {1} {3} {3} {2} {3} {3}", Num(ss_v), Num(st_v), Num(sw_v),
+                       Num(tt_v));
   };
-  const bool wall_rolling = st.has_rolling;
   // epsd3's stiffness factor is one global value: the pairs with rolling must agree on it.
-  if (ss.has_rolling && wall_rolling && ss.stiffness_factor != st.stiffness_factor) {
-    return InvalidArgumentError(fmt::format(
-        "rolling_epsd's stiffness_factor differs between the soil-soil ({}) and soil-tool ({}) "
-        "pairs; LIGGGHTS' epsd3 has one rollingStiffness",
-        ss.stiffness_factor, st.stiffness_factor));
+  for (const auto& [name, p] : {std::pair{"soil-tool", &st}, std::pair{"soil-walls", &sw}}) {
+    if (ss.has_rolling && p->has_rolling && ss.stiffness_factor != p->stiffness_factor) {
+      return InvalidArgumentError(fmt::format(
+          "rolling_epsd's stiffness_factor differs between the soil-soil ({}) and {} ({}) "
+          "pairs; LIGGGHTS' epsd3 has one rollingStiffness",
+          ss.stiffness_factor, name, p->stiffness_factor));
+    }
   }
-  const double stiffness_factor = ss.has_rolling ? ss.stiffness_factor : st.stiffness_factor;
-  const std::string particle_model =
-      std::string("hertz tangential history") + (ss.has_rolling ? " rolling_friction epsd3" : "");
-  const std::string wall_model =
-      std::string("hertz tangential history") + (wall_rolling ? " rolling_friction epsd3" : "");
+  if (!ss.has_rolling && st.has_rolling && sw.has_rolling &&
+      st.stiffness_factor != sw.stiffness_factor) {
+    return InvalidArgumentError(fmt::format(
+        "rolling_epsd's stiffness_factor differs between the soil-tool ({}) and soil-walls ({}) "
+        "pairs; LIGGGHTS' epsd3 has one rollingStiffness",
+        st.stiffness_factor, sw.stiffness_factor));
+  }
+  const bool any_rolling = ss.has_rolling || st.has_rolling || sw.has_rolling;
+  const double stiffness_factor = ss.has_rolling   ? ss.stiffness_factor
+                                  : st.has_rolling ? st.stiffness_factor
+                                                   : sw.stiffness_factor;
+  auto model = [](bool rolling) {
+    return std::string("hertz tangential history") + (rolling ? " rolling_friction epsd3" : "");
+  };
+  const std::string particle_model = model(ss.has_rolling);
+  const std::string tool_model = model(st.has_rolling);
+  const std::string wall_model = model(sw.has_rolling);
   const double skin = std::max(0.25 * dmax, 10 * speed * dt);
   std::string in = fmt::format(
       "# LIGGGHTS 3.8 deck of the virtual soil bin {bin}, written by soilbin-dem export liggghts\n"
@@ -213,22 +232,22 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
       "read_data bed.data\n"
       "neighbor {skin} bin\n"
       "neigh_modify delay 0\n"
-      "fix m1 all property/global youngsModulus peratomtype {e1} {e2}\n"
-      "fix m2 all property/global poissonsRatio peratomtype {nu1} {nu2}\n"
-      "fix m3 all property/global coefficientRestitution peratomtypepair 2 {rest}\n"
-      "fix m4 all property/global coefficientFriction peratomtypepair 2 {fric}\n"
+      "fix m1 all property/global youngsModulus peratomtype {e1} {e2} {e2}\n"
+      "fix m2 all property/global poissonsRatio peratomtype {nu1} {nu2} {nu2}\n"
+      "fix m3 all property/global coefficientRestitution peratomtypepair 3 {rest}\n"
+      "fix m4 all property/global coefficientFriction peratomtypepair 3 {fric}\n"
       "{rollfix}"
       "pair_style gran model {pmodel}\n"
       "pair_coeff * *\n"
       "timestep {dt}\n"
       "fix g all gravity {g} vector {gx} {gy} {gz}\n"
-      "fix wz0 all wall/gran model {wmodel} primitive type 2 zplane 0.0\n"
-      "fix wx0 all wall/gran model {wmodel} primitive type 2 xplane 0.0\n"
-      "fix wx1 all wall/gran model {wmodel} primitive type 2 xplane {L}\n"
-      "fix wy0 all wall/gran model {wmodel} primitive type 2 yplane 0.0\n"
-      "fix wy1 all wall/gran model {wmodel} primitive type 2 yplane {W}\n"
+      "fix wz0 all wall/gran model {wmodel} primitive type 3 zplane 0.0\n"
+      "fix wx0 all wall/gran model {wmodel} primitive type 3 xplane 0.0\n"
+      "fix wx1 all wall/gran model {wmodel} primitive type 3 xplane {L}\n"
+      "fix wy0 all wall/gran model {wmodel} primitive type 3 yplane 0.0\n"
+      "fix wy1 all wall/gran model {wmodel} primitive type 3 yplane {W}\n"
       "fix shank all mesh/surface/stress file shank.stl type 2\n"
-      "fix wshank all wall/gran model {wmodel} mesh n_meshes 1 meshes shank\n"
+      "fix wshank all wall/gran model {tmodel} mesh n_meshes 1 meshes shank\n"
       "fix integ all nve/sphere\n"
       "# The tool's speed: 0 to {speed} m/s over the ramp of {ramp} s, then constant (as the\n"
       "# bundled engine's velocity knots).\n"
@@ -251,22 +270,23 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
       fmt::arg("skin", Num(skin)), fmt::arg("e1", Num(soil->YoungsModulus())),
       fmt::arg("e2", Num(tool->YoungsModulus())), fmt::arg("nu1", Num(soil->poisson_ratio)),
       fmt::arg("nu2", Num(tool->poisson_ratio)),
-      fmt::arg("rest", pair3(ss.restitution, st.restitution, tt.restitution)),
-      fmt::arg("fric", pair3(ss.friction, st.friction, tt.friction)),
+      fmt::arg("rest", pair3(ss.restitution, st.restitution, sw.restitution, tt.restitution)),
+      fmt::arg("fric", pair3(ss.friction, st.friction, sw.friction, tt.friction)),
       fmt::arg("rollfix",
-               ss.has_rolling || wall_rolling
-                   ? fmt::format("fix m5 all property/global coefficientRollingFriction "
-                                 "peratomtypepair 2 {}\n"
-                                 "fix m6 all property/global rollingStiffness scalar {}\n"
-                                 "# no rolling dashpot, as the bundled rolling_epsd\n"
-                                 "fix m7 all property/global "
-                                 "coefficientRollingViscousDamping peratomtypepair 2 "
-                                 "0 0 0 0\n",
-                                 pair3(ss.rolling, st.has_rolling ? st.rolling : 0.0,
-                                       tt.has_rolling ? tt.rolling : 0.0),
-                                 Num(stiffness_factor))
-                   : std::string()),
-      fmt::arg("pmodel", particle_model), fmt::arg("wmodel", wall_model), fmt::arg("dt", Num(dt)),
+               any_rolling ? fmt::format("fix m5 all property/global coefficientRollingFriction "
+                                         "peratomtypepair 3 {}\n"
+                                         "fix m6 all property/global rollingStiffness scalar {}\n"
+                                         "# no rolling dashpot, as the bundled rolling_epsd\n"
+                                         "fix m7 all property/global "
+                                         "coefficientRollingViscousDamping peratomtypepair 3 "
+                                         "0 0 0 0 0 0 0 0 0\n",
+                                         pair3(ss.rolling, st.has_rolling ? st.rolling : 0.0,
+                                               sw.has_rolling ? sw.rolling : 0.0,
+                                               tt.has_rolling ? tt.rolling : 0.0),
+                                         Num(stiffness_factor))
+                           : std::string()),
+      fmt::arg("pmodel", particle_model), fmt::arg("wmodel", wall_model),
+      fmt::arg("tmodel", tool_model), fmt::arg("dt", Num(dt)),
       fmt::arg("g", Num(sc.options.gravity.norm())),
       fmt::arg("gx", Num(sc.options.gravity.x() / sc.options.gravity.norm())),
       fmt::arg("gy", Num(sc.options.gravity.y() / sc.options.gravity.norm())),

@@ -121,6 +121,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   // The scenario: the model (with the variant), the bed without the particles in the shank.
   dem::Scenario sc = s.physics;
   sc.name = fmt::format("{}_{}_v{:g}_d{:g}", s.name, variant.name, c.speed_mm_s, c.depth_mm);
+  // The walls first, from the physics as written: the variant changes the tool, not the bin.
+  AddWallMaterial(s, &sc);
   SOILBIN_RETURN_IF_ERROR(ApplyVariant(variant, &sc));
   SOILBIN_RETURN_IF_ERROR(ToRunSize(s, &sc));
   AddMirrorMaterial(s, &sc);
@@ -155,7 +157,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   src.material = s.soil_material;
   src.file = fs::absolute(out_dir / "bed.dump");
   sc.particles.push_back(src);
-  sc.geometry = BinWalls(s, s.height);
+  sc.geometry = BinWalls(s, s.height, kWallMaterial);
   dem::GeometrySpec tool;
   tool.name = "shank";
   tool.kind = dem::GeometrySpec::Kind::kShank;

@@ -101,6 +101,10 @@ bool BinSettings::IsValid(std::string* error) const {
     tool |= m.name == tool_material;
   }
   need(soil, "the model has no material '" + soil_material + "'");
+  for (const auto& m : physics.materials) {
+    need(m.name != kWallMaterial, "the model must not have a material named '" +
+                                      std::string(kWallMaterial) + "' (the bin walls' own)");
+  }
   if (mirror_plane) {
     for (const auto& m : physics.materials) {
       need(m.name != kMirrorMaterial,

@@ -47,6 +47,11 @@ namespace soilbin::soil_bin {
 
 // The mirror plane's material (added to the model when BinSettings::mirror_plane is set).
 inline constexpr char kMirrorMaterial[] = "mirror_plane";
+// The bin walls' material in a run (added to every run's model): the tool material with the
+// soil-tool contact exactly as the physics file gives it, so that a variant or an effect override
+// of the soil-tool pair (a soil-tool adhesion, a recalibrated tool friction) acts on the tool
+// only, not on the floor and the sides of the bin.
+inline constexpr char kWallMaterial[] = "bin_wall";
 
 struct BinSettings {
   std::string name = "soil_bin";
