@@ -31,6 +31,9 @@ void Describe(const std::string& command, po::options_description* desc, Flags* 
         ("out-dir,o", po::value(&flags.out_dir)->default_value(flags.out_dir), "output directory")
         ("seeds", po::value(&flags.seeds)->default_value(flags.seeds),
          "extra baseline runs with other seeds (the DEM's run-to-run scatter)")
+        ("fingerprint-seeds", po::value(&flags.fingerprint_seeds)->default_value(flags.fingerprint_seeds),
+         "run every fingerprint on the first F seeds (paired with those baseline runs; F ≤ 1 + "
+         "--seeds)")
         ("screening", po::bool_switch(&flags.screening),
          "run the fingerprints at the corner and centre conditions first")
         ("command-template", po::value(&flags.command_template),
@@ -71,6 +74,9 @@ void Describe(const std::string& command, po::options_description* desc, Flags* 
         ("preparation-cv", po::value(&flags.preparation_cv)->default_value(flags.preparation_cv),
          "the lab preparation's shared offset CV (fraction); < 0: from the manifest's "
          "lab_preparations, else the bed's with --reference-is-dem, else 0")
+        ("average-seeds", po::bool_switch(&flags.average_seeds),
+         "the baseline is the mean of its runs (seed 1 and the extra seeds), the fingerprints "
+         "their paired differences: the DEM's scatter and the bed's offset over √m")
         ("detect-power", po::value(&flags.detect_power)->default_value(flags.detect_power),
          "the probability with which the detectable sizes are found at the gate's level")
         ("max-steps", po::value(&flags.max_steps)->default_value(flags.max_steps),
@@ -82,6 +88,52 @@ void Describe(const std::string& command, po::options_description* desc, Flags* 
         ("no-loo", po::bool_switch(&flags.no_loo), "skip the leave-one-condition-out check")
         ("no-report", po::bool_switch(&flags.no_report),
          "skip diagnosis.html and its figures (no gnuplot needed)");
+    // clang-format on
+  } else if (command == "size") {
+    diagnose::SizeFlags& flags = all->size;
+    AddExperimentFlags(*desc, &flags.experiment);
+    // clang-format off
+    desc->add_options()
+        ("manifest", po::value(&flags.manifest)->required(),
+         "diagnosis manifest (JSON): the pilot, what has been run so far")
+        ("out-dir,o", po::value(&flags.out_dir)->default_value(flags.out_dir), "output directory")
+        ("target-change-percent", po::value(&flags.target_change_percent),
+         "the target: an effect that changes --target-output by this many percent (mean over the "
+         "conditions), or a common shift of that size")
+        ("target-output", po::value(&flags.target_output),
+         "the output of --target-change-percent (default: the manifest's first)")
+        ("target-theta", po::value(&flags.target_theta),
+         "the target: a candidate strength θ (in reference strengths)")
+        ("power", po::value(&flags.power)->default_value(flags.power),
+         "the probability with which the target is to be found")
+        ("gate-alpha", po::value(&flags.gate_alpha)->default_value(flags.gate_alpha),
+         "the gate's level, as analyze's")
+        ("seeds", po::value(&flags.seeds)->default_value(flags.seeds),
+         "the numbers S of extra baseline seeds to try (comma-separated)")
+        ("fingerprint-seeds",
+         po::value(&flags.fingerprint_seeds)->default_value(flags.fingerprint_seeds),
+         "the numbers F of paired seeds per fingerprint to try (F ≤ 1 + S)")
+        ("lab-replicates", po::value(&flags.lab_replicates)->default_value(flags.lab_replicates),
+         "replicates per condition of the lab session planned (0: the pilot's)")
+        ("seconds-per-condition",
+         po::value(&flags.seconds_per_condition)->default_value(flags.seconds_per_condition),
+         "CPU seconds of one DEM run of one condition, for the CPU time (0: unknown)")
+        ("min-fingerprint-snr",
+         po::value(&flags.min_fingerprint_snr)->default_value(flags.min_fingerprint_snr),
+         "a plan needs every fingerprint this many times above its own DEM noise")
+        ("candidates", po::value(&flags.candidates),
+         "comma-separated candidate names to size (default: every candidate with a table)")
+        ("reference-is-dem", po::bool_switch(&flags.reference_is_dem),
+         "the measurements are themselves one DEM realization (as analyze's)")
+        ("no-shared-offset", po::bool_switch(&flags.no_shared_offset),
+         "treat the cells as independent (as analyze's)")
+        ("preparation-cv", po::value(&flags.preparation_cv)->default_value(flags.preparation_cv),
+         "the lab preparation's shared offset CV (as analyze's)")
+        ("no-pool-cv", po::bool_switch(&flags.no_pool_cv), "as analyze's")
+        ("write-plan", po::bool_switch(&flags.write_plan),
+         "also write the smallest plan's runs (as plan does) into OUT_DIR/plan")
+        ("command-template", po::value(&flags.command_template),
+         "with --write-plan: the command per run; overrides the manifest's");
     // clang-format on
   }
 }

@@ -1,4 +1,4 @@
-// soilbin-diagnose's flag table: both subcommands' flags (declarations only, bound to the typed
+// soilbin-diagnose's flag table: every subcommand's flags (declarations only, bound to the typed
 // flags structs of libs/diagnose, commands.h, and the scheduler flags), for main.cpp to parse with
 // cli::ParseSubcommand. docs/diagnose.md documents each flag.
 #ifndef SOILBIN_APPS_SOILBIN_DIAGNOSE_FLAGS_H_
@@ -12,11 +12,12 @@
 
 namespace soilbin::diagnose_tool {
 
-// Both subcommands' flags, so that a flag of the other one is refused by name.
+// Every subcommand's flags, so that a flag of another one is refused by name.
 struct Flags {
   diagnose::PlanFlags plan;
   cli::SchedulerFlagValues scheduler;  // plan's --scheduler slurm, --slurm-*, --no-wait, ...
   diagnose::AnalyzeFlags analyze;
+  diagnose::SizeFlags size;
 };
 
 // The flags of subcommand `command` into `d`, bound to `all`.

@@ -46,7 +46,7 @@ Result<io::CsvTable> ArchiveExperiment(const diagnose::ExperimentFlags& f,
 // `soilbin-diagnose COMMAND`: its flags (ParseSubcommand) under its own --help caption.
 int SubMain(const std::string& command, const std::string& caption, int argc, char** argv, Flags* f,
             const std::function<Status()>& run) {
-  return cli::ParseSubcommand(diagnose::kTool, command, argc, argv, {"plan", "analyze"},
+  return cli::ParseSubcommand(diagnose::kTool, command, argc, argv, {"plan", "analyze", "size"},
                               [&](const std::string& c, po::options_description* d,
                                   po::positional_options_description*) { Describe(c, d, f); },
                               run, {.caption = caption, .prefix = ""});
@@ -92,6 +92,19 @@ int AnalyzeMain(int argc, char** argv) {
       [&] { return diagnose::RunAnalyze(f.analyze, ArchiveExperiment, std::cout); });
 }
 
+int SizeMain(int argc, char** argv) {
+  Flags f;
+  return SubMain(
+      "size",
+      "Usage: soilbin-diagnose size --manifest FILE (--target-change-percent P | --target-theta θ) "
+      "[options]\n\nSizes the DEM work for a target from the pilot the manifest names: per "
+      "candidate and plan (S extra baseline seeds, F paired seeds per fingerprint) the predicted "
+      "detectable size, the DEM runs and CPU time, the floor no DEM work lowers, and the smallest "
+      "plan that makes the target visible. Writes sizing.csv and sizing.md (and the plan's runs "
+      "with --write-plan).\n\nOptions",
+      argc, argv, &f, [&] { return diagnose::RunSize(f.size, ArchiveExperiment, std::cout); });
+}
+
 }  // namespace
 }  // namespace soilbin
 
@@ -100,5 +113,7 @@ int main(int argc, char** argv) {
       soilbin::diagnose::kTool, argc, argv,
       {{"plan", "print the DEM run budget and write the runs of a diagnosis", soilbin::PlanMain},
        {"analyze", "diagnose: residual maps, candidate effects, posterior, report",
-        soilbin::AnalyzeMain}});
+        soilbin::AnalyzeMain},
+       {"size", "size the DEM work (seeds, paired fingerprint seeds) that makes a target visible",
+        soilbin::SizeMain}});
 }

@@ -14,6 +14,7 @@
 #include "soilbin/core/version.h"
 #include "soilbin/diagnose/diagnosis.h"
 #include "soilbin/diagnose/outputs.h"
+#include "soilbin/diagnose/sizing.h"
 
 namespace soilbin::diagnose {
 
@@ -39,6 +40,11 @@ Status RunPlan(const PlanFlags& flags, const ArchiveExperiment& archive_experime
   SOILBIN_ASSIGN_OR_RETURN(io::CsvTable experiment,
                            LoadExperiment(flags.experiment, m, archive_experiment));
   if (flags.seeds < 0) return InvalidArgumentError("--seeds must be ≥ 0");
+  if (flags.fingerprint_seeds < 1 || flags.fingerprint_seeds > 1 + flags.seeds)
+    return InvalidArgumentError(fmt::format(
+        "--fingerprint-seeds must be in [1, 1 + --seeds] = [1, {}] (each pairs with a baseline "
+        "seed), not {}",
+        1 + flags.seeds, flags.fingerprint_seeds));
   // The conditions are the experiment's: a baseline is not needed to plan.
   std::vector<Condition> conditions;
   std::vector<std::size_t> cols;
@@ -59,8 +65,9 @@ Status RunPlan(const PlanFlags& flags, const ArchiveExperiment& archive_experime
       flags.screening ? ScreeningConditions(conditions) : std::vector<int>{};
   const int n = static_cast<int>(conditions.size());
   const int k = static_cast<int>(m.candidates.size());
-  const RunBudget budget = ComputeRunBudget(n, flags.seeds, k, static_cast<int>(screen.size()),
-                                            flags.screening ? std::min(k, 2) : -1);
+  const RunBudget budget =
+      ComputeRunBudget(n, flags.seeds, k, static_cast<int>(screen.size()),
+                       flags.screening ? std::min(k, 2) : -1, flags.fingerprint_seeds);
   std::cerr << budget.ToText();
   if (flags.screening)
     std::cerr << fmt::format(
@@ -119,6 +126,15 @@ Status RunPlan(const PlanFlags& flags, const ArchiveExperiment& archive_experime
                     flags.screening ? (dir / "conditions_screening.csv").string() : all_path,
                     ov.string(), 1, flags.screening ? static_cast<int>(screen.size()) : n, "",
                     recal && !spec.scenario.empty() ? spec.scenario : m.baseline_scenario});
+    // The paired seeds: the same fingerprint on the beds of seeds 2..F (the manifest's
+    // "seed_tables", in this order).
+    for (int j = 2; j <= flags.fingerprint_seeds; ++j) {
+      PlannedRun r = runs.back();
+      r.name = fmt::format("fp_{}_seed{}", c.name, j);
+      r.table = (dir / fmt::format("fp_{}_seed{}.csv", c.name, j)).string();
+      r.seed = j;
+      runs.push_back(r);
+    }
   }
   const std::string tmpl =
       flags.command_template.empty() ? m.command_template : flags.command_template;
@@ -172,8 +188,11 @@ Status RunAnalyze(const AnalyzeFlags& flags, const ArchiveExperiment& archive_ex
   options.leave_one_out = !flags.no_loo;
   std::string error;
   if (!options.IsValid(&error)) return InvalidArgumentError(error);
-  SOILBIN_ASSIGN_OR_RETURN(Dataset ds, LoadDataset(m, experiment, SplitList(flags.candidates)));
-  for (const auto& n : ds.notes) LogWarning("{}", n);
+  SOILBIN_ASSIGN_OR_RETURN(Dataset loaded, LoadDataset(m, experiment, SplitList(flags.candidates)));
+  for (const auto& n : loaded.notes) LogWarning("{}", n);
+  if (flags.average_seeds && loaded.baseline_seeds.empty())
+    return InvalidArgumentError("--average-seeds needs extra baseline seeds ('baseline_seeds')");
+  const Dataset ds = flags.average_seeds ? AverageBaselineSeeds(loaded) : std::move(loaded);
   // The runs this diagnosis stands on.
   int screen = 0;
   for (const auto& c : ds.candidates) {
@@ -186,7 +205,8 @@ Status RunAnalyze(const AnalyzeFlags& flags, const ArchiveExperiment& archive_ex
   const RunBudget budget =
       ComputeRunBudget(ds.num_conditions(), static_cast<int>(ds.baseline_seeds.size()),
                        static_cast<int>(ds.candidates.size()), screen,
-                       screen > 0 ? static_cast<int>(d.leading.size()) : -1);
+                       screen > 0 ? static_cast<int>(d.leading.size()) : -1,
+                       ds.candidates.empty() ? 1 : ds.candidates.front().fingerprint_seeds);
   std::cerr << budget.ToText();
   WriteOptions wo;
   wo.out_dir = flags.out_dir;
@@ -197,8 +217,10 @@ Status RunAnalyze(const AnalyzeFlags& flags, const ArchiveExperiment& archive_ex
   wo.inputs = {m.path, m.baseline};
   if (!m.experiment.empty()) wo.inputs.push_back(m.experiment);
   for (const auto& s : m.baseline_seeds) wo.inputs.push_back(s);
-  for (const auto& c : m.candidates)
+  for (const auto& c : m.candidates) {
     if (!c.table.empty()) wo.inputs.push_back(c.table);
+    for (const auto& t : c.seed_tables) wo.inputs.push_back(t);
+  }
   if (m.confirmation) wo.inputs.push_back(m.confirmation->table);
   if (!m.baseline_scenario.empty()) wo.inputs.push_back(m.path.parent_path() / m.baseline_scenario);
   SOILBIN_ASSIGN_OR_RETURN(WriteSummary written, WriteDiagnosis(ds, d, budget, wo));
@@ -206,6 +228,66 @@ Status RunAnalyze(const AnalyzeFlags& flags, const ArchiveExperiment& archive_ex
           written.html.empty() ? "" : "; report: " + written.html.string());
   out << "verdict: " << ToString(d.verdict) << "\n" << d.summary << "\n";
   return Status::Ok();
+}
+
+namespace {
+
+Result<std::vector<int>> ParseIntList(const std::string& text, const char* flag) {
+  std::vector<int> out;
+  for (const auto& item : SplitList(text)) {
+    const std::optional<double> v = ParseDouble(Trim(item));
+    if (!v || *v != std::floor(*v) || std::abs(*v) > 1e6)
+      return InvalidArgumentError(
+          fmt::format("{}: expected a comma-separated list of integers, found '{}'", flag, item));
+    out.push_back(static_cast<int>(*v));
+  }
+  if (out.empty()) return InvalidArgumentError(fmt::format("{} is empty", flag));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
+
+Status RunSize(const SizeFlags& flags, const ArchiveExperiment& archive_experiment,
+               std::ostream& out) {
+  SizingOptions o;
+  SOILBIN_ASSIGN_OR_RETURN(o.seeds, ParseIntList(flags.seeds, "--seeds"));
+  SOILBIN_ASSIGN_OR_RETURN(o.fingerprint_seeds,
+                           ParseIntList(flags.fingerprint_seeds, "--fingerprint-seeds"));
+  o.diagnosis.gate_alpha = flags.gate_alpha;
+  o.diagnosis.detect_power = flags.power;
+  o.diagnosis.uncertainty.reference_is_dem = flags.reference_is_dem;
+  o.diagnosis.uncertainty.shared_offset = !flags.no_shared_offset;
+  o.diagnosis.uncertainty.preparation_cv = flags.preparation_cv;
+  o.diagnosis.uncertainty.pool_cv = !flags.no_pool_cv;
+  o.target_change_percent = flags.target_change_percent;
+  o.target_output = flags.target_output;
+  o.target_theta = flags.target_theta;
+  o.lab_replicates = flags.lab_replicates;
+  o.seconds_per_condition = flags.seconds_per_condition;
+  o.min_fingerprint_snr = flags.min_fingerprint_snr;
+  o.candidates = SplitList(flags.candidates);
+  SOILBIN_ASSIGN_OR_RETURN(Manifest m, ReadManifest(flags.manifest));
+  SOILBIN_ASSIGN_OR_RETURN(io::CsvTable experiment,
+                           LoadExperiment(flags.experiment, m, archive_experiment));
+  SOILBIN_ASSIGN_OR_RETURN(Dataset pilot, LoadDataset(m, experiment));
+  for (const auto& n : pilot.notes) LogWarning("{}", n);
+  std::string error;
+  if (!o.IsValid(pilot, &error)) return InvalidArgumentError(error);
+  SOILBIN_ASSIGN_OR_RETURN(const Sizing s, SizeDiagnosis(pilot, o));
+  SOILBIN_RETURN_IF_ERROR(WriteSizing(pilot, s, flags.out_dir));
+  out << FormatSizingText(pilot, s);
+  LogInfo("wrote {} (sizing.csv, sizing.md)", flags.out_dir);
+  if (!flags.write_plan || s.chosen_seeds < 0) return Status::Ok();
+  PlanFlags plan;
+  plan.manifest = flags.manifest;
+  plan.experiment = flags.experiment;
+  plan.out_dir = (fs::path(flags.out_dir) / "plan").string();
+  plan.command_template = flags.command_template;
+  plan.seeds = s.chosen_seeds;
+  plan.fingerprint_seeds = s.chosen_fingerprint_seeds;
+  return RunPlan(plan, archive_experiment);
 }
 
 }  // namespace soilbin::diagnose

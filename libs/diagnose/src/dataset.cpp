@@ -297,14 +297,23 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
           "unknown (give {}_sd and {}_n)",
           d.outputs[o], d.outputs[o], d.outputs[o]));
     u.cv_pooled = std::sqrt(sum / u.cv_dof);
-    // DEM run-to-run CV over the baseline and its seed runs.
+    // DEM run-to-run CV over the baseline and its seed runs (the individual runs when the
+    // baseline is their mean).
+    const bool averaged = !d.baseline_runs.empty();
+    std::vector<const Grid*> run_grids;
+    if (averaged) {
+      for (const auto& g : d.baseline_runs) run_grids.push_back(&g);
+    } else {
+      run_grids.push_back(&d.baseline);
+      for (const auto& g : d.baseline_seeds) run_grids.push_back(&g);
+    }
     double dem_sum = 0.0;
     if (options.include_dem_scatter) {
       for (int c = 0; c < nc; ++c) {
         if (!std::isfinite(d.baseline[o][c])) continue;
-        std::vector<double> runs{d.baseline[o][c]};
-        for (const auto& g : d.baseline_seeds)
-          if (std::isfinite(g[o][c])) runs.push_back(g[o][c]);
+        std::vector<double> runs;
+        for (const Grid* g : run_grids)
+          if (std::isfinite((*g)[o][c])) runs.push_back((*g)[o][c]);
         if (runs.size() < 2) continue;
         double mean = 0.0;
         for (double v : runs) mean += v;
@@ -321,9 +330,9 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
     // The shared offset of the bed, and of the lab's preparation.
     double s_cv = u.dem_cv;  // The CV of a cell's independent DEM scatter.
     if (options.shared_offset) {
-      if (options.include_dem_scatter && !d.baseline_seeds.empty()) {
-        std::vector<std::vector<double>> runs{d.baseline[o]};
-        for (const auto& g : d.baseline_seeds) runs.push_back(g[o]);
+      if (options.include_dem_scatter && run_grids.size() >= 2) {
+        std::vector<std::vector<double>> runs;
+        for (const Grid* g : run_grids) runs.push_back((*g)[o]);
         const SharedOffsetEstimate est = EstimateSharedOffset(runs);
         if (est.runs >= 2) {
           u.bed_cv = est.tau;
@@ -355,8 +364,19 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
         u.s_reference.push_back(kNan);
         u.se.push_back(kNan);
         u.shared_sd.push_back(kNan);
+        u.runs_averaged.push_back(0);
         continue;
       }
+      // The baseline is the mean of m runs: its independent scatter and its bed's offset are
+      // one run's over √m (the lab's parts are not).
+      int m = 1;
+      if (averaged) {
+        m = 0;
+        for (const Grid* g : run_grids) m += std::isfinite((*g)[o][c]) ? 1 : 0;
+        m = std::max(m, 1);
+      }
+      u.runs_averaged.push_back(m);
+      const double root_m = std::sqrt(static_cast<double>(m));
       const int n = d.measured_n[o][c];
       double se_m;
       if (options.pool_cv || !std::isfinite(d.measured_sd[o][c]) || n < 2) {
@@ -364,7 +384,7 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
       } else {
         se_m = d.measured_sd[o][c] / std::sqrt(static_cast<double>(n));
       }
-      const double s_dem = s_cv * std::abs(d.baseline[o][c]);
+      const double s_dem = s_cv * std::abs(d.baseline[o][c]) / root_m;
       u.se_measured.push_back(se_m);
       u.s_dem.push_back(s_dem);
       const double s_ref = options.reference_is_dem ? s_cv * std::abs(d.measured_mean[o][c]) : 0.0;
@@ -374,11 +394,44 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
         return DataError(
             fmt::format("{} at {}: the standard error is 0", d.outputs[o], d.conditions[c].label));
       u.se.push_back(se);
-      const double yb = u.bed_cv * d.baseline[o][c], ym = u.preparation_cv * d.measured_mean[o][c];
+      const double yb = u.bed_cv * d.baseline[o][c] / root_m,
+                   ym = u.preparation_cv * d.measured_mean[o][c];
       u.shared_sd.push_back(std::sqrt(yb * yb + ym * ym));
     }
   }
   return out;
+}
+
+Dataset AverageBaselineSeeds(const Dataset& d) {
+  if (d.baseline_seeds.empty() || !d.baseline_runs.empty()) return d;
+  Dataset a = d;
+  a.baseline_runs.push_back(d.baseline);
+  for (const auto& g : d.baseline_seeds) a.baseline_runs.push_back(g);
+  for (int o = 0; o < d.num_outputs(); ++o)
+    for (int c = 0; c < d.num_conditions(); ++c) {
+      // A missing baseline cell stays missing (the seeds do not fill it: Dataset::HasCell).
+      if (!std::isfinite(d.baseline[o][c])) continue;
+      double sum = 0.0;
+      int m = 0;
+      for (const auto& g : a.baseline_runs)
+        if (std::isfinite(g[o][c])) {
+          sum += g[o][c];
+          ++m;
+        }
+      a.baseline[o][c] = sum / m;
+    }
+  // Each fingerprint keeps its paired difference to the runs on its own beds.
+  for (auto& cand : a.candidates)
+    for (int o = 0; o < d.num_outputs(); ++o)
+      for (int c = 0; c < d.num_conditions(); ++c)
+        cand.simulated[o][c] = a.baseline[o][c] + (cand.simulated[o][c] - d.baseline[o][c]);
+  // The confirmation rerun runs on seed 1's bed too.
+  if (a.confirmation)
+    for (int o = 0; o < d.num_outputs(); ++o)
+      for (int c = 0; c < d.num_conditions(); ++c)
+        a.confirmation->simulated[o][c] =
+            a.baseline[o][c] + (a.confirmation->simulated[o][c] - d.baseline[o][c]);
+  return a;
 }
 
 }  // namespace soilbin::diagnose

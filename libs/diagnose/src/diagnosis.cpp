@@ -333,6 +333,12 @@ std::vector<double> WhitenNoise(const std::vector<double>& v, const std::vector<
   return out;
 }
 
+double DetectableStrength(double whitened_norm, double alpha, double power, bool two_sided) {
+  if (!(whitened_norm > 0.0)) return std::numeric_limits<double>::infinity();
+  return (NormalQuantile(1.0 - (two_sided ? alpha / 2.0 : alpha)) + NormalQuantile(power)) /
+         whitened_norm;
+}
+
 double NormalQuantile(double p) {
   double lo = -40.0, hi = 40.0;
   for (int i = 0; i < 200; ++i) {
@@ -563,11 +569,8 @@ CandidateScore Score(const Fit& fit, const std::string& name, int num_cells, dou
 // θ_det and the relative change of each output at it.
 void Detectability(const Dataset& ds, const Diagnosis& d, const std::vector<double>& wf,
                    const std::vector<double>& raw_change, bool two_sided, CandidateScore* s) {
-  const double norm = std::sqrt(Dot(wf, wf));
-  const double alpha = d.options.gate_alpha;
-  const double z = NormalQuantile(1.0 - (two_sided ? alpha / 2.0 : alpha)) +
-                   NormalQuantile(d.options.detect_power);
-  s->detectable_theta = norm > 0.0 ? z / norm : std::numeric_limits<double>::infinity();
+  s->detectable_theta = DetectableStrength(std::sqrt(Dot(wf, wf)), d.options.gate_alpha,
+                                           d.options.detect_power, two_sided);
   s->detectable_change_pct.assign(ds.num_outputs(), 0.0);
   std::vector<int> n(ds.num_outputs(), 0);
   for (int j = 0; j < d.num_cells; ++j) {
@@ -701,10 +704,13 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
         d.num_cells));
   if (d.num_cells < 2) return Status::Ok();
   const Whitened w = MakeWhitened(ds, d);
-  double noise_norm2 = 0.0;  // Σ 2 s²_DEM/SE²: one run's scatter, for the "below noise" flag.
+  // Σ 2 s²_run/SE²: one paired difference's scatter, for the "below noise" flag (s_run = s_DEM·√m
+  // when the baseline is the mean of m runs); a fingerprint averaged over F paired seeds has 1/F.
+  double noise_norm2 = 0.0;
   for (int i : d.scoring_cells) {
     const ResidualCell& c = d.cells[i];
-    noise_norm2 += 2.0 * c.s_dem * c.s_dem / (c.se * c.se);
+    const int m = std::max(1, d.uncertainty[c.output].runs_averaged[c.condition]);
+    noise_norm2 += 2.0 * c.s_dem * c.s_dem * m / (c.se * c.se);
   }
   const std::vector<char> all_mask(d.num_cells, 1);
   d.candidates.clear();
@@ -714,7 +720,7 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
     const Fit fit = FitOne(w.f[k], w.r, all_mask, w.v, 1.0, options, two);
     CandidateScore s = Score(fit, cand.name, d.num_cells, d.chi2_scoring, two);
     s.kind = ToString(cand.kind);
-    s.fingerprint_noise_norm = std::sqrt(noise_norm2);
+    s.fingerprint_noise_norm = std::sqrt(noise_norm2 / std::max(1, cand.fingerprint_seeds));
     s.value = cand.StrengthToValue(s.theta);
     s.value_se = s.theta_se * std::abs(cand.ValuePerTheta());
     const double v1 = cand.StrengthToValue(s.theta_ci_low),
@@ -1324,6 +1330,15 @@ Result<Diagnosis> Diagnose(const Dataset& ds, const DiagnosisOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) return InvalidArgumentError(error);
   SOILBIN_RETURN_IF_ERROR(ds.Validate());
+  // The errors-in-variables correction assumes one fingerprint run paired with a one-run
+  // baseline (the covariance v/2 of section 2); averaged runs change it, which is not done yet.
+  bool averaged = !ds.baseline_runs.empty();
+  for (const auto& c : ds.candidates) averaged = averaged || c.fingerprint_seeds > 1;
+  if (averaged && options.fingerprint_correlation < 1.0)
+    return InvalidArgumentError(
+        "a fingerprint correlation below 1 (the noisy-fingerprint correction) is not supported "
+        "with "
+        "averaged runs (--average-seeds, a candidate's seed_tables) yet");
   Diagnosis d;
   d.options = options;
   SOILBIN_RETURN_IF_ERROR(UncertaintyStage(ds, &d));

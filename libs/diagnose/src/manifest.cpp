@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "schemas/diagnose_manifest_schema.h"
@@ -73,6 +75,14 @@ Result<Manifest> ParseManifest(std::string_view text, const fs::path& path) {
         SOILBIN_ASSIGN_OR_RETURN(cand.kind, CandidateKindFromString(Str(c, "kind")));
       }
       spec.scenario = Str(c, "scenario");
+      for (const auto& t : Strs(c, "seed_tables")) spec.seed_tables.push_back(Resolve(base, t));
+      if (spec.seed_tables.size() > m.baseline_seeds.size())
+        return ParseError(doc.Message(
+            where + "/seed_tables",
+            fmt::format("{} fingerprint seed table(s) but {} baseline seed(s) to pair them with",
+                        spec.seed_tables.size(), m.baseline_seeds.size())));
+      if (!spec.seed_tables.empty() && spec.table.empty())
+        return ParseError(doc.Message(where + "/seed_tables", "needs the seed-1 'table' too"));
       if (c.contains("calibration")) {
         for (const json& ct : c["calibration"]) {
           CalibrationTarget target;
@@ -136,6 +146,32 @@ Result<Dataset> LoadDataset(const Manifest& m, const io::CsvTable& experiment,
     Candidate c = spec.candidate;
     c.source = spec.table.string();
     SOILBIN_ASSIGN_OR_RETURN(c.simulated, AlignSimulation(d, experiment, t, &d.notes));
+    if (!spec.seed_tables.empty()) {
+      // The mean of the paired differences over the seeds (common random numbers on each bed).
+      Grid sum(d.num_outputs(), std::vector<double>(d.num_conditions(), 0.0));
+      std::vector<std::vector<int>> count(d.num_outputs(), std::vector<int>(d.num_conditions(), 0));
+      auto add = [&](const Grid& fp, const Grid& base) {
+        for (int o = 0; o < d.num_outputs(); ++o)
+          for (int k = 0; k < d.num_conditions(); ++k)
+            if (std::isfinite(fp[o][k]) && std::isfinite(base[o][k])) {
+              sum[o][k] += fp[o][k] - base[o][k];
+              ++count[o][k];
+            }
+      };
+      add(c.simulated, d.baseline);
+      for (std::size_t j = 0; j < spec.seed_tables.size(); ++j) {
+        SOILBIN_ASSIGN_OR_RETURN(io::CsvTable ts, ReadTable(spec.seed_tables[j]));
+        SOILBIN_ASSIGN_OR_RETURN(Grid g, AlignSimulation(d, experiment, ts, &d.notes));
+        add(g, d.baseline_seeds[j]);
+        c.seed_sources.push_back(spec.seed_tables[j].string());
+      }
+      for (int o = 0; o < d.num_outputs(); ++o)
+        for (int k = 0; k < d.num_conditions(); ++k)
+          c.simulated[o][k] = count[o][k] > 0 && std::isfinite(d.baseline[o][k])
+                                  ? d.baseline[o][k] + sum[o][k] / count[o][k]
+                                  : std::numeric_limits<double>::quiet_NaN();
+      c.fingerprint_seeds = 1 + static_cast<int>(spec.seed_tables.size());
+    }
     d.candidates.push_back(std::move(c));
   }
   for (const auto& name : only)

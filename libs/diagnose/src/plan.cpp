@@ -26,6 +26,9 @@ std::string RunBudget::ToText() const {
     s += fmt::format("  fingerprints        {:5d} runs  (screening {} x {} + completing {} x {})\n",
                      fingerprint_runs, candidates, screening_conditions, leading,
                      conditions - screening_conditions);
+  } else if (fingerprint_seeds > 1) {
+    s += fmt::format("  fingerprints        {:5d} runs  ({} x {} paired seeds x {})\n",
+                     fingerprint_runs, candidates, fingerprint_seeds, conditions);
   } else {
     s += fmt::format("  fingerprints        {:5d} runs  ({} x {})\n", fingerprint_runs, candidates,
                      conditions);
@@ -37,8 +40,9 @@ std::string RunBudget::ToText() const {
 }
 
 RunBudget ComputeRunBudget(int conditions, int seeds, int candidates, int screening_conditions,
-                           int leading) {
+                           int leading, int fingerprint_seeds) {
   RunBudget b;
+  b.fingerprint_seeds = std::max(1, fingerprint_seeds);
   b.conditions = conditions;
   b.seeds = seeds;
   b.candidates = candidates;
@@ -51,6 +55,7 @@ RunBudget ComputeRunBudget(int conditions, int seeds, int candidates, int screen
       b.screening_conditions > 0
           ? candidates * b.screening_conditions + b.leading * (conditions - b.screening_conditions)
           : candidates * conditions;
+  b.fingerprint_runs *= b.fingerprint_seeds;
   b.confirmation_runs = candidates > 0 ? conditions : 0;
   b.correction_runs = candidates > 0 ? conditions : 0;
   b.total = b.baseline_runs + b.seed_runs + b.fingerprint_runs + b.confirmation_runs;

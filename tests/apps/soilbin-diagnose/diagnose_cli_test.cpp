@@ -175,8 +175,9 @@ TEST(DiagnoseCli, AFlagOfTheOtherSubcommandIsAUsageError) {
                         " -o " + (dir / "o").string();
   std::string out;
   EXPECT_EQ(RunCommand(Tool() + " analyze" + m + " --no-report --seeds 1", &out), 2) << out;
-  EXPECT_NE(out.find("--seeds is not a flag of `soilbin-diagnose analyze` (it belongs to: plan)"),
-            std::string::npos)
+  EXPECT_NE(
+      out.find("--seeds is not a flag of `soilbin-diagnose analyze` (it belongs to: plan, size)"),
+      std::string::npos)
       << out;
   EXPECT_EQ(RunCommand(Tool() + " analyze" + m + " --no-report --scheduler slurm", &out), 2) << out;
   EXPECT_EQ(RunCommand(Tool() + " plan" + m + " --prior uniform", &out), 2) << out;

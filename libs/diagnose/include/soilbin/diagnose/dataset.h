@@ -109,6 +109,11 @@ struct Candidate {
   std::string description;
   CandidateKind kind = CandidateKind::kEffect;
   std::vector<CalibrationTarget> calibration;  // Empty: no calibration file given.
+  // Paired seeds (common random numbers): the fingerprint is the mean of the F paired
+  // differences (ŷ_k,j − ŷ_j) over the baseline's seed 1 and the first F − 1 extra seeds, each
+  // fingerprint run on its baseline's bed; `simulated` is baseline + that mean. 1: one run.
+  int fingerprint_seeds = 1;
+  std::vector<std::string> seed_sources;  // The fingerprint tables of seeds 2..F.
 
   bool is_signed() const { return kind == CandidateKind::kRecalibration; }
   double StrengthToValue(double theta) const {
@@ -147,6 +152,9 @@ struct Dataset {
   // preparation lacks a condition.
   std::vector<Grid> lab_preparations;
   std::vector<std::string> notes;  // Unmatched rows, missing cells and other warnings.
+  // The individual baseline runs (seed 1 first) when `baseline` is their mean
+  // (AverageBaselineSeeds); empty: the baseline is one run.
+  std::vector<Grid> baseline_runs;
 
   // A cell (output o, condition c) takes part in the diagnosis when both its measured mean and
   // its baseline value exist; a missing one (NaN: an empty cell in either table, e.g. a
@@ -208,6 +216,8 @@ struct OutputUncertainty {
   double preparation_cv = 0.0;
   std::string preparation_source;  // "lab preparations", "reference is DEM", "given", "unknown".
   std::vector<double> shared_sd;
+  // Per condition: the baseline runs averaged into it (Dataset::baseline_runs; 1 for one run).
+  std::vector<int> runs_averaged;
 };
 
 // The one-way random-effects ANOVA of the runs' relative deviations (above) over the conditions
@@ -220,6 +230,13 @@ struct SharedOffsetEstimate {
   int runs = 0, conditions = 0;
 };
 SharedOffsetEstimate EstimateSharedOffset(const std::vector<std::vector<double>>& runs);
+
+// The baseline averaged over its runs (issue 18's sizing, docs/diagnose.md "Sizing the DEM
+// work"): baseline := the mean over the baseline and its extra seeds (per cell, over the runs
+// that have it), baseline_runs := the runs, and every fingerprint keeps its paired difference,
+// simulated := mean + (simulated − baseline of seed 1). ComputeUncertainty then gives one run's
+// scatter σ_w/√m and the bed's offset τ/√m for the m runs averaged. Without seeds: unchanged.
+Dataset AverageBaselineSeeds(const Dataset& dataset);
 
 // Fails when an output has no replicate scatter at all (every n = 1) or a zero mean where the
 // CV is needed, naming the output and condition.

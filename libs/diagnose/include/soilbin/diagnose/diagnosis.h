@@ -345,6 +345,9 @@ struct JointFit {
 JointFit FitJointly(const std::vector<std::vector<double>>& columns,
                     const std::vector<char>& is_signed, const std::vector<double>& r);
 double NormalQuantile(double p);  // Φ⁻¹(p), p in (0, 1).
+// θ_det = (z_{1−α'} + z_power)/|Wf|, α' = alpha (one-sided) or alpha/2 (two-sided); ∞ for |Wf| = 0.
+// The detectable sizes of FitStage and of the sizing (sizing.h).
+double DetectableStrength(double whitened_norm, double alpha, double power, bool two_sided);
 // P(|T_ν| > |t|) of Student's t (the normal's beyond 10⁶ dof).
 double StudentTwoSidedP(double t, double dof);
 // The per-cell noise of a whitened fingerprint: diag(W diag(v) W) (the moment estimator of the

@@ -20,8 +20,9 @@
 // A candidate without "table" is planned but not yet run (soilbin-diagnose plan). A candidate
 // with "kind": "recalibration" is a calibrated parameter of the baseline perturbed to
 // reference_value (its table: the baseline scenario with that value, same bed and seed; its
-// "scenario" the bin file of that run for plan's {scenario}); its optional "calibration" lists the
-// calibration tests it moves: [{"name": "repose_deg", "target": 32, "tolerance": 2,
+// "scenario" the bin file of that run for plan's {scenario}); "seed_tables": ["fp_x_seed2.csv"]
+// are its runs on the extra seeds, paired with baseline_seeds in order; its optional "calibration"
+// lists the calibration tests it moves: [{"name": "repose_deg", "target": 32, "tolerance": 2,
 // "baseline": 31.4, "reference": 34.0}] (the values at baseline_value and at reference_value).
 #ifndef SOILBIN_DIAGNOSE_MANIFEST_H_
 #define SOILBIN_DIAGNOSE_MANIFEST_H_
@@ -41,6 +42,9 @@ struct CandidateSpec {
   Candidate candidate;          // Without the simulated grid.
   std::filesystem::path table;  // Empty: not run yet.
   std::string scenario;         // A recalibration's bin file ({scenario} in the template).
+  // The fingerprint runs on the extra seeds, paired in order with baseline_seeds (each on that
+  // seed's bed): the fingerprint is then the mean of the paired differences (Candidate).
+  std::vector<std::filesystem::path> seed_tables;
 };
 
 struct ConfirmationSpec {

@@ -4,7 +4,8 @@
 // Budget with N conditions, S extra seeds, K candidates:
 //   baseline N + seeds S·N + fingerprints K·N + confirmation N (+ N for one correction rerun);
 // with screening on M < N conditions and L leading candidates completed:
-//   fingerprints K·M + L·(N − M).
+//   fingerprints K·M + L·(N − M);
+// with every fingerprint on F paired seeds (sizing.h), the fingerprint runs times F.
 #ifndef SOILBIN_DIAGNOSE_PLAN_H_
 #define SOILBIN_DIAGNOSE_PLAN_H_
 
@@ -22,6 +23,7 @@ struct RunBudget {
   int candidates = 0;
   int screening_conditions = 0;  // 0: no screening.
   int leading = 0;               // Candidates completed after screening.
+  int fingerprint_seeds = 1;     // F: each fingerprint on F paired seeds.
   int baseline_runs = 0;
   int seed_runs = 0;
   int fingerprint_runs = 0;
@@ -33,7 +35,7 @@ struct RunBudget {
 
 // leading < 0: assume every candidate is completed (the worst case).
 RunBudget ComputeRunBudget(int conditions, int seeds, int candidates, int screening_conditions = 0,
-                           int leading = -1);
+                           int leading = -1, int fingerprint_seeds = 1);
 
 // The corners of the numeric factor box and its centre (the condition nearest to the middle of
 // every factor's range), as indices into `conditions`; all of them when a factor is not numeric.
