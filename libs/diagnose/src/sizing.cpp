@@ -41,7 +41,7 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
                    bool two_sided, const DiagnosisOptions& options, bool lab_only = false) {
   std::vector<double> f, a;
   std::vector<int> out;
-  double ff = 0.0, noise2 = 0.0;
+  double noise2 = 0.0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const CellParts& c = cells[i];
     const double m = runs(static_cast<int>(i));
@@ -56,7 +56,6 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
     f.push_back(delta[i] / se);
     a.push_back(std::sqrt(bed + c.prep * c.prep) / se);
     out.push_back(c.output);
-    ff += f.back() * f.back();
     if (std::isfinite(fp_seeds)) noise2 += 2.0 * c.within * c.within / (fp_seeds * se2);
   }
   const std::vector<double> wf = Whiten(f, a, out);
@@ -64,7 +63,8 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
   for (double x : wf) wn += x * x;
   Prediction p;
   p.theta = DetectableStrength(std::sqrt(wn), options.gate_alpha, options.detect_power, two_sided);
-  p.snr = noise2 > 0.0 ? std::sqrt(ff / noise2) : kInf;
+  // |W f| against one paired difference's noise over √F, as the diagnosis's "below DEM noise".
+  p.snr = noise2 > 0.0 ? std::sqrt(wn / noise2) : kInf;
   // The mean relative change of each output at θ_det (as FitStage's detectable sizes).
   p.change_pct.assign(num_outputs, 0.0);
   std::vector<int> n(num_outputs, 0);

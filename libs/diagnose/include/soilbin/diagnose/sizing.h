@@ -19,7 +19,7 @@
 //   θ_det(m) = (z_{1−α'} + z_power)/|W(m) f_k(m)|
 // with the mean relative change of each output at θ_det. F does not enter θ_det (the linear fit
 // takes the fingerprint as exact); it decides whether the fingerprint stands above its own noise:
-//   SNR_k(m, F) = |f_k(m)| / √(Σ_i 2 s_w,i²/(F·SE_i(m)²))
+//   SNR_k(m, F) = |W(m) f_k(m)| / √(Σ_i 2 s_w,i²/(F·SE_i(m)²))
 // (the "below DEM noise" flag of the diagnosis is SNR ≤ 1). A plan meets the target θ_T when
 // θ_det ≤ θ_T and SNR ≥ min_fingerprint_snr. The floor (S, F → ∞): SE_i² = L_i², a_i = p_i/L_i —
 // the lab's measurement and preparation alone; a target below it is unreachable by DEM work.
