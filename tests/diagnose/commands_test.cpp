@@ -5,6 +5,7 @@
 // analyze's verdict line.
 #include "soilbin/diagnose/commands.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "soilbin/core/logging.h"
+#include "soilbin/core/strings.h"
 #include "test_util.h"
 
 namespace soilbin::diagnose {
@@ -121,6 +123,134 @@ TEST(DiagnoseCommandsTest, AnalyzePrintsTheVerdict) {
   EXPECT_TRUE(fs::exists(dir / "d" / "diagnosis.json"));
   f.prior = "cauchy";
   EXPECT_EQ(RunAnalyze(f, nullptr, out).code(), StatusCode::kInvalidArgument);
+  SetVerbosity(Verbosity::kNormal);
+}
+
+TEST(DiagnoseCommandsTest, PlanRunsEachFingerprintOnItsPairedSeeds) {
+  SetVerbosity(Verbosity::kQuiet);
+  ScratchDir dir;
+  PlanFlags f;
+  f.manifest = kManifest.string();
+  f.out_dir = (dir / "plan").string();
+  f.seeds = 2;
+  f.fingerprint_seeds = 3;
+  SOILBIN_ASSERT_OK(RunPlan(f, nullptr));
+  auto runs = io::ReadCsvFile(dir / "plan" / "runs.csv");
+  ASSERT_TRUE(runs.ok()) << runs.status().ToString();
+  ASSERT_EQ(runs->num_rows(), 1u + 2u + 4u * 3u);
+  EXPECT_EQ(runs->cell(3, 0), "fp_liquid_bridge");
+  EXPECT_EQ(runs->cell(4, 0), "fp_liquid_bridge_seed2");
+  EXPECT_EQ(runs->cell(4, 4), "2");
+  EXPECT_EQ(runs->cell(5, 0), "fp_liquid_bridge_seed3");
+  EXPECT_EQ(runs->cell(5, 4), "3");
+  EXPECT_EQ(runs->cell(5, 3), runs->cell(3, 3));  // The same override, on seed 3's bed.
+  f.fingerprint_seeds = 4;                        // Seed 4 has no baseline run to pair with.
+  EXPECT_EQ(RunPlan(f, nullptr).code(), StatusCode::kInvalidArgument);
+  SetVerbosity(Verbosity::kNormal);
+}
+
+// A candidate's "seed_tables" make its fingerprint the mean of the paired differences.
+TEST(DiagnoseCommandsTest, SeedTablesAverageThePairedDifferences) {
+  ScratchDir dir;
+  const fs::path base = kManifest.parent_path();
+  auto abs = [&](const std::string& f) { return (base / f).string(); };
+  const std::string json = fmt::format(
+      R"({{"factors": ["speed_mm_s", "depth_mm"], "outputs": ["draft_N", "rupture_mm2"],
+  "experiment": "{}", "baseline": "{}", "baseline_seeds": ["{}"],
+  "candidates": [{{"name": "liquid_bridge", "parameter": "m", "reference_value": 1,
+                  "table": "{}", "seed_tables": ["{}"]}}]}})",
+      kExperiment.string(), (base / "../article/dem_results.csv").string(),
+      abs("baseline_seed2.csv"), abs("fp_liquid_bridge.csv"), abs("fp_rate_damping.csv"));
+  auto m = ParseManifest(json, dir / "m.json");
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  auto ex = io::ReadCsvFile(kExperiment);
+  ASSERT_TRUE(ex.ok());
+  auto d = LoadDataset(*m, *ex);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  Manifest one = *m;
+  one.candidates[0].seed_tables.clear();
+  one.candidates[0].table = base / "fp_rate_damping.csv";
+  auto d2 = LoadDataset(one, *ex);  // Seed 2's fingerprint, read as a seed-1 table.
+  ASSERT_TRUE(d2.ok());
+  one.candidates[0].table = base / "fp_liquid_bridge.csv";
+  auto d1only = LoadDataset(one, *ex);
+  ASSERT_TRUE(d1only.ok());
+  const Candidate& c = d->candidates[0];
+  EXPECT_EQ(c.fingerprint_seeds, 2);
+  for (int k = 0; k < d->num_conditions(); ++k) {
+    const double diff1 = d1only->candidates[0].simulated[0][k] - d->baseline[0][k];
+    const double diff2 = d2->candidates[0].simulated[0][k] - d->baseline_seeds[0][0][k];
+    EXPECT_NEAR(c.simulated[0][k] - d->baseline[0][k], 0.5 * (diff1 + diff2), 1e-9) << k;
+  }
+  // More seed tables than baseline seeds to pair with: an error naming the key.
+  auto bad =
+      ParseManifest(fmt::format(R"({{"factors": ["s"], "outputs": ["d"], "baseline_seeds": [],
+  "candidates": [{{"name": "x", "parameter": "m", "reference_value": 1, "table": "a.csv",
+                  "seed_tables": ["b.csv"]}}]}})"),
+                    dir / "bad.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("seed_tables"), std::string::npos)
+      << bad.status().ToString();
+}
+
+// size on the sample manifest: at the pilot's own 2 seeds the detectable sizes are analyze
+// --average-seeds' (candidates.csv), and the files are written; a bad target is a usage error.
+TEST(DiagnoseCommandsTest, SizeAtThePilotsPlanIsTheAveragedAnalysis) {
+  SetVerbosity(Verbosity::kQuiet);
+  ScratchDir dir;
+  SizeFlags f;
+  f.manifest = kManifest.string();
+  f.out_dir = (dir / "size").string();
+  f.target_change_percent = 5.0;
+  f.seeds = "0,2,8";
+  f.fingerprint_seeds = "1";
+  f.seconds_per_condition = 60.0;
+  f.write_plan = true;
+  std::ostringstream out;
+  SOILBIN_ASSERT_OK(RunSize(f, nullptr, out));
+  EXPECT_NE(out.str().find("Smallest plan meeting the target"), std::string::npos) << out.str();
+  EXPECT_TRUE(fs::exists(dir / "size" / "sizing.md"));
+  EXPECT_TRUE(fs::exists(dir / "size" / "plan" / "runs.csv"));
+  auto sizing = io::ReadCsvFile(dir / "size" / "sizing.csv");
+  ASSERT_TRUE(sizing.ok()) << sizing.status().ToString();
+  AnalyzeFlags a;
+  a.manifest = kManifest.string();
+  a.out_dir = (dir / "d").string();
+  a.no_report = true;
+  a.no_loo = true;
+  a.average_seeds = true;
+  std::ostringstream verdict;
+  SOILBIN_ASSERT_OK(RunAnalyze(a, nullptr, verdict));
+  auto cands = io::ReadCsvFile(dir / "d" / "candidates.csv");
+  ASSERT_TRUE(cands.ok());
+  const std::size_t det = *cands->ColumnIndex("detectable_theta");
+  int compared = 0;
+  for (std::size_t r = 0; r < sizing->num_rows(); ++r) {
+    if (sizing->cell(r, 2) != "2") continue;  // S = 2: the pilot's own.
+    for (std::size_t c = 0; c < cands->num_rows(); ++c)
+      if (cands->cell(c, 0) == sizing->cell(r, 0)) {
+        EXPECT_NEAR(*ParseDouble(sizing->cell(r, 5)), *ParseDouble(cands->cell(c, det)), 1e-12)
+            << sizing->cell(r, 0);
+        ++compared;
+      }
+    // CPU time = runs × 60 s.
+    EXPECT_DOUBLE_EQ(*ParseDouble(sizing->cell(r, sizing->num_columns() - 1)),
+                     60.0 * *ParseDouble(sizing->cell(r, sizing->num_columns() - 2)));
+  }
+  EXPECT_EQ(compared, 5);  // Four candidates and the draft's shift.
+  for (const char* bad : {"", "both", "negative", "output", "list"}) {
+    SizeFlags b = f;
+    b.write_plan = false;
+    b.out_dir = (dir / "bad").string();
+    const std::string w = bad;
+    if (w.empty()) b.target_change_percent = 0.0;
+    if (w == "both") b.target_theta = 1.0;
+    if (w == "negative") b.target_change_percent = -5.0;
+    if (w == "output") b.target_output = "vertical_N";
+    if (w == "list") b.seeds = "1,two";
+    EXPECT_EQ(RunSize(b, nullptr, out).code(), StatusCode::kInvalidArgument) << w;
+  }
+  EXPECT_FALSE(fs::exists(dir / "bad"));
   SetVerbosity(Verbosity::kNormal);
 }
 

@@ -186,5 +186,38 @@ TEST(DiagnoseCli, AFlagOfTheOtherSubcommandIsAUsageError) {
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
 
+TEST(DiagnoseCli, SizeWritesTheTableAndRefusesBadTargets) {
+  testing::ScratchDir dir;
+  const std::string m = " --manifest " + SampleDataPath("diagnose/manifest.json").string() +
+                        " -o " + (dir / "s").string();
+  std::string out;
+  ASSERT_EQ(RunCommand(Tool() + " size" + m +
+                           " --target-change-percent 5 --seeds 0,2,8 --fingerprint-seeds 1,2 "
+                           "--seconds-per-condition 60 --write-plan",
+                       &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("Smallest plan meeting the target"), std::string::npos) << out;
+  auto table = io::ReadCsvFile(dir / "s" / "sizing.csv");
+  ASSERT_TRUE(table.ok()) << table.status().ToString();
+  // 4 candidates × (S, F) with F ≤ 1 + S: (0,1), (2,1), (2,2), (8,1), (8,2); the shift per S.
+  EXPECT_EQ(table->num_rows(), 4u * 5u + 3u);
+  EXPECT_NE(Read(dir / "s" / "sizing.md").find("| candidate | S | F | θ_det |"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "s" / "plan" / "runs.csv"));
+  testing::ScratchDir bad;
+  const std::string mb = " --manifest " + SampleDataPath("diagnose/manifest.json").string() +
+                         " -o " + (bad / "s").string();
+  for (const char* flags :
+       {"", " --target-change-percent -5", " --target-theta 0",
+        " --target-change-percent 5 --target-theta 1",
+        " --target-change-percent 5 --target-output vertical_N",
+        " --target-change-percent 5 --seeds 1,x",
+        " --target-change-percent 5 --fingerprint-seeds 0",
+        " --target-change-percent 5 --power 1.5", " --target-change-percent 5 --prior uniform"}) {
+    EXPECT_EQ(RunCommand(Tool() + " size" + mb + flags, &out), 2) << flags << "\n" << out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(bad / "s"));
+}
+
 }  // namespace
 }  // namespace soilbin
