@@ -120,7 +120,8 @@ void Describe(const std::string& command, po::options_description* desc, Flags* 
          "CPU seconds of one DEM run of one condition, for the CPU time (0: unknown)")
         ("min-fingerprint-snr",
          po::value(&flags.min_fingerprint_snr)->default_value(flags.min_fingerprint_snr),
-         "a plan needs every fingerprint this many times above its own DEM noise")
+         "a plan needs every fingerprint this many times above its own DEM noise (1: the diagnosis's "
+         "\"below DEM noise\" rule; 2: well above it)")
         ("candidates", po::value(&flags.candidates),
          "comma-separated candidate names to size (default: every candidate with a table)")
         ("reference-is-dem", po::bool_switch(&flags.reference_is_dem),

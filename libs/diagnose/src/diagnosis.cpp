@@ -704,14 +704,17 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
         d.num_cells));
   if (d.num_cells < 2) return Status::Ok();
   const Whitened w = MakeWhitened(ds, d);
-  // Σ 2 s²_run/SE²: one paired difference's scatter, for the "below noise" flag (s_run = s_DEM·√m
-  // when the baseline is the mean of m runs); a fingerprint averaged over F paired seeds has 1/F.
-  double noise_norm2 = 0.0;
+  // tr(W D W), D = diag(2 s²_run/SE²): one paired difference's scatter in the metric of the
+  // whitened fingerprint it is compared with, for the "below noise" flag (s_run = s_DEM·√m when the
+  // baseline is the mean of m runs); a fingerprint averaged over F paired seeds has 1/F.
+  std::vector<double> run_noise;
   for (int i : d.scoring_cells) {
     const ResidualCell& c = d.cells[i];
     const int m = std::max(1, d.uncertainty[c.output].runs_averaged[c.condition]);
-    noise_norm2 += 2.0 * c.s_dem * c.s_dem * m / (c.se * c.se);
+    run_noise.push_back(2.0 * c.s_dem * c.s_dem * m / (c.se * c.se));
   }
+  double noise_norm2 = 0.0;
+  for (double x : WhitenNoise(run_noise, w.a, w.output_of)) noise_norm2 += x;
   const std::vector<char> all_mask(d.num_cells, 1);
   d.candidates.clear();
   for (int k = 0; k < K; ++k) {

@@ -42,6 +42,7 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
   std::vector<double> f, a;
   std::vector<int> out;
   double noise2 = 0.0;
+  std::vector<double> noise;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const CellParts& c = cells[i];
     const double m = runs(static_cast<int>(i));
@@ -56,14 +57,16 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
     f.push_back(delta[i] / se);
     a.push_back(std::sqrt(bed + c.prep * c.prep) / se);
     out.push_back(c.output);
-    if (std::isfinite(fp_seeds)) noise2 += 2.0 * c.within * c.within / (fp_seeds * se2);
+    noise.push_back(std::isfinite(fp_seeds) ? 2.0 * c.within * c.within / (fp_seeds * se2) : 0.0);
   }
+  for (double x : WhitenNoise(noise, a, out)) noise2 += x;
   const std::vector<double> wf = Whiten(f, a, out);
   double wn = 0.0;
   for (double x : wf) wn += x * x;
   Prediction p;
   p.theta = DetectableStrength(std::sqrt(wn), options.gate_alpha, options.detect_power, two_sided);
-  // |W f| against one paired difference's noise over √F, as the diagnosis's "below DEM noise".
+  // |W f| against one paired difference's whitened noise over √F, as the diagnosis's "below DEM
+  // noise".
   p.snr = noise2 > 0.0 ? std::sqrt(wn / noise2) : kInf;
   // The mean relative change of each output at θ_det (as FitStage's detectable sizes).
   p.change_pct.assign(num_outputs, 0.0);
@@ -412,7 +415,22 @@ std::string FormatSizingText(const Dataset& pilot, const Sizing& s) {
                        r.kind == "shift" ? "" : fmt::format(", F = {}", r.fingerprint_seeds),
                        r.dem_runs);
     } else {
-      t += "— not met within the sizes tried (try more seeds)\n";
+      // Met in θ somewhere, but not with the fingerprint above its noise?
+      double best_snr = 0.0;
+      bool theta_ok = false;
+      for (const auto& r : s.rows)
+        if (r.name == c.name && r.detectable_theta <= c.target_theta) {
+          theta_ok = true;
+          best_snr = std::max(best_snr, r.fingerprint_snr);
+        }
+      if (theta_ok)
+        t += fmt::format(
+            "— its fingerprint stays below S/N {:g} (at most {}) within the seeds tried: run it on "
+            "more paired seeds (S/N grows like √F) or at a higher reference strength (S/N grows "
+            "with it)\n",
+            s.options.min_fingerprint_snr, Num(best_snr, 2));
+      else
+        t += "— not met within the seeds tried (try more)\n";
     }
   }
   if (s.chosen_seeds >= 0) {

@@ -109,7 +109,7 @@ struct SizeFlags {
   std::string fingerprint_seeds = "1,2,4,8";  // F to try.
   int lab_replicates = 0;
   double seconds_per_condition = 0.0;
-  double min_fingerprint_snr = 2.0;
+  double min_fingerprint_snr = 1.0;
   bool reference_is_dem = false;
   bool no_shared_offset = false;
   double preparation_cv = -1.0;

@@ -155,9 +155,10 @@ struct CandidateScore {
   int group = 0;  // Index into Diagnosis::groups.
   int num_cells = 0;
   double fingerprint_norm = 0.0;  // |f_k| = √F_k: the effect's size in standard errors.
-  // √Σ 2 s²_DEM,i/SE²_i: the size that one DEM run's scatter alone would give a fingerprint
-  // (whatever ρ). A fingerprint no larger than this is "below DEM noise": rerun it at a higher
-  // reference strength.
+  // √tr(W D W), D = diag(2 s²_DEM,i/SE²_i) (s_DEM of one run; over F for a fingerprint averaged
+  // over F paired seeds): the size that one DEM run's scatter alone would give a whitened
+  // fingerprint (whatever ρ). A fingerprint no larger than this is "below DEM noise": rerun it at
+  // a higher reference strength (or on more paired seeds).
   double fingerprint_noise_norm = 0.0;
   double theta_unclipped = 0.0;  // θ̃.
   double theta = 0.0;            // θ̂ = max(0, θ̃).

@@ -19,7 +19,7 @@
 //   θ_det(m) = (z_{1−α'} + z_power)/|W(m) f_k(m)|
 // with the mean relative change of each output at θ_det. F does not enter θ_det (the linear fit
 // takes the fingerprint as exact); it decides whether the fingerprint stands above its own noise:
-//   SNR_k(m, F) = |W(m) f_k(m)| / √(Σ_i 2 s_w,i²/(F·SE_i(m)²))
+//   SNR_k(m, F) = |W(m) f_k(m)| / √tr(W(m) D W(m)),  D = diag(2 s_w,i²/(F·SE_i(m)²))
 // (the "below DEM noise" flag of the diagnosis is SNR ≤ 1). A plan meets the target θ_T when
 // θ_det ≤ θ_T and SNR ≥ min_fingerprint_snr. The floor (S, F → ∞): SE_i² = L_i², a_i = p_i/L_i —
 // the lab's measurement and preparation alone; a target below it is unreachable by DEM work.
@@ -50,7 +50,9 @@ struct SizingOptions {
   double target_change_percent = 0.0;
   std::string target_output;  // Empty: the first output.
   double target_theta = 0.0;
-  double min_fingerprint_snr = 2.0;     // A fingerprint stands clearly above its noise.
+  // The diagnosis's own rule: a fingerprint at most this S/N is "below DEM noise" (2: well above
+  // it, as the noisy-fingerprint correction wants).
+  double min_fingerprint_snr = 1.0;
   double seconds_per_condition = 0.0;   // CPU seconds of one DEM run of one condition; 0: unknown.
   std::vector<std::string> candidates;  // Empty: every candidate with a table.
   bool IsValid(const Dataset& pilot, std::string* error) const;
