@@ -373,6 +373,11 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
       "freedom, the fingerprints' changes from the pilot's own runs, so the predictions are as "
       "uncertain as those estimates",
       ut.bed_dof));
+  if (d.screening)
+    s.notes.push_back(fmt::format(
+        "the fingerprints cover {} of the {} cells (a screening pilot): the sizes are for those "
+        "cells; completed fingerprints cover more and see smaller effects",
+        d.num_cells, static_cast<int>(d.cells.size())));
   if (s.preparation_source == "unknown")
     s.notes.push_back(
         "the lab preparation's offset is unknown (taken as 0: no lab_preparations, no "
