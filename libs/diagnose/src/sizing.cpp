@@ -328,7 +328,8 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
         row.detectable_change_pct = p.change_pct;
         row.fingerprint_snr = it.is_shift ? kInf : p.snr;
         row.meets = p.theta <= s.candidates[k].target_theta &&
-                    (it.is_shift || p.snr >= options.min_fingerprint_snr);
+                    (it.is_shift || options.min_fingerprint_snr == 0.0 ||
+                     p.snr > options.min_fingerprint_snr);  // ≤ 1: "below DEM noise".
         const RunBudget rb = it.is_shift ? ComputeRunBudget(N, S, K, 0, -1, 1) : b;
         row.dem_runs = rb.total;
         row.cpu_s =
