@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -182,6 +183,19 @@ TEST(DiagnoseCommandsTest, SeedTablesAverageThePairedDifferences) {
     const double diff2 = d2->candidates[0].simulated[0][k] - d->baseline_seeds[0][0][k];
     EXPECT_NEAR(c.simulated[0][k] - d->baseline[0][k], 0.5 * (diff1 + diff2), 1e-9) << k;
   }
+  // The scatter of one paired difference: with two, var = (d1 − d2)²/2 per cell, pooled.
+  double ss = 0.0;
+  int n = 0;
+  for (int o = 0; o < d->num_outputs(); ++o)
+    for (int k = 0; k < d->num_conditions(); ++k) {
+      const double e1 = d1only->candidates[0].simulated[o][k] - d->baseline[o][k];
+      const double e2 = d2->candidates[0].simulated[o][k] - d->baseline_seeds[0][o][k];
+      if (!std::isfinite(e1) || !std::isfinite(e2)) continue;
+      ss += 0.5 * (e1 - e2) * (e1 - e2) / (d->baseline[o][k] * d->baseline[o][k]);
+      ++n;
+    }
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(c.paired_noise_cv, std::sqrt(ss / n), 1e-12);
   // More seed tables than baseline seeds to pair with: an error naming the key.
   auto bad =
       ParseManifest(fmt::format(R"({{"factors": ["s"], "outputs": ["d"], "baseline_seeds": [],

@@ -293,6 +293,42 @@ TEST(DiagnoseSizing, PairedFingerprintSeedsRaiseTheSignalToNoise) {
   EXPECT_EQ(Row(*s0, "rate_damping", 0, 4), nullptr);
 }
 
+// A fingerprint whose paired seeds measured no scatter (common random numbers at their best)
+// stands above any noise: S/N ∞, in the sizing and in the diagnosis's "below DEM noise" flag.
+TEST(DiagnoseSizing, MeasuredPairedScatterReplacesTheAssumedOne) {
+  Dataset pilot = MakeSynthetic(Noise(41, 4, false)).dataset;
+  SizingOptions o = Target(5.0, false);
+  o.seeds = {4};
+  o.fingerprint_seeds = {1, 2};
+  auto assumed = SizeDiagnosis(pilot, o);
+  ASSERT_TRUE(assumed.ok());
+  const int k = pilot.CandidateIndex("tool_adhesion");
+  pilot.candidates[k].paired_noise_cv = 0.0;  // The paired seeds agreed exactly.
+  auto exact = SizeDiagnosis(pilot, o);
+  ASSERT_TRUE(exact.ok());
+  EXPECT_TRUE(std::isinf(Row(*exact, "tool_adhesion", 4, 1)->fingerprint_snr));
+  // θ_det ≤ θ_T at S = 4 on this pilot: met now, where the assumed noise failed it.
+  ASSERT_LE(Row(*exact, "tool_adhesion", 4, 1)->detectable_theta,
+            Item(*exact, "tool_adhesion")->target_theta);
+  EXPECT_TRUE(Row(*exact, "tool_adhesion", 4, 1)->meets);
+  EXPECT_FALSE(Row(*assumed, "tool_adhesion", 4, 1)->meets);
+  EXPECT_FALSE(std::isinf(Row(*assumed, "tool_adhesion", 4, 1)->fingerprint_snr));
+  EXPECT_DOUBLE_EQ(Row(*exact, "tool_adhesion", 4, 1)->detectable_theta,
+                   Row(*assumed, "tool_adhesion", 4, 1)->detectable_theta);
+  auto d = Diagnose(AverageBaselineSeeds(pilot), o.diagnosis);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->candidates[k].fingerprint_noise_norm, 0.0);
+  EXPECT_NE(d->candidates[k].verdict, "below DEM noise");
+  // A measured scatter c gives the noise norm of D = diag((c ŷ)²/SE²), whitened.
+  pilot.candidates[k].paired_noise_cv = 0.05;
+  auto d5 = Diagnose(AverageBaselineSeeds(pilot), o.diagnosis);
+  auto s5 = SizeDiagnosis(pilot, o);
+  ASSERT_TRUE(d5.ok() && s5.ok());
+  EXPECT_NEAR(Row(*s5, "tool_adhesion", 4, 1)->fingerprint_snr,
+              d5->candidates[k].fingerprint_norm / d5->candidates[k].fingerprint_noise_norm,
+              1e-9 * Row(*s5, "tool_adhesion", 4, 1)->fingerprint_snr);
+}
+
 TEST(DiagnoseSizing, BadTargetsAreUsageErrors) {
   const Dataset pilot = MakeSynthetic(Noise(51, 2, false)).dataset;
   auto code = [&](const SizingOptions& o) { return SizeDiagnosis(pilot, o).status().code(); };

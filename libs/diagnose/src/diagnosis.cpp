@@ -707,14 +707,22 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
   // tr(W D W), D = diag(2 s²_run/SE²): one paired difference's scatter in the metric of the
   // whitened fingerprint it is compared with, for the "below noise" flag (s_run = s_DEM·√m when the
   // baseline is the mean of m runs); a fingerprint averaged over F paired seeds has 1/F.
-  std::vector<double> run_noise;
-  for (int i : d.scoring_cells) {
-    const ResidualCell& c = d.cells[i];
-    const int m = std::max(1, d.uncertainty[c.output].runs_averaged[c.condition]);
-    run_noise.push_back(2.0 * c.s_dem * c.s_dem * m / (c.se * c.se));
-  }
-  double noise_norm2 = 0.0;
-  for (double x : WhitenNoise(run_noise, w.a, w.output_of)) noise_norm2 += x;
+  // A candidate with paired seeds has its own measured scatter instead (paired_noise_cv).
+  const auto noise_norm = [&](const Candidate& cand) {
+    std::vector<double> run_noise;
+    for (int i : d.scoring_cells) {
+      const ResidualCell& c = d.cells[i];
+      const int m = std::max(1, d.uncertainty[c.output].runs_averaged[c.condition]);
+      const double pair2 =
+          cand.paired_noise_cv >= 0.0
+              ? cand.paired_noise_cv * cand.paired_noise_cv * c.baseline * c.baseline
+              : 2.0 * c.s_dem * c.s_dem * m;
+      run_noise.push_back(pair2 / (c.se * c.se));
+    }
+    double sum = 0.0;
+    for (double x : WhitenNoise(run_noise, w.a, w.output_of)) sum += x;
+    return std::sqrt(sum / std::max(1, cand.fingerprint_seeds));
+  };
   const std::vector<char> all_mask(d.num_cells, 1);
   d.candidates.clear();
   for (int k = 0; k < K; ++k) {
@@ -723,7 +731,7 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
     const Fit fit = FitOne(w.f[k], w.r, all_mask, w.v, 1.0, options, two);
     CandidateScore s = Score(fit, cand.name, d.num_cells, d.chi2_scoring, two);
     s.kind = ToString(cand.kind);
-    s.fingerprint_noise_norm = std::sqrt(noise_norm2 / std::max(1, cand.fingerprint_seeds));
+    s.fingerprint_noise_norm = noise_norm(cand);
     s.value = cand.StrengthToValue(s.theta);
     s.value_se = s.theta_se * std::abs(cand.ValuePerTheta());
     const double v1 = cand.StrengthToValue(s.theta_ci_low),

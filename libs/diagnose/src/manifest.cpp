@@ -149,12 +149,15 @@ Result<Dataset> LoadDataset(const Manifest& m, const io::CsvTable& experiment,
     if (!spec.seed_tables.empty()) {
       // The mean of the paired differences over the seeds (common random numbers on each bed).
       Grid sum(d.num_outputs(), std::vector<double>(d.num_conditions(), 0.0));
+      Grid sum2 = sum;
       std::vector<std::vector<int>> count(d.num_outputs(), std::vector<int>(d.num_conditions(), 0));
       auto add = [&](const Grid& fp, const Grid& base) {
         for (int o = 0; o < d.num_outputs(); ++o)
           for (int k = 0; k < d.num_conditions(); ++k)
             if (std::isfinite(fp[o][k]) && std::isfinite(base[o][k])) {
-              sum[o][k] += fp[o][k] - base[o][k];
+              const double diff = fp[o][k] - base[o][k];
+              sum[o][k] += diff;
+              sum2[o][k] += diff * diff;
               ++count[o][k];
             }
       };
@@ -171,6 +174,19 @@ Result<Dataset> LoadDataset(const Manifest& m, const io::CsvTable& experiment,
                                   ? d.baseline[o][k] + sum[o][k] / count[o][k]
                                   : std::numeric_limits<double>::quiet_NaN();
       c.fingerprint_seeds = 1 + static_cast<int>(spec.seed_tables.size());
+      // The scatter of one paired difference, relative to the baseline, pooled over the cells.
+      double ss = 0.0;
+      int dof = 0;
+      for (int o = 0; o < d.num_outputs(); ++o)
+        for (int k = 0; k < d.num_conditions(); ++k) {
+          const int n = count[o][k];
+          const double y = d.baseline[o][k];
+          if (n < 2 || !std::isfinite(y) || y == 0.0) continue;
+          const double mean = sum[o][k] / n;
+          ss += std::max(0.0, sum2[o][k] - n * mean * mean) / (y * y);
+          dof += n - 1;
+        }
+      if (dof > 0) c.paired_noise_cv = std::sqrt(ss / dof);
     }
     d.candidates.push_back(std::move(c));
   }

@@ -38,7 +38,8 @@ struct Prediction {
 // m(i) runs averaged at cell i (∞: the DEM parts vanish), F paired fingerprint seeds (∞: exact).
 Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double>& delta,
                    int num_outputs, const std::function<double(int)>& runs, double fp_seeds,
-                   bool two_sided, const DiagnosisOptions& options, bool lab_only = false) {
+                   bool two_sided, const DiagnosisOptions& options, bool lab_only = false,
+                   double paired_cv = -1.0) {
   std::vector<double> f, a;
   std::vector<int> out;
   double noise2 = 0.0;
@@ -57,7 +58,10 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
     f.push_back(delta[i] / se);
     a.push_back(std::sqrt(bed + c.prep * c.prep) / se);
     out.push_back(c.output);
-    noise.push_back(std::isfinite(fp_seeds) ? 2.0 * c.within * c.within / (fp_seeds * se2) : 0.0);
+    // One paired difference scatters like two runs, or as the pilot's paired seeds measured.
+    const double pair2 = paired_cv >= 0.0 ? paired_cv * paired_cv * c.baseline * c.baseline
+                                          : 2.0 * c.within * c.within;
+    noise.push_back(std::isfinite(fp_seeds) ? pair2 / (fp_seeds * se2) : 0.0);
   }
   for (double x : WhitenNoise(noise, a, out)) noise2 += x;
   const std::vector<double> wf = Whiten(f, a, out);
@@ -212,6 +216,7 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     std::vector<double> delta;
     bool two_sided = false, is_shift = false;
     int fp_seeds = 1;
+    double paired_cv = -1.0;  // Candidate::paired_noise_cv.
   };
   std::vector<Item> items;
   for (const auto& cand : avg.candidates) {
@@ -220,6 +225,7 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     it.kind = ToString(cand.kind);
     it.two_sided = cand.is_signed();
     it.fp_seeds = cand.fingerprint_seeds;
+    it.paired_cv = cand.paired_noise_cv;
     for (int i : d.scoring_cells) {
       const ResidualCell& rc = d.cells[i];
       it.delta.push_back(cand.simulated[rc.output][rc.condition] - rc.baseline);
@@ -247,8 +253,8 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     CandidateSizing cs;
     cs.name = it.name;
     cs.kind = it.kind;
-    const Prediction unit =
-        Predict(cells, it.delta, no, pilot_runs, it.fp_seeds, it.two_sided, d.options);
+    const Prediction unit = Predict(cells, it.delta, no, pilot_runs, it.fp_seeds, it.two_sided,
+                                    d.options, false, it.paired_cv);
     cs.pilot_theta = unit.theta;
     cs.pilot_snr = it.is_shift ? kInf : unit.snr;
     // The change of the target output at θ = 1.
@@ -317,7 +323,8 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
       for (std::size_t k = 0; k < items.size(); ++k) {
         const Item& it = items[k];
         if (it.is_shift && F != options.fingerprint_seeds.front()) continue;
-        const Prediction p = Predict(cells, it.delta, no, plan_runs, F, it.two_sided, d.options);
+        const Prediction p = Predict(cells, it.delta, no, plan_runs, F, it.two_sided, d.options,
+                                     false, it.paired_cv);
         SizingRow row;
         row.name = it.name;
         row.kind = it.kind;
@@ -374,6 +381,25 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
       "freedom, the fingerprints' changes from the pilot's own runs, so the predictions are as "
       "uncertain as those estimates",
       ut.bed_dof));
+  {
+    std::vector<std::string> measured, assumed;
+    for (const auto& c : avg.candidates)
+      (c.paired_noise_cv >= 0.0 ? measured : assumed)
+          .push_back(c.paired_noise_cv >= 0.0
+                         ? fmt::format("{} {:.1f} %", c.name, 100.0 * c.paired_noise_cv)
+                         : c.name);
+    if (!measured.empty())
+      s.notes.push_back(fmt::format(
+          "the scatter of one paired fingerprint difference is measured from the pilot's paired "
+          "seeds for {}",
+          fmt::join(measured, ", ")));
+    if (!assumed.empty())
+      s.notes.push_back(fmt::format(
+          "the fingerprints' own noise ({}) is taken as two independent runs' (2σ_w², what the "
+          "reduced bins show); run them on paired seeds (plan --fingerprint-seeds 2, the "
+          "manifest's seed_tables) to measure it",
+          fmt::join(assumed, ", ")));
+  }
   if (d.screening)
     s.notes.push_back(fmt::format(
         "the fingerprints cover {} of the {} cells (a screening pilot): the sizes are for those "

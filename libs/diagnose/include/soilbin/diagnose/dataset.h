@@ -114,6 +114,11 @@ struct Candidate {
   // fingerprint run on its baseline's bed; `simulated` is baseline + that mean. 1: one run.
   int fingerprint_seeds = 1;
   std::vector<std::string> seed_sources;  // The fingerprint tables of seeds 2..F.
+  // With F ≥ 2 paired seeds, the measured relative SD of ONE paired difference: the pooled
+  //   cv_Δ² = Σ_c Σ_j (d_jc − d̄_c)² / ŷ_c² / Σ_c (F_c − 1),  d_jc = ŷ_k,jc − ŷ_jc,
+  // over the cells with two differences or more. < 0: not measured (one seed), and the
+  // diagnosis assumes a paired difference scatters like two independent runs (2σ_w²).
+  double paired_noise_cv = -1.0;
 
   bool is_signed() const { return kind == CandidateKind::kRecalibration; }
   double StrengthToValue(double theta) const {

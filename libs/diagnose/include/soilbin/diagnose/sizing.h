@@ -20,6 +20,8 @@
 // with the mean relative change of each output at θ_det. F does not enter θ_det (the linear fit
 // takes the fingerprint as exact); it decides whether the fingerprint stands above its own noise:
 //   SNR_k(m, F) = |W(m) f_k(m)| / √tr(W(m) D W(m)),  D = diag(2 s_w,i²/(F·SE_i(m)²))
+// (2 s_w,i² replaced by (cv_Δ ŷ_i)² where the pilot's paired seeds measured it,
+// Candidate::paired_noise_cv)
 // (the "below DEM noise" flag of the diagnosis is SNR ≤ 1). A plan meets the target θ_T when
 // θ_det ≤ θ_T and SNR > min_fingerprint_snr (any SNR when it is 0). The floor (S, F → ∞): SE_i² =
 // L_i², a_i = p_i/L_i — the lab's measurement and preparation alone; a target below it is
