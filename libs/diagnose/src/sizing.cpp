@@ -140,8 +140,7 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     return DataError(
         "the pilot has no extra baseline seed ('baseline_seeds'): the DEM's within-bed scatter and "
         "the bed-to-bed offset cannot be told apart without at least one; run one "
-        "(soilbin-diagnose "
-        "plan --seeds 1) before sizing");
+        "(soilbin-diagnose plan --seeds 1) before sizing");
   Dataset pilot = pilot_in;
   if (!options.candidates.empty()) {
     std::vector<Candidate> kept;

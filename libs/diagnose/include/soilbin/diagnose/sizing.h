@@ -81,7 +81,7 @@ struct CandidateSizing {
   std::string name, kind;
   double change_per_theta_pct = 0.0;  // Mean change of the target output at θ = 1 (%).
   double target_theta = 0.0;          // θ_T (∞ when the candidate does not move the output).
-  double pilot_theta = 0.0;           // θ_det at the pilot's own S and F.
+  double pilot_theta = 0.0;           // θ_det at the pilot's own S and F (and lab_replicates).
   double pilot_snr = 0.0;
   double floor_theta = 0.0;           // S, F → ∞.
   double floor_theta_lab_only = 0.0;  // S, F and the lab replicates → ∞: the preparation alone.
