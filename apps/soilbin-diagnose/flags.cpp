@@ -34,6 +34,8 @@ void Describe(const std::string& command, po::options_description* desc, Flags* 
         ("fingerprint-seeds", po::value(&flags.fingerprint_seeds)->default_value(flags.fingerprint_seeds),
          "run every fingerprint on the first F seeds (paired with those baseline runs; F ≤ 1 + "
          "--seeds)")
+        ("candidates", po::value(&flags.candidates),
+         "comma-separated candidate names to plan (default: every candidate of the manifest)")
         ("screening", po::bool_switch(&flags.screening),
          "run the fingerprints at the corner and centre conditions first")
         ("command-template", po::value(&flags.command_template),

@@ -145,7 +145,15 @@ TEST(DiagnoseCommandsTest, PlanRunsEachFingerprintOnItsPairedSeeds) {
   EXPECT_EQ(runs->cell(5, 0), "fp_liquid_bridge_seed3");
   EXPECT_EQ(runs->cell(5, 4), "3");
   EXPECT_EQ(runs->cell(5, 3), runs->cell(3, 3));  // The same override, on seed 3's bed.
-  f.fingerprint_seeds = 4;                        // Seed 4 has no baseline run to pair with.
+  ScratchDir two;
+  PlanFlags g = f;
+  g.out_dir = (two / "plan").string();
+  g.candidates = "tool_adhesion,rate_damping";
+  SOILBIN_ASSERT_OK(RunPlan(g, nullptr));
+  EXPECT_EQ(io::ReadCsvFile(two / "plan" / "runs.csv")->num_rows(), 1u + 2u + 2u * 3u);
+  g.candidates = "gravity";
+  EXPECT_EQ(RunPlan(g, nullptr).code(), StatusCode::kInvalidArgument);
+  f.fingerprint_seeds = 4;  // Seed 4 has no baseline run to pair with.
   EXPECT_EQ(RunPlan(f, nullptr).code(), StatusCode::kInvalidArgument);
   SetVerbosity(Verbosity::kNormal);
 }

@@ -40,6 +40,18 @@ Status RunPlan(const PlanFlags& flags, const ArchiveExperiment& archive_experime
   SOILBIN_ASSIGN_OR_RETURN(io::CsvTable experiment,
                            LoadExperiment(flags.experiment, m, archive_experiment));
   if (flags.seeds < 0) return InvalidArgumentError("--seeds must be ≥ 0");
+  if (!flags.candidates.empty()) {
+    const std::vector<std::string> only = SplitList(flags.candidates);
+    std::vector<CandidateSpec> kept;
+    for (const auto& c : m.candidates)
+      if (std::find(only.begin(), only.end(), c.candidate.name) != only.end()) kept.push_back(c);
+    for (const auto& name : only)
+      if (std::none_of(kept.begin(), kept.end(),
+                       [&](const CandidateSpec& c) { return c.candidate.name == name; }))
+        return InvalidArgumentError(
+            fmt::format("--candidates names '{}', which {} does not list", name, m.path.string()));
+    m.candidates = std::move(kept);
+  }
   if (flags.fingerprint_seeds < 1 || flags.fingerprint_seeds > 1 + flags.seeds)
     return InvalidArgumentError(fmt::format(
         "--fingerprint-seeds must be in [1, 1 + --seeds] = [1, {}] (each pairs with a baseline "
@@ -287,6 +299,7 @@ Status RunSize(const SizeFlags& flags, const ArchiveExperiment& archive_experime
   plan.command_template = flags.command_template;
   plan.seeds = s.chosen_seeds;
   plan.fingerprint_seeds = s.chosen_fingerprint_seeds;
+  plan.candidates = flags.candidates;  // The candidates sized, as the budget counted them.
   return RunPlan(plan, archive_experiment);
 }
 

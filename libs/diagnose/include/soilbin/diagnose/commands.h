@@ -58,6 +58,7 @@ struct PlanFlags {
   // seed's bed): fp_<candidate>_seed<j>; F ≤ 1 + seeds.
   int fingerprint_seeds = 1;
   bool screening = false;  // The fingerprints on the corner and centre conditions first.
+  std::string candidates;  // Comma-separated names to plan (empty: every manifest candidate).
   bool execute = false;
   // How `execute` runs the commands (local or Slurm); `progress` is set from the verbosity.
   ExecuteOptions execution;
