@@ -155,9 +155,10 @@ struct CandidateScore {
   int group = 0;  // Index into Diagnosis::groups.
   int num_cells = 0;
   double fingerprint_norm = 0.0;  // |f_k| = √F_k: the effect's size in standard errors.
-  // √Σ 2 s²_DEM,i/SE²_i: the size that one DEM run's scatter alone would give a fingerprint
-  // (whatever ρ). A fingerprint no larger than this is "below DEM noise": rerun it at a higher
-  // reference strength.
+  // √tr(W D W), D = diag(2 s²_DEM,i/SE²_i) (s_DEM of one run; over F for a fingerprint averaged
+  // over F paired seeds): the size that one DEM run's scatter alone would give a whitened
+  // fingerprint (whatever ρ). A fingerprint no larger than this is "below DEM noise": rerun it at
+  // a higher reference strength (or on more paired seeds).
   double fingerprint_noise_norm = 0.0;
   double theta_unclipped = 0.0;  // θ̃.
   double theta = 0.0;            // θ̂ = max(0, θ̃).
@@ -345,6 +346,9 @@ struct JointFit {
 JointFit FitJointly(const std::vector<std::vector<double>>& columns,
                     const std::vector<char>& is_signed, const std::vector<double>& r);
 double NormalQuantile(double p);  // Φ⁻¹(p), p in (0, 1).
+// θ_det = (z_{1−α'} + z_power)/|Wf|, α' = alpha (one-sided) or alpha/2 (two-sided); ∞ for |Wf| = 0.
+// The detectable sizes of FitStage and of the sizing (sizing.h).
+double DetectableStrength(double whitened_norm, double alpha, double power, bool two_sided);
 // P(|T_ν| > |t|) of Student's t (the normal's beyond 10⁶ dof).
 double StudentTwoSidedP(double t, double dof);
 // The per-cell noise of a whitened fingerprint: diag(W diag(v) W) (the moment estimator of the
