@@ -67,6 +67,10 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
   }
   // Domain check on where the loosened particles came from.
   if (loosened_total > 0) {
+    out.loosened_max_x0 = max_x;
+    out.loosened_min_y0 = min_y;
+    out.loosened_max_y0 = max_y;
+    out.loosened_min_z0 = min_z;
     // With the mirror plane the centreline is no wall: only the far side is checked.
     if ((!s.mirror_plane && min_y < margin) || max_y > s.width - margin) {
       out.warnings.push_back(fmt::format(
@@ -90,6 +94,7 @@ BinRupture AnalyzeBinRupture(const BinSettings& s, const ParticleMotion& p) {
   if (s.mirror_plane) {
     int through = 0;
     for (std::size_t i = 0; i < n; ++i) through += p.y[i] < s.YMin() ? 1 : 0;
+    out.through_mirror_plane = through;
     if (through > 0) {
       out.warnings.push_back(fmt::format(
           "{} particle(s) pushed through the mirror plane (centre at y < {:.1f} mm): the half bin "

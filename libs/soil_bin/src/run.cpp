@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 
 #include "figures.h"
@@ -114,6 +115,18 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   BinRunSummary sum;
   sum.condition = c;
   sum.variant = variant.name;
+  // The envelope the bin was sized for: outside it the travel may hold no steady window (faster)
+  // or the failure zone may reach the end wall (deeper).
+  std::optional<SizingTerms> sizing;
+  if (s.sizing.given) {
+    SOILBIN_ASSIGN_OR_RETURN(sizing, ComputeSizing(s));
+    if (c.speed_mm_s > s.sizing.max_speed_mm_s || c.depth_mm > s.sizing.max_depth_mm) {
+      sum.warnings.push_back(fmt::format(
+          "condition {:g} mm/s, {:g} mm lies outside the envelope the bin was sized for (up to "
+          "{:g} mm/s and {:g} mm, sizing): the travel or the length may be too short",
+          c.speed_mm_s, c.depth_mm, s.sizing.max_speed_mm_s, s.sizing.max_depth_mm));
+    }
+  }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) return IoError(out_dir.string() + ": cannot create: " + ec.message());
@@ -331,6 +344,35 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
     prof = std::move(rupture.profile);
     loosened = std::move(rupture.loosened);
     loosened_total = rupture.loosened_total;
+    // How close the loosened soil came to each boundary, and how far ahead of the tool's bottom
+    // front corner (fore_aft_width sin(rake) ahead of the tip) at the end of the travel it reached.
+    sum.through_mirror_plane = rupture.through_mirror_plane;
+    if (loosened_total > 0) {
+      sum.end_wall_clearance_m = s.length - rupture.loosened_max_x0;
+      sum.side_wall_clearance_m = s.width - rupture.loosened_max_y0;
+      if (!s.mirror_plane) {
+        sum.side_wall_clearance_m = std::min(sum.side_wall_clearance_m, rupture.loosened_min_y0);
+      }
+      sum.bottom_clearance_m = rupture.loosened_min_z0;
+      const double front =
+          s.start_x + s.travel +
+          s.shank.fore_aft_width * std::sin(s.shank.rake_angle_deg * std::numbers::pi / 180.0);
+      sum.reach_ahead_m = rupture.loosened_max_x0 - front;
+      sum.reach_ahead_depths = sum.reach_ahead_m / depth;
+      if (sizing && sum.reach_ahead_depths > sizing->failure_zone_depths) {
+        sum.warnings.push_back(fmt::format(
+            "the loosened soil reached {:.0f} mm ({:.2f} depths) ahead of the tool, beyond the "
+            "failure zone the sizing assumes ({:.2f} depths): raise sizing.failure_zone_depths "
+            "(at the deepest depth the bin's end margin is too short)",
+            1e3 * sum.reach_ahead_m, sum.reach_ahead_depths, sizing->failure_zone_depths));
+      }
+    }
+  }
+  if (sizing && s.sizing.auto_travel && !sum.steady_found) {
+    sum.warnings.push_back(fmt::format(
+        "the travel was sized for a {:.2f} s steady window after {:.0f} mm of approach, but the "
+        "steady routine found none: raise sizing.steady_window_s or sizing.approach_depths",
+        sizing->steady_window_s, 1e3 * sizing->approach_m));
   }
   // The active zone is wide enough when no loosened particle started outside it: farther than
   // wake_distance - wall_margin from the shank at every point of its path (sampled every half
@@ -363,6 +405,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       }
       outside += inside ? 0 : 1;
     }
+    sum.beyond_active_zone = outside;
     if (outside > 0) {
       sum.warnings.push_back(fmt::format(
           "{} loosened particle(s) started beyond the active zone (farther than wake_distance "
@@ -424,6 +467,36 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
             {"warnings", sum.warnings},
             {"wall_seconds", sum.wall_seconds}};
   for (const auto& [n, v] : sum.Outputs()) j[n] = std::isfinite(v) ? json(v) : json(nullptr);
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  // The box and the stroke the run used (resolved when the bin file says `auto`).
+  j["length_m"] = s.length;
+  j["travel_m"] = s.travel;
+  j["start_x_m"] = s.start_x;
+  if (sizing) {
+    j["sizing"] = {{"auto_length", s.sizing.auto_length},
+                   {"auto_travel", s.sizing.auto_travel},
+                   {"max_speed_mm_s", s.sizing.max_speed_mm_s},
+                   {"max_depth_mm", s.sizing.max_depth_mm},
+                   {"failure_zone_depths", sizing->failure_zone_depths},
+                   {"failure_zone_m", sizing->failure_zone_m},
+                   {"approach_depths", sizing->approach_depths},
+                   {"approach_m", sizing->approach_m},
+                   {"ramp_m", sizing->ramp_m},
+                   {"running_half_window_s", sizing->running_half_s},
+                   {"steady_window_s", sizing->steady_window_s},
+                   {"travel_m", sizing->travel_m},
+                   {"tool_front_m", sizing->tool_front_m},
+                   {"wall_margin_m", sizing->wall_margin_m},
+                   {"length_m", sizing->length_m}};
+  }
+  j["domain"] = {{"wall_margin_m", s.WallMargin()},
+                 {"end_wall_clearance_m", num(sum.end_wall_clearance_m)},
+                 {"side_wall_clearance_m", num(sum.side_wall_clearance_m)},
+                 {"bottom_clearance_m", num(sum.bottom_clearance_m)},
+                 {"reach_ahead_m", num(sum.reach_ahead_m)},
+                 {"reach_ahead_depths", num(sum.reach_ahead_depths)},
+                 {"beyond_active_zone", sum.beyond_active_zone},
+                 {"through_mirror_plane", sum.through_mirror_plane}};
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "summary.json", j.dump(2) + "\n"));
   sum.outputs.push_back(out_dir / "summary.json");
   return sum;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "schemas/soil_bin_schema.h"
 #include "schemas/sweep_schema.h"
@@ -55,6 +56,66 @@ double BinSettings::WakeDistance() const {
 
 double BinSettings::CoarseGrainingFactor() const {
   return calibrated_diameter > 0 ? particle_diameter / calibrated_diameter : 1.0;
+}
+
+Result<SizingTerms> ComputeSizing(const BinSettings& s) {
+  const BinSizing& z = s.sizing;
+  if (!(z.max_speed_mm_s > 0) || !(z.max_depth_mm > 0)) {
+    return InvalidArgumentError(
+        "sizing: max_speed_mm_s and max_depth_mm (the fastest speed and the deepest depth the bin "
+        "is for) must be given and positive");
+  }
+  std::string sub;
+  if (!s.steady.IsValid(&sub)) return InvalidArgumentError("steady: " + sub);
+  if (!s.shank.IsValid(&sub)) return InvalidArgumentError("shank: " + sub);
+  SizingTerms r;
+  r.speed_m_s = 1e-3 * z.max_speed_mm_s;
+  r.depth_m = 1e-3 * z.max_depth_mm;
+  const double alpha = s.shank.rake_angle_deg * std::numbers::pi / 180.0;
+  if (std::isnan(z.failure_zone_depths)) {
+    if (!(z.friction_angle_deg > 0 && z.friction_angle_deg < 90)) {
+      return InvalidArgumentError("sizing.friction_angle_deg must be in (0, 90)");
+    }
+    // McKyes & Ali (1977): the passive wedge's rupture plane leaves the tool's tip at
+    // beta = 45 deg - phi / 2 to the horizontal and the face rises at the rake angle alpha, so the
+    // surface rupture lies d (cot alpha + cot beta) ahead of the tip.
+    const double beta = (45.0 - 0.5 * z.friction_angle_deg) * std::numbers::pi / 180.0;
+    r.failure_zone_depths = 1.0 / std::tan(alpha) + 1.0 / std::tan(beta);
+  } else {
+    r.failure_zone_depths = z.failure_zone_depths;
+  }
+  r.approach_depths = std::isnan(z.approach_depths) ? r.failure_zone_depths : z.approach_depths;
+  if (!(r.failure_zone_depths > 0) || !(r.approach_depths >= 0)) {
+    return InvalidArgumentError(
+        "sizing: failure_zone_depths must be positive and approach_depths >= 0");
+  }
+  r.failure_zone_m = r.failure_zone_depths * r.depth_m;
+  r.approach_m = r.approach_depths * r.depth_m;
+  r.ramp_m = 0.5 * r.speed_m_s * s.ramp_time;
+  r.running_half_s = s.steady.HalfWindow() / s.steady.rate_hz;
+  r.steady_window_s = std::isnan(z.steady_window_s)
+                          ? s.steady.min_duration_s + s.steady.running_window_s
+                          : z.steady_window_s;
+  if (!(r.steady_window_s >= s.steady.min_duration_s)) {
+    return InvalidArgumentError(fmt::format(
+        "sizing.steady_window_s {} s is shorter than the steady routine's min_duration_s {} s",
+        r.steady_window_s, s.steady.min_duration_s));
+  }
+  r.travel_m = std::max(r.approach_m, r.ramp_m) +
+               r.speed_m_s * (2 * r.running_half_s + r.steady_window_s + s.force_interval_s);
+  r.tool_front_m = s.shank.fore_aft_width * std::sin(alpha);
+  r.wall_margin_m = s.WallMargin();
+  const double travel = z.auto_travel ? r.travel_m : s.travel;
+  r.length_m = s.start_x + travel + r.tool_front_m + r.failure_zone_m + r.wall_margin_m;
+  return r;
+}
+
+Status ApplySizing(BinSettings* s) {
+  if (!s->sizing.auto_length && !s->sizing.auto_travel) return Status::Ok();
+  SOILBIN_ASSIGN_OR_RETURN(const SizingTerms r, ComputeSizing(*s));
+  if (s->sizing.auto_travel) s->travel = r.travel_m;
+  if (s->sizing.auto_length) s->length = r.length_m;
+  return Status::Ok();
 }
 
 Status ToRunSize(const BinSettings& s, dem::Scenario* model) {
@@ -111,6 +172,10 @@ bool BinSettings::IsValid(std::string* error) const {
          "bin.mirror_plane: the half bin must be wider than the half shank plus two diameters");
   }
   need(tool, "the model has no material '" + tool_material + "'");
+  if (e.empty() && sizing.given) {
+    const auto terms = ComputeSizing(*this);
+    if (!terms.ok()) e = terms.status().message();
+  }
   need(calibrated_diameter >= 0, "particles.calibrated_diameter must be >= 0");
   if (e.empty() && calibrated_diameter > 0) {
     dem::Scenario scaled = physics;
@@ -143,7 +208,10 @@ std::string BinSettings::CanonicalText() const {
          (mirror_plane ? std::string("\nmirror_plane=1") : std::string()) +
          (active_zone
               ? fmt::format("\nactive_zone={},{},{}", rest_speed, WakeDistance(), zone_interval)
-              : std::string());
+              : std::string()) +
+         // The envelope changes the warnings (a condition outside it), so the sweep's outputs.
+         (sizing.given ? fmt::format("\nsizing={},{}", sizing.max_speed_mm_s, sizing.max_depth_mm)
+                       : std::string());
 }
 
 std::string Variant::CanonicalText() const {
@@ -235,7 +303,12 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
   s.soil_material = j.value("soil_material", s.soil_material);
   s.tool_material = j.value("tool_material", s.tool_material);
   const json& b = j["bin"];
-  s.length = b["length"].get<double>();
+  // `auto`: sized by ApplySizing once the rest is read (the schema allows a number or "auto").
+  auto number_or_auto = [](const json& v, bool* is_auto) {
+    *is_auto = v.is_string();
+    return *is_auto ? 1.0 : v.get<double>();  // 1.0: a placeholder until ApplySizing.
+  };
+  s.length = number_or_auto(b["length"], &s.sizing.auto_length);
   s.width = b["width"].get<double>();
   s.height = b["height"].get<double>();
   s.mirror_plane = b.value("mirror_plane", s.mirror_plane);
@@ -263,7 +336,7 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
   }
   const json& t = j["tool"];
   s.start_x = t["start_x"].get<double>();
-  s.travel = t["travel"].get<double>();
+  s.travel = number_or_auto(t["travel"], &s.sizing.auto_travel);
   s.ramp_time = Num(t, "ramp_time", s.ramp_time);
   if (j.contains("output")) {
     const json& o = j["output"];
@@ -303,6 +376,24 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
     o.spike_window_s = Num(st, "spike_window_s", o.spike_window_s);
   }
   s.num_threads = j.value("threads", s.num_threads);
+  if (j.contains("sizing")) {
+    const json& z = j["sizing"];
+    auto& o = s.sizing;
+    o.given = true;
+    o.max_speed_mm_s = Num(z, "max_speed_mm_s", o.max_speed_mm_s);
+    o.max_depth_mm = Num(z, "max_depth_mm", o.max_depth_mm);
+    o.steady_window_s = Num(z, "steady_window_s", o.steady_window_s);
+    o.friction_angle_deg = Num(z, "friction_angle_deg", o.friction_angle_deg);
+    o.failure_zone_depths = Num(z, "failure_zone_depths", o.failure_zone_depths);
+    o.approach_depths = Num(z, "approach_depths", o.approach_depths);
+  } else if (s.sizing.auto_length || s.sizing.auto_travel) {
+    return InvalidArgumentError(source.string() +
+                                ": bin.length or tool.travel is 'auto' but there is no sizing "
+                                "section (sizing: {max_speed_mm_s, max_depth_mm})");
+  }
+  if (const Status st = ApplySizing(&s); !st.ok()) {
+    return InvalidArgumentError(source.string() + ": " + st.message());
+  }
   std::string error;
   if (!s.IsValid(&error)) return InvalidArgumentError(source.string() + ": " + error);
   return s;

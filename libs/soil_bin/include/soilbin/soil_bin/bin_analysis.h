@@ -59,7 +59,15 @@ struct BinRupture {
   double section_sd_mm2 = std::numeric_limits<double>::quiet_NaN();  // With >= 2 found.
   std::vector<profile::ProfilePoint> profile;  // The section nearest SectionX() (mm).
   std::vector<std::string> warnings;           // The domain check.
-  std::vector<char> loosened;                  // Per particle: moved beyond the threshold.
+  // The loosened particles' extreme bed positions (m; NaN when none was loosened): the domain
+  // check's measures of how close the disturbance came to the end wall, the far side wall and the
+  // bottom.
+  double loosened_max_x0 = std::numeric_limits<double>::quiet_NaN();
+  double loosened_min_y0 = std::numeric_limits<double>::quiet_NaN();
+  double loosened_max_y0 = std::numeric_limits<double>::quiet_NaN();
+  double loosened_min_z0 = std::numeric_limits<double>::quiet_NaN();
+  int through_mirror_plane = 0;  // Particle centres behind the mirror plane at the end.
+  std::vector<char> loosened;    // Per particle: moved beyond the threshold.
   int loosened_total = 0;
 };
 

@@ -48,6 +48,56 @@ namespace soilbin::soil_bin {
 // The mirror plane's material (added to the model when BinSettings::mirror_plane is set).
 inline constexpr char kMirrorMaterial[] = "mirror_plane";
 
+// Automatic sizing of the bin length and the tool's travel (`bin: {length: auto}`,
+// `tool: {travel: auto}`, `sizing: {...}`; docs/resolution.md, "Only the bin length the steady
+// window needs"). The bin is sized once, for the design envelope of the conditions it is meant
+// for (the fastest speed and the deepest depth of a sweep: one box and one bed for all of them),
+// from what the lab's steady-state routine needs and how far the soil fails ahead of the tool:
+//
+//   r        = failure_zone_depths x D           forward rupture distance at the deepest depth D
+//                                                (default cot(alpha) + cot(45 deg - phi / 2):
+//                                                McKyes & Ali 1977's passive wedge, alpha the
+//                                                rake angle, phi = friction_angle_deg)
+//   a        = approach_depths x D               travel before the draft is steady (default r:
+//                                                the surcharge ahead of the tool builds up over
+//                                                one failure zone)
+//   h        = steady.HalfWindow() / rate_hz     the running average's half window (s)
+//   travel   = max(a, v ramp_time / 2) + v (2 h + steady_window_s + force_interval_s)
+//   length   = start_x + travel + fore_aft_width sin(alpha) + r + wall_margin
+//
+// with v the fastest speed: the steady window is a time (the routine's min_duration_s), so a
+// fixed travel holds the shortest window at the fastest speed. The tool reaches the speed after
+// ramp_time, having covered v ramp_time / 2; from then on the window needs h of running average
+// before it and after it, and steady_window_s (default min_duration_s + running_window_s: the
+// band test may trim the ends) inside. The tool's bottom front corner is fore_aft_width sin(alpha)
+// ahead of its tip; the failure zone reaches r ahead of that at the end of the travel; the domain
+// check's wall margin is kept free beyond it.
+struct BinSizing {
+  bool auto_length = false, auto_travel = false;
+  double max_speed_mm_s = std::numeric_limits<double>::quiet_NaN();  // The envelope.
+  double max_depth_mm = std::numeric_limits<double>::quiet_NaN();
+  double steady_window_s = std::numeric_limits<double>::quiet_NaN();  // NaN: see above.
+  double friction_angle_deg = 30.0;  // phi, for the default failure_zone_depths.
+  double failure_zone_depths = std::numeric_limits<double>::quiet_NaN();  // NaN: McKyes & Ali.
+  double approach_depths = std::numeric_limits<double>::quiet_NaN();  // NaN: failure_zone_depths.
+  // Given: a `sizing` section (the envelope is then checked by every run, auto or not).
+  bool given = false;
+};
+
+// The rule's terms, every one in m (or s, or depths where named), for summary.json.
+struct SizingTerms {
+  double speed_m_s = 0, depth_m = 0;
+  double failure_zone_depths = 0, failure_zone_m = 0;  // r / D, r.
+  double approach_depths = 0, approach_m = 0;          // a / D, a.
+  double ramp_m = 0;                                   // v ramp_time / 2.
+  double running_half_s = 0;                           // h.
+  double steady_window_s = 0;                          // The window the travel provides.
+  double travel_m = 0;                                 // The rule's travel.
+  double tool_front_m = 0;                             // fore_aft_width sin(alpha).
+  double wall_margin_m = 0;
+  double length_m = 0;  // The rule's length for the travel in use (the given or the rule's).
+};
+
 struct BinSettings {
   std::string name = "soil_bin";
   // Materials, pairs, time step, damping, gravity and seed of the DEM model (its particles,
@@ -117,6 +167,7 @@ struct BinSettings {
   double wake_distance = std::numeric_limits<double>::quiet_NaN();
   int zone_interval = 50;
   signal::SteadyStateOptions steady;  // Default: soilbin-draft's defaults.
+  BinSizing sizing;                   // `length: auto`, `travel: auto` (ApplySizing).
   int num_threads = 0;                // DEM threads per run (0: all cores).
   bool figures = true;                // Velocity views and energy plot (gnuplot).
 
@@ -139,6 +190,15 @@ struct BinSettings {
   // Canonical text of everything that affects the results (for fingerprints).
   std::string CanonicalText() const;
 };
+
+// The sizing rule's arithmetic (BinSizing's equations) on the settings as they are: the envelope
+// and the steady options, shank, start_x, ramp, force interval and wall margin; the length term
+// uses the travel the settings have unless sizing.auto_travel. Errors: no envelope (max speed and
+// depth), or a steady_window_s shorter than steady.min_duration_s.
+Result<SizingTerms> ComputeSizing(const BinSettings& s);
+// Sets travel (auto_travel) and then length (auto_length) from ComputeSizing; nothing when
+// neither is auto.
+Status ApplySizing(BinSettings* s);
 
 // Reads a soil-bin file (YAML, data_schema/soil_bin.schema.json; docs/soil-bin.md). Relative
 // paths are relative to the file. Errors name the file and the key.
@@ -220,6 +280,16 @@ struct BinRunSummary {
   double max_wall_force_ratio = 0;
   // Active zone: the mean fraction of the particles frozen over the run's steps (0 without it).
   double frozen_fraction = 0;
+  // The domain check's measures (NaN when nothing was loosened): how close the loosened soil came
+  // to each boundary, from its bed positions (m), and how far ahead of the tool's bottom front
+  // corner at the end of the travel it reached (m and in depths of this condition).
+  double end_wall_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  double side_wall_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  double bottom_clearance_m = std::numeric_limits<double>::quiet_NaN();
+  double reach_ahead_m = std::numeric_limits<double>::quiet_NaN();
+  double reach_ahead_depths = std::numeric_limits<double>::quiet_NaN();
+  int beyond_active_zone = 0;         // Loosened particles that started outside the active zone.
+  int through_mirror_plane = 0;       // Particle centres pushed through the mirror plane.
   std::vector<std::string> warnings;  // Domain too tight, and the like.
   double wall_seconds = 0;
   std::vector<std::filesystem::path> outputs;
