@@ -123,5 +123,20 @@ TEST(BinSizingTest, RefusalsAndTheFingerprint) {
   EXPECT_FALSE(ComputeSizing(*plain).ok());  // No envelope.
 }
 
+TEST(BinSizingTest, TheResolvedArticleBinIsTheRulesForTheArticlesEnvelope) {
+  // sample_data/dem/soil_bin_article_resolved.yaml (not run in tests): the lab's steady windows
+  // (100 Hz, h = 13 samples = 0.13 s, 0.5 s + 0.25 s), 450 mm/s and 250 mm, 12 mm particles.
+  auto s = LoadBinFile(testing::SampleDataPath("dem/soil_bin_article_resolved.yaml"));
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  const double k = 1.0 + std::sqrt(3.0);
+  const double travel = 0.25 * k + 0.45 * (2 * 0.13 + 0.75 + 0.01);
+  EXPECT_NEAR(s->travel, travel, 1e-12);
+  EXPECT_NEAR(s->length, 0.30 + travel + 0.110 / std::sqrt(2.0) + 0.25 * k + 0.018, 1e-12);
+  EXPECT_NEAR(s->travel, 1.142, 5e-4);
+  EXPECT_NEAR(s->length, 2.221, 5e-4);
+  EXPECT_TRUE(s->mirror_plane);
+  EXPECT_TRUE(s->active_zone);
+}
+
 }  // namespace
 }  // namespace soilbin::soil_bin

@@ -488,6 +488,14 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
                    {"tool_front_m", sizing->tool_front_m},
                    {"wall_margin_m", sizing->wall_margin_m},
                    {"length_m", sizing->length_m}};
+    // The approach the run needed: the tool's travel where the steady window's running average
+    // starts (t_start - h), against the rule's approach_m.
+    if (sum.steady_found) {
+      const double t_a = sum.steady_start_s - sizing->running_half_s;
+      j["sizing"]["measured_approach_m"] =
+          t_a <= s.ramp_time ? 0.5 * speed * t_a * t_a / std::max(s.ramp_time, 1e-12)
+                             : speed * (t_a - 0.5 * s.ramp_time);
+    }
   }
   j["domain"] = {{"wall_margin_m", s.WallMargin()},
                  {"end_wall_clearance_m", num(sum.end_wall_clearance_m)},
