@@ -15,14 +15,15 @@
 #   15      18,736     3.28e-7              5.63e-7
 #   12      36,570     4.03e-7              4.89e-7
 # and, at a load of 1.2-1.4 before the others started, 3.09e-7 (18 mm) and 3.52e-7 (15 mm) for the
-# run: the load inflates the user time by 1/0.64 (shared cores and caches). Extrapolated to one
+# run: the load inflates the user time by 1/0.64 (shared cores and caches; the bed stage run with
+# OMP_NUM_THREADS=1, as the bed uses the model's thread count, not `threads`). Extrapolated to one
 # full condition at the slowest speed and the deepest depth (350 mm/s, 250 mm: the most steps):
 # 205,300 particles in the half bin, time step 7.2e-5 s (0.2 Rayleigh), bed 9,744 steps + run
 # 45,767 steps = 2.0e9 + 9.4e9 particle-steps:
-#   quiet machine (x 0.64):  3,500 CPU s on one thread; 31 min on two (speed-up 1.9 of the DEM
+#   quiet machine (x 0.64):  3,460 CPU s on one thread; 30 min on two (speed-up 1.9 of the DEM
 #                            core on two threads, docs/dem-engine.md, quiet machine)
 #   at load 7-8.5:           5,400 CPU s; 47 min on two threads if they got both cores
-# 14 mm would take 18 min (quiet) / 27 min (loaded), 10 mm 1.5-2.5 h. Peak memory ~2.7 GB (the
+# 14 mm would take 17 min (quiet) / 27 min (loaded), 13 mm 23 / 36 min. Peak memory ~2.7 GB (the
 # bed stage, 13 kB per particle measured at 12 mm). The active zone is not credited: with the
 # wake distance at the failure zone's 0.70 m it freezes perhaps a third of the bed on average
 # (the far bed ahead early, the furrow behind late), worth about 10 % (docs/resolution.md §5).
