@@ -32,6 +32,11 @@
 # the depth), so the sweep is about 5.9 h on a quiet machine, 9 h at load 7-8.5
 # (benchmarks/dem/article_bin.sh; not run).
 #
+# RUN AT 20 mm (this file with diameter 0.020, one thread, 350 mm/s, 250 mm; docs/resolution.md
+# §7): 44,474 particles, user 729 s, wall 1,123 s at load 4-7, 572 MB; a 2.8 s steady window
+# (draft 353 N), the steady state reached after 63 mm of travel (the rule allows 683 mm); the
+# domain check reports every wall, from the coarse bed's creep over the 3.3 s stroke.
+#
 # WHAT IS NOT KNOWN: whether 12 mm is resolved (the half shank, 12.5 mm, is one particle wide; the
 # resolution ladder of §4 was not converged at 10 mm on a 40 mm deep bin), and the seed-to-seed CV
 # the issue asks for (2 % draft, 5 % rupture): no seed of this file has been run. The band of the
