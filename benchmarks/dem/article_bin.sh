@@ -42,7 +42,8 @@ wall, user, syst, rss = open(tf).read().split()[-4:]
 s = json.load(open(os.path.join(d, "summary.json"))) if os.path.exists(os.path.join(d, "summary.json")) else {}
 f = lambda k, sub=None: "" if (sub or s).get(k) is None else f"{(sub or s)[k]:.6g}"
 dom = s.get("domain", {})
-print(",".join([seed, speed, depth, with_bed, str(s.get("particles", "")), str(s.get("steps", "")), wall,
+n_p = s.get("particles")
+print(",".join([seed, speed, depth, with_bed, "" if n_p is None else str(int(n_p)), str(s.get("steps", "")), wall,
                 user, syst, rss, l0, l1, f("draft_N"), f("vertical_N"), f("rupture_mm2"),
                 f("rupture_section_sd_mm2"), f("steady_found"), f("domain_warnings"),
                 f("reach_ahead_depths", dom) if dom else "", f("frozen_fraction"),
