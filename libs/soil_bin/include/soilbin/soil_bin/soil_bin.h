@@ -27,7 +27,10 @@
 //     rupture height (depth of the cavity below the fitted surface) exactly as for photographs.
 //  4. Domain check: warnings (also in the summary) when loosened particles come within
 //     wall_margin of a side wall, the bottom or the front end wall, or when the horizontal force
-//     on a wall changes during the steady window by more than wall_force_ratio x the draft.
+//     on a wall changes during the steady window by more than wall_force_ratio x the draft; the
+//     loosened soil's clearances to the walls and its reach ahead of the tool are in the summary
+//     (BinRunSummary), and with a `sizing` section a reach beyond the assumed failure zone or a
+//     condition outside the envelope warns too.
 #ifndef SOILBIN_SOIL_BIN_SOIL_BIN_H_
 #define SOILBIN_SOIL_BIN_SOIL_BIN_H_
 
