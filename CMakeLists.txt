@@ -13,6 +13,7 @@ option(SOILBIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(SOILBIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOILBIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOILBIN_BUILD_BENCHMARKS "Build the google/benchmark programs" ON)
+option(SOILBIN_PCH "Precompiled headers for the libraries and the tests (g++; on in ci and asan)" OFF)
 option(SOILBIN_FUZZ "Build the libFuzzer harnesses, target fuzzers (clang; the fuzz preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -42,3 +43,5 @@ endif()
 if(SOILBIN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
   add_subdirectory(benchmarks)
 endif()
+# Every target is known now: each library and test gets its precompiled header (SOILBIN_PCH).
+soilbin_apply_pch()

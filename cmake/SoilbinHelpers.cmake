@@ -21,6 +21,104 @@ if(SOILBIN_FUZZ)
   target_link_options(soilbin_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Precompiled headers (SOILBIN_PCH, on in the ci and asan presets): the libraries share one
+# precompiled header of the standard library and {fmt}, the test binaries one that adds
+# GoogleTest; each is compiled once and force-included into every source of the targets that
+# reuse it (`REUSE_FROM`). A precompiled header is only valid in a compile with the same flags, so
+# there is one per set of flags: -fPIC (libraries) or not (test executables), and with or
+# without -fopenmp (what links soilbin::dem gets OpenMP's flags): soilbin_lib_pch,
+# soilbin_lib_omp_pch, soilbin_test_pch, soilbin_test_omp_pch. Which one a target gets is decided
+# at the end of the configure (soilbin_apply_pch, called by the top-level CMakeLists.txt), once
+# every target's dependencies are known. Only headers that nearly every file already includes
+# are in them (counted with `g++ -M`, docs/reliability.md): a header most files do not include
+# (nlohmann/json, Eigen, OpenCV) would cost those files more to load than it saves the rest, and
+# would let a library use a dependency it does not declare. The code is the same with and
+# without: the headers are ones the sources include, compiled with the same flags; a
+# precompiled header that does not match a compile's flags is an error (-Winvalid-pch with
+# -Werror), never a silent fallback. The cost: a missing #include of one of these headers goes
+# unseen in a PCH build; the default preset (no PCH) sees it.
+set(SOILBIN_PCH_STD_HEADERS <algorithm> <array> <cmath> <filesystem> <functional> <iomanip>
+    <limits> <map> <memory> <numbers> <optional> <sstream> <string> <string_view> <tuple>
+    <unordered_map> <utility> <variant> <vector> <fmt/format.h>)
+if(SOILBIN_PCH)
+  set(_anchor "${CMAKE_BINARY_DIR}/soilbin_pch_anchor.cpp")
+  file(CONFIGURE OUTPUT "${_anchor}" CONTENT "// The one source of a precompiled-header target.\n")
+  set(_variants lib)
+  if(SOILBIN_BUILD_TESTS)
+    list(APPEND _variants test)
+  endif()
+  foreach(kind IN LISTS _variants)
+    set(_omp "")
+    if(OpenMP_CXX_FOUND)
+      set(_omp _omp)
+    endif()
+    foreach(suffix "" ${_omp})
+      set(_pch soilbin_${kind}${suffix}_pch)
+      add_library(${_pch} STATIC "${_anchor}")
+      target_link_libraries(${_pch} PRIVATE fmt::fmt soilbin_build_flags)
+      if(suffix)
+        target_link_libraries(${_pch} PRIVATE OpenMP::OpenMP_CXX)
+      endif()
+      if(kind STREQUAL "lib")
+        set_target_properties(${_pch} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+        target_precompile_headers(${_pch} PRIVATE ${SOILBIN_PCH_STD_HEADERS})
+      else()
+        target_link_libraries(${_pch} PRIVATE GTest::gtest)
+        target_precompile_headers(${_pch} PRIVATE ${SOILBIN_PCH_STD_HEADERS} <gtest/gtest.h>)
+      endif()
+    endforeach()
+  endforeach()
+endif()
+
+# True in `out` when `target` is compiled with -fopenmp: its own link libraries (private ones
+# included) and, from there, the public interface of each dependency, as CMake propagates
+# compile options ($<LINK_ONLY:...> entries carry none).
+function(_soilbin_compiles_with_openmp out target)
+  set(${out} FALSE PARENT_SCOPE)
+  get_target_property(_todo ${target} LINK_LIBRARIES)
+  set(_seen "")
+  while(_todo)
+    list(POP_FRONT _todo _t)
+    if(NOT _t OR _t MATCHES "^\\$<LINK_ONLY:" OR _t IN_LIST _seen OR NOT TARGET "${_t}")
+      continue()
+    endif()
+    list(APPEND _seen "${_t}")
+    get_target_property(_aliased ${_t} ALIASED_TARGET)
+    if(_aliased)
+      list(APPEND _todo ${_aliased})
+      continue()
+    endif()
+    get_target_property(_opts ${_t} INTERFACE_COMPILE_OPTIONS)
+    if(_opts MATCHES "-fopenmp")
+      set(${out} TRUE PARENT_SCOPE)
+      return()
+    endif()
+    get_target_property(_deps ${_t} INTERFACE_LINK_LIBRARIES)
+    if(_deps)
+      list(APPEND _todo ${_deps})
+    endif()
+  endwhile()
+endfunction()
+
+# Gives every library and test binary made by the helpers below its precompiled header (see
+# SOILBIN_PCH above). Called once, at the end of the top-level CMakeLists.txt.
+function(soilbin_apply_pch)
+  if(NOT SOILBIN_PCH)
+    return()
+  endif()
+  foreach(kind lib test)
+    get_property(_targets GLOBAL PROPERTY SOILBIN_PCH_${kind}_TARGETS)
+    foreach(t IN LISTS _targets)
+      _soilbin_compiles_with_openmp(_omp ${t})
+      if(_omp)
+        target_precompile_headers(${t} REUSE_FROM soilbin_${kind}_omp_pch)
+      else()
+        target_precompile_headers(${t} REUSE_FROM soilbin_${kind}_pch)
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+
 # A folder that is still being written (no sources yet, or a dependency that is not a target)
 # is skipped with a warning instead of failing the whole configure, so that work in progress in
 # one folder never blocks building the others. scripts/test fails when a configure reports one:
@@ -111,6 +209,7 @@ function(_soilbin_library)
   target_link_libraries(${_target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS}
                         soilbin_build_flags)
   set_target_properties(${_target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_property(GLOBAL APPEND PROPERTY SOILBIN_PCH_lib_TARGETS ${_target})
 endfunction()
 
 # soilbin_app(NAME <program-name> SOURCES ... DEPS ...): a thin command-line main over libs/.
@@ -169,6 +268,7 @@ function(soilbin_test)
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
                         GTest::gtest_main soilbin_build_flags)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  set_property(GLOBAL APPEND PROPERTY SOILBIN_PCH_test_TARGETS ${ARG_NAME})
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
                                   LABELS ${_label})
