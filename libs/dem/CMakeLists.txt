@@ -21,10 +21,11 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(soilbin_dem PUBLIC OpenMP::OpenMP_CXX)
 endif()
 # The inner loops take many square roots; without errno they compile to the bare instruction
-# (same, correctly rounded result). Portable: no -march, no fast-math.
+# (same, correctly rounded result). Portable: no -march, no fast-math. The flag defines
+# __NO_MATH_ERRNO__, so these files cannot use the library's precompiled header (SOILBIN_PCH).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(
     src/simulation_impl.cpp src/neighbor_list.cpp src/wall_contacts.cpp src/pair_forces.cpp
     src/integrator.cpp src/active_zone.cpp src/energy_ledger.cpp PROPERTIES COMPILE_OPTIONS
-    -fno-math-errno)
+    -fno-math-errno SKIP_PRECOMPILE_HEADERS ON)
 endif()
