@@ -16,6 +16,18 @@ option(SOILBIN_BUILD_BENCHMARKS "Build the google/benchmark programs" ON)
 option(SOILBIN_PCH "Precompiled headers for the libraries and the tests (g++; on in ci and asan)" OFF)
 option(SOILBIN_FUZZ "Build the libFuzzer harnesses, target fuzzers (clang; the fuzz preset)" OFF)
 
+# ccache caches a compile that uses a precompiled header only with these sloppiness settings
+# (it cannot see what the .gch defines, and the .gch is newer than the compile's start); without
+# them every such compile is uncached. CI builds without ccache, developers with it.
+if(SOILBIN_PCH AND CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(_sloppiness pch_defines,time_macros,include_file_mtime,include_file_ctime)
+  if(DEFINED ENV{CCACHE_SLOPPINESS})
+    string(APPEND _sloppiness ",$ENV{CCACHE_SLOPPINESS}")
+  endif()
+  set(CMAKE_CXX_COMPILER_LAUNCHER env "CCACHE_SLOPPINESS=${_sloppiness}"
+      ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SoilbinDependencies)
 include(SoilbinHelpers)
