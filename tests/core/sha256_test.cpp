@@ -89,7 +89,9 @@ TEST(Sha256Test, RecognisesHexDigests) {
   EXPECT_TRUE(IsSha256Hex(Sha256Hex("abc")));
   EXPECT_FALSE(IsSha256Hex("abc"));
   EXPECT_FALSE(IsSha256Hex(std::string(64, 'A')));
-  EXPECT_FALSE(IsSha256Hex(std::string(63, 'a') + "g"));
+  // 63 hex digits and a 'g' (append, not operator+: g++ 12's -Warray-bounds misfires on the
+  // inlined operator+ here when the standard headers come from a precompiled header).
+  EXPECT_FALSE(IsSha256Hex(std::string(63, 'a').append("g")));
 }
 
 }  // namespace
