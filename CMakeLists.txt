@@ -13,7 +13,7 @@ option(SOILBIN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(SOILBIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOILBIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOILBIN_BUILD_BENCHMARKS "Build the google/benchmark programs" ON)
-option(SOILBIN_PCH "Precompiled headers for the libraries and the tests (g++; on in ci and asan)" OFF)
+option(SOILBIN_PCH "Precompiled headers for the libraries and the tests (g++; on in the ci preset)" OFF)
 option(SOILBIN_FUZZ "Build the libFuzzer harnesses, target fuzzers (clang; the fuzz preset)" OFF)
 
 # ccache caches a compile that uses a precompiled header only with these sloppiness settings

@@ -21,7 +21,7 @@ if(SOILBIN_FUZZ)
   target_link_options(soilbin_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Precompiled headers (SOILBIN_PCH, on in the ci and asan presets): the libraries share one
+# Precompiled headers (SOILBIN_PCH, on in the ci preset): the libraries share one
 # precompiled header of the standard library and {fmt}, the test binaries one that adds
 # GoogleTest; each is compiled once and force-included into every source of the targets that
 # reuse it (`REUSE_FROM`). A precompiled header is only valid in a compile with the same flags, so
