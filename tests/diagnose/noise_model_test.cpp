@@ -116,6 +116,22 @@ TEST(DiagnoseNoiseModel, JointFitKeepsEffectsNonNegativeAndRecalibrationsFree) {
   }());
 }
 
+TEST(DiagnoseNoiseModel, NoncentralChiSquareTailMatchesTheNormalForOneDof) {
+  // χ²_1(λ) is (Z + √λ)²: P(> x) = Φ(−√x − √λ) + Φ(√λ − √x), in closed form.
+  const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  for (double lambda : {0.0, 0.5, 4.0, 25.0, 100.0})
+    for (double x : {0.1, 1.0, 3.84, 10.0, 40.0}) {
+      const double exact =
+          phi(-std::sqrt(x) - std::sqrt(lambda)) + phi(std::sqrt(lambda) - std::sqrt(x));
+      EXPECT_NEAR(NoncentralChiSquareUpperTail(x, 1, lambda), exact, 1e-9)
+          << "x " << x << " lambda " << lambda;
+    }
+  // Its mean is k + λ: at many dof the tail at the mean is near ½ (the skew puts it below).
+  const double t = NoncentralChiSquareUpperTail(30.0 + 33.0, 30, 33.0);
+  EXPECT_GT(t, 0.40);
+  EXPECT_LT(t, 0.50);
+}
+
 TEST(DiagnoseNoiseModel, SignedBayesFactorMatchesQuadrature) {
   for (double a : {-1.2, -0.3, 0.0, 0.4, 1.5})
     for (double s : {0.1, 0.5, 1.0}) {
@@ -389,10 +405,51 @@ TEST(DiagnoseCases, NullSessionAgreesAndStatesWhatItCouldNotSee) {
     EXPECT_TRUE(std::isfinite(s.detectable_theta));
     EXPECT_NE(dx.summary.find(s.name + " "), std::string::npos);
   }
-  // The detectable size follows the fingerprint: θ_det·|Wf| = z_{0.95} + z_{0.8}.
+  // The detectable size is the gate's (AnEffectAtItsDetectableSizeMakesTheGateFireWithThePower).
   const double shift_det = dx.shifts[0].detectable_theta * 10.0;
   std::printf("null: a common draft shift detectable from %.1f %%\n", shift_det);
   EXPECT_GT(shift_det, 6.0);  // Never below the bed-to-bed scatter it has to beat.
+}
+
+// The detectable size is what the verdict promises: "effects smaller than these cannot be told
+// from the model's own scatter here (found at the gate's level with 80 % probability)". The
+// diagnosis only goes on when the gate fires, so an effect hidden at θ_det must make the gate fire
+// in about 80 % of the sessions (not only the candidate's own one-sided test, whose size is
+// 2.49/|Wf|: the omnibus χ² over all N cells at α/(1 + O) needs a noncentrality several times
+// larger, the detectable θ about 2.3 times larger on this grid), and the effect raises the SEs
+// that are relative to the measured means (the session's, not the null's).
+TEST(DiagnoseCases, AnEffectAtItsDetectableSizeMakesTheGateFireWithThePower) {
+  SyntheticSpec null_spec = OtherPacking(61001);
+  const auto null_syn = MakeSynthetic(null_spec);
+  auto null_d = Diagnose(null_syn.dataset, LabIsDem());
+  ASSERT_TRUE(null_d.ok());
+  const int trials = 200;
+  for (const char* name : {"liquid_bridge", "tool_adhesion", "rate_damping"}) {
+    double theta_det = 0.0;
+    for (const auto& s : null_d.value().candidates)
+      if (s.name == name) theta_det = s.detectable_theta;
+    ASSERT_GT(theta_det, 0.0) << name;
+    ASSERT_TRUE(std::isfinite(theta_det)) << name;
+    int fired = 0;
+    for (int t = 0; t < trials; ++t) {
+      SyntheticSpec spec = OtherPacking(62000 + t);
+      spec.hidden = name;
+      spec.hidden_theta = theta_det;
+      const auto syn = MakeSynthetic(spec);
+      auto d = Diagnose(syn.dataset, LabIsDem());
+      ASSERT_TRUE(d.ok());
+      if (!d.value().gate_passed) ++fired;
+    }
+    const double power = fired / double(trials);
+    std::printf("%s hidden at its detectable θ %.3f: the gate fires in %d/%d (promised %.0f %%)\n",
+                name, theta_det, fired, trials, 100.0 * LabIsDem().detect_power);
+    // Binomial SD at 80 % over 200: 2.8 %; the SEs and τ are estimated per session, and the
+    // gate's power is taken as the largest of its tests' (a lower bound of the union's: for a
+    // near-uniform fingerprint the shift test adds to the omnibus), so a wider band: measured
+    // 0.705, 0.935, 0.80 for these three (the candidate's own test's size gave 0.11, 0.18, 0.165).
+    EXPECT_GE(power, 0.65) << name;
+    EXPECT_LE(power, 0.97) << name;
+  }
 }
 
 TEST(DiagnoseCases, TheResolutionLineSaysWhenTheModelIsNotResolved) {

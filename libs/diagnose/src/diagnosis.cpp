@@ -560,14 +560,117 @@ CandidateScore Score(const Fit& fit, const std::string& name, int num_cells, dou
   return s;
 }
 
-// θ_det and the relative change of each output at it.
+}  // namespace
+
+double NoncentralChiSquareUpperTail(double x, int k, double lambda) {
+  if (!(lambda > 0.0)) return stats::ChiSquareUpperTail(x, k);
+  const double mu = 0.5 * lambda;
+  const int j0 = std::max(0, static_cast<int>(std::floor(mu - 12.0 * std::sqrt(mu) - 12.0)));
+  const int j1 = static_cast<int>(std::ceil(mu + 12.0 * std::sqrt(mu) + 12.0));
+  double sum = 0.0;
+  for (int j = j0; j <= j1; ++j) {
+    const double log_w = -mu + j * std::log(mu) - std::lgamma(j + 1.0);
+    sum += std::exp(log_w) * stats::ChiSquareUpperTail(x, k + 2 * j);
+  }
+  return std::min(1.0, sum);
+}
+
+namespace {
+
+// The critical value x of a decreasing tail function (tail(x) = level), by bisection.
+template <typename Tail>
+double CriticalValue(Tail tail, double level) {
+  double lo = 0.0, hi = 1.0;
+  while (tail(hi) > level && hi < 1e12) hi *= 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-10 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (tail(mid) > level ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+// The probability that the gate fires when the truth is the baseline plus θ·f (f whitened over
+// the scoring cells): the gate fires when the omnibus test or one of the O shift tests is below
+// α/(1 + O). Under θf the omnibus χ² over the gate's N cells is noncentral with λ = θ²|Wf|², the
+// shift statistic t_o is (Student, its ν_eff) shifted by μ_o = θ (Wg_o·Wf)/|Wg_o|. The union's
+// probability is at least the largest of the tests' own: that lower bound is returned (the tests
+// are positively dependent, so it is close when one of them dominates).
+double GatePower(const Diagnosis& d, const std::vector<double>& wf,
+                 const std::vector<std::vector<double>>& wshift, double theta) {
+  const int n_all = static_cast<int>(d.cells.size());
+  const int outputs = static_cast<int>(wshift.size());
+  const double level = d.options.gate_alpha / (1.0 + outputs);
+  const double chi2_crit =
+      CriticalValue([&](double x) { return stats::ChiSquareUpperTail(x, n_all); }, level);
+  double power = NoncentralChiSquareUpperTail(chi2_crit, n_all, theta * theta * Dot(wf, wf));
+  for (int o = 0; o < outputs; ++o) {
+    const double gg = Dot(wshift[o], wshift[o]);
+    if (!(gg > 0.0)) continue;
+    const double mu = theta * Dot(wshift[o], wf) / std::sqrt(gg);
+    const double nu = o < static_cast<int>(d.shift_dof.size())
+                          ? d.shift_dof[o]
+                          : std::numeric_limits<double>::infinity();
+    const double t_crit = CriticalValue([&](double t) { return StudentTwoSidedP(t, nu); }, level);
+    // P(|t_o| > t_crit) with t_o ≈ μ + T_ν: the two tails of the shifted Student variable.
+    const auto upper = [&](double x) {  // P(T_ν > x)
+      const double half = 0.5 * StudentTwoSidedP(x, nu);
+      return x >= 0.0 ? half : 1.0 - half;
+    };
+    const double up = upper(t_crit - mu), dn = upper(t_crit + mu);
+    power = std::max(power, std::min(1.0, up + dn));
+  }
+  return power;
+}
+
+namespace {
+
+// θ_det and the relative change of each output at it: the smallest strength at which the gate
+// fires with probability detect_power (GatePower, bisection; θ ≥ 0, and the same size of either
+// sign for a two-sided candidate, the gate being symmetric). Before the gate fires nothing is
+// fitted, so this, not the candidate's own one-sided test (whose size (z_{1−α} + z_power)/|Wf| is
+// about 2.3 times smaller on a 30-cell grid), is what an "agrees" could not have seen.
+// An effect moves the measured means, and with them every part of SE that is relative to them
+// (the replicate CV, the lab's one-run scatter with --reference-is-dem): at θ the fingerprint is
+// taken in the SEs of that session, SE_i(θ)² = (SE_i² − s²_DEM,i)(1 + θΔ_i/ȳ_i)² + s²_DEM,i,
+// with Δ_i = raw_change, and so do the loadings: a_i(θ) = √(τ²ŷ_i² + τ_lab²(ȳ_i + θΔ_i)²)/SE_i(θ).
 void Detectability(const Dataset& ds, const Diagnosis& d, const std::vector<double>& wf,
-                   const std::vector<double>& raw_change, bool two_sided, CandidateScore* s) {
+                   const std::vector<std::vector<double>>& wshift,
+                   const std::vector<double>& raw_change, CandidateScore* s) {
   const double norm = std::sqrt(Dot(wf, wf));
-  const double alpha = d.options.gate_alpha;
-  const double z = NormalQuantile(1.0 - (two_sided ? alpha / 2.0 : alpha)) +
-                   NormalQuantile(d.options.detect_power);
-  s->detectable_theta = norm > 0.0 ? z / norm : std::numeric_limits<double>::infinity();
+  const double power = d.options.detect_power;
+  std::vector<int> out;
+  for (int i : d.scoring_cells) out.push_back(d.cells[i].output);
+  // The whitened fingerprint in the SEs of a session with the effect at θ.
+  const auto wf_at = [&](double theta) {
+    std::vector<double> f(raw_change.size(), 0.0), a(raw_change.size(), 0.0);
+    for (std::size_t j = 0; j < raw_change.size(); ++j) {
+      const ResidualCell& c = d.cells[d.scoring_cells[j]];
+      const OutputUncertainty& u = d.uncertainty[c.output];
+      const double grow = std::abs(c.measured) > 0.0
+                              ? std::max(0.0, 1.0 + theta * raw_change[j] / c.measured)
+                              : 1.0;
+      const double relative = std::max(0.0, c.se * c.se - c.s_dem * c.s_dem);
+      const double se = std::sqrt(relative * grow * grow + c.s_dem * c.s_dem);
+      const double yb = u.bed_cv * c.baseline, ym = u.preparation_cv * c.measured * grow;
+      f[j] = se > 0.0 ? raw_change[j] / se : 0.0;
+      a[j] = se > 0.0 ? std::sqrt(yb * yb + ym * ym) / se : 0.0;
+    }
+    return Whiten(f, a, out);  // At θ = 0: `wf` itself (raw_change/SE whitened).
+  };
+  const auto power_at = [&](double theta) { return GatePower(d, wf_at(theta), wshift, theta); };
+  if (!(norm > 0.0)) {
+    s->detectable_theta = std::numeric_limits<double>::infinity();
+  } else {
+    double lo = 0.0, hi = 1.0 / norm;
+    while (power_at(hi) < power && hi < 1e12 / norm) hi *= 2.0;
+    for (int it = 0; it < 100 && hi - lo > 1e-9 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (power_at(mid) < power ? lo : hi) = mid;
+    }
+    s->detectable_theta = hi;
+  }
   s->detectable_change_pct.assign(ds.num_outputs(), 0.0);
   std::vector<int> n(ds.num_outputs(), 0);
   for (int j = 0; j < d.num_cells; ++j) {
@@ -667,6 +770,7 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
     const double nu_eff =
         (nu > 0 && wshare > 0.0) ? nu / (wshare * wshare) : std::numeric_limits<double>::infinity();
     d.shift_p.push_back(StudentTwoSidedP(t, nu_eff));
+    d.shift_dof.push_back(nu_eff);
     p_min = std::min(p_min, d.shift_p.back());
   }
   d.gate_p = std::min(1.0, (1.0 + ds.num_outputs()) * p_min);
@@ -726,7 +830,7 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
       const ResidualCell& c = d.cells[i];
       raw.push_back(cand.simulated[c.output][c.condition] - c.baseline);
     }
-    Detectability(ds, d, w.f[k], raw, two, &s);
+    Detectability(ds, d, w.f[k], w.shift, raw, &s);
     // The calibration tests at θ̂.
     std::vector<std::string> broken;
     for (const auto& t : cand.calibration) {
@@ -755,7 +859,7 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
       const ResidualCell& c = d.cells[i];
       raw.push_back(c.output == o ? 0.1 * c.baseline : 0.0);
     }
-    Detectability(ds, d, w.shift[o], raw, true, &s);
+    Detectability(ds, d, w.shift[o], w.shift, raw, &s);
     d.shifts.push_back(std::move(s));
   }
   // Effects against the nuisance recalibrations (Frisch–Waugh–Lovell).

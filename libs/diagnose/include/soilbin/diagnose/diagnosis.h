@@ -77,9 +77,11 @@
 //   alpha/(number tried); joint fits solve the least squares with θ ≥ 0 for effects by active
 //   sets. When the misfit still fails the gate, the model misses something none of the
 //   candidates explains, and the residual pattern left is reported.
-// - Detectable size: the strength found at level alpha with probability `detect_power`,
-//   θ_det = (z_{1−α'} + z_power)/|Wf|, α' = alpha (effects, one-sided) or alpha/2 (two-sided),
-//   and the mean relative change of each output it causes.
+// - Detectable size: the smallest strength at which the gate fires with probability
+//   `detect_power` (nothing is fitted before it does): the omnibus χ² over the gate's N cells at
+//   alpha/(1 + O) is noncentral with λ = θ²|Wf|², each shift test's t_o is shifted by
+//   θ(Wg_o·Wf)/|Wg_o|; the largest of their powers (a lower bound of the union's) reaches
+//   detect_power at θ_det (GatePower). Also the mean relative change of each output it causes.
 #ifndef SOILBIN_DIAGNOSE_DIAGNOSIS_H_
 #define SOILBIN_DIAGNOSE_DIAGNOSIS_H_
 
@@ -182,8 +184,8 @@ struct CandidateScore {
   // An effect fitted jointly with every recalibration (nuisance): see above. NaN without any.
   double theta_net = 0.0, theta_net_se = 0.0, delta_chi2_net = 0.0, p_net = 1.0;
   bool has_net = false;
-  // The smallest strength found at the gate's level with probability detect_power, and the
-  // mean relative change (%) of every output it causes (signed).
+  // The smallest strength at which the gate fires with probability detect_power (GatePower),
+  // and the mean relative change (%) of every output it causes (signed).
   double detectable_theta = 0.0;
   std::vector<double> detectable_change_pct;
   // The calibration tests at θ̂: broken when any is beyond its tolerance.
@@ -284,6 +286,7 @@ struct Diagnosis {
   double chi2_gls = 0.0;               // rᵀV⁻¹r over all cells (= chi2_baseline when τ = 0).
   std::vector<double> shift_t;         // Per output: the common-shift statistic t_o.
   std::vector<double> shift_p;         // Its two-sided p.
+  std::vector<double> shift_dof;       // Its Satterthwaite degrees of freedom (∞: normal).
   double gate_p = 1.0;                 // The combined gate (Bonferroni), above.
   std::vector<double> shared_loading;  // a_i per cell (`cells` order), SE units.
   double chi2_scoring = 0.0;           // Over the scoring cells.
@@ -347,6 +350,15 @@ JointFit FitJointly(const std::vector<std::vector<double>>& columns,
 double NormalQuantile(double p);  // Φ⁻¹(p), p in (0, 1).
 // P(|T_ν| > |t|) of Student's t (the normal's beyond 10⁶ dof).
 double StudentTwoSidedP(double t, double dof);
+// P(χ²_k(λ) > x), the noncentral χ² tail, as the Poisson mixture of central tails:
+// Σ_j e^{−λ/2} (λ/2)^j / j! · P(χ²_{k+2j} > x), summed over the Poisson's bulk (±12 SD).
+double NoncentralChiSquareUpperTail(double x, int k, double lambda);
+// The probability that the gate of `diagnosis` (its cells, loadings, shift dof, alpha) fires when
+// the truth is the baseline plus θ·f, with wf the whitened fingerprint over the scoring cells and
+// wshift the whitened shift directions (see "Detectable size" above): the largest of the
+// omnibus test's and the shift tests' powers, a lower bound of the union's.
+double GatePower(const Diagnosis& diagnosis, const std::vector<double>& wf,
+                 const std::vector<std::vector<double>>& wshift, double theta);
 // The per-cell noise of a whitened fingerprint: diag(W diag(v) W) (the moment estimator of the
 // noisy-fingerprint fit needs its trace).
 std::vector<double> WhitenNoise(const std::vector<double>& v, const std::vector<double>& a,
