@@ -1,0 +1,289 @@
+#!/usr/bin/env bash
+# The diagnosis on lab sessions made from DEM runs on OTHER packings than the baseline's (issue
+# 18): a real soil never shares the model's packing, so every truth here runs on a seed that is
+# neither the baseline's (1) nor one of its extra seeds (2 .. SEEDS+1).
+#
+#   once, reused by every truth: soilbin-dem sweep of the baseline (seed 1), its SEEDS extra seeds,
+#     the fingerprints (tool_adhesion, liquid_bridge, rate_damping on seed 1, common random
+#     numbers) and the recalibration soil_friction +10 % (its own bin file, same bed and seed)
+#   per truth seed s in TRUTH_SEEDS: soilbin-dem sweep of the truth on seed s -> soilbin-synth
+#     session (exports + frames) -> soilbin-session process -> soilbin-archive add ->
+#     soilbin-diagnose analyze --experiment-archive (the shared-offset model on, the default)
+#
+# and counts the verdicts: for TRUTH=null the gate's false-alarm rate (any verdict other than
+# "agrees") next to its nominal α, with its 95 % interval.
+#
+# Usage: benchmarks/diagnose_e2e/other_packings.sh [BUILD_DIR]      (default build/ci)
+# Environment (defaults in brackets):
+#   OUT      output folder [out/diagnose_packings]; kept, a rerun reuses every finished table
+#   BIN      bin file [tests/data/pipeline/bin_e2e.yaml]
+#   SPEEDS   [350,400,450]   DEPTHS [30,35,40,45,50]   (mm/s, mm; every combination)
+#   SEEDS    extra baseline seeds [4] (seeds 2 .. SEEDS+1; the shared offset's τ has SEEDS dof)
+#   TRUTH    null | hidden | friction | unlisted | two [null]
+#              null      the baseline scenario itself
+#              hidden    liquid_bridge at HIDDEN_VALUE N/m (a candidate; θ = HIDDEN_VALUE)
+#              friction  soil-soil friction x FRICTION_FACTOR (a recalibration case: +30 % is
+#                        θ = 3 of the soil_friction candidate's +10 %)
+#              unlisted  linear_cohesion at UNLISTED_VALUE J/m3 (not among the candidates)
+#              two       liquid_bridge at HIDDEN_VALUE and tool_adhesion at TWO_ADHESION Pa
+#   TRUTH_SEEDS  the truths' packings: a list "101,102" or a range "101-120" [101-120]
+#   HIDDEN_VALUE [0.8]   FRICTION_FACTOR [1.3]   UNLISTED_VALUE [3e5]   TWO_ADHESION [1e6]
+#   DRAFT_CV RUPTURE_CV replicate CVs [0.04 0.05]   REPLICATES [3]
+#   FLAGS    analyze flags [--reference-is-dem --fingerprint-correlation 0]: the "lab" is one
+#            DEM run on its own packing (its bed offset τ_lab = the bed's τ)
+#   ALT_FLAGS  a second analysis of every session ["--reference-is-dem"] (ρ = 1, the linear
+#            fit; the gate is the same, the fits differ); empty = none
+#   RECAL    1 = the recalibration candidate soil_friction (+10 %) is offered [1]; 0 = the three
+#            effects only (the candidates of tests/pipeline/hidden_effect_test.cpp)
+#   REANALYZE  1 = analyze again every session of this truth already made (after a change of
+#            soilbin-diagnose; no DEM run, no new session) [0]
+#   NICE [10]   (one DEM process at a time, one thread: the shared machine's rule)
+# Writes OUT/results.csv (one row per truth, seed and flag set: verdict, what it names, the gate's
+# p-values, the leading candidate), OUT/timing.csv (wall and CPU seconds of every DEM sweep, with
+# the load average) and prints the counts; OUT/summary_<TRUTH>.txt keeps them.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "${1:-$repo/build/ci}" && pwd)
+B=$build/bin
+OUT=${OUT:-$repo/out/diagnose_packings}
+BIN=${BIN:-$repo/tests/data/pipeline/bin_e2e.yaml}
+SPEEDS=${SPEEDS:-350,400,450}
+DEPTHS=${DEPTHS:-30,35,40,45,50}
+SEEDS=${SEEDS:-4}
+TRUTH=${TRUTH:-null}
+TRUTH_SEEDS=${TRUTH_SEEDS:-101-120}
+HIDDEN_VALUE=${HIDDEN_VALUE:-0.8}
+FRICTION_FACTOR=${FRICTION_FACTOR:-1.3}
+UNLISTED_VALUE=${UNLISTED_VALUE:-3e5}
+TWO_ADHESION=${TWO_ADHESION:-1e6}
+DRAFT_CV=${DRAFT_CV:-0.04}
+RUPTURE_CV=${RUPTURE_CV:-0.05}
+REPLICATES=${REPLICATES:-3}
+FLAGS=${FLAGS:---reference-is-dem --fingerprint-correlation 0}
+ALT_FLAGS=${ALT_FLAGS---reference-is-dem}
+RECAL=${RECAL:-1}
+REANALYZE=${REANALYZE:-0}
+NICE=${NICE:-10}
+for t in soilbin-dem soilbin-synth soilbin-session soilbin-archive soilbin-diagnose; do
+  [[ -x $B/$t ]] || { echo "other_packings.sh: $B/$t is missing (build it first)" >&2; exit 1; }
+done
+case $TRUTH in null | hidden | friction | unlisted | two) ;;
+  *) echo "other_packings.sh: TRUTH=$TRUTH (expected null, hidden, friction, unlisted, two)" >&2
+     exit 2 ;;
+esac
+mkdir -p "$OUT"/{tables,scenarios,overrides,dem}
+OUT=$(cd "$OUT" && pwd)
+BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+cd "$OUT"
+
+# The truths' seeds: never the baseline's nor an extra seed's.
+seeds=()
+IFS=, read -ra parts <<< "$TRUTH_SEEDS"
+for p in "${parts[@]}"; do
+  if [[ $p == *-* ]]; then seeds+=($(seq "${p%-*}" "${p#*-}")); else seeds+=("$p"); fi
+done
+for s in "${seeds[@]}"; do
+  if (( s >= 1 && s <= SEEDS + 1 )); then
+    echo "other_packings.sh: truth seed $s is the baseline's or an extra seed's (1..$((SEEDS + 1)))" >&2
+    exit 2
+  fi
+done
+
+# The conditions (written only when they change, so the tables stay valid).
+{ echo "speed_mm_s,depth_mm"
+  IFS=, read -ra sp <<< "$SPEEDS"; IFS=, read -ra dp <<< "$DEPTHS"
+  for v in "${sp[@]}"; do for d in "${dp[@]}"; do echo "$v,$d"; done; done; } > conditions.new
+if [[ -f conditions.csv ]] && ! cmp -s conditions.new conditions.csv; then
+  echo "other_packings.sh: $OUT holds tables of other conditions; use another OUT" >&2; exit 2
+fi
+mv conditions.new conditions.csv
+n=$(( $(wc -l < conditions.csv) - 1 ))
+
+# A bin file with the soil-soil friction scaled: the physics file copied with that one number
+# changed, the bin file copied with its `physics:` pointing at the copy. The bin's name stays, so
+# the bed (prepared at the bin's preparation_friction, not the soil's) is the same checkpoint.
+physics_rel=$(awk '/^physics:/ {print $2}' "$BIN")
+physics=$(cd "$(dirname "$BIN")" && cd "$(dirname "$physics_rel")" && pwd)/$(basename "$physics_rel")
+scaled_bin() {  # scaled_bin FACTOR -> prints the bin file's path
+  local f=$1 tag phys out
+  tag=$(echo "$f" | tr . p)
+  phys=$OUT/scenarios/physics_soil_friction_x$tag.yaml
+  out=$OUT/scenarios/$(basename "${BIN%.yaml}")_soil_friction_x$tag.yaml
+  awk -v f="$f" '
+    /materials: \[soil, soil\]/ {soil = 1}
+    soil && /^ *friction:/ {sub(/friction: *[0-9.eE+-]+/, sprintf("friction: %.6g", f * $2)); soil = 0}
+    {print}' "$physics" > "$phys.tmp" && mv "$phys.tmp" "$phys"
+  cmp -s "$physics" "$phys" && { echo "other_packings.sh: no soil-soil friction in $physics" >&2; exit 1; }
+  sed "s|^physics:.*|physics: $phys|" "$BIN" > "$out.tmp" && mv "$out.tmp" "$out"
+  echo "$out"
+}
+base_friction=$(awk '/materials: \[soil, soil\]/ {s = 1} s && /^ *friction:/ {print $2; exit}' "$physics")
+recal_bin=$(scaled_bin 1.1)
+
+override() {  # override FILE EFFECT-JSON...: an effect override with these entries
+  local file=$1 body
+  shift
+  body=$(IFS=,; echo "$*")
+  printf '{"format": "soilbin-effect-override/1", "baseline_scenario": "%s", "status": "hidden-truth",\n "effects": [%s]}\n' \
+    "$BIN" "$body" > "$file"
+}
+lb() { printf '{"name": "liquid_bridge", "effect": "liquid_bridge", "pair": "particle-particle", "parameter": "surface_tension", "unit": "N/m", "value": %s}' "$1"; }
+ta() { printf '{"name": "tool_adhesion", "effect": "tool_adhesion", "pair": "particle-tool", "parameter": "adhesion_stress", "unit": "Pa", "value": %s}' "$1"; }
+rd() { printf '{"name": "rate_damping", "effect": "rate_damping", "pair": "particle-particle", "parameter": "coefficient", "unit": "Pa", "value": %s}' "$1"; }
+lc() { printf '{"name": "linear_cohesion", "effect": "linear_cohesion", "pair": "particle-particle", "parameter": "energy_density", "unit": "J/m3", "value": %s}' "$1"; }
+override overrides/fp_tool_adhesion.json "$(ta 500000)"
+override overrides/fp_liquid_bridge.json "$(lb 1.0)"
+override overrides/fp_rate_damping.json "$(rd 2000000)"
+
+# One sweep: sweep NAME SCENARIO SEED TABLE [OVERRIDE]; a finished table is kept. Its wall and
+# CPU seconds go to timing.csv with the 1-minute load average at its start.
+[[ -f timing.csv ]] || echo "name,conditions,wall_s,user_s,sys_s,load_1min" > timing.csv
+sweep() {
+  local name=$1 scenario=$2 seed=$3 table=$4 ovr=${5:-} load
+  [[ -f $table ]] && return 0
+  load=$(cut -d' ' -f1 /proc/loadavg)
+  /usr/bin/time -f '%e,%U,%S' -o "dem/$name.time" nice -n "$NICE" "$B/soilbin-dem" sweep "$scenario" \
+    --conditions conditions.csv --seed "$seed" ${ovr:+--effect-override "$ovr"} --table "$table" \
+    --output-dir "dem/$name" --bed-cache beds --max-parallel 1 --threads 1 -q
+  echo "$name,$n,$(cat "dem/$name.time"),$load" >> timing.csv
+  echo "  DEM $name: $(cut -d, -f1,2 "dem/$name.time" | sed 's/,/ s wall, /') s CPU (load $load)" >&2
+}
+
+# 1. The shared tables: baseline, extra seeds, fingerprints, the recalibration.
+sweep base_s1 "$BIN" 1 tables/baseline.csv
+for s in $(seq 2 $((SEEDS + 1))); do sweep "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
+for c in tool_adhesion liquid_bridge rate_damping; do
+  sweep "fp_$c" "$BIN" 1 "tables/fp_$c.csv" "overrides/fp_$c.json"
+done
+[[ $RECAL != 1 ]] || sweep fp_soil_friction "$recal_bin" 1 tables/fp_soil_friction.csv
+
+# The manifest (relative paths to it).
+recal_json=
+if [[ $RECAL == 1 ]]; then
+  recal_json=",
+    {\"name\": \"soil_friction\", \"kind\": \"recalibration\", \"effect\": \"soil_friction\",
+     \"pair\": \"soil-soil\", \"parameter\": \"friction\", \"unit\": \"-\",
+     \"baseline_value\": $base_friction, \"reference_value\": $(awk -v f="$base_friction" 'BEGIN {printf "%.6g", 1.1 * f}'),
+     \"scenario\": \"$recal_bin\", \"table\": \"tables/fp_soil_friction.csv\"}"
+fi
+seed_list=$(for s in $(seq 2 $((SEEDS + 1))); do printf '"tables/baseline_seed%d.csv",' "$s"; done)
+cat > manifest.json <<EOF
+{
+  "description": "benchmarks/diagnose_e2e/other_packings.sh: truths on other packings than the baseline's",
+  "factors": ["speed_mm_s", "depth_mm"],
+  "outputs": ["draft_N", "rupture_mm2"],
+  "baseline": "tables/baseline.csv",
+  "baseline_scenario": "$BIN",
+  "baseline_seeds": [${seed_list%,}],
+  "candidates": [
+    {"name": "tool_adhesion", "effect": "tool_adhesion", "pair": "particle-tool",
+     "parameter": "adhesion_stress", "unit": "Pa", "baseline_value": 0, "reference_value": 500000,
+     "table": "tables/fp_tool_adhesion.csv"},
+    {"name": "liquid_bridge", "effect": "liquid_bridge", "pair": "particle-particle",
+     "parameter": "surface_tension", "unit": "N/m", "baseline_value": 0, "reference_value": 1.0,
+     "table": "tables/fp_liquid_bridge.csv"},
+    {"name": "rate_damping", "effect": "rate_damping", "pair": "particle-particle",
+     "parameter": "coefficient", "unit": "Pa", "baseline_value": 0, "reference_value": 2000000,
+     "table": "tables/fp_rate_damping.csv"}$recal_json
+  ],
+  "command_template": "nice -n $NICE $B/soilbin-dem sweep {scenario} --conditions {conditions} --seed {seed} --effect-override {override} --table {table} --bed-cache $OUT/beds --max-parallel 1 --threads 1 -q"
+}
+EOF
+
+# 2. The truth's scenario and override.
+truth_bin=$BIN truth_ovr=
+case $TRUTH in
+  hidden) truth_ovr=overrides/truth_hidden.json; override "$truth_ovr" "$(lb "$HIDDEN_VALUE")" ;;
+  unlisted) truth_ovr=overrides/truth_unlisted.json; override "$truth_ovr" "$(lc "$UNLISTED_VALUE")" ;;
+  two) truth_ovr=overrides/truth_two.json
+       override "$truth_ovr" "$(lb "$HIDDEN_VALUE")" "$(ta "$TWO_ADHESION")" ;;
+  friction) truth_bin=$(scaled_bin "$FRICTION_FACTOR") ;;
+esac
+tag=$TRUTH
+case $TRUTH in
+  hidden) tag+="_lb$HIDDEN_VALUE" ;; unlisted) tag+="_lc$UNLISTED_VALUE" ;;
+  two) tag+="_lb${HIDDEN_VALUE}_ta$TWO_ADHESION" ;; friction) tag+="_x$FRICTION_FACTOR" ;;
+esac
+mkdir -p "truth_$tag"
+
+# 3. Per truth seed: the truth, the lab session, the diagnosis.
+[[ -f results.csv ]] ||
+  echo "truth,bin,seed,flags,verdict,named,gate_p,p_omnibus,shift_p,chi2_gls,cells,leader,leader_posterior,leader_theta,steps" > results.csv
+analyze() {  # analyze SEED OUTDIR FLAGS...
+  local s=$1 dir=$2
+  shift 2
+  rm -rf "$dir"
+  if ! "$B/soilbin-diagnose" analyze --manifest manifest.json --experiment-archive "truth_$tag/lab.sqlite" \
+      --archive-session "$tag-s$s" "$@" --no-report -o "$dir" -q > "$dir.txt" 2>&1; then
+    printf '"%s","%s","%s","%s","error",,,,,,,,,,\n' "$tag" "$(basename "$BIN")" "$s" "$*" >> results.csv
+    echo "  analyze failed: $(tail -2 "$dir.txt")" >&2
+    return 0
+  fi
+  jq -r --arg t "$tag" --arg b "$(basename "$BIN")" --arg s "$s" --arg f "$*" '
+    .statement as $st
+    | ([.candidates[] | select(.name != "none")] | max_by(.posterior)) as $lead
+    | [$t, $b, $s, $f, $st.verdict, ($st.named | join("|")), $st.gate.p, $st.gate.p_omnibus,
+       ($st.gate.shift_p | map(tostring) | join("|")), $st.gate.chi2_gls, .misfit.cells,
+       ($lead.name // ""), ($lead.posterior // ""), ($lead.theta // ""),
+       ([$st.steps[] | .added] | join(">"))] | @csv' "$dir/diagnosis.json" >> results.csv
+}
+for s in "${seeds[@]}"; do
+  table=truth_$tag/truth_s$s.csv
+  if [[ $TRUTH == null ]]; then
+    sweep "null_s$s" "$BIN" "$s" "$table"
+  else
+    sweep "${tag}_s$s" "$truth_bin" "$s" "$table" "$truth_ovr"
+  fi
+  key="^\"$tag\",\"$(basename "$BIN")\",\"$s\","
+  if [[ $REANALYZE == 1 && -d truth_$tag/processed_s$s ]]; then
+    grep -v "$key" results.csv > results.tmp || true
+    mv results.tmp results.csv
+    # shellcheck disable=SC2086
+    analyze "$s" "truth_$tag/diag_s$s" $FLAGS
+    # shellcheck disable=SC2086
+    [[ -z $ALT_FLAGS ]] || analyze "$s" "truth_$tag/diag_alt_s$s" $ALT_FLAGS
+    continue
+  fi
+  # The lab session (its replicate noise seeded by the truth's seed), processed and archived.
+  if ! grep -q "$key" results.csv; then
+    sid=$tag-s$s
+    rm -rf "truth_$tag/session_s$s" "truth_$tag/processed_s$s"
+    "$B/soilbin-synth" session --conditions "$table" --out "truth_$tag/session_s$s" \
+      --replicates "$REPLICATES" --draft-cv "$DRAFT_CV" --rupture-cv "$RUPTURE_CV" \
+      --session-id "$sid" --seed "$((1000 * s + 7))" -q
+    "$B/soilbin-session" process "truth_$tag/session_s$s" --out-dir "truth_$tag/processed_s$s" \
+      --jobs 1 --px-per-mm 1 --processed-at 2026-12-24T00:00:00Z --no-figures --no-overlays \
+      --no-report -q
+    "$B/soilbin-archive" add "truth_$tag/processed_s$s" --archive "truth_$tag/lab.sqlite" --replace -q
+    rm -rf "truth_$tag/session_s$s"  # the frames and exports (4 MB a session); the truth stays
+    # shellcheck disable=SC2086
+    analyze "$s" "truth_$tag/diag_s$s" $FLAGS
+    # shellcheck disable=SC2086
+    [[ -z $ALT_FLAGS ]] || analyze "$s" "truth_$tag/diag_alt_s$s" $ALT_FLAGS
+  fi
+done
+
+# 4. The counts.
+{
+  echo "== other_packings: TRUTH=$tag, bin $(basename "$BIN"), $n conditions x $REPLICATES replicates,"
+  echo "   baseline seed 1 + $SEEDS extra seeds, truths on seeds $TRUTH_SEEDS (${#seeds[@]} packings)"
+  for f in "$FLAGS" ${ALT_FLAGS:+"$ALT_FLAGS"}; do
+    echo "-- analyze $f:"
+    awk -F'","' -v t="\"$tag" -v b="$(basename "$BIN")" -v f="$f" '
+      $1 == t && $2 == b && $4 == f {n++; v[$5]++; if ($5 != "agrees") fa++}
+      END {
+        for (k in v) printf "   %-14s %d\n", k, v[k]
+        if (n == 0) exit
+        p = fa / n; z = 1.96
+        c = (p + z*z/(2*n)) / (1 + z*z/n); h = z * sqrt(p*(1-p)/n + z*z/(4*n*n)) / (1 + z*z/n)
+        printf "   not \"agrees\": %d of %d = %.3f (Wilson 95 %% %.3f-%.3f)\n", fa, n, p, c-h, c+h
+      }' results.csv
+  done
+  d=$(ls -d truth_"$tag"/diag_s* 2>/dev/null | head -1)
+  if [[ -n $d && -f $d/diagnosis.json ]]; then
+    echo "-- detectable sizes (80 % at the gate's α), first session ($d):"
+    jq -r '.statement.detectable[] | "   \(.name) (\(.kind)): θ \(.theta), change % \(.change_pct | map(. * 10 | round / 10) | join(" / "))"' "$d/diagnosis.json"
+    jq -r '.uncertainty[] | "   \(.output): replicate CV \(.cv_pooled), DEM CV \(.dem_cv), within \(.within_dem_cv), bed \(.bed_cv) (\(.bed_dof) dof)"' "$d/diagnosis.json"
+  fi
+  echo "-- DEM time (timing.csv): $(awk -F, 'NR > 1 {w += $3; c += $4 + $5; k++} END {printf "%d sweeps, %.0f s wall, %.0f s CPU", k, w, c}' timing.csv)"
+} | tee "summary_$tag.txt"
