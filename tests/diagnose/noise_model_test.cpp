@@ -452,6 +452,43 @@ TEST(DiagnoseCases, AnEffectAtItsDetectableSizeMakesTheGateFireWithThePower) {
   }
 }
 
+// A fingerprint that is one DEM run owes part of its norm to that run's own scatter (with
+// --fingerprint-correlation 0 the diagnosis knows how much): its detectable size comes from the
+// signal's part, and a "fingerprint" that is only scatter (a seed run offered as a candidate)
+// has none: the verdict says it could not be seen at any strength instead of a small θ.
+TEST(DiagnoseCases, ANoisyFingerprintIsNotCalledDetectableByItsNoise) {
+  SyntheticSpec spec = OtherPacking(63001);
+  spec.fingerprint_noise = true;
+  auto syn = MakeSynthetic(spec);
+  // The last candidate's table replaced by the baseline's seed run on the same bed: no effect.
+  Dataset& ds = syn.dataset;
+  ASSERT_FALSE(ds.baseline_seeds.empty());
+  Grid pure_noise = ds.baseline;
+  for (int o = 0; o < ds.num_outputs(); ++o)
+    for (int c = 0; c < ds.num_conditions(); ++c)
+      pure_noise[o][c] *= 1.0 + 0.03 * std::sin(7.0 * c + 3.0 * o);  // 3 % scatter, no effect.
+  ds.candidates.back().simulated = pure_noise;
+  DiagnosisOptions exact = LabIsDem(), noisy = LabIsDem();
+  noisy.fingerprint_correlation = 0.0;
+  auto de = Diagnose(ds, exact), dn = Diagnose(ds, noisy);
+  ASSERT_TRUE(de.ok() && dn.ok());
+  for (std::size_t k = 0; k < ds.candidates.size(); ++k) {
+    const CandidateScore& a = de.value().candidates[k];
+    const CandidateScore& b = dn.value().candidates[k];
+    std::printf("%s: detectable θ %.3f as exact, %.3f as one noisy run (|f| %.2f, noise %.2f)\n",
+                a.name.c_str(), a.detectable_theta, b.detectable_theta, a.fingerprint_norm,
+                b.fingerprint_noise_norm);
+    EXPECT_GE(b.detectable_theta, a.detectable_theta) << a.name;
+  }
+  const CandidateScore& fake = dn.value().candidates.back();
+  EXPECT_TRUE(std::isinf(fake.detectable_theta)) << fake.detectable_theta;
+  EXPECT_TRUE(std::isfinite(de.value().candidates.back().detectable_theta));
+  if (dn.value().verdict == Verdict::kAgrees) {
+    EXPECT_NE(dn.value().summary.find("within its own DEM scatter"), std::string::npos)
+        << dn.value().summary;
+  }
+}
+
 TEST(DiagnoseCases, TheResolutionLineSaysWhenTheModelIsNotResolved) {
   SyntheticSpec spec = OtherPacking(61000);
   spec.hidden = "tool_adhesion";

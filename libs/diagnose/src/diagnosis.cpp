@@ -635,10 +635,17 @@ namespace {
 // (the replicate CV, the lab's one-run scatter with --reference-is-dem): at θ the fingerprint is
 // taken in the SEs of that session, SE_i(θ)² = (SE_i² − s²_DEM,i)(1 + θΔ_i/ȳ_i)² + s²_DEM,i,
 // with Δ_i = raw_change, and so do the loadings: a_i(θ) = √(τ²ŷ_i² + τ_lab²(ȳ_i + θΔ_i)²)/SE_i(θ).
+// A noisy fingerprint (ρ < 1: `wv`, its whitened per-cell noise) owes part of its norm to its
+// own DEM scatter, E|Wf|² = F_true + Σv: its detectable size is taken from the signal's norm,
+// |Wf|·√(1 − Σv/|Wf|²), and is infinite (undetectable with this fingerprint) when |Wf|² ≤ Σv.
 void Detectability(const Dataset& ds, const Diagnosis& d, const std::vector<double>& wf,
-                   const std::vector<std::vector<double>>& wshift,
+                   const std::vector<double>& wv, const std::vector<std::vector<double>>& wshift,
                    const std::vector<double>& raw_change, CandidateScore* s) {
-  const double norm = std::sqrt(Dot(wf, wf));
+  const double f2 = Dot(wf, wf);
+  double noise2 = 0.0;
+  for (double v : wv) noise2 += v;
+  const double signal = f2 > 0.0 ? std::sqrt(std::max(0.0, 1.0 - noise2 / f2)) : 0.0;
+  const double norm = std::sqrt(f2) * signal;
   const double power = d.options.detect_power;
   std::vector<int> out;
   for (int i : d.scoring_cells) out.push_back(d.cells[i].output);
@@ -657,7 +664,9 @@ void Detectability(const Dataset& ds, const Diagnosis& d, const std::vector<doub
       f[j] = se > 0.0 ? raw_change[j] / se : 0.0;
       a[j] = se > 0.0 ? std::sqrt(yb * yb + ym * ym) / se : 0.0;
     }
-    return Whiten(f, a, out);  // At θ = 0: `wf` itself (raw_change/SE whitened).
+    std::vector<double> w = Whiten(f, a, out);  // At θ = 0: `wf` (raw_change/SE whitened).
+    for (double& x : w) x *= signal;
+    return w;
   };
   const auto power_at = [&](double theta) { return GatePower(d, wf_at(theta), wshift, theta); };
   if (!(norm > 0.0)) {
@@ -830,7 +839,7 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
       const ResidualCell& c = d.cells[i];
       raw.push_back(cand.simulated[c.output][c.condition] - c.baseline);
     }
-    Detectability(ds, d, w.f[k], w.shift, raw, &s);
+    Detectability(ds, d, w.f[k], w.v, w.shift, raw, &s);
     // The calibration tests at θ̂.
     std::vector<std::string> broken;
     for (const auto& t : cand.calibration) {
@@ -859,7 +868,7 @@ Status FitStage(const Dataset& ds, Diagnosis* dp) {
       const ResidualCell& c = d.cells[i];
       raw.push_back(c.output == o ? 0.1 * c.baseline : 0.0);
     }
-    Detectability(ds, d, w.shift[o], w.shift, raw, &s);
+    Detectability(ds, d, w.shift[o], {}, w.shift, raw, &s);
     d.shifts.push_back(std::move(s));
   }
   // Effects against the nuisance recalibrations (Frisch–Waugh–Lovell).

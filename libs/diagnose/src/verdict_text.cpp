@@ -34,7 +34,11 @@ std::string Detectable(const Dataset& ds, const Diagnosis& d) {
     const CandidateScore& s = d.candidates[k];
     const Candidate& c = ds.candidates[k];
     if (!std::isfinite(s.detectable_theta)) {
-      parts.push_back(fmt::format("{} (no change at all)", s.name));
+      parts.push_back(s.fingerprint_norm > 0.0
+                          ? fmt::format("{} (not at any strength: its fingerprint is within its "
+                                        "own DEM scatter; rerun it stronger or over paired seeds)",
+                                        s.name)
+                          : fmt::format("{} (no change at all)", s.name));
       continue;
     }
     parts.push_back(fmt::format("{} {}θ {:.2g} ({} = {:.4g}{}; {})", s.name, s.is_signed ? "±" : "",
