@@ -361,6 +361,55 @@ TEST(DiagnoseMissingCells, EmptyTableCellsBecomeMissingCellsWithANote) {
   EXPECT_TRUE(std::isfinite((*u)[1].cv_pooled));
 }
 
+// A cell the lab lacks says nothing about the DEM runs: the baseline's and the seed runs' values
+// there still measure the DEM's scatter and the bed's offset (seen on a DEM-made session whose
+// truth found no rupture at 4 of 15 conditions: the rupture's τ fell from 4.4 % to 0 and its
+// shift test fired on a null session).
+TEST(DiagnoseMissingCells, TheDemScatterIsEstimatedOnEveryConditionTheRunsCover) {
+  const std::string head =
+      "speed_mm_s,depth_mm,draft_N_mean,draft_N_sd,draft_N_n,rupture_mm2_mean,rupture_mm2_sd,"
+      "rupture_mm2_n\n";
+  auto full = io::ParseCsv(head +
+                               "350,100,10,1,3,1000,50,3\n350,150,20,1,3,2000,60,3\n"
+                               "400,100,12,1,3,1100,50,3\n400,150,23,1,3,2100,60,3\n",
+                           "full.csv");
+  auto gap = io::ParseCsv(head +
+                              "350,100,10,1,3,1000,50,3\n350,150,20,1,3,,,\n"
+                              "400,100,12,1,3,1100,50,3\n400,150,23,1,3,2100,60,3\n",
+                          "gap.csv");
+  auto base = io::ParseCsv(
+      "speed_mm_s,depth_mm,draft_N,rupture_mm2\n350,100,11,1050\n350,150,19,1900\n"
+      "400,100,12.5,1150\n400,150,22,2000\n",
+      "base.csv");
+  auto seed = io::ParseCsv(
+      "speed_mm_s,depth_mm,draft_N,rupture_mm2_mean\n350,100,12,900\n350,150,21,2500\n"
+      "400,100,11.5,1200\n400,150,24,2150\n",
+      "seed.csv");
+  ASSERT_TRUE(full.ok() && gap.ok() && base.ok() && seed.ok());
+  const std::vector<std::string> factors{"speed_mm_s", "depth_mm"},
+      outputs{"draft_N", "rupture_mm2"};
+  std::vector<OutputUncertainty> u[2];
+  int k = 0;
+  for (const io::CsvTable* exp : {&*full, &*gap}) {
+    auto ds = LoadBaseline(*exp, *base, factors, outputs);
+    ASSERT_TRUE(ds.ok()) << ds.status().ToString();
+    auto g = AlignSimulation(*ds, *exp, *seed, nullptr);
+    ASSERT_TRUE(g.ok()) << g.status().ToString();
+    ds->baseline_seeds.push_back(*g);
+    EXPECT_EQ(ds->HasCell(1, 1), exp == &*full);  // The cell itself stays out of the diagnosis.
+    EXPECT_DOUBLE_EQ(ds->baseline[1][1], 1900.0);
+    EXPECT_DOUBLE_EQ(ds->baseline_seeds[0][1][1], 2500.0);
+    auto uk = ComputeUncertainty(*ds, {});
+    ASSERT_TRUE(uk.ok()) << uk.status().ToString();
+    u[k++] = *uk;
+  }
+  EXPECT_EQ(u[1][1].dem_dof, 4);
+  EXPECT_EQ(u[1][1].dem_dof, u[0][1].dem_dof);
+  EXPECT_DOUBLE_EQ(u[1][1].dem_cv, u[0][1].dem_cv);
+  EXPECT_DOUBLE_EQ(u[1][1].bed_cv, u[0][1].bed_cv);
+  EXPECT_DOUBLE_EQ(u[1][1].within_dem_cv, u[0][1].within_dem_cv);
+}
+
 TEST(DiagnoseScreening, CornersAndCentreFindTheLeadersAndListTheRunsToComplete) {
   SyntheticSpec spec;
   spec.hidden = "rate_damping";

@@ -49,6 +49,29 @@ void NoteUnmatched(const validation::ValidationReport& report, bool experiment_s
   }
 }
 
+// The value of `output` (its `R` or `R_mean` column) in the row of the simulation table `t` at
+// `line`, NaN when empty: for a cell only the experiment lacks. Which cells the lab measured says
+// nothing about the DEM runs, so their scatter and the bed's offset are estimated over every
+// condition the runs cover (a session whose truth found no rupture at some conditions would
+// otherwise estimate them on fewer conditions, and the bed's τ from 4 seeds falls to 0 easily).
+double SimulatedAt(const io::CsvTable& t, int line, const std::string& output) {
+  std::size_t col = 0;
+  if (t.HasColumn(output)) {
+    col = *t.ColumnIndex(output);
+  } else if (t.HasColumn(output + "_mean")) {
+    col = *t.ColumnIndex(output + "_mean");
+  } else {
+    return kNan;
+  }
+  for (std::size_t r = 0; r < t.num_rows(); ++r) {
+    if (t.line_of_row(r) != line) continue;
+    if (Trim(t.cell(r, col)).empty()) return kNan;
+    auto v = t.Number(r, col);
+    return v.ok() ? *v : kNan;
+  }
+  return kNan;
+}
+
 }  // namespace
 
 const char* ToString(CandidateKind k) {
@@ -218,11 +241,13 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
       d.measured_n[o][c] = p.measured_n.value_or(1);
       d.baseline[o][c] = p.simulated;
     }
-    // A missing cell stays NaN on both sides: the diagnosis leaves it out (Dataset::HasCell).
+    // A missing cell: the diagnosis leaves it out (Dataset::HasCell). A baseline value where
+    // only the measurement is missing is kept for the DEM's scatter (SimulatedAt).
     for (const auto& mv : rv.missing) {
       const int c = index_of_order.at(mv.order);
       const bool exp_empty = mv.table != validation::MissingValue::Table::kSimulation;
       const bool sim_empty = mv.table != validation::MissingValue::Table::kExperiment;
+      if (!sim_empty) d.baseline[o][c] = SimulatedAt(baseline, mv.simulation_line, outputs[o]);
       d.notes.push_back(
           fmt::format("{} at {}: no {}{}{} ({}); the cell is left out of the diagnosis", outputs[o],
                       d.conditions[c].label, exp_empty ? "measured value" : "",
@@ -251,6 +276,14 @@ Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experim
     for (const auto& mc : report.responses[o].conditions) {
       const auto it = index.find(Key(mc.factor_values));
       if (it != index.end()) g[o][it->second] = mc.pair.simulated;
+    }
+  // Where only the experiment is empty the run's value is kept (SimulatedAt).
+  for (std::size_t o = 0; o < report.responses.size(); ++o)
+    for (const auto& mv : report.responses[o].missing) {
+      if (mv.table != validation::MissingValue::Table::kExperiment) continue;
+      const auto it = index.find(Key(mv.factor_values));
+      if (it != index.end())
+        g[o][it->second] = SimulatedAt(simulation, mv.simulation_line, dataset.outputs[o]);
     }
   // An empty cell of this table (the run gave no value there) stays NaN; said once per cell.
   if (notes)
