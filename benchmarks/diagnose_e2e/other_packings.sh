@@ -248,13 +248,29 @@ for s in "${seeds[@]}"; do
   if ! grep -q "$key" results.csv; then
     sid=$tag-s$s
     rm -rf "truth_$tag/session_s$s" "truth_$tag/processed_s$s"
-    "$B/soilbin-synth" session --conditions "$table" --out "truth_$tag/session_s$s" \
-      --replicates "$REPLICATES" --draft-cv "$DRAFT_CV" --rupture-cv "$RUPTURE_CV" \
-      --session-id "$sid" --seed "$((1000 * s + 7))" -q
-    "$B/soilbin-session" process "truth_$tag/session_s$s" --out-dir "truth_$tag/processed_s$s" \
-      --jobs 1 --px-per-mm 1 --processed-at 2026-12-24T00:00:00Z --no-figures --no-overlays \
-      --no-report -q
-    "$B/soilbin-archive" add "truth_$tag/processed_s$s" --archive "truth_$tag/lab.sqlite" --replace -q
+    # A condition whose truth run found no steady draft (steady_found 0, an empty draft_N) is
+    # not a lab run: the session leaves it out (a lab that skipped one condition), said here.
+    synth_in=$table
+    dropped=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "draft_N") c = i; next}
+                       c && $c == "" {k++} END {print k + 0}' "$table")
+    if (( dropped > 0 )); then
+      synth_in=truth_$tag/lab_input_s$s.csv
+      awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "draft_N") c = i; print; next}
+               $c != ""' "$table" > "$synth_in"
+      echo "  truth s$s: no steady draft at $dropped condition(s); the lab session leaves them out" >&2
+    fi
+    if ! { "$B/soilbin-synth" session --conditions "$synth_in" --out "truth_$tag/session_s$s" \
+             --replicates "$REPLICATES" --draft-cv "$DRAFT_CV" --rupture-cv "$RUPTURE_CV" \
+             --session-id "$sid" --seed "$((1000 * s + 7))" -q &&
+           "$B/soilbin-session" process "truth_$tag/session_s$s" \
+             --out-dir "truth_$tag/processed_s$s" --jobs 1 --px-per-mm 1 \
+             --processed-at 2026-12-24T00:00:00Z --no-figures --no-overlays --no-report -q &&
+           "$B/soilbin-archive" add "truth_$tag/processed_s$s" --archive "truth_$tag/lab.sqlite" \
+             --replace -q; }; then
+      printf '"%s","%s","%s","%s","no-session",,,,,,,,,,\n' "$tag" "$(basename "$BIN")" "$s" "$FLAGS" >> results.csv
+      echo "  truth s$s: the lab session could not be made (above)" >&2
+      continue
+    fi
     rm -rf "truth_$tag/session_s$s"  # the frames and exports (4 MB a session); the truth stays
     # shellcheck disable=SC2086
     analyze "$s" "truth_$tag/diag_s$s" $FLAGS
@@ -270,13 +286,14 @@ done
   for f in "$FLAGS" ${ALT_FLAGS:+"$ALT_FLAGS"}; do
     echo "-- analyze $f:"
     awk -F'","' -v t="\"$tag" -v b="$(basename "$BIN")" -v f="$f" '
-      $1 == t && $2 == b && $4 == f {n++; v[$5]++; if ($5 != "agrees") fa++}
+      $1 == t && $2 == b && $4 == f {v[$5]++; if ($5 == "no-session" || $5 == "error") next
+                                     n++; if ($5 != "agrees") fa++}
       END {
         for (k in v) printf "   %-14s %d\n", k, v[k]
         if (n == 0) exit
         p = fa / n; z = 1.96
         c = (p + z*z/(2*n)) / (1 + z*z/n); h = z * sqrt(p*(1-p)/n + z*z/(4*n*n)) / (1 + z*z/n)
-        printf "   not \"agrees\": %d of %d = %.3f (Wilson 95 %% %.3f-%.3f)\n", fa, n, p, c-h, c+h
+        printf "   not \"agrees\": %d of %d sessions = %.3f (Wilson 95 %% %.3f-%.3f)\n", fa, n, p, c-h, c+h
       }' results.csv
   done
   d=$(ls -d truth_"$tag"/diag_s* 2>/dev/null | head -1)
