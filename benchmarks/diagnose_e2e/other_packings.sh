@@ -299,7 +299,7 @@ done
   d=$(ls -d truth_"$tag"/diag_s* 2>/dev/null | head -1)
   if [[ -n $d && -f $d/diagnosis.json ]]; then
     echo "-- detectable sizes (80 % at the gate's α), first session ($d):"
-    jq -r '.statement.detectable[] | "   \(.name) (\(.kind)): θ \(.theta), change % \(.change_pct | map(. * 10 | round / 10) | join(" / "))"' "$d/diagnosis.json"
+    jq -r '.statement.detectable[] | "   \(.name) (\(.kind)): θ \(.theta // "not at any strength"), change % \(.change_pct | map(if . == null then "-" else (. * 10 | round / 10 | tostring) end) | join(" / "))"' "$d/diagnosis.json"
     jq -r '.uncertainty[] | "   \(.output): replicate CV \(.cv_pooled), DEM CV \(.dem_cv), within \(.within_dem_cv), bed \(.bed_cv) (\(.bed_dof) dof)"' "$d/diagnosis.json"
   fi
   echo "-- DEM time (timing.csv): $(awk -F, 'NR > 1 {w += $3; c += $4 + $5; k++} END {printf "%d sweeps, %.0f s wall, %.0f s CPU", k, w, c}' timing.csv)"
