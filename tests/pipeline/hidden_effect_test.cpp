@@ -23,9 +23,14 @@
 // run still measures that scatter and widens every standard error (docs/diagnose.md), so the
 // test does not rest on the common random numbers being perfect.
 //
+// Then the issue-18 part: a null session whose truth runs on another packing (seed kOtherSeed),
+// diagnosed with the shared-offset model on (its τ from the seeds 2-4): it must "agree" and state
+// the detectable sizes. (A hidden effect on another packing is not robust at this size: step 8.)
+//
 // DEM runs: truth 6 + baseline 6 + seed 6 + 3 fingerprints x 6 + confirmation 6 = 42 runs of
 // bin_e2e (2 speeds x 3 depths), + 6 if the secant step asks for a correction rerun; 2 beds
-// (seeds 1 and 2); the null session needs none.
+// (seeds 1 and 2); the null session needs none. The other-packing part: 2 more seeds (12 runs)
+// and its null truth (6), 3 more beds: about 35 s of CPU (1.7 s a run and 1.5 s a bed, idle).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,6 +90,13 @@ constexpr double kHiddenValue = kHiddenTheta * 1.0;
 constexpr int kReplicates = 3;
 constexpr double kDraftCv = 0.04;
 constexpr double kRuptureCv = 0.05;
+// Issue 18's sessions from another packing: the truth runs on a bed of its own (seed
+// kOtherSeed), as a real soil never shares the model's packing; the baseline's extra seeds 2..4
+// give the shared bed offset's τ its 3 degrees of freedom. The lab's replicate noise is seeded
+// as benchmarks/diagnose_e2e/other_packings.sh seeds it (1000·seed + 7), so this case is one of
+// that benchmark's (its CI-sized configuration; docs/diagnose.md has the rates over packings).
+constexpr int kOtherSeed = 5;
+constexpr int kExtraSeeds[] = {3, 4};
 const int kSpeeds[] = {350, 450};
 const int kDepths[] = {30, 40, 50};
 
@@ -153,7 +165,11 @@ std::string OverrideJson(const CandidateSpec& c, double value, const fs::path& b
 // The manifest (docs/diagnose.md); tables relative to it, the command template with absolute
 // paths (plan --execute runs it in the work folder).
 std::string ManifestJson(const fs::path& bin, const std::string& command_template,
-                         const std::string& confirmation) {
+                         const std::string& confirmation,
+                         const std::vector<std::string>& seed_tables = {
+                             "plan/baseline_seed2.csv"}) {
+  std::string seeds;
+  for (const auto& t : seed_tables) seeds += (seeds.empty() ? "\"" : ", \"") + t + "\"";
   std::string j =
       "{\n  \"description\": \"issue 10 end-to-end test: tool_adhesion hidden in the reduced "
       "bin\",\n"
@@ -163,7 +179,9 @@ std::string ManifestJson(const fs::path& bin, const std::string& command_templat
       "  \"baseline_scenario\": \"" +
       bin.string() +
       "\",\n"
-      "  \"baseline_seeds\": [\"plan/baseline_seed2.csv\"],\n"
+      "  \"baseline_seeds\": [" +
+      seeds +
+      "],\n"
       "  \"candidates\": [\n";
   bool first = true;
   for (const auto& c : kCandidates) {
@@ -426,6 +444,81 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   EXPECT_NE(out.find("verdict: agrees"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(work / "diagnosis_null" / "effect_override.json"));
   EXPECT_EQ(ReadRows(work / "diagnosis_null" / "next_runs.csv").size(), 0u);
+
+  // 8. Issue 18: a session whose truth runs on another packing, diagnosed with the shared bed
+  // offset (no --no-shared-offset). Two more seeds of the baseline, then the null on the bed of
+  // seed kOtherSeed.
+  ASSERT_TRUE(Write(work / "baseline_override.json",
+                    "{\"format\": \"soilbin-effect-override/1\", \"baseline_scenario\": \"" +
+                        bin.string() + "\", \"status\": \"baseline\", \"effects\": []}\n"));
+  std::vector<std::string> seed_tables{"plan/baseline_seed2.csv"};
+  for (int seed : kExtraSeeds) {
+    const std::string name = "baseline_seed" + std::to_string(seed);
+    ASSERT_TRUE(Sh(work, expand((work / "conditions.csv").string(), seed,
+                                work / "baseline_override.json", work / (name + ".csv"), name)));
+    seed_tables.push_back(name + ".csv");
+  }
+  ASSERT_TRUE(Write(work / "manifest_other.json", ManifestJson(bin, tmpl, "", seed_tables)));
+  ASSERT_TRUE(
+      Sh(work, expand((work / "conditions.csv").string(), kOtherSeed,
+                      work / "baseline_override.json", work / "other_null.csv", "other_null")));
+  const std::uint64_t lab_seed = 1000 * kOtherSeed + 7;
+  ASSERT_TRUE(MakeLabSession(work, work / "other_null.csv", "e2e-other-null", lab_seed));
+  const std::string other_flags =
+      " --reference-is-dem --fingerprint-correlation 0 --no-report -q -o ";
+
+  // The null: "agrees", and it says what it could not have seen.
+  ASSERT_TRUE(Sh(work,
+                 Tool("soilbin-diagnose") + " analyze --manifest manifest_other.json" +
+                     archive_flags + "e2e-other-null" + other_flags + "diagnosis_other_null",
+                 &out));
+  std::cout << "[ pipeline ] other packing, null: " << out;
+  EXPECT_NE(out.find("verdict: agrees"), std::string::npos) << out;
+  EXPECT_NE(out.find("cannot be told from the model's own scatter"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(work / "diagnosis_other_null" / "effect_override.json"));
+  {
+    const auto jn =
+        nlohmann::json::parse(ReadText(work / "diagnosis_other_null" / "diagnosis.json"));
+    EXPECT_EQ(jn["statement"]["verdict"], "agrees");
+    EXPECT_TRUE(jn["options"]["reference_is_dem"].get<bool>());
+    for (const auto& u : jn["uncertainty"]) {
+      EXPECT_EQ(u["bed_dof"].get<int>(), 3) << u["output"];  // The shared-offset model is on.
+    }
+    // A detectable size for every candidate and shift, stated in the text: a strength, or "not
+    // at any strength" for a fingerprint within its own DEM scatter (rate_damping's here).
+    int stated = 0;
+    for (const auto& det : jn["statement"]["detectable"]) {
+      const std::string name = det["name"].get<std::string>();
+      if (det["theta"].is_null()) {
+        EXPECT_NE(out.find(name + " (not at any strength"), std::string::npos) << det;
+        std::cout << "[ pipeline ] other packing, null: " << name << " not detectable\n";
+        ++stated;
+        continue;
+      }
+      const double theta = det["theta"].get<double>();
+      EXPECT_GT(theta, 0.0) << det;
+      EXPECT_TRUE(std::isfinite(theta)) << det;
+      std::cout << "[ pipeline ] other packing, null: detectable " << name << " θ " << theta
+                << ", output changes (%) " << det["change_pct"] << "\n";
+      if (det["kind"] != "shift") {
+        EXPECT_NE(out.find(name + " θ "), std::string::npos) << det;
+        ++stated;
+      }
+    }
+    // At least the hidden effect's candidate is detectable at some strength here.
+    bool hidden_detectable = false;
+    for (const auto& det : jn["statement"]["detectable"])
+      hidden_detectable |= det["name"] == kCandidates[kHidden].name && det["theta"].is_number();
+    EXPECT_TRUE(hidden_detectable);
+    EXPECT_EQ(stated, 3);
+  }
+
+  // Not asserted here: the hidden liquid bridges (θ = 0.8) on another packing. On this 6-condition
+  // bin with 3 extra seeds the bed's τ (13.6 % of the draft, 3 dof) puts them below what the gate
+  // sees (θ_det 1.5-1.7, a draft rise of about +120 %): the CI-sized configuration of
+  // benchmarks/diagnose_e2e/other_packings.sh found them on 1 of 3 other packings. That case is
+  // the benchmark's, on 15 conditions and 4 extra seeds (docs/diagnose.md, "DEM-made sessions from
+  // other packings").
 }
 
 }  // namespace
