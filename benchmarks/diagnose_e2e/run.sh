@@ -8,6 +8,9 @@
 #   confirmation rerun from effect_override.json -> analyze again
 #   null session (truth = the baseline) -> analyze: "no effect needed"
 #
+# Its truth shares the baseline's bed; truths on other packings, with the shared-offset model and
+# the false-alarm rate over many of them (issue 18), are other_packings.sh beside it.
+#
 # Usage: benchmarks/diagnose_e2e/run.sh [BUILD_DIR]      (default build/ci)
 # Environment (defaults in brackets):
 #   OUT      output folder [out/diagnose_e2e]; kept, and a rerun reuses finished DEM tables

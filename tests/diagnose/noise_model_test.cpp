@@ -8,7 +8,7 @@
 // stated noise model (a shared offset per bed and output of CV bed_cv, an independent within-run
 // CV dem_cv per cell, 3 replicates of 4 % CV), and the "lab" is a DEM run on its own packing,
 // never the baseline's bed. They test the arithmetic against that model, not the DEM's noise:
-// the DEM-made cases are the benchmark benchmarks/diagnose_e2e.
+// the DEM-made cases are the benchmark benchmarks/diagnose_e2e/other_packings.sh.
 #include <gtest/gtest.h>
 
 #include <cmath>
