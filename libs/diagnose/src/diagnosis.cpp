@@ -602,8 +602,11 @@ double GatePower(const Diagnosis& d, const std::vector<double>& wf,
   const int n_all = static_cast<int>(d.cells.size());
   const int outputs = static_cast<int>(wshift.size());
   const double level = d.options.gate_alpha / (1.0 + outputs);
+  // The critical values, from UncertaintyStage (computed here when a caller built `d` otherwise).
   const double chi2_crit =
-      CriticalValue([&](double x) { return stats::ChiSquareUpperTail(x, n_all); }, level);
+      std::isfinite(d.gate_chi2_critical)
+          ? d.gate_chi2_critical
+          : CriticalValue([&](double x) { return stats::ChiSquareUpperTail(x, n_all); }, level);
   double power = NoncentralChiSquareUpperTail(chi2_crit, n_all, theta * theta * Dot(wf, wf));
   for (int o = 0; o < outputs; ++o) {
     const double gg = Dot(wshift[o], wshift[o]);
@@ -612,7 +615,10 @@ double GatePower(const Diagnosis& d, const std::vector<double>& wf,
     const double nu = o < static_cast<int>(d.shift_dof.size())
                           ? d.shift_dof[o]
                           : std::numeric_limits<double>::infinity();
-    const double t_crit = CriticalValue([&](double t) { return StudentTwoSidedP(t, nu); }, level);
+    const double t_crit =
+        o < static_cast<int>(d.shift_t_critical.size())
+            ? d.shift_t_critical[o]
+            : CriticalValue([&](double t) { return StudentTwoSidedP(t, nu); }, level);
     // P(|t_o| > t_crit) with t_o ≈ μ + T_ν: the two tails of the shifted Student variable.
     const auto upper = [&](double x) {  // P(T_ν > x)
       const double half = 0.5 * StudentTwoSidedP(x, nu);
@@ -674,7 +680,7 @@ void Detectability(const Dataset& ds, const Diagnosis& d, const std::vector<doub
   } else {
     double lo = 0.0, hi = 1.0 / norm;
     while (power_at(hi) < power && hi < 1e12 / norm) hi *= 2.0;
-    for (int it = 0; it < 100 && hi - lo > 1e-9 * hi; ++it) {
+    for (int it = 0; it < 100 && hi - lo > 1e-4 * hi; ++it) {  // 4 digits
       const double mid = 0.5 * (lo + hi);
       (power_at(mid) < power ? lo : hi) = mid;
     }
@@ -784,6 +790,16 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
   }
   d.gate_p = std::min(1.0, (1.0 + ds.num_outputs()) * p_min);
   d.gate_passed = d.gate_p > options.gate_alpha;
+  // The gate's critical values (for the detectable sizes, GatePower).
+  {
+    const double level = options.gate_alpha / (1.0 + ds.num_outputs());
+    d.gate_chi2_critical =
+        CriticalValue([&](double x) { return stats::ChiSquareUpperTail(x, n_all); }, level);
+    d.shift_t_critical.clear();
+    for (double nu : d.shift_dof)
+      d.shift_t_critical.push_back(
+          CriticalValue([&](double t) { return StudentTwoSidedP(t, nu); }, level));
+  }
   // Fingerprint noise over the scoring cells.
   for (int i : d.scoring_cells) {
     const ResidualCell& c = d.cells[i];

@@ -85,6 +85,7 @@
 #ifndef SOILBIN_DIAGNOSE_DIAGNOSIS_H_
 #define SOILBIN_DIAGNOSE_DIAGNOSIS_H_
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -283,10 +284,13 @@ struct Diagnosis {
   bool screening = false;                 // Some candidate lacks some conditions.
   double chi2_baseline = 0.0;             // Plain Σ z² over all cells.
   double chi2_baseline_p = 1.0;           // P(χ²_N ≥ χ²_gls): the omnibus test.
-  double chi2_gls = 0.0;               // rᵀV⁻¹r over all cells (= chi2_baseline when τ = 0).
-  std::vector<double> shift_t;         // Per output: the common-shift statistic t_o.
-  std::vector<double> shift_p;         // Its two-sided p.
-  std::vector<double> shift_dof;       // Its Satterthwaite degrees of freedom (∞: normal).
+  double chi2_gls = 0.0;          // rᵀV⁻¹r over all cells (= chi2_baseline when τ = 0).
+  std::vector<double> shift_t;    // Per output: the common-shift statistic t_o.
+  std::vector<double> shift_p;    // Its two-sided p.
+  std::vector<double> shift_dof;  // Its Satterthwaite degrees of freedom (∞: normal).
+  // The critical values at alpha/(1 + O): the omnibus χ²_N's and each shift test's |t|.
+  double gate_chi2_critical = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> shift_t_critical;
   double gate_p = 1.0;                 // The combined gate (Bonferroni), above.
   std::vector<double> shared_loading;  // a_i per cell (`cells` order), SE units.
   double chi2_scoring = 0.0;           // Over the scoring cells.
