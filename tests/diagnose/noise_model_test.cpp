@@ -8,7 +8,7 @@
 // stated noise model (a shared offset per bed and output of CV bed_cv, an independent within-run
 // CV dem_cv per cell, 3 replicates of 4 % CV), and the "lab" is a DEM run on its own packing,
 // never the baseline's bed. They test the arithmetic against that model, not the DEM's noise:
-// the DEM-made cases are the benchmark benchmarks/diagnose_e2e.
+// the DEM-made cases are the benchmark benchmarks/diagnose_e2e/other_packings.sh.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -114,6 +114,22 @@ TEST(DiagnoseNoiseModel, JointFitKeepsEffectsNonNegativeAndRecalibrationsFree) {
     for (double x : r) s += x * x;
     return s;
   }());
+}
+
+TEST(DiagnoseNoiseModel, NoncentralChiSquareTailMatchesTheNormalForOneDof) {
+  // χ²_1(λ) is (Z + √λ)²: P(> x) = Φ(−√x − √λ) + Φ(√λ − √x), in closed form.
+  const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  for (double lambda : {0.0, 0.5, 4.0, 25.0, 100.0})
+    for (double x : {0.1, 1.0, 3.84, 10.0, 40.0}) {
+      const double exact =
+          phi(-std::sqrt(x) - std::sqrt(lambda)) + phi(std::sqrt(lambda) - std::sqrt(x));
+      EXPECT_NEAR(NoncentralChiSquareUpperTail(x, 1, lambda), exact, 1e-9)
+          << "x " << x << " lambda " << lambda;
+    }
+  // Its mean is k + λ: at many dof the tail at the mean is near ½ (the skew puts it below).
+  const double t = NoncentralChiSquareUpperTail(30.0 + 33.0, 30, 33.0);
+  EXPECT_GT(t, 0.40);
+  EXPECT_LT(t, 0.50);
 }
 
 TEST(DiagnoseNoiseModel, SignedBayesFactorMatchesQuadrature) {
@@ -389,10 +405,88 @@ TEST(DiagnoseCases, NullSessionAgreesAndStatesWhatItCouldNotSee) {
     EXPECT_TRUE(std::isfinite(s.detectable_theta));
     EXPECT_NE(dx.summary.find(s.name + " "), std::string::npos);
   }
-  // The detectable size follows the fingerprint: θ_det·|Wf| = z_{0.95} + z_{0.8}.
+  // The detectable size is the gate's (AnEffectAtItsDetectableSizeMakesTheGateFireWithThePower).
   const double shift_det = dx.shifts[0].detectable_theta * 10.0;
   std::printf("null: a common draft shift detectable from %.1f %%\n", shift_det);
   EXPECT_GT(shift_det, 6.0);  // Never below the bed-to-bed scatter it has to beat.
+}
+
+// The detectable size is what the verdict promises: "effects smaller than these cannot be told
+// from the model's own scatter here (found at the gate's level with 80 % probability)". The
+// diagnosis only goes on when the gate fires, so an effect hidden at θ_det must make the gate fire
+// in about 80 % of the sessions (not only the candidate's own one-sided test, whose size is
+// 2.49/|Wf|: the omnibus χ² over all N cells at α/(1 + O) needs a noncentrality several times
+// larger, the detectable θ about 2.3 times larger on this grid), and the effect raises the SEs
+// that are relative to the measured means (the session's, not the null's).
+TEST(DiagnoseCases, AnEffectAtItsDetectableSizeMakesTheGateFireWithThePower) {
+  SyntheticSpec null_spec = OtherPacking(61001);
+  const auto null_syn = MakeSynthetic(null_spec);
+  auto null_d = Diagnose(null_syn.dataset, LabIsDem());
+  ASSERT_TRUE(null_d.ok());
+  const int trials = 200;
+  for (const char* name : {"liquid_bridge", "tool_adhesion", "rate_damping"}) {
+    double theta_det = 0.0;
+    for (const auto& s : null_d.value().candidates)
+      if (s.name == name) theta_det = s.detectable_theta;
+    ASSERT_GT(theta_det, 0.0) << name;
+    ASSERT_TRUE(std::isfinite(theta_det)) << name;
+    int fired = 0;
+    for (int t = 0; t < trials; ++t) {
+      SyntheticSpec spec = OtherPacking(62000 + t);
+      spec.hidden = name;
+      spec.hidden_theta = theta_det;
+      const auto syn = MakeSynthetic(spec);
+      auto d = Diagnose(syn.dataset, LabIsDem());
+      ASSERT_TRUE(d.ok());
+      if (!d.value().gate_passed) ++fired;
+    }
+    const double power = fired / double(trials);
+    std::printf("%s hidden at its detectable θ %.3f: the gate fires in %d/%d (promised %.0f %%)\n",
+                name, theta_det, fired, trials, 100.0 * LabIsDem().detect_power);
+    // Binomial SD at 80 % over 200: 2.8 %; the SEs and τ are estimated per session, and the
+    // gate's power is taken as the largest of its tests' (a lower bound of the union's: for a
+    // near-uniform fingerprint the shift test adds to the omnibus), so a wider band: measured
+    // 0.705, 0.935, 0.80 for these three (the candidate's own test's size gave 0.11, 0.18, 0.165).
+    EXPECT_GE(power, 0.65) << name;
+    EXPECT_LE(power, 0.97) << name;
+  }
+}
+
+// A fingerprint that is one DEM run owes part of its norm to that run's own scatter (with
+// --fingerprint-correlation 0 the diagnosis knows how much): its detectable size comes from the
+// signal's part, and a "fingerprint" that is only scatter (a seed run offered as a candidate)
+// has none: the verdict says it could not be seen at any strength instead of a small θ.
+TEST(DiagnoseCases, ANoisyFingerprintIsNotCalledDetectableByItsNoise) {
+  SyntheticSpec spec = OtherPacking(63001);
+  spec.fingerprint_noise = true;
+  auto syn = MakeSynthetic(spec);
+  // The last candidate's table replaced by the baseline's seed run on the same bed: no effect.
+  Dataset& ds = syn.dataset;
+  ASSERT_FALSE(ds.baseline_seeds.empty());
+  Grid pure_noise = ds.baseline;
+  for (int o = 0; o < ds.num_outputs(); ++o)
+    for (int c = 0; c < ds.num_conditions(); ++c)
+      pure_noise[o][c] *= 1.0 + 0.03 * std::sin(7.0 * c + 3.0 * o);  // 3 % scatter, no effect.
+  ds.candidates.back().simulated = pure_noise;
+  DiagnosisOptions exact = LabIsDem(), noisy = LabIsDem();
+  noisy.fingerprint_correlation = 0.0;
+  auto de = Diagnose(ds, exact), dn = Diagnose(ds, noisy);
+  ASSERT_TRUE(de.ok() && dn.ok());
+  for (std::size_t k = 0; k < ds.candidates.size(); ++k) {
+    const CandidateScore& a = de.value().candidates[k];
+    const CandidateScore& b = dn.value().candidates[k];
+    std::printf("%s: detectable θ %.3f as exact, %.3f as one noisy run (|f| %.2f, noise %.2f)\n",
+                a.name.c_str(), a.detectable_theta, b.detectable_theta, a.fingerprint_norm,
+                b.fingerprint_noise_norm);
+    EXPECT_GE(b.detectable_theta, a.detectable_theta) << a.name;
+  }
+  const CandidateScore& fake = dn.value().candidates.back();
+  EXPECT_TRUE(std::isinf(fake.detectable_theta)) << fake.detectable_theta;
+  EXPECT_TRUE(std::isfinite(de.value().candidates.back().detectable_theta));
+  if (dn.value().verdict == Verdict::kAgrees) {
+    EXPECT_NE(dn.value().summary.find("within its own DEM scatter"), std::string::npos)
+        << dn.value().summary;
+  }
 }
 
 TEST(DiagnoseCases, TheResolutionLineSaysWhenTheModelIsNotResolved) {

@@ -25,7 +25,8 @@ struct CellParts {
   double bed = 0.0;     // b_i = τ|ŷ|.
   double prep = 0.0;    // p_i = τ_lab|ȳ|.
   double baseline = 0.0;
-  int pilot_runs = 1;  // m of the pilot at this cell.
+  double measured = 0.0;  // ȳ_i: the relative parts of L_i grow with it (θ_det below).
+  int pilot_runs = 1;     // m of the pilot at this cell.
 };
 
 // What a plan gives one fingerprint (or shift) `delta` (per cell, physical units, θ = 1).
@@ -36,11 +37,17 @@ struct Prediction {
 };
 
 // m(i) runs averaged at cell i (∞: the DEM parts vanish), F paired fingerprint seeds (∞: exact).
-Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double>& delta,
-                   int num_outputs, const std::function<double(int)>& runs, double fp_seeds,
-                   bool two_sided, const DiagnosisOptions& options, bool lab_only = false,
+// θ_det is the gate's, as the diagnosis states it (diagnosis.cpp Detectability, GatePower): the
+// smallest θ at which the gate of the pilot's diagnosis `d` (its cells, level and shift dof; the
+// plan's extra seeds would raise those dof, so this errs large) fires with detect_power, the
+// fingerprint taken in the SEs of a session with the effect (L_i grows with ȳ_i + θΔ_i, and so
+// does the preparation's loading), the shifts' vectors in the plan's SEs.
+Prediction Predict(const Diagnosis& d, const std::vector<CellParts>& cells,
+                   const std::vector<double>& delta, int num_outputs,
+                   const std::function<double(int)>& runs, double fp_seeds,
+                   const DiagnosisOptions& options, bool lab_only = false,
                    double paired_cv = -1.0) {
-  std::vector<double> f, a;
+  std::vector<double> f, a, lab, dem_part, bed_part;
   std::vector<int> out;
   double noise2 = 0.0;
   std::vector<double> noise;
@@ -52,12 +59,16 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
     // lab_only: the lab replicates → ∞ too; only a DEM reference's own run stays of L².
     // (1e-9 of L² for the replicates' part: "very many", so that a shift along the preparation's
     // offset keeps its finite floor.)
-    const double se2 = (lab_only ? c.ref2 + 1e-9 * c.lab2 : c.lab2) + dem;
+    const double l2 = lab_only ? c.ref2 + 1e-9 * c.lab2 : c.lab2;
+    const double se2 = l2 + dem;
     if (!(se2 > 0.0)) return Prediction{0.0, kInf, std::vector<double>(num_outputs, 0.0)};
     const double se = std::sqrt(se2);
     f.push_back(delta[i] / se);
     a.push_back(std::sqrt(bed + c.prep * c.prep) / se);
     out.push_back(c.output);
+    lab.push_back(l2);
+    dem_part.push_back(dem);
+    bed_part.push_back(bed);
     // One paired difference scatters like two runs, or as the pilot's paired seeds measured.
     const double pair2 = paired_cv >= 0.0 ? paired_cv * paired_cv * c.baseline * c.baseline
                                           : 2.0 * c.within * c.within;
@@ -67,8 +78,41 @@ Prediction Predict(const std::vector<CellParts>& cells, const std::vector<double
   const std::vector<double> wf = Whiten(f, a, out);
   double wn = 0.0;
   for (double x : wf) wn += x * x;
+  std::vector<std::vector<double>> wshift;
+  for (int o = 0; o < num_outputs; ++o) {
+    std::vector<double> g;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      g.push_back(cells[i].output == o ? 0.1 * cells[i].baseline / std::sqrt(lab[i] + dem_part[i])
+                                       : 0.0);
+    wshift.push_back(Whiten(g, a, out));
+  }
+  const auto wf_at = [&](double theta) {
+    std::vector<double> ft(cells.size()), at(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const CellParts& c = cells[i];
+      const double grow =
+          c.measured != 0.0 ? std::max(0.0, 1.0 + theta * delta[i] / c.measured) : 1.0;
+      const double se = std::sqrt(lab[i] * grow * grow + dem_part[i]);
+      ft[i] = se > 0.0 ? delta[i] / se : 0.0;
+      at[i] = se > 0.0 ? std::sqrt(bed_part[i] + c.prep * c.prep * grow * grow) / se : 0.0;
+    }
+    return Whiten(ft, at, out);
+  };
   Prediction p;
-  p.theta = DetectableStrength(std::sqrt(wn), options.gate_alpha, options.detect_power, two_sided);
+  const double norm = std::sqrt(wn);
+  if (!(norm > 0.0)) {
+    p.theta = kInf;
+  } else {
+    const double power = options.detect_power;
+    const auto power_at = [&](double theta) { return GatePower(d, wf_at(theta), wshift, theta); };
+    double lo = 0.0, hi = 1.0 / norm;
+    while (power_at(hi) < power && hi < 1e12 / norm) hi *= 2.0;
+    for (int it = 0; it < 100 && hi - lo > 1e-4 * hi; ++it) {  // 4 digits, as the diagnosis
+      const double mid = 0.5 * (lo + hi);
+      (power_at(mid) < power ? lo : hi) = mid;
+    }
+    p.theta = hi;
+  }
   // |W f| against one paired difference's whitened noise over √F, as the diagnosis's "below DEM
   // noise".
   p.snr = noise2 > 0.0 ? std::sqrt(wn / noise2) : kInf;
@@ -196,6 +240,7 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     c.within = u.s_dem[rc.condition] * std::sqrt(static_cast<double>(c.pilot_runs));
     c.bed = u.bed_cv * std::abs(rc.baseline);
     c.prep = u.preparation_cv * std::abs(rc.measured);
+    c.measured = rc.measured;
     if (rc.output == s.target_output && rc.measured != 0.0) {
       lab_sum += c.lab2 / (rc.measured * rc.measured);
       ++lab_n;
@@ -213,7 +258,7 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
   struct Item {
     std::string name, kind;
     std::vector<double> delta;
-    bool two_sided = false, is_shift = false;
+    bool is_shift = false;
     int fp_seeds = 1;
     double paired_cv = -1.0;  // Candidate::paired_noise_cv.
   };
@@ -222,7 +267,6 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     Item it;
     it.name = cand.name;
     it.kind = ToString(cand.kind);
-    it.two_sided = cand.is_signed();
     it.fp_seeds = cand.fingerprint_seeds;
     it.paired_cv = cand.paired_noise_cv;
     for (int i : d.scoring_cells) {
@@ -236,7 +280,6 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     Item it;
     it.name = "shift:" + pilot.outputs[s.target_output];
     it.kind = "shift";
-    it.two_sided = true;
     it.is_shift = true;
     for (int i : d.scoring_cells) {
       const ResidualCell& rc = d.cells[i];
@@ -252,8 +295,8 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     CandidateSizing cs;
     cs.name = it.name;
     cs.kind = it.kind;
-    const Prediction unit = Predict(cells, it.delta, no, pilot_runs, it.fp_seeds, it.two_sided,
-                                    d.options, false, it.paired_cv);
+    const Prediction unit =
+        Predict(d, cells, it.delta, no, pilot_runs, it.fp_seeds, d.options, false, it.paired_cv);
     cs.pilot_theta = unit.theta;
     cs.pilot_snr = it.is_shift ? kInf : unit.snr;
     // The change of the target output at θ = 1.
@@ -272,10 +315,9 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
     } else {
       cs.target_theta = options.target_theta;
     }
-    cs.floor_theta =
-        Predict(cells, it.delta, no, infinite_runs, kInf, it.two_sided, d.options).theta;
+    cs.floor_theta = Predict(d, cells, it.delta, no, infinite_runs, kInf, d.options).theta;
     cs.floor_theta_lab_only =
-        Predict(cells, it.delta, no, infinite_runs, kInf, it.two_sided, d.options, true).theta;
+        Predict(d, cells, it.delta, no, infinite_runs, kInf, d.options, true).theta;
     cs.reachable = std::isfinite(cs.target_theta) && cs.floor_theta <= cs.target_theta;
     s.candidates.push_back(std::move(cs));
   }
@@ -322,8 +364,8 @@ Result<Sizing> SizeDiagnosis(const Dataset& pilot_in, const SizingOptions& optio
       for (std::size_t k = 0; k < items.size(); ++k) {
         const Item& it = items[k];
         if (it.is_shift && F != options.fingerprint_seeds.front()) continue;
-        const Prediction p = Predict(cells, it.delta, no, plan_runs, F, it.two_sided, d.options,
-                                     false, it.paired_cv);
+        const Prediction p =
+            Predict(d, cells, it.delta, no, plan_runs, F, d.options, false, it.paired_cv);
         SizingRow row;
         row.name = it.name;
         row.kind = it.kind;
