@@ -8,15 +8,10 @@
 
 #include "soilbin/soil_bin/soil_bin.h"
 #include "test_util.h"
+#include "tiny_bin.h"
 
 namespace soilbin::soil_bin {
 namespace {
-
-BinSettings Tiny() {
-  auto s = LoadBinFile(testing::TestDataPath("soil_bin/bin_tiny.yaml"));
-  SOILBIN_CHECK(s.ok()) << s.status().ToString();
-  return *s;
-}
 
 // A flat bed of touching particles in rows across the bin, surface at z = 0.08 m, in the section
 // slice; every particle stays where it was unless `moved` says otherwise.
@@ -35,7 +30,7 @@ ParticleMotion FlatBed(const BinSettings& s) {
 }
 
 TEST(BinAnalysisTest, NoRuptureWithTheLoosenedSoilAtTheSideWallsSaysToWidenTheBin) {
-  const BinSettings s = Tiny();
+  const BinSettings s = TinyBin();
   ParticleMotion p = FlatBed(s);
   // Undisturbed: no cavity, no rupture, and nothing reaches a wall.
   BinRupture flat = AnalyzeBinRupture(s, p);

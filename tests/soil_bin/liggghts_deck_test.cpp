@@ -12,15 +12,10 @@
 #include "soilbin/core/file_util.h"
 #include "soilbin/soil_bin/bin_analysis.h"
 #include "test_util.h"
+#include "tiny_bin.h"
 
 namespace soilbin::soil_bin {
 namespace {
-
-BinSettings Tiny() {
-  auto s = LoadBinFile(testing::TestDataPath("soil_bin/bin_tiny.yaml"));
-  SOILBIN_CHECK(s.ok()) << s.status().ToString();
-  return *s;
-}
 
 dem::PairProperties* SoilSoil(BinSettings* s) {
   for (auto& p : s->physics.pairs) {
@@ -40,7 +35,7 @@ std::string Refusal(const BinSettings& s) {
 }
 
 TEST(LiggghtsDeckTest, AnEffectWithoutALiggghtsEquivalentIsRefusedByName) {
-  BinSettings s = Tiny();
+  BinSettings s = TinyBin();
   ASSERT_NE(SoilSoil(&s), nullptr);
   SoilSoil(&s)->effects.push_back({"linear_cohesion", {{"energy_density", 1e5}}});
   const std::string m = Refusal(s);
@@ -50,23 +45,23 @@ TEST(LiggghtsDeckTest, AnEffectWithoutALiggghtsEquivalentIsRefusedByName) {
 }
 
 TEST(LiggghtsDeckTest, WhatLiggghtsCannotRunIsRefused) {
-  BinSettings low = Tiny();
+  BinSettings low = TinyBin();
   SoilSoil(&low)->restitution = 0.02;
   EXPECT_NE(Refusal(low).find("restitution 0.02 is at or below LIGGGHTS' limit of 0.05"),
             std::string::npos);
-  BinSettings exact = Tiny();
+  BinSettings exact = TinyBin();
   exact.physics.options.damping = dem::DampingCalibration::kExact;
   EXPECT_NE(Refusal(exact).find("damping: edem"), std::string::npos);
-  BinSettings soft = Tiny();
+  BinSettings soft = TinyBin();
   for (auto& e : SoilSoil(&soft)->effects) {
     if (e.name == "rolling_epsd") e.given.push_back({"stiffness_factor", 0.5});
   }
   EXPECT_NE(Refusal(soft).find("below the 1 that LIGGGHTS' epsd3 accepts"), std::string::npos);
   // A half bin against the mirror plane, or frozen soil, has no counterpart in the full-box deck.
-  BinSettings half = Tiny();
+  BinSettings half = TinyBin();
   half.mirror_plane = true;
   EXPECT_NE(Refusal(half).find("bin.mirror_plane"), std::string::npos) << Refusal(half);
-  BinSettings zone = Tiny();
+  BinSettings zone = TinyBin();
   zone.active_zone = true;
   EXPECT_NE(Refusal(zone).find("active_zone"), std::string::npos) << Refusal(zone);
 }
@@ -106,7 +101,7 @@ SyntheticRun MakeSyntheticRun(const BinSettings& s) {
 }
 
 TEST(LiggghtsDeckTest, TheRuptureOfARunIsReadFromItsBedAndItsEndDump) {
-  BinSettings s = Tiny();
+  BinSettings s = TinyBin();
   testing::ScratchDir dir;
   const SyntheticRun run = MakeSyntheticRun(s);
   LiggghtsDeck deck;
