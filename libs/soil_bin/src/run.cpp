@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <optional>
 
 #include "figures.h"
@@ -356,9 +355,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
         sum.side_wall_clearance_m = std::min(sum.side_wall_clearance_m, rupture.loosened_min_y0);
       }
       sum.bottom_clearance_m = rupture.loosened_min_z0;
-      const double front =
-          s.start_x + s.travel +
-          s.shank.fore_aft_width * std::sin(s.shank.rake_angle_deg * std::numbers::pi / 180.0);
+      const double front = s.start_x + s.travel + s.ToolFrontOffset();
       sum.reach_ahead_m = rupture.loosened_max_x0 - front;
       sum.reach_ahead_depths = sum.reach_ahead_m / depth;
       if (sizing && sum.reach_ahead_depths > sizing->failure_zone_depths) {
@@ -468,8 +465,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
             {"frozen_fraction", sum.frozen_fraction},
             {"warnings", sum.warnings},
             {"wall_seconds", sum.wall_seconds}};
-  for (const auto& [n, v] : sum.Outputs()) j[n] = std::isfinite(v) ? json(v) : json(nullptr);
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  for (const auto& [n, v] : sum.Outputs()) j[n] = num(v);
   // The box and the stroke the run used (resolved when the bin file says `auto`).
   j["length_m"] = s.length;
   j["travel_m"] = s.travel;

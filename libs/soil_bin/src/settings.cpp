@@ -47,6 +47,10 @@ double BinSettings::WallMargin() const {
   return std::isnan(wall_margin) ? 1.5 * particle_diameter : wall_margin;
 }
 
+double BinSettings::ToolFrontOffset() const {
+  return shank.fore_aft_width * std::sin(shank.rake_angle_deg * std::numbers::pi / 180.0);
+}
+
 double BinSettings::RestSpeed(double speed_m_s) const {
   return std::isnan(rest_speed) ? 0.01 * speed_m_s : rest_speed;
 }
@@ -103,7 +107,7 @@ Result<SizingTerms> ComputeSizing(const BinSettings& s) {
   }
   r.travel_m = std::max(r.approach_m, r.ramp_m) +
                r.speed_m_s * (2 * r.running_half_s + r.steady_window_s + s.force_interval_s);
-  r.tool_front_m = s.shank.fore_aft_width * std::sin(alpha);
+  r.tool_front_m = s.ToolFrontOffset();
   r.wall_margin_m = s.WallMargin();
   const double travel = z.auto_travel ? r.travel_m : s.travel;
   r.length_m = s.start_x + travel + r.tool_front_m + r.failure_zone_m + r.wall_margin_m;

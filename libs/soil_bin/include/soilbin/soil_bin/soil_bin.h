@@ -185,6 +185,8 @@ struct BinSettings {
   double SectionSpan() const;
   std::vector<double> SectionPositions() const;  // x of each section (m), back to front.
   double WallMargin() const;
+  // How far the shank's bottom front corner lies ahead of its tip: fore_aft_width sin(rake) (m).
+  double ToolFrontOffset() const;
   double RestSpeed(double speed_m_s) const;
   double WakeDistance() const;
   // The simulated part of the bin across: [YMin(), width] (YMin() = width / 2 with the mirror).
