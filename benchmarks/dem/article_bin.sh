@@ -10,7 +10,9 @@
 #   OUT_DIR/article_bin.md    the same as a Markdown table, with the totals
 #   OUT_DIR/runs/...          every run's files (summary.json, forces.csv, profile.csv)
 # Not run in CI (hours): about 30 min per condition on 2 cores by the file's estimate, 7.5 h for
-# the sweep with one seed. One DEM process at a time; nice -n 10.
+# the sweep with one seed. One DEM process at a time; nice -n 10. It resumes: a run whose folder
+# has its summary.json and time file is not run again (its row is rebuilt from them), so the sweep
+# can be run in pieces (stop it between runs; a run cut short is rerun whole). RERUN=1 reruns all.
 #
 #   benchmarks/dem/article_bin.sh [BUILD_DIR] [OUT_DIR]
 #   BIN=sample_data/dem/soil_bin_article_resolved.yaml SPEEDS="350 400 450" \
@@ -34,8 +36,8 @@ echo "seed,speed_mm_s,depth_mm,with_bed,particles,steps,wall_s,user_s,sys_s,peak
   > "$CSV"
 echo "# $BIN: speeds $SPEEDS mm/s, depths $DEPTHS mm, seeds $SEEDS, $THREADS thread(s);" \
      "$(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), $(date -u +%FT%TZ)"
-row() {  # seed speed depth with_bed dir timefile load_start
-  python3 - "$@" "$(cut -d' ' -f1 /proc/loadavg)" >> "$CSV" <<'PY'
+row() {  # seed speed depth with_bed dir timefile load_start load_end
+  python3 - "$@" >> "$CSV" <<'PY'
 import json, os, sys
 seed, speed, depth, with_bed, d, tf, l0, l1 = sys.argv[1:9]
 wall, user, syst, rss = open(tf).read().split()[-4:]
@@ -57,12 +59,22 @@ for seed in $SEEDS; do
   for v in $SPEEDS; do
     for dep in $DEPTHS; do
       dir="$OUT/runs/s${seed}_v${v}_d${dep}"
-      rm -rf "$dir"
+      if [ "${RERUN:-0}" != 1 ] && [ -f "$dir/summary.json" ] && [ -s "$dir.time" ] &&
+         [ -f "$dir.load" ]; then
+        read -r l0 l1 < "$dir.load"
+        row "$seed" "$v" "$dep" "$first" "$dir" "$dir.time" "$l0" "$l1"
+        first=0
+        echo "kept $dir (finished earlier)"
+        continue
+      fi
+      rm -rf "$dir" "$dir.load"
       l0=$(cut -d' ' -f1 /proc/loadavg)
       nice -n 10 /usr/bin/time -f "%e %U %S %M" -o "$dir.time" "$DEM" bin "$BIN" --speed "$v" \
         --depth "$dep" --seed "$seed" --threads "$THREADS" --output-dir "$dir" \
         --bed-cache "$OUT/beds" > "$dir.log" 2>&1 || echo "run s$seed v$v d$dep failed (see $dir.log)" >&2
-      row "$seed" "$v" "$dep" "$first" "$dir" "$dir.time" "$l0"
+      l1=$(cut -d' ' -f1 /proc/loadavg)
+      [ -f "$dir/summary.json" ] && echo "$l0 $l1" > "$dir.load"
+      row "$seed" "$v" "$dep" "$first" "$dir" "$dir.time" "$l0" "$l1"
       first=0
       tail -1 "$CSV"
     done
