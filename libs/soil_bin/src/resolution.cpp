@@ -10,11 +10,14 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
+#include "soilbin/core/sha256.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/figure/figure.h"
+#include "soilbin/soil_bin/sweep_file.h"
 
 namespace soilbin::soil_bin {
 namespace fs = std::filesystem;
@@ -35,6 +38,60 @@ double StepRatio(double h1, double h2, double h3, double p) {
 json J(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 std::string Cell(double v, int digits = 6) {
   return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string();
+}
+
+// The record a finished run leaves next to its folder (runs/<tag>.json), so that a study stopped
+// part way (an article-size ladder takes hours) resumes: a run whose record carries the same
+// fingerprint (the bin at this size and seed, its bed's hash, the condition and the build, as a
+// sweep's) is read back instead of run again.
+std::string RunFingerprint(const BinSettings& sd, const BedSummary& bed, const Condition& c) {
+  return Sha256Hex(fmt::format("{}\nspeed={:.17g}\ndepth={:.17g}", SweepFingerprint(sd, bed, {}),
+                               c.speed_mm_s, c.depth_mm));
+}
+
+json RunRecord(const ResolutionRun& r, const std::string& fingerprint) {
+  return {{"fingerprint", fingerprint},
+          {"diameter_m", r.diameter},
+          {"seed", r.seed},
+          {"particles", r.particles},
+          {"steady_found", r.steady_found},
+          {"rupture_found", r.rupture_found},
+          {"draft_N", J(r.draft_N)},
+          {"rupture_mm2", J(r.rupture_mm2)},
+          {"rupture_section_sd_mm2", J(r.rupture_section_sd_mm2)},
+          {"bulk_density_kg_m3", r.bulk_density},
+          {"domain_warnings", r.domain_warnings},
+          {"wall_seconds", r.wall_seconds}};
+}
+
+// The run recorded at `path` when its fingerprint is `fingerprint`; nothing when there is no
+// record, it is another run's, or it cannot be read (then the run is simply done again).
+std::optional<ResolutionRun> ReadRunRecord(const fs::path& path, const std::string& fingerprint) {
+  if (!fs::exists(path)) return std::nullopt;
+  auto text = ReadFileToString(path);
+  if (!text.ok()) return std::nullopt;
+  try {
+    const json j = json::parse(*text);
+    if (j.at("fingerprint").get<std::string>() != fingerprint) return std::nullopt;
+    auto num = [&](const char* k) {
+      return j.at(k).is_null() ? kNaN : j.at(k).get<double>();
+    };
+    ResolutionRun r;
+    r.diameter = j.at("diameter_m").get<double>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.particles = j.at("particles").get<std::size_t>();
+    r.steady_found = j.at("steady_found").get<bool>();
+    r.rupture_found = j.at("rupture_found").get<bool>();
+    r.draft_N = num("draft_N");
+    r.rupture_mm2 = num("rupture_mm2");
+    r.rupture_section_sd_mm2 = num("rupture_section_sd_mm2");
+    r.bulk_density = j.at("bulk_density_kg_m3").get<double>();
+    r.domain_warnings = j.at("domain_warnings").get<int>();
+    r.wall_seconds = j.at("wall_seconds").get<double>();
+    return r;
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -475,6 +532,13 @@ Result<ResolutionSummary> RunResolutionStudy(const BinSettings& s, const Resolut
       const auto t0 = std::chrono::steady_clock::now();
       const std::string tag = fmt::format("d{:.4g}mm_s{}", 1e3 * d, seed);
       SOILBIN_ASSIGN_OR_RETURN(const BedSummary bed, PrepareBed(sd, bed_cache, o.progress));
+      const std::string fingerprint = RunFingerprint(sd, bed, o.condition);
+      const fs::path record = out_dir / "runs" / (tag + ".json");
+      if (auto done = ReadRunRecord(record, fingerprint)) {
+        LogInfo("resolution {}: reused the finished run ({})", tag, record.string());
+        runs.push_back(*done);
+        continue;
+      }
       RunBinOptions ro;
       ro.num_threads = o.num_threads;
       ro.progress = o.progress;
@@ -495,6 +559,7 @@ Result<ResolutionSummary> RunResolutionStudy(const BinSettings& s, const Resolut
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       LogInfo("resolution {}: {} particles, draft {} N, rupture {} mm2 ({:.0f} s)", tag,
               rr.particles, Cell(rr.draft_N, 4), Cell(rr.rupture_mm2, 4), rr.wall_seconds);
+      SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(record, RunRecord(rr, fingerprint).dump(2) + "\n"));
       runs.push_back(rr);
     }
   }

@@ -85,6 +85,36 @@ TEST(ResolutionCliTest, ALadderOfThreeSizesWritesTheTablesTheFigureAndAVerdict) 
   ASSERT_TRUE(md.ok());
   EXPECT_NE(md->find("**steady draft**: " + verdict), std::string::npos) << *md;
   EXPECT_NE(out.find("draft: " + verdict), std::string::npos) << out;
+
+  // A study run again into the same folder resumes: every finished run is read back from its
+  // record (the same tables), and a run whose record is another run's (here: its fingerprint
+  // altered) is run again.
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  const std::string again = Tool() + " resolution " + Bin() +
+                            " --speed 600 --depth 30 --diameters-mm 16 14 12 --seeds 1 2"
+                            " --output-dir " +
+                            o.string();
+  ASSERT_EQ(RunCommand(again, &out), 0) << out;
+  EXPECT_EQ(count(out, "reused the finished run"), 6u) << out;
+  auto runs2 = ReadFileToString(o / "resolution_runs.csv");
+  ASSERT_TRUE(runs2.ok());
+  EXPECT_EQ(*runs2, *runs);
+  const auto record = o / "runs" / "d14mm_s2.json";
+  auto rec = ReadFileToString(record);
+  ASSERT_TRUE(rec.ok()) << record;
+  auto rj = nlohmann::json::parse(*rec);
+  rj["fingerprint"] = "another run";
+  ASSERT_TRUE(WriteFileAtomically(record, rj.dump()).ok());
+  ASSERT_EQ(RunCommand(again, &out), 0) << out;
+  EXPECT_EQ(count(out, "reused the finished run"), 5u) << out;
+  EXPECT_EQ(count(out, "resolution d14mm_s2: "), 1u) << out;
+  auto rec2 = ReadFileToString(record);
+  ASSERT_TRUE(rec2.ok());
+  EXPECT_EQ(nlohmann::json::parse(*rec2)["fingerprint"], nlohmann::json::parse(*rec)["fingerprint"]);
 }
 
 }  // namespace
