@@ -73,9 +73,7 @@ std::optional<ResolutionRun> ReadRunRecord(const fs::path& path, const std::stri
   try {
     const json j = json::parse(*text);
     if (j.at("fingerprint").get<std::string>() != fingerprint) return std::nullopt;
-    auto num = [&](const char* k) {
-      return j.at(k).is_null() ? kNaN : j.at(k).get<double>();
-    };
+    auto num = [&](const char* k) { return j.at(k).is_null() ? kNaN : j.at(k).get<double>(); };
     ResolutionRun r;
     r.diameter = j.at("diameter_m").get<double>();
     r.seed = j.at("seed").get<std::uint64_t>();
@@ -559,7 +557,8 @@ Result<ResolutionSummary> RunResolutionStudy(const BinSettings& s, const Resolut
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       LogInfo("resolution {}: {} particles, draft {} N, rupture {} mm2 ({:.0f} s)", tag,
               rr.particles, Cell(rr.draft_N, 4), Cell(rr.rupture_mm2, 4), rr.wall_seconds);
-      SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(record, RunRecord(rr, fingerprint).dump(2) + "\n"));
+      SOILBIN_RETURN_IF_ERROR(
+          WriteFileAtomically(record, RunRecord(rr, fingerprint).dump(2) + "\n"));
       runs.push_back(rr);
     }
   }

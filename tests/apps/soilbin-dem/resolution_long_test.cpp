@@ -114,7 +114,8 @@ TEST(ResolutionCliTest, ALadderOfThreeSizesWritesTheTablesTheFigureAndAVerdict) 
   EXPECT_EQ(count(out, "resolution d14mm_s2: "), 1u) << out;
   auto rec2 = ReadFileToString(record);
   ASSERT_TRUE(rec2.ok());
-  EXPECT_EQ(nlohmann::json::parse(*rec2)["fingerprint"], nlohmann::json::parse(*rec)["fingerprint"]);
+  EXPECT_EQ(nlohmann::json::parse(*rec2)["fingerprint"],
+            nlohmann::json::parse(*rec)["fingerprint"]);
 }
 
 }  // namespace
