@@ -1,10 +1,7 @@
 #include "soilbin/core/version.h"
 
+#include "git_commit.h"  // Generated at build time: SOILBIN_GIT_COMMIT.
 #include "version_info.h"
-
-#ifndef SOILBIN_GIT_COMMIT
-#define SOILBIN_GIT_COMMIT ""
-#endif
 
 namespace soilbin {
 
