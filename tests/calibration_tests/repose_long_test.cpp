@@ -59,6 +59,43 @@ TEST(LabReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
   EXPECT_EQ(s.sector_deg.size(), 8u);
 }
 
+// A cohesive pile's standing core: a flat plateau out to 40 mm on a 30 degree flank to a 100 mm
+// toe. The radius window (20-80 % of R_p) fits part of the plateau and reads too low; the height
+// window (the flank between 20 and 80 % of the plateau's height) returns the flank, on bins of d
+// and of d/2.
+TEST(LabReposeTest, HeightWindowFitsTheFlankOfAPileWithAPlateau) {
+  const double d = 0.004, slope_deg = 30, r_core = 0.04, r_toe = 0.10;
+  const double tan_slope = std::tan(slope_deg * std::numbers::pi / 180);
+  std::vector<dem::ParticleSpec> pile;
+  for (double x = -r_toe; x <= r_toe; x += d / 2) {
+    for (double y = -r_toe; y <= r_toe; y += d / 2) {
+      const double top = (r_toe - std::max(r_core, std::hypot(x, y))) * tan_slope;
+      if (top <= 0) continue;
+      dem::ParticleSpec p;
+      p.radius = d / 2;
+      p.position = {x, y, top - d / 2};
+      pile.push_back(p);
+    }
+  }
+  ReposeOptions o;
+  o.toe_height = 1.0;
+  const ReposeSummary by_radius = FitPileSurface(pile, d, o);
+  EXPECT_LT(by_radius.repose_deg, slope_deg - 5);
+  o.fit_window = FitWindow::kHeight;
+  for (double w : {1.0, 0.5}) {
+    o.bin_width = w;
+    const ReposeSummary s = FitPileSurface(pile, d, o);
+    EXPECT_EQ(s.method, "sector_fit");
+    EXPECT_NEAR(s.repose_deg, slope_deg, 1.0) << "bin width " << w;
+    EXPECT_NEAR(s.pooled_deg, slope_deg, 1.0) << "bin width " << w;
+    EXPECT_GT(s.fit_radius_from, r_core);
+    EXPECT_LT(s.fit_radius_to, r_toe);
+  }
+  EXPECT_EQ(FitWindowFromString("height").value(), FitWindow::kHeight);
+  EXPECT_EQ(ToString(FitWindow::kRadius), "radius");
+  EXPECT_FALSE(FitWindowFromString("area").ok());
+}
+
 TEST(LabReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalBounds) {
   SoilKnobs slick = TestSoil();
   slick.friction = 0;

@@ -1,10 +1,15 @@
-// Coarse graining (dem/coarse_graining.h, docs/resolution.md) on the confined compression
-// virtual test: a soil with a plastic linear spring (k1 ~ s under the rules) calibrated at d0 and
-// run at d0 and at 1.5 d0 gives the same curve (its end stiffness and largest stress) to within a
-// tenth under the rules, and a curve a third softer without them (so the test can fail). Reduced
-// apparatus: an oedometer-like column (the plunger covers 90 % of the section), three seeds per
-// size. (The angle of repose at two sizes is not here: on a pile small enough for a test the
-// 6 mm particles are too few for the surface fit; docs/resolution.md.)
+// Coarse graining (dem/coarse_graining.h, docs/resolution.md) on two virtual tests, three seeds
+// per size, at d0 and at 1.5 d0, each for a soil model whose answer depends on a parameter the
+// rules scale:
+//  - the confined compression of a soil with a plastic linear spring (k1 ~ s under the rules)
+//    gives the same curve (its end stiffness and largest stress) to within a tenth under the
+//    rules, and a curve a third softer without them. Reduced apparatus: an oedometer-like column
+//    (the plunger covers 90 % of the section).
+//  - the angle of repose of a cohesive soil (EEPA with a constant pull-off force, f0 ~ s^2 under
+//    the rules) is the same within the seeds' scatter under the rules, and a third lower without
+//    them (the bulk cohesion ~ f0 / d^2 then falls to 1 / s^2). Reduced apparatus: a 50 x 75 mm
+//    lifted cylinder, the angle fitted on the pile's flank (height window).
+// Both fail when the rules are switched off (docs/resolution.md has the measured tables).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +19,7 @@
 
 #include "soil_models.h"
 #include "soilbin/calibration_tests/compression.h"
+#include "soilbin/calibration_tests/repose.h"
 #include "soilbin/dem/coarse_graining.h"
 
 namespace soilbin::calibration_tests {
@@ -157,6 +163,88 @@ TEST(ScaleInvarianceTest, ConfinedCompressionCurveKeepsItsValueUnderTheRulesOnly
     EXPECT_GT(Separation(a, c), 3.0) << name;
     EXPECT_GT(std::fabs(dev_raw), 2.5 * std::fabs(dev_rules)) << name;
   }
+}
+
+// A cohesive soil: Hertz-Mindlin with EEPA's constant pull-off force f0 = -3 mN at d0 (4.2 x
+// the weight of a 4 mm particle; no surface energy, a low plasticity ratio for a long step),
+// sliding friction 0.5, EPSD rolling 0.2, G = 0.25 MPa (a soft model: the step is 2x that at
+// 1 MPa; Hertz keeps its value under the rules). Its angle rises steeply with the cohesion:
+// 42.5 deg here against 30.9 at f0 / 2.25 (measured, docs/resolution.md), so a rule that loses
+// the cohesion shows.
+dem::Scenario CohesiveSoil() {
+  testing::SoilKnobs k;
+  k.shear_modulus = 2.5e5;
+  k.pull_off_force = -0.003;
+  k.surface_energy = 0;
+  k.plasticity = 0.3;
+  k.friction = 0.5;
+  k.rolling_friction = 0.2;
+  k.restitution = 0.3;
+  return testing::SoilModel(k);
+}
+
+// A 50 mm tube of a 75 mm column (2,567 particles at 4 mm, 761 at 6 mm) lifted at 0.1 m/s. The
+// core of a cohesive column stands as a plateau, so the angle is fitted on the flank (the bins
+// outward of the peak between 20 and 80 % of its height), on bins of d/2 so that the coarse
+// pile's flank (about 20 mm, three 6 mm particles) still gives six points per sector.
+ReposeOptions LiftedCylinder(double d, std::uint64_t seed) {
+  ReposeOptions o = ReposeOptions::Reduced();
+  o.bed.particle_diameter = d;
+  o.bed.container_diameter = 0.05;
+  o.bed.bed_height = 0.075;
+  o.bed.seed = seed;
+  o.lift_speed = 0.1;
+  o.max_time = 1.0;
+  o.fit_window = FitWindow::kHeight;
+  o.bin_width = 0.5;
+  o.numerics.num_threads = 1;
+  o.write_figure = false;
+  return o;
+}
+
+Spread ReposeAt(const dem::Scenario& calibrated, double d, bool rules) {
+  dem::Scenario model = calibrated;
+  if (rules) {
+    auto cg = dem::CoarseGrain(d / kD0, &model);
+    EXPECT_TRUE(cg.ok()) << cg.status().ToString();
+  }
+  std::vector<double> angles;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    auto r = RunAngleOfRepose(model, LiftedCylinder(d, seed));
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    if (!r.ok()) return {};
+    std::printf("repose d %.1f mm seed %d rules %d: %s\n", 1e3 * d, static_cast<int>(seed),
+                rules ? 1 : 0, r->ToString().c_str());
+    EXPECT_TRUE(r->at_rest);
+    EXPECT_EQ(r->method, "sector_fit");
+    angles.push_back(r->repose_deg);
+  }
+  return Of(angles);
+}
+
+TEST(ScaleInvarianceTest, CohesiveAngleOfReposeKeepsItsValueUnderTheRulesOnly) {
+  const dem::Scenario soil = CohesiveSoil();
+  const Spread fine = ReposeAt(soil, kD0, true), coarse = ReposeAt(soil, kS * kD0, true),
+               raw = ReposeAt(soil, kS * kD0, false);
+  ASSERT_EQ(fine.n, 3);
+  ASSERT_EQ(coarse.n, 3);
+  ASSERT_EQ(raw.n, 3);
+  const double dev_rules = coarse.mean / fine.mean - 1, dev_raw = raw.mean / fine.mean - 1;
+  std::printf(
+      "angle of repose: %.2f +/- %.2f deg (d0), %.2f +/- %.2f (1.5 d0, rules: %+.1f %%, %.1f "
+      "SE), %.2f +/- %.2f (1.5 d0, no rules: %+.1f %%, %.1f SE)\n",
+      fine.mean, fine.sd, coarse.mean, coarse.sd, 100 * dev_rules, Separation(fine, coarse),
+      raw.mean, raw.sd, 100 * dev_raw, Separation(fine, raw));
+  // Under the rules the bulk cohesion ~ f0 / d^2 keeps its value, and so does the angle: within
+  // two standard errors of the seeds' scatter, and within 10 % (the cap for a model the rules
+  // scale exactly; what they cannot scale, the particle Bond number f0 / (m g) ~ 1 / s, and the
+  // coarser surface are left). Without them the cohesion falls to 1 / s^2 = 0.44 of its value
+  // and the angle toward the cohesionless pile's: more than a fifth lower, more than 3 seed SEs.
+  EXPECT_LT(Separation(fine, coarse), 2.0);
+  EXPECT_LT(std::fabs(dev_rules), 0.10);
+  EXPECT_LT(dev_raw, -0.20);
+  EXPECT_GT(Separation(fine, raw), 3.0);
+  EXPECT_GT(std::fabs(dev_raw), 2.5 * std::fabs(dev_rules));
 }
 
 }  // namespace

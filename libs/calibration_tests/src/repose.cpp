@@ -72,6 +72,14 @@ ReposeOptions ReposeOptions::Reduced() {
   return o;
 }
 
+std::string ToString(FitWindow w) { return w == FitWindow::kHeight ? "height" : "radius"; }
+
+Result<FitWindow> FitWindowFromString(const std::string& s) {
+  if (s == "radius") return FitWindow::kRadius;
+  if (s == "height") return FitWindow::kHeight;
+  return InvalidArgumentError("fit window '" + s + "': expected radius or height");
+}
+
 bool ReposeOptions::IsValid(std::string* error) const {
   auto fail = [&](std::string m) {
     if (error) *error = std::move(m);
@@ -84,6 +92,7 @@ bool ReposeOptions::IsValid(std::string* error) const {
   if (!(max_time > 0)) return fail("max_time must be > 0");
   if (sectors < 1 || sectors > 64) return fail("sectors must be in 1..64");
   if (!(toe_height > 0)) return fail("toe_height must be > 0");
+  if (!(bin_width >= 0.25 && bin_width <= 4)) return fail("bin_width must be in [0.25, 4] d");
   if (!(fit_from >= 0 && fit_from < fit_to && fit_to <= 1))
     return fail("the fit range must satisfy 0 <= fit_from < fit_to <= 1");
   return true;
@@ -110,17 +119,18 @@ ReposeSummary FitPileSurface(const std::vector<dem::ParticleSpec>& particles, do
     radii.push_back(p.position.head<2>().norm());
     r_max = std::max(r_max, radii.back());
   }
-  const int bins = static_cast<int>(std::floor(r_max / d)) + 1;
+  const double w = o.bin_width * d;
+  const int bins = static_cast<int>(std::floor(r_max / w)) + 1;
   s.sector_height.assign(o.sectors, std::vector<double>(bins, 0.0));
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const auto& p = particles[i];
     const double theta = std::atan2(p.position.y(), p.position.x()) + kPi;
     const int k = std::min(o.sectors - 1, static_cast<int>(theta / (2 * kPi) * o.sectors));
-    const int b = std::min(bins - 1, static_cast<int>(radii[i] / d));
+    const int b = std::min(bins - 1, static_cast<int>(radii[i] / w));
     s.sector_height[k][b] = std::max(s.sector_height[k][b], p.position.z() + p.radius);
   }
   for (int b = 0; b < bins; ++b) {
-    s.radius.push_back((b + 0.5) * d);
+    s.radius.push_back((b + 0.5) * w);
     double h = 0;
     for (int k = 0; k < o.sectors; ++k) {
       h += s.sector_height[k][b];
@@ -128,17 +138,26 @@ ReposeSummary FitPileSurface(const std::vector<dem::ParticleSpec>& particles, do
     }
     s.mean_height.push_back(h / o.sectors);
   }
-  for (int b = 0; b < bins; ++b) {
-    if (s.mean_height[b] < o.toe_height * d) {
-      s.pile_radius = s.radius[b];
-      break;
-    }
+  // The toe: the first bin below toe_height d, outward from the axis (radius window) or from the
+  // profile's highest bin (height window: a sparse central bin may dip below the toe height).
+  const int peak = static_cast<int>(std::max_element(s.mean_height.begin(), s.mean_height.end()) -
+                                    s.mean_height.begin());
+  const bool by_height = o.fit_window == FitWindow::kHeight;
+  for (int b = by_height ? peak : 0; b < bins; ++b) {
     s.pile_radius = s.radius[b];
+    if (s.mean_height[b] < o.toe_height * d) break;
   }
   std::vector<int> fit_bins;
   for (int b = 0; b < bins; ++b) {
-    if (s.radius[b] >= o.fit_from * s.pile_radius && s.radius[b] <= o.fit_to * s.pile_radius)
-      fit_bins.push_back(b);
+    const bool in = by_height ? b > peak && s.mean_height[b] >= o.fit_from * s.mean_height[peak] &&
+                                    s.mean_height[b] <= o.fit_to * s.mean_height[peak]
+                              : s.radius[b] >= o.fit_from * s.pile_radius &&
+                                    s.radius[b] <= o.fit_to * s.pile_radius;
+    if (in) fit_bins.push_back(b);
+  }
+  if (!fit_bins.empty()) {
+    s.fit_radius_from = s.radius[fit_bins.front()];
+    s.fit_radius_to = s.radius[fit_bins.back()];
   }
   if (fit_bins.size() < 3) {
     s.method = "flat";
@@ -345,8 +364,9 @@ Status WriteReposeOutputs(const ReposeSummary& s, const ReposeOptions& o,
   panel.series.push_back(mean);
   if (s.method == "sector_fit") {
     figure::Series fit;
-    fit.label = "pooled fit (20-80 % of R_p)";
-    const double r0 = o.fit_from * s.pile_radius, r1 = o.fit_to * s.pile_radius;
+    fit.label = fmt::format("pooled fit ({:.0f}-{:.0f} % of {})", 100 * o.fit_from, 100 * o.fit_to,
+                            o.fit_window == FitWindow::kHeight ? "H_p" : "R_p");
+    const double r0 = s.fit_radius_from, r1 = s.fit_radius_to;
     fit.x = {r0 * 1000, r1 * 1000};
     fit.y = {(s.fit_intercept + s.fit_slope * r0) * 1000,
              (s.fit_intercept + s.fit_slope * r1) * 1000};

@@ -12,8 +12,9 @@
 //
 // Surface fit (documented in docs/angle-of-repose.md):
 //  1. the floor is split into `sectors` azimuthal sectors about the axis and radial bins of width
-//     d (the mean particle diameter); the surface height of a (sector, bin) cell is the highest
-//     particle top z + r among the particles whose centres lie in it (0 if empty);
+//     `bin_width` d (d the mean particle diameter; default 1); the surface height of a (sector,
+//     bin) cell is the highest particle top z + r among the particles whose centres lie in it (0 if
+//     empty);
 //  2. the pile radius R_p is the first radius (bin centre, outward from the axis) at which the
 //     sector-averaged surface height falls below `toe_height` d;
 //  3. in every sector a straight line h = a + b r is fitted by least squares to the cells with
@@ -22,6 +23,11 @@
 //  4. the result is the mean over sectors; its uncertainty is the standard error of that mean
 //     (sector-to-sector SD / sqrt(sectors)); the pooled fit over all sectors, with its regression
 //     standard error, is reported too.
+// `fit_window` = kHeight replaces the radius window of step 3 by a height window on the flank:
+// the bins outward of the sector-averaged profile's highest bin (height H_p) whose
+// sector-averaged height lies in [fit_from H_p, fit_to H_p], and R_p is searched outward from that
+// bin. For cohesive piles whose core stands as a plateau (the radius window then fits part of the
+// plateau) and for small piles whose sparse central bin dips below the toe height.
 // A pile too flat to give 3 bins in the fit range (a frictionless bed spreads to a few layers)
 // gets the "flat" estimate atan(h_peak / R_95) instead: h_peak the highest surface above the
 // floor, R_95 the radius holding 95 % of the particles; `method` says which was used.
@@ -39,6 +45,14 @@
 
 namespace soilbin::calibration_tests {
 
+// Which cells the surface fit uses (step 3 above).
+enum class FitWindow {
+  kRadius,  // Bin centres in [fit_from R_p, fit_to R_p].
+  kHeight,  // Flank bins with heights in [fit_from H_p, fit_to H_p] (H_p the profile's peak).
+};
+std::string ToString(FitWindow w);
+Result<FitWindow> FitWindowFromString(const std::string& s);
+
 struct ReposeOptions {
   MaterialRoles roles;
   std::string floor_material;  // Empty: roles.soil.
@@ -50,6 +64,8 @@ struct ReposeOptions {
   int sectors = 8;
   double toe_height = 1.5;  // In particle diameters.
   double fit_from = 0.2, fit_to = 0.8;
+  FitWindow fit_window = FitWindow::kRadius;
+  double bin_width = 1.0;  // Radial bin width in particle diameters (step 1).
   std::filesystem::path
       output_directory;  // repose_profile.csv, repose_result.csv/.json, repose.png
   bool write_figure = true;
@@ -73,7 +89,8 @@ struct ReposeSummary {
   // Profile: bin centre radius (m), sector-averaged surface height (m), and per sector.
   std::vector<double> radius, mean_height;
   std::vector<std::vector<double>> sector_height;
-  double fit_intercept = 0, fit_slope = 0;  // Pooled line h = a + b r (m, -).
+  double fit_intercept = 0, fit_slope = 0;        // Pooled line h = a + b r (m, -).
+  double fit_radius_from = 0, fit_radius_to = 0;  // Bin centres the fit used (m).
   std::size_t particles = 0;
   double time_step = 0;
   std::int64_t steps = 0, bed_steps = 0;
