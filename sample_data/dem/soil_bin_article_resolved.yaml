@@ -16,7 +16,7 @@
 #   12      36,570     4.03e-7              4.89e-7
 # and, at a load of 1.2-1.4 before the others started, 3.09e-7 (18 mm) and 3.52e-7 (15 mm) for the
 # run: the load inflates the user time by 1/0.64 (shared cores and caches; the bed stage run with
-# OMP_NUM_THREADS=1, as the bed uses the model's thread count, not `threads`). Extrapolated to one
+# OMP_NUM_THREADS=1, as the bed used the model's thread count, not `threads`). Extrapolated to one
 # full condition at the slowest speed and the deepest depth (350 mm/s, 250 mm: the most steps):
 # 205,300 particles in the half bin, time step 7.2e-5 s (0.2 Rayleigh), bed 9,744 steps + run
 # 45,767 steps = 2.0e9 + 9.4e9 particle-steps:

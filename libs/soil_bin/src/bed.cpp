@@ -83,6 +83,10 @@ dem::Scenario SettleScenario(const BinSettings& s, double solid_density) {
       Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, src.max.z() + 1.0);
   sc.duration = s.settle_time;
   sc.steps = 0;
+  // The bin's `threads` (or --threads), as the runs use; the model file's own count is for the
+  // model alone. Not in the cache key: the engine's sums have one fixed order, so the bed is
+  // bit-identical on any thread count (BedThreadsTest).
+  sc.options.num_threads = s.num_threads;
   return sc;
 }
 

@@ -212,7 +212,10 @@ Status RunSweepCommand(const SweepFlags& f) {
     out = fs::path(*table_file).replace_extension().string() + "_sweep";
   }
   const fs::path cache = f.model.bed_cache ? fs::path(*f.model.bed_cache) : out / "beds";
-  SOILBIN_ASSIGN_OR_RETURN(const BedSummary prepared, PrepareBed(*s, cache, progress));
+  // The bed is prepared alone, before the conditions: on --threads when given, else the bin's.
+  BinSettings bed_settings = *s;
+  if (f.threads) bed_settings.num_threads = *f.threads;
+  SOILBIN_ASSIGN_OR_RETURN(const BedSummary prepared, PrepareBed(bed_settings, cache, progress));
   const BedSummary* bed = &prepared;
   LogInfo("{}", bed->ToString());
   const auto units = SweepUnits(sw);

@@ -261,7 +261,9 @@ dem::Scenario BedScenario(const BinSettings& s);
 // It covers the model's seed (the fill's positions and sizes), so beds of different seeds never
 // share a checkpoint and runs with the same seed share one (common random numbers).
 std::uint64_t BedHash(const BinSettings& s);
-// Prepares the bed, or reuses cache_dir/bed_<hash>.ckpt (+ .json) when present.
+// Prepares the bed, or reuses cache_dir/bed_<hash>.ckpt (+ .json) when present. Every stage runs
+// on s.num_threads DEM threads (the bin's `threads`; 0: all cores); the thread count is not in the
+// key (the bed is bit-identical on any count).
 Result<BedSummary> PrepareBed(const BinSettings& s, const std::filesystem::path& cache_dir,
                               bool progress = false);
 
