@@ -62,6 +62,54 @@ TEST(BinSizingTest, TheRuleByHand) {
   EXPECT_NEAR(s->length, 0.5212, 1e-4);  // The same, as a number to read.
 }
 
+// `tool.start_x: auto` and the sections over the steady stretch, by hand: D = 40 mm at 45 deg
+// puts the shank's rear face D cot(45) = 40 mm behind the tip at the surface, plus the 18 mm
+// margin; the stretch runs from the approach plus h to the travel's end less h and one force
+// interval, at 450 mm/s: v x the 0.18 s window long.
+TEST(BinSizingTest, TheStartAndTheSectionsOverTheSteadyStretchByHand) {
+  auto with = [](const std::string& travel, const std::string& sections) {
+    std::string y = Bin("auto", travel, "{max_speed_mm_s: 450, max_depth_mm: 40}");
+    y.replace(y.find("start_x: 0.08"), 13, "start_x: auto");
+    return ParseBinYaml(y + "rupture: " + sections + "\n", Where());
+  };
+  auto s = with("auto", "{sections: 5, section_x: auto, section_span: auto}");
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  const double k = 1.0 + std::sqrt(3.0), v = 0.45, h = 0.05;
+  const double start = 0.04 + 0.018, travel = 0.04 * k + v * 0.282;
+  EXPECT_NEAR(s->start_x, start, 1e-12);
+  EXPECT_NEAR(s->travel, travel, 1e-12);
+  EXPECT_NEAR(s->length, start + travel + 0.110 / std::sqrt(2.0) + 0.04 * k + 0.018, 1e-12);
+  const double x0 = start + 0.04 * k + v * h, x1 = start + travel - v * (h + 0.002);
+  EXPECT_NEAR(x1 - x0, v * 0.18, 1e-12);
+  EXPECT_NEAR(s->SectionX(), 0.5 * (x0 + x1), 1e-12);
+  EXPECT_NEAR(s->SectionSpan(), v * 0.18, 1e-12);
+  const auto xs = s->SectionPositions();
+  ASSERT_EQ(xs.size(), 5u);
+  EXPECT_NEAR(xs.front(), x0, 1e-12);
+  EXPECT_NEAR(xs.back(), x1, 1e-12);
+  const auto r = ComputeSizing(*s);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->start_x_m, start, 1e-12);
+  EXPECT_NEAR(r->steady_from_m, x0, 1e-12);
+  EXPECT_NEAR(r->steady_to_m, x1, 1e-12);
+  // A given travel: the stretch ends where that travel's window must; only the centre auto.
+  auto given = with("0.3", "{section_x: auto}");
+  ASSERT_TRUE(given.ok()) << given.status().ToString();
+  EXPECT_NEAR(given->SectionX(), 0.5 * (x0 + start + 0.3 - v * (h + 0.002)), 1e-12);
+  EXPECT_NEAR(given->SectionSpan(), 0.15, 1e-12);  // The default, half the travel.
+  // A travel too short for a steady window has no stretch to put the sections on.
+  auto short_travel = with("0.12", "{section_span: auto}");
+  ASSERT_FALSE(short_travel.ok());
+  EXPECT_NE(short_travel.status().message().find("steady stretch"), std::string::npos)
+      << short_travel.status().ToString();
+  // Without a sizing section an `auto` is refused by name.
+  std::string bare = Bin("0.5", "0.2", "");
+  bare.replace(bare.find("start_x: 0.08"), 13, "start_x: auto");
+  auto none = ParseBinYaml(bare, Where());
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("tool.start_x"), std::string::npos);
+}
+
 TEST(BinSizingTest, FactorsWindowAndTheRampOverrideTheDefaults) {
   // A steeper soil: phi = 40 deg, beta = 25 deg; a given factor overrides phi.
   auto phi = ParseBinYaml(

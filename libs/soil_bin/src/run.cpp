@@ -486,7 +486,13 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
                    {"travel_m", sizing->travel_m},
                    {"tool_front_m", sizing->tool_front_m},
                    {"wall_margin_m", sizing->wall_margin_m},
-                   {"length_m", sizing->length_m}};
+                   {"length_m", sizing->length_m},
+                   {"auto_start_x", s.sizing.auto_start_x},
+                   {"start_x_m", sizing->start_x_m},
+                   {"auto_section_x", s.sizing.auto_section_x},
+                   {"auto_section_span", s.sizing.auto_section_span},
+                   {"steady_from_m", sizing->steady_from_m},
+                   {"steady_to_m", sizing->steady_to_m}};
     // The approach the run needed: the tool's travel where the steady window's running average
     // starts (t_start - h), against the rule's approach_m.
     if (sum.steady_found) {

@@ -109,16 +109,37 @@ Result<SizingTerms> ComputeSizing(const BinSettings& s) {
                r.speed_m_s * (2 * r.running_half_s + r.steady_window_s + s.force_interval_s);
   r.tool_front_m = s.ToolFrontOffset();
   r.wall_margin_m = s.WallMargin();
+  // The shank's rear face rises from the tip at the rake angle: it crosses the surface D cot(alpha)
+  // behind the tip, and the back wall's margin is kept free behind that.
+  r.start_x_m = r.depth_m / std::tan(alpha) + r.wall_margin_m;
+  const double start = z.auto_start_x ? r.start_x_m : s.start_x;
   const double travel = z.auto_travel ? r.travel_m : s.travel;
-  r.length_m = s.start_x + travel + r.tool_front_m + r.failure_zone_m + r.wall_margin_m;
+  r.length_m = start + travel + r.tool_front_m + r.failure_zone_m + r.wall_margin_m;
+  r.steady_from_m = start + std::max(r.approach_m, r.ramp_m) + r.speed_m_s * r.running_half_s;
+  r.steady_to_m = start + travel - r.speed_m_s * (r.running_half_s + s.force_interval_s);
   return r;
 }
 
+bool BinSizing::AnyAuto() const {
+  return auto_length || auto_travel || auto_start_x || auto_section_x || auto_section_span;
+}
+
 Status ApplySizing(BinSettings* s) {
-  if (!s->sizing.auto_length && !s->sizing.auto_travel) return Status::Ok();
+  const BinSizing& z = s->sizing;
+  if (!z.AnyAuto()) return Status::Ok();
   SOILBIN_ASSIGN_OR_RETURN(const SizingTerms r, ComputeSizing(*s));
-  if (s->sizing.auto_travel) s->travel = r.travel_m;
-  if (s->sizing.auto_length) s->length = r.length_m;
+  if ((z.auto_section_x || z.auto_section_span) && !(r.steady_to_m > r.steady_from_m)) {
+    return InvalidArgumentError(fmt::format(
+        "rupture: sections 'auto' need a steady stretch, but the travel {:.3f} m ends before the "
+        "steady window can start at {:.3f} m from start_x (use tool.travel: auto)",
+        z.auto_travel ? r.travel_m : s->travel,
+        r.steady_from_m - (z.auto_start_x ? r.start_x_m : s->start_x)));
+  }
+  if (z.auto_start_x) s->start_x = r.start_x_m;
+  if (z.auto_travel) s->travel = r.travel_m;
+  if (z.auto_section_x) s->section_x = 0.5 * (r.steady_from_m + r.steady_to_m);
+  if (z.auto_section_span) s->section_span = r.steady_to_m - r.steady_from_m;
+  if (z.auto_length) s->length = r.length_m;
   return Status::Ok();
 }
 
@@ -343,7 +364,7 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
     s.shank.length = Num(sh, "length", s.shank.length);
   }
   const json& t = j["tool"];
-  s.start_x = t["start_x"].get<double>();
+  s.start_x = number_or_auto(t["start_x"], &s.sizing.auto_start_x);
   s.travel = number_or_auto(t["travel"], &s.sizing.auto_travel);
   s.ramp_time = Num(t, "ramp_time", s.ramp_time);
   if (j.contains("output")) {
@@ -354,11 +375,19 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
   }
   if (j.contains("rupture")) {
     const json& r = j["rupture"];
-    s.section_x = Num(r, "section_x", s.section_x);
+    if (r.contains("section_x") && r["section_x"].is_string()) {
+      s.sizing.auto_section_x = true;
+    } else {
+      s.section_x = Num(r, "section_x", s.section_x);
+    }
     s.slice_thickness = Num(r, "slice_thickness", s.slice_thickness);
     s.loosened_displacement = Num(r, "loosened_displacement", s.loosened_displacement);
     s.rupture_sections = r.value("sections", s.rupture_sections);
-    s.section_span = Num(r, "section_span", s.section_span);
+    if (r.contains("section_span") && r["section_span"].is_string()) {
+      s.sizing.auto_section_span = true;
+    } else {
+      s.section_span = Num(r, "section_span", s.section_span);
+    }
   }
   if (j.contains("domain_check")) {
     const json& d = j["domain_check"];
@@ -394,10 +423,11 @@ Result<BinSettings> ParseBinYaml(std::string_view yaml, const fs::path& source) 
     o.friction_angle_deg = Num(z, "friction_angle_deg", o.friction_angle_deg);
     o.failure_zone_depths = Num(z, "failure_zone_depths", o.failure_zone_depths);
     o.approach_depths = Num(z, "approach_depths", o.approach_depths);
-  } else if (s.sizing.auto_length || s.sizing.auto_travel) {
+  } else if (s.sizing.AnyAuto()) {
     return InvalidArgumentError(source.string() +
-                                ": bin.length or tool.travel is 'auto' but there is no sizing "
-                                "section (sizing: {max_speed_mm_s, max_depth_mm})");
+                                ": bin.length, tool.start_x, tool.travel or a rupture section key "
+                                "is 'auto' but there is no sizing section (sizing: "
+                                "{max_speed_mm_s, max_depth_mm})");
   }
   if (const Status st = ApplySizing(&s); !st.ok()) {
     return InvalidArgumentError(source.string() + ": " + st.message());

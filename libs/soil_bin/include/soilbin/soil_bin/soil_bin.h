@@ -72,6 +72,14 @@ inline constexpr char kWallMaterial[] = "bin_wall";
 //   h        = steady.HalfWindow() / rate_hz     the running average's half window (s)
 //   travel   = max(a, v ramp_time / 2) + v (2 h + steady_window_s + force_interval_s)
 //   length   = start_x + travel + fore_aft_width sin(alpha) + r + wall_margin
+//   start_x  = D cot(alpha) + wall_margin        (`tool.start_x: auto`) the shank's rear face
+//                                                crosses the surface D cot(alpha) behind the tip
+//   steady stretch [x0, x1], x0 = start_x + max(a, v ramp_time / 2) + v h,
+//                  x1 = start_x + travel - v (h + force_interval_s)
+//                                                the tip positions of the steady window at v
+//                                                (x1 - x0 = v steady_window_s for the auto
+//                                                travel); `rupture: {section_x: auto}` centres
+//                                                the sections on it, `section_span: auto` spans it
 //
 // with v the fastest speed: the steady window is a time (the routine's min_duration_s), so a
 // fixed travel holds the shortest window at the fastest speed. The tool reaches the speed after
@@ -82,6 +90,7 @@ inline constexpr char kWallMaterial[] = "bin_wall";
 // check's wall margin is kept free beyond it.
 struct BinSizing {
   bool auto_length = false, auto_travel = false;
+  bool auto_start_x = false, auto_section_x = false, auto_section_span = false;
   double max_speed_mm_s = std::numeric_limits<double>::quiet_NaN();  // The envelope.
   double max_depth_mm = std::numeric_limits<double>::quiet_NaN();
   double steady_window_s = std::numeric_limits<double>::quiet_NaN();  // NaN: see above.
@@ -90,6 +99,7 @@ struct BinSizing {
   double approach_depths = std::numeric_limits<double>::quiet_NaN();  // NaN: failure_zone_depths.
   // Given: a `sizing` section (the envelope is then checked by every run, auto or not).
   bool given = false;
+  bool AnyAuto() const;  // Any of the five `auto`s.
 };
 
 // The rule's terms, every one in m (or s, or depths where named), for summary.json.
@@ -103,7 +113,11 @@ struct SizingTerms {
   double travel_m = 0;                                 // The rule's travel.
   double tool_front_m = 0;                             // fore_aft_width sin(alpha).
   double wall_margin_m = 0;
-  double length_m = 0;  // The rule's length for the travel in use (the given or the rule's).
+  double length_m = 0;   // The rule's length for the travel in use (the given or the rule's).
+  double start_x_m = 0;  // The rule's start_x, D cot(alpha) + the wall margin.
+  // The steady stretch: the tip's positions (m from the bin's back wall) over the steady window at
+  // the fastest speed, for the start_x and travel in use.
+  double steady_from_m = 0, steady_to_m = 0;
 };
 
 struct BinSettings {
@@ -206,8 +220,9 @@ struct BinSettings {
 // uses the travel the settings have unless sizing.auto_travel. Errors: no envelope (max speed and
 // depth), or a steady_window_s shorter than steady.min_duration_s.
 Result<SizingTerms> ComputeSizing(const BinSettings& s);
-// Sets travel (auto_travel) and then length (auto_length) from ComputeSizing; nothing when
-// neither is auto.
+// Sets start_x, travel, the sections' centre and span, and the length, each where it is `auto`,
+// from ComputeSizing; nothing when none is. Error: auto sections on a travel without a steady
+// stretch (x1 <= x0).
 Status ApplySizing(BinSettings* s);
 
 // Reads a soil-bin file (YAML, data_schema/soil_bin.schema.json; docs/soil-bin.md). Relative
