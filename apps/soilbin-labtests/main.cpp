@@ -10,6 +10,7 @@
 #include "soilbin/calibration_tests/commands.h"
 #include "soilbin/cli/cli.h"
 #include "soilbin/cli/flags.h"
+#include "soilbin/cli/optional_value.h"
 
 namespace soilbin {
 namespace {
@@ -74,7 +75,14 @@ void Describe(const std::string& command, po::options_description* d,
     AddCommon(d, &f.common);
     d->add_options()("lift-speed", po::value(&f.lift_speed), "tube lift speed (m/s)")(
         "max-time", po::value(&f.max_time), "longest wait for the pile to rest after the lift (s)")(
-        "floor", po::value(&f.floor), "floor material (default: the soil)");
+        "floor", po::value(&f.floor), "floor material (default: the soil)")(
+        "fit-window",
+        cli::ParsedValue(&f.fit_window, calibration_tests::FitWindowFromString)
+            ->default_value("radius"),
+        "radius (20-80 % of the pile radius) or height (the flank between 20 and 80 % of the "
+        "peak: cohesive piles with a plateau)")("bin-width", po::value(&f.bin_width),
+                                                "radial bin width of the surface fit (particle "
+                                                "diameters, default 1)");
   } else if (command == "table") {
     calibration_tests::TableFlags& f = all->table;
     d->add_options()("results", po::value(&f.results)->required(),

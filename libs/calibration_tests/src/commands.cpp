@@ -120,6 +120,8 @@ Status RunRepose(const ReposeFlags& flags) {
         if (flags.lift_speed > 0) o->lift_speed = flags.lift_speed;
         if (flags.max_time > 0) o->max_time = flags.max_time;
         o->floor_material = flags.floor;
+        o->fit_window = flags.fit_window;
+        if (flags.bin_width > 0) o->bin_width = flags.bin_width;
         return Status::Ok();
       },
       [](const dem::Scenario& model, const ReposeOptions& o) -> Result<ReposeSummary> {

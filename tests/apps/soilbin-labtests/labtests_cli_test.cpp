@@ -105,6 +105,8 @@ TEST(LabtestsCliTest, AFlagOfAnotherSubcommandIsAUsageError) {
       << out;
   EXPECT_EQ(RunCommand(Tool() + " compression " + model + o + " --lift-speed 0.1", &out), 2) << out;
   EXPECT_EQ(RunCommand(Tool() + " repose " + model + o + " --report-depths 0.1", &out), 2) << out;
+  EXPECT_EQ(RunCommand(Tool() + " repose " + model + o + " --fit-window area", &out), 2) << out;
+  EXPECT_NE(out.find("fit window 'area': expected radius or height"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
 

@@ -14,6 +14,7 @@
 
 #include <string>
 
+#include "soilbin/calibration_tests/repose.h"
 #include "soilbin/core/status.h"
 
 namespace soilbin::calibration_tests {
@@ -53,9 +54,11 @@ Status RunCompression(const CompressionFlags& flags);
 
 struct ReposeFlags {
   CommonFlags common;
-  double lift_speed = -1;  // m/s.
-  double max_time = -1;    // s.
-  std::string floor;       // Floor material; empty: the soil.
+  double lift_speed = -1;                     // m/s.
+  double max_time = -1;                       // s.
+  std::string floor;                          // Floor material; empty: the soil.
+  FitWindow fit_window = FitWindow::kRadius;  // The surface fit's window (repose.h).
+  double bin_width = -1;                      // Radial bins in d; <= 0: the default (1).
 };
 Status RunRepose(const ReposeFlags& flags);
 
