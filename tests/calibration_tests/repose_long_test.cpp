@@ -34,14 +34,15 @@ SoilKnobs TestSoil() {
   return k;
 }
 
-// A synthetic cone of spheres of slope 30 degrees: the fit returns it.
-TEST(LabReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
-  const double d = 0.004, slope_deg = 30, r_pile = 0.08;
+// A synthetic pile of spheres of diameter d on a grid of d/2: a flat top out to r_core (0: a
+// cone) on a flank of slope_deg down to the toe at r_toe.
+std::vector<dem::ParticleSpec> SyntheticPile(double d, double slope_deg, double r_core,
+                                             double r_toe) {
+  const double tan_slope = std::tan(slope_deg * std::numbers::pi / 180);
   std::vector<dem::ParticleSpec> pile;
-  for (double x = -r_pile; x <= r_pile; x += d / 2) {
-    for (double y = -r_pile; y <= r_pile; y += d / 2) {
-      const double r = std::hypot(x, y);
-      const double top = (r_pile - r) * std::tan(slope_deg * std::numbers::pi / 180);
+  for (double x = -r_toe; x <= r_toe; x += d / 2) {
+    for (double y = -r_toe; y <= r_toe; y += d / 2) {
+      const double top = (r_toe - std::max(r_core, std::hypot(x, y))) * tan_slope;
       if (top <= 0) continue;
       dem::ParticleSpec p;
       p.radius = d / 2;
@@ -49,6 +50,13 @@ TEST(LabReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
       pile.push_back(p);
     }
   }
+  return pile;
+}
+
+// A synthetic cone of spheres of slope 30 degrees: the fit returns it.
+TEST(LabReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
+  const double d = 0.004, slope_deg = 30;
+  const std::vector<dem::ParticleSpec> pile = SyntheticPile(d, slope_deg, 0.0, 0.08);
   ReposeOptions o;
   o.toe_height = 1.0;
   const ReposeSummary s = FitPileSurface(pile, d, o);
@@ -65,18 +73,7 @@ TEST(LabReposeTest, SurfaceFitRecoversTheSlopeOfASyntheticCone) {
 // and of d/2.
 TEST(LabReposeTest, HeightWindowFitsTheFlankOfAPileWithAPlateau) {
   const double d = 0.004, slope_deg = 30, r_core = 0.04, r_toe = 0.10;
-  const double tan_slope = std::tan(slope_deg * std::numbers::pi / 180);
-  std::vector<dem::ParticleSpec> pile;
-  for (double x = -r_toe; x <= r_toe; x += d / 2) {
-    for (double y = -r_toe; y <= r_toe; y += d / 2) {
-      const double top = (r_toe - std::max(r_core, std::hypot(x, y))) * tan_slope;
-      if (top <= 0) continue;
-      dem::ParticleSpec p;
-      p.radius = d / 2;
-      p.position = {x, y, top - d / 2};
-      pile.push_back(p);
-    }
-  }
+  const std::vector<dem::ParticleSpec> pile = SyntheticPile(d, slope_deg, r_core, r_toe);
   ReposeOptions o;
   o.toe_height = 1.0;
   const ReposeSummary by_radius = FitPileSurface(pile, d, o);

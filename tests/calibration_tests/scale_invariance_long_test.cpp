@@ -99,12 +99,18 @@ double EndSlope(const Curve& c, double travel, double fraction) {
   return n > 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : NAN;
 }
 
-std::vector<Curve> CompressionAt(const dem::Scenario& calibrated, double d, bool rules) {
+// The calibrated model (at kD0) as run at diameter d: scaled by the rules, or as it is.
+dem::Scenario ModelAt(const dem::Scenario& calibrated, double d, bool rules) {
   dem::Scenario model = calibrated;
   if (rules) {
     auto cg = dem::CoarseGrain(d / kD0, &model);
     EXPECT_TRUE(cg.ok()) << cg.status().ToString();
   }
+  return model;
+}
+
+std::vector<Curve> CompressionAt(const dem::Scenario& calibrated, double d, bool rules) {
+  const dem::Scenario model = ModelAt(calibrated, d, rules);
   std::vector<Curve> out;
   for (std::uint64_t seed : {1, 2, 3}) {
     const CompressionOptions o = Oedometer(d, seed);
@@ -203,11 +209,7 @@ ReposeOptions LiftedCylinder(double d, std::uint64_t seed) {
 }
 
 Spread ReposeAt(const dem::Scenario& calibrated, double d, bool rules) {
-  dem::Scenario model = calibrated;
-  if (rules) {
-    auto cg = dem::CoarseGrain(d / kD0, &model);
-    EXPECT_TRUE(cg.ok()) << cg.status().ToString();
-  }
+  const dem::Scenario model = ModelAt(calibrated, d, rules);
   std::vector<double> angles;
   for (std::uint64_t seed : {1, 2, 3}) {
     auto r = RunAngleOfRepose(model, LiftedCylinder(d, seed));
