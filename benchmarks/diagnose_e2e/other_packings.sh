@@ -27,12 +27,16 @@
 #              unlisted  linear_cohesion at UNLISTED_VALUE J/m3 (not among the candidates)
 #              two       liquid_bridge at HIDDEN_VALUE and tool_adhesion at TWO_ADHESION Pa
 #   TRUTH_SEEDS  the truths' packings: a list "101,102" or a range "101-120" [101-120]
+#   FP_ADHESION  the tool_adhesion fingerprint's reference stress, Pa [5e5] (since the bin walls
+#            have their own material it acts on the shank only: a larger one stands above the noise)
 #   HIDDEN_VALUE [0.8]   FRICTION_FACTOR [1.3]   UNLISTED_VALUE [3e5]   TWO_ADHESION [1e6]
 #   DRAFT_CV RUPTURE_CV replicate CVs [0.04 0.05]   REPLICATES [3]
 #   FLAGS    analyze flags [--reference-is-dem --fingerprint-correlation 0]: the "lab" is one
 #            DEM run on its own packing (its bed offset τ_lab = the bed's τ)
 #   ALT_FLAGS  a second analysis of every session ["--reference-is-dem"] (ρ = 1, the linear
 #            fit; the gate is the same, the fits differ); empty = none
+#   RECAL_FACTOR  the recalibration candidate's reference: soil-soil friction x RECAL_FACTOR [1.1]
+#            (a factor below 1 is a reference below the baseline: the candidate is two-sided)
 #   RECAL    1 = the recalibration candidate soil_friction (+10 %) is offered [1]; 0 = the three
 #            effects only (the candidates of tests/pipeline/hidden_effect_test.cpp)
 #   REANALYZE  1 = analyze again every session of this truth already made (after a change of
@@ -62,6 +66,8 @@ REPLICATES=${REPLICATES:-3}
 FLAGS=${FLAGS:---reference-is-dem --fingerprint-correlation 0}
 ALT_FLAGS=${ALT_FLAGS---reference-is-dem}
 RECAL=${RECAL:-1}
+RECAL_FACTOR=${RECAL_FACTOR:-1.1}
+FP_ADHESION=${FP_ADHESION:-500000}
 REANALYZE=${REANALYZE:-0}
 NICE=${NICE:-10}
 for t in soilbin-dem soilbin-synth soilbin-session soilbin-archive soilbin-diagnose; do
@@ -118,7 +124,10 @@ scaled_bin() {  # scaled_bin FACTOR -> prints the bin file's path
   echo "$out"
 }
 base_friction=$(awk '/materials: \[soil, soil\]/ {s = 1} s && /^ *friction:/ {print $2; exit}' "$physics")
-recal_bin=$(scaled_bin 1.1)
+recal_bin=$(scaled_bin "$RECAL_FACTOR")
+# The +10 % table keeps its old name (tables made before RECAL_FACTOR stay valid).
+recal_table=tables/fp_soil_friction.csv
+[[ $RECAL_FACTOR == 1.1 ]] || recal_table=tables/fp_soil_friction_x$(echo "$RECAL_FACTOR" | tr . p).csv
 
 override() {  # override FILE EFFECT-JSON...: an effect override with these entries
   local file=$1 body
@@ -131,7 +140,10 @@ lb() { printf '{"name": "liquid_bridge", "effect": "liquid_bridge", "pair": "par
 ta() { printf '{"name": "tool_adhesion", "effect": "tool_adhesion", "pair": "particle-tool", "parameter": "adhesion_stress", "unit": "Pa", "value": %s}' "$1"; }
 rd() { printf '{"name": "rate_damping", "effect": "rate_damping", "pair": "particle-particle", "parameter": "coefficient", "unit": "Pa", "value": %s}' "$1"; }
 lc() { printf '{"name": "linear_cohesion", "effect": "linear_cohesion", "pair": "particle-particle", "parameter": "energy_density", "unit": "J/m3", "value": %s}' "$1"; }
-override overrides/fp_tool_adhesion.json "$(ta 500000)"
+# The 0.5 MPa table keeps its old name (tables made before FP_ADHESION stay valid).
+ta_name=fp_tool_adhesion
+[[ $FP_ADHESION == 500000 ]] || ta_name=fp_tool_adhesion_$FP_ADHESION
+override "overrides/$ta_name.json" "$(ta "$FP_ADHESION")"
 override overrides/fp_liquid_bridge.json "$(lb 1.0)"
 override overrides/fp_rate_damping.json "$(rd 2000000)"
 
@@ -152,10 +164,11 @@ sweep() {
 # 1. The shared tables: baseline, extra seeds, fingerprints, the recalibration.
 sweep base_s1 "$BIN" 1 tables/baseline.csv
 for s in $(seq 2 $((SEEDS + 1))); do sweep "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
-for c in tool_adhesion liquid_bridge rate_damping; do
+sweep "$ta_name" "$BIN" 1 "tables/$ta_name.csv" "overrides/$ta_name.json"
+for c in liquid_bridge rate_damping; do
   sweep "fp_$c" "$BIN" 1 "tables/fp_$c.csv" "overrides/fp_$c.json"
 done
-[[ $RECAL != 1 ]] || sweep fp_soil_friction "$recal_bin" 1 tables/fp_soil_friction.csv
+[[ $RECAL != 1 ]] || sweep "$(basename "${recal_table%.csv}")" "$recal_bin" 1 "$recal_table"
 
 # The manifest (relative paths to it).
 recal_json=
@@ -163,8 +176,8 @@ if [[ $RECAL == 1 ]]; then
   recal_json=",
     {\"name\": \"soil_friction\", \"kind\": \"recalibration\", \"effect\": \"soil_friction\",
      \"pair\": \"soil-soil\", \"parameter\": \"friction\", \"unit\": \"-\",
-     \"baseline_value\": $base_friction, \"reference_value\": $(awk -v f="$base_friction" 'BEGIN {printf "%.6g", 1.1 * f}'),
-     \"scenario\": \"$recal_bin\", \"table\": \"tables/fp_soil_friction.csv\"}"
+     \"baseline_value\": $base_friction, \"reference_value\": $(awk -v f="$base_friction" -v r="$RECAL_FACTOR" 'BEGIN {printf "%.6g", r * f}'),
+     \"scenario\": \"$recal_bin\", \"table\": \"$recal_table\"}"
 fi
 seed_list=$(for s in $(seq 2 $((SEEDS + 1))); do printf '"tables/baseline_seed%d.csv",' "$s"; done)
 cat > manifest.json <<EOF
@@ -177,15 +190,18 @@ cat > manifest.json <<EOF
   "baseline_seeds": [${seed_list%,}],
   "candidates": [
     {"name": "tool_adhesion", "effect": "tool_adhesion", "pair": "particle-tool",
-     "parameter": "adhesion_stress", "unit": "Pa", "baseline_value": 0, "reference_value": 500000,
-     "table": "tables/fp_tool_adhesion.csv"},
+     "parameter": "adhesion_stress", "unit": "Pa", "baseline_value": 0, "reference_value": $FP_ADHESION,
+     "value_range": [0, 1e8], "table": "tables/$ta_name.csv"},
     {"name": "liquid_bridge", "effect": "liquid_bridge", "pair": "particle-particle",
      "parameter": "surface_tension", "unit": "N/m", "baseline_value": 0, "reference_value": 1.0,
-     "table": "tables/fp_liquid_bridge.csv"},
+     "value_range": [0, 1], "table": "tables/fp_liquid_bridge.csv"},
     {"name": "rate_damping", "effect": "rate_damping", "pair": "particle-particle",
      "parameter": "coefficient", "unit": "Pa", "baseline_value": 0, "reference_value": 2000000,
-     "table": "tables/fp_rate_damping.csv"}$recal_json
+     "value_range": [0, 1e10], "table": "tables/fp_rate_damping.csv"}$recal_json
   ],
+  "not_offered": [{"effect": "linear_cohesion", "pair": "particle-particle"},
+                  {"effect": "hysteretic_spring", "pair": "particle-particle"},
+                  {"effect": "eepa", "pair": "particle-particle"}],
   "command_template": "nice -n $NICE $B/soilbin-dem sweep {scenario} --conditions {conditions} --seed {seed} --effect-override {override} --table {table} --bed-cache $OUT/beds --max-parallel 1 --threads 1 -q"
 }
 EOF

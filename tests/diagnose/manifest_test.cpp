@@ -55,6 +55,30 @@ TEST(DiagnoseManifest, ErrorsNameTheKey) {
   EXPECT_NE(same.status().message().find("must differ"), std::string::npos);
 }
 
+// The outside-the-list check's inputs: a candidate's catalogue range and the effects not offered.
+TEST(DiagnoseManifest, ValueRangeAndNotOfferedAreRead) {
+  auto m = ParseManifest(
+      R"({"factors": ["x"], "outputs": ["y"], "candidates": [{"name": "a", "parameter": "p",
+          "reference_value": 1, "value_range": [0, 2]}],
+          "not_offered": [{"effect": "linear_cohesion", "pair": "particle-particle"},
+                          {"effect": "eepa"}]})",
+      "m.json");
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(m.value().candidates[0].candidate.value_min, 0.0);
+  EXPECT_EQ(m.value().candidates[0].candidate.value_max, 2.0);
+  ASSERT_EQ(m.value().not_offered.size(), 2u);
+  EXPECT_EQ(m.value().not_offered[0].pair, "particle-particle");
+  EXPECT_EQ(m.value().not_offered[1].effect, "eepa");
+  EXPECT_TRUE(m.value().not_offered[1].pair.empty());
+  auto bad = ParseManifest(
+      R"({"factors": ["x"], "outputs": ["y"], "candidates": [{"name": "a", "parameter": "p",
+          "reference_value": 1, "value_range": [2, 0]}]})",
+      "m.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("value_range"), std::string::npos)
+      << bad.status().message();
+}
+
 TEST(DiagnosePlan, BudgetAndScreeningConditions) {
   const RunBudget full = ComputeRunBudget(15, 2, 4);
   EXPECT_EQ(full.total, 15 + 30 + 60 + 15);

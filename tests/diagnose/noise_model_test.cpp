@@ -11,6 +11,7 @@
 // the DEM-made cases are the benchmark benchmarks/diagnose_e2e/other_packings.sh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -358,6 +359,114 @@ TEST(DiagnoseCases, AnEffectOutsideTheListIsSaidToBeMissing) {
   EXPECT_GE(misses, 25);
   EXPECT_NE(example.find("none of the offered candidates explains"), std::string::npos);
   EXPECT_NE(example.find("What is left"), std::string::npos);
+}
+
+// An unlisted effect that looks like a listed one on one output (issue 18: on the CI bin a linear
+// cohesion was named liquid_bridge 2/2 without a warning). viscous_cohesion raises the draft as
+// rate_damping does and the rupture area where rate_damping lowers it: rate_damping wins the
+// posterior (the draft carries most of the evidence) and, before the outside-the-list check, was
+// named with nothing said in most sessions. Now the outputs' ratio test says that the draft and
+// the rupture area ask for different strengths. The same check on rate_damping itself (the true
+// effect at the same strength) fires at about its level α.
+TEST(DiagnoseCases, AnUnlistedLookAlikeIsNamedWithTheWarning) {
+  const int trials = 30;
+  int told = 0, warned = 0, silent_effect = 0, false_warnings = 0, true_named = 0;
+  int silent_without_check = 0;  // What the diagnosis said before the check: an effect, no more.
+  std::string example;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticSpec spec = OtherPacking(45000 + t);
+    spec.candidates = WithRecalibrations();
+    spec.hidden = "viscous_cohesion";  // Not among the candidates.
+    spec.hidden_theta = 3.0;
+    auto syn = MakeSynthetic(spec);
+    syn.dataset.not_offered = {{"viscous_cohesion", ""}};
+    auto d = Diagnose(syn.dataset, LabIsDem());
+    ASSERT_TRUE(d.ok()) << d.status().ToString();
+    const Diagnosis& dx = d.value();
+    const bool warning = std::find(dx.statement.warnings.begin(), dx.statement.warnings.end(),
+                                   "unlisted-look-alike") != dx.statement.warnings.end();
+    if (warning) {
+      ++warned;
+      if (example.empty()) example = dx.summary;
+    }
+    if ((dx.verdict == Verdict::kEffect || dx.verdict == Verdict::kGroup) &&
+        !dx.statement.misses_something)
+      ++silent_without_check;
+    if (warning || dx.statement.misses_something || dx.verdict == Verdict::kNoneExplains)
+      ++told;
+    else if (dx.verdict == Verdict::kEffect || dx.verdict == Verdict::kGroup)
+      ++silent_effect;
+
+    // The listed effect itself at the same strength: named, and the warning at about α.
+    SyntheticSpec truth = OtherPacking(46000 + t);
+    truth.candidates = WithRecalibrations();
+    truth.hidden = "rate_damping";
+    truth.hidden_theta = 3.0;
+    auto syn2 = MakeSynthetic(truth);
+    auto d2 = Diagnose(syn2.dataset, LabIsDem());
+    ASSERT_TRUE(d2.ok());
+    if (Named(d2.value(), "rate_damping")) ++true_named;
+    const auto& w2 = d2.value().statement.warnings;
+    if (std::find(w2.begin(), w2.end(), "unlisted-look-alike") != w2.end()) ++false_warnings;
+  }
+  std::printf(
+      "viscous_cohesion (unlisted) 3: warned %d/%d, told (warning, misses or none-explains) "
+      "%d/%d, an effect named silently %d (without the check %d); rate_damping 3 (listed): "
+      "named %d/%d, warned %d\n  e.g. %s\n",
+      warned, trials, told, trials, silent_effect, silent_without_check, true_named, trials,
+      false_warnings, example.c_str());
+  EXPECT_GE(silent_without_check, 4);  // The case the check is for.
+  // Measured over 200 sessions (45000+, 46000+): warned 124, told 156, named silently 7 (54
+  // without the check); the listed rate_damping named 178, warned 16 (0.08 against α = 0.05: τ
+  // and σ_w come from five runs, as the gate's null rate with four seeds).
+  EXPECT_GE(told, 18);
+  EXPECT_LE(silent_effect, 4);
+  EXPECT_GE(true_named, 24);
+  EXPECT_LE(false_warnings, 5);
+  EXPECT_NE(example.find("only as a look-alike"), std::string::npos) << example;
+  EXPECT_NE(example.find("viscous_cohesion"), std::string::npos) << example;
+}
+
+// Without evidence against the named effect, the catalogue's effects on its pair that were not
+// offered are still named: the data cannot tell them apart from it. A value beyond the
+// catalogue's range is said (no rerun can be made there); a whole interval beyond it is evidence.
+TEST(DiagnoseCases, UnofferedEffectsOnTheSamePairAndTheCatalogueRangeAreSaid) {
+  SyntheticSpec spec = OtherPacking(47000);
+  spec.candidates = WithRecalibrations();
+  spec.hidden = "tool_adhesion";
+  spec.hidden_theta = 4.0;
+  auto syn = MakeSynthetic(spec);
+  const int k = syn.dataset.CandidateIndex("tool_adhesion");
+  syn.dataset.candidates[k].pair = "particle-tool";
+  syn.dataset.not_offered = {{"linear_cohesion", "particle-particle"},
+                             {"tool_cohesion", "particle-tool"}};
+  auto d = Diagnose(syn.dataset, LabIsDem());
+  ASSERT_TRUE(d.ok());
+  const Diagnosis& dx = d.value();
+  ASSERT_TRUE(Named(dx, "tool_adhesion")) << dx.summary;
+  const OutsideListCheck& x = dx.statement.outside;
+  ASSERT_TRUE(x.checked);
+  EXPECT_EQ(x.unoffered_alike, std::vector<std::string>{"tool_cohesion"});  // Its pair only.
+  EXPECT_FALSE(x.value_beyond_range);                                       // No range given.
+  EXPECT_NE(dx.summary.find("cannot tell tool_adhesion from the catalogue's effects on its pair"),
+            std::string::npos)
+      << dx.summary;
+  // The range: a maximum below θ̂'s value (θ̂ ≈ 4, interval ± ~1): said, and evidence once the
+  // whole interval is beyond it.
+  const CandidateScore& s = dx.candidates[k];
+  syn.dataset.candidates[k].value_max = 0.5 * (s.value + s.value_ci_low);
+  auto d2 = Diagnose(syn.dataset, LabIsDem());
+  ASSERT_TRUE(d2.ok());
+  EXPECT_TRUE(d2.value().statement.outside.value_beyond_range);
+  EXPECT_FALSE(d2.value().statement.outside.interval_beyond_range);
+  EXPECT_NE(d2.value().summary.find("no rerun can be made at it"), std::string::npos);
+  syn.dataset.candidates[k].value_max = 0.5 * s.value_ci_low;
+  auto d3 = Diagnose(syn.dataset, LabIsDem());
+  ASSERT_TRUE(d3.ok());
+  EXPECT_TRUE(d3.value().statement.outside.interval_beyond_range);
+  EXPECT_TRUE(d3.value().statement.outside.evidence);
+  EXPECT_NE(d3.value().summary.find("no tool_adhesion can be that strong"), std::string::npos)
+      << d3.value().summary;
 }
 
 TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {

@@ -23,7 +23,11 @@
 //    shank's face, a little more at speed, rupture nearly unchanged.
 // Effects outside every candidate list (`hidden` only):
 //  - hardpan: a compacted layer around 175 mm depth (a plough pan); the draft rises where the
-//    tine meets it and falls off above and below, the rupture follows the layer's break-out.
+//    tine meets it and falls off above and below, the rupture follows the layer's break-out;
+//  - viscous_cohesion: a rate-dependent bond that raises the draft exactly as rate_damping does
+//    (∝ speed²) but holds the broken soil together, so the rupture area grows (∝ speed²) where
+//    rate_damping's shrinks: a look-alike of rate_damping on the draft, not on the ratio of the
+//    two outputs (the outside-the-list check).
 // The shared offset (`bed_cv`): every DEM table is one bed (packing), whose offset multiplies all
 // conditions of an output by (1 + bed_cv·N(0, 1)); the fingerprints share the baseline's bed
 // (common random numbers), the seed runs and the "lab" (`lab_on_other_packing`: a session made
@@ -73,6 +77,9 @@ inline void Fingerprint(const std::string& name, double speed, double depth, dou
   } else if (name == "tool_friction") {
     *d_draft = 0.04 * draft * (0.9 + 0.1 * v);
     *d_rupture = 0.01 * rupture;
+  } else if (name == "viscous_cohesion") {
+    *d_draft = 0.12 * draft * v * v;
+    *d_rupture = 0.04 * rupture * v * v;
   } else if (name == "hardpan") {
     const double bump = std::exp(-std::pow((depth - 175.0) / 35.0, 2));
     *d_draft = 0.15 * draft * bump;

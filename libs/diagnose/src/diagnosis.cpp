@@ -728,6 +728,78 @@ std::vector<double> ProjectOff(std::vector<double> x, const std::vector<std::vec
   return x;
 }
 
+// The outside-the-list check of effect k (diagnosis.h, OutsideListCheck), on the whitened
+// vectors of the scoring cells; the other explanations of the steps are held at their joint
+// strengths, so that k's per-output fits see what is left to k.
+Status CheckOutsideTheList(const Dataset& ds, const Diagnosis& d, const Whitened& w, int k,
+                           OutsideListCheck* out) {
+  OutsideListCheck& x = *out;
+  const Candidate& cand = ds.candidates[k];
+  const CandidateScore& s = d.candidates[k];
+  x.checked = true;
+  x.candidate = k;
+  std::vector<double> r = w.r;
+  if (!d.steps.empty()) {
+    const DiagnosisStep& last = d.steps.back();
+    for (std::size_t c = 0; c < last.names.size(); ++c) {
+      const std::string& name = last.names[c];
+      if (name == cand.name) continue;
+      const std::vector<double>* col = nullptr;
+      const int kc = ds.CandidateIndex(name);
+      if (kc >= 0) col = &w.f[kc];
+      for (std::size_t o = 0; o < d.shifts.size(); ++o)
+        if (d.shifts[o].name == name) col = &w.shift[o];
+      if (col == nullptr)
+        return InternalError(fmt::format("step '{}' is neither a candidate nor a shift", name));
+      for (std::size_t i = 0; i < r.size(); ++i) r[i] -= last.theta[c] * (*col)[i];
+    }
+  }
+  const int O = ds.num_outputs();
+  x.theta_per_output.assign(O, std::numeric_limits<double>::quiet_NaN());
+  x.se_per_output.assign(O, std::numeric_limits<double>::infinity());
+  double sw = 0.0, swt = 0.0;
+  int moved = 0;
+  for (int o = 0; o < O; ++o) {
+    std::vector<char> mask(r.size(), 0);
+    for (std::size_t i = 0; i < r.size(); ++i) mask[i] = w.output_of[i] == o;
+    const Fit fit = FitOne(w.f[k], r, mask, w.v, 1.0, d.options, /*two_sided=*/true);
+    if (!(fit.F > 0.0) || !std::isfinite(fit.se) || !(fit.se > 0.0)) continue;
+    x.theta_per_output[o] = fit.theta_u;
+    x.se_per_output[o] = fit.se;
+    sw += 1.0 / (fit.se * fit.se);
+    swt += fit.theta_u / (fit.se * fit.se);
+    ++moved;
+  }
+  if (moved >= 2) {
+    x.ratio_theta = swt / sw;
+    for (int o = 0; o < O; ++o)
+      if (std::isfinite(x.se_per_output[o]))
+        x.ratio_q += std::pow((x.theta_per_output[o] - x.ratio_theta) / x.se_per_output[o], 2);
+    x.ratio_dof = moved - 1;
+    x.ratio_p = stats::ChiSquareUpperTail(x.ratio_q, x.ratio_dof);
+    x.ratio_fires = x.ratio_p < d.options.gate_alpha;
+  }
+  // The catalogue's range, at θ̂ and over its 95 % interval.
+  const bool lo_known = std::isfinite(cand.value_min), hi_known = std::isfinite(cand.value_max);
+  const auto outside = [&](double v) {
+    return (lo_known && v < cand.value_min) || (hi_known && v > cand.value_max);
+  };
+  if (lo_known || hi_known) {
+    x.value_beyond_range = outside(cand.StrengthToValue(s.theta));
+    const double a = cand.StrengthToValue(s.theta_ci_low),
+                 b = cand.StrengthToValue(s.theta_ci_high);
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    x.interval_beyond_range =
+        std::isfinite(lo) && std::isfinite(hi) &&
+        ((hi_known && lo > cand.value_max) || (lo_known && hi < cand.value_min));
+  }
+  for (const auto& e : ds.not_offered)
+    if (e.pair.empty() || cand.pair.empty() || e.pair == cand.pair)
+      x.unoffered_alike.push_back(e.effect);
+  x.evidence = x.ratio_fires || x.interval_beyond_range;
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
@@ -1425,6 +1497,19 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
     cc.rerun_recommended =
         !cc.agrees && std::abs(cc.theta_corrected - cc.theta_run) > 0.5 * cc.theta_corrected_se;
     d.confirmation = cc;
+  }
+
+  // The named effect against effects outside the list (diagnosis.h, OutsideListCheck).
+  if (d.chosen >= 0 && !ds.candidates[d.chosen].is_signed() &&
+      (d.verdict == Verdict::kEffect || d.verdict == Verdict::kGroup ||
+       d.verdict == Verdict::kLookAlike)) {
+    st.outside = OutsideListCheck();
+    SOILBIN_RETURN_IF_ERROR(CheckOutsideTheList(ds, d, w, d.chosen, &st.outside));
+    if (st.outside.evidence)
+      st.warnings.push_back("unlisted-look-alike");
+    else if (!st.outside.unoffered_alike.empty())
+      st.warnings.push_back("untested-alternatives");
+    if (st.outside.value_beyond_range) st.warnings.push_back("value-beyond-range");
   }
 
   // The flags the text states.

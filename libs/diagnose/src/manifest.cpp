@@ -74,6 +74,12 @@ Result<Manifest> ParseManifest(std::string_view text, const fs::path& path) {
       if (c.contains("kind")) {
         SOILBIN_ASSIGN_OR_RETURN(cand.kind, CandidateKindFromString(Str(c, "kind")));
       }
+      if (c.contains("value_range")) {
+        cand.value_min = c["value_range"][0].get<double>();
+        cand.value_max = c["value_range"][1].get<double>();
+        if (!(cand.value_min <= cand.value_max))
+          return ParseError(doc.Message(where + "/value_range", "must be [min, max], min <= max"));
+      }
       spec.scenario = Str(c, "scenario");
       for (const auto& t : Strs(c, "seed_tables")) spec.seed_tables.push_back(Resolve(base, t));
       if (spec.seed_tables.size() > m.baseline_seeds.size())
@@ -115,6 +121,9 @@ Result<Manifest> ParseManifest(std::string_view text, const fs::path& path) {
     m.resolution_label = Str(c, "label");
   }
   for (const auto& s : Strs(j, "lab_preparations")) m.lab_preparations.push_back(Resolve(base, s));
+  if (j.contains("not_offered"))
+    for (const json& e : j["not_offered"])
+      m.not_offered.push_back({Str(e, "effect"), Str(e, "pair")});
   return m;
 }
 
@@ -209,6 +218,7 @@ Result<Dataset> LoadDataset(const Manifest& m, const io::CsvTable& experiment,
     d.baseline_resolution = std::move(g);
     d.resolution_label = m.resolution_label;
   }
+  d.not_offered = m.not_offered;
   for (const auto& p : m.lab_preparations) {
     // A repeated preparation: the experiment's layout (R_mean), read as a simulation table.
     SOILBIN_ASSIGN_OR_RETURN(io::CsvTable t, ReadTable(p));

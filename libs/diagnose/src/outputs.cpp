@@ -513,6 +513,25 @@ std::string FormatDiagnosisJson(const Dataset& ds, const Diagnosis& d,
                        {"p_added", s.p_added},
                        {"p_left", s.p_left}});
     sj["steps"] = steps;
+    if (st.outside.checked) {
+      const OutsideListCheck& x = st.outside;
+      ordered_json per = ordered_json::array();
+      for (int o = 0; o < ds.num_outputs(); ++o)
+        per.push_back({{"output", ds.outputs[o]},
+                       {"theta", JNum(x.theta_per_output[o])},
+                       {"theta_se", JNum(x.se_per_output[o])}});
+      sj["outside_list"] = {{"candidate", ds.candidates[x.candidate].name},
+                            {"per_output", per},
+                            {"ratio_q", x.ratio_q},
+                            {"ratio_dof", x.ratio_dof},
+                            {"ratio_p", x.ratio_p},
+                            {"ratio_theta", JNum(x.ratio_theta)},
+                            {"ratio_fires", x.ratio_fires},
+                            {"value_beyond_range", x.value_beyond_range},
+                            {"interval_beyond_range", x.interval_beyond_range},
+                            {"unoffered_alike", x.unoffered_alike},
+                            {"evidence", x.evidence}};
+    }
     ordered_json pat = ordered_json::array();
     for (int o = 0; o < ds.num_outputs() && o < static_cast<int>(d.pattern.outputs.size()); ++o) {
       const auto& po = d.pattern.outputs[o];

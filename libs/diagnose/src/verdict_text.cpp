@@ -96,6 +96,59 @@ std::string PatternText(const Dataset& ds, const Diagnosis& d) {
       fmt::join(parts, "; "), fmt::join(worst, "; "));
 }
 
+// The outside-the-list check of the named effect (OutsideListCheck): the warning, its evidence,
+// and the catalogue's effects that were not offered on its pair.
+std::string OutsideText(const Dataset& ds, const Diagnosis& d) {
+  const OutsideListCheck& x = d.statement.outside;
+  const Candidate& cand = ds.candidates[x.candidate];
+  const CandidateScore& s = d.candidates[x.candidate];
+  std::vector<std::string> evidence;
+  if (x.ratio_fires) {
+    std::vector<std::string> per;
+    for (int o = 0; o < ds.num_outputs(); ++o)
+      if (std::isfinite(x.se_per_output[o]))
+        per.push_back(fmt::format("{} θ = {:.3g} ± {:.2g}", ds.outputs[o], x.theta_per_output[o],
+                                  x.se_per_output[o]));
+    evidence.push_back(fmt::format(
+        "fitted alone, its outputs ask for different strengths ({}; p = {:.3g}), so its "
+        "fingerprint's ratio between the outputs is not the data's",
+        fmt::join(per, ", "), x.ratio_p));
+  }
+  const std::string range =
+      fmt::format("{:.4g}–{:.4g}{}", std::isfinite(cand.value_min) ? cand.value_min : -INFINITY,
+                  std::isfinite(cand.value_max) ? cand.value_max : INFINITY, Unit(cand));
+  if (x.interval_beyond_range)
+    evidence.push_back(fmt::format(
+        "its whole 95 % interval ({:.4g}–{:.4g}{}) lies beyond the catalogue's range of {} ({}): "
+        "no {} can be that strong",
+        s.value_ci_low, s.value_ci_high, Unit(cand), cand.parameter, range, cand.effect));
+  std::string text;
+  const std::string others =
+      x.unoffered_alike.empty()
+          ? std::string("an effect outside the list")
+          : fmt::format(
+                "an effect outside the list (of the catalogue's not offered on its pair: "
+                "{})",
+                fmt::join(x.unoffered_alike, ", "));
+  if (x.evidence) {
+    text += fmt::format(
+        " Warning: {} explains the misfit here only as a look-alike: {}. The data point to {} "
+        "that moves these outputs like it; run its fingerprint before adopting {}.",
+        s.name, fmt::join(evidence, "; "), others, s.name);
+  } else if (!x.unoffered_alike.empty()) {
+    text += fmt::format(
+        " The data cannot tell {} from the catalogue's effects on its pair that were not offered "
+        "({}): they are not ruled out; run their fingerprints to rule them out.",
+        s.name, fmt::join(x.unoffered_alike, ", "));
+  }
+  if (x.value_beyond_range && !x.interval_beyond_range)
+    text += fmt::format(
+        " Its fitted {} ({:.4g}{}) is beyond the catalogue's range ({}): no rerun can be made at "
+        "it.",
+        cand.parameter, s.value, Unit(cand), range);
+  return text;
+}
+
 }  // namespace
 
 std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
@@ -224,6 +277,7 @@ std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
         ds.resolution_label.empty() ? "baseline_resolution" : ds.resolution_label,
         fmt::join(parts, ", "));
   }
+  if (st.outside.checked) text += OutsideText(ds, d);
   if (Has(st, "breaks-calibration"))
     text += fmt::format(
         " It would break the calibration ({}): an explanation of the bin that spoils the "

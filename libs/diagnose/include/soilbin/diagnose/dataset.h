@@ -53,6 +53,7 @@
 #define SOILBIN_DIAGNOSE_DATASET_H_
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -119,12 +120,26 @@ struct Candidate {
   // over the cells with two differences or more. < 0: not measured (one seed), and the
   // diagnosis assumes a paired difference scatters like two independent runs (2σ_w²).
   double paired_noise_cv = -1.0;
+  // The parameter's range in the DEM catalogue (`soilbin-dem effects` prints it): a value
+  // beyond it cannot be run (the sweep refuses the override), and a strength whose whole 95 %
+  // interval lies beyond it is evidence that the misfit is made by something else (the
+  // outside-the-list check, diagnosis.h). NaN: not given.
+  double value_min = std::numeric_limits<double>::quiet_NaN();
+  double value_max = std::numeric_limits<double>::quiet_NaN();
 
   bool is_signed() const { return kind == CandidateKind::kRecalibration; }
   double StrengthToValue(double theta) const {
     return baseline_value + theta * (reference_value - baseline_value);
   }
   double ValuePerTheta() const { return reference_value - baseline_value; }
+};
+
+// An effect of the DEM catalogue that was not offered as a candidate (no fingerprint run): the
+// diagnosis cannot rule it out, and when it acts on the same pair as the named effect the
+// verdict says that the data cannot tell the two apart (the outside-the-list check).
+struct UnofferedEffect {
+  std::string effect;  // DEM catalogue name, e.g. "linear_cohesion".
+  std::string pair;    // "particle-particle", "particle-tool"; empty: unknown (alike to all).
 };
 
 struct Confirmation {
@@ -156,6 +171,8 @@ struct Dataset {
   // conditions, each its own soil preparation), for the preparation's shared offset; NaN where a
   // preparation lacks a condition.
   std::vector<Grid> lab_preparations;
+  // The catalogue's effects that were not offered (the manifest's `not_offered`).
+  std::vector<UnofferedEffect> not_offered;
   std::vector<std::string> notes;  // Unmatched rows, missing cells and other warnings.
   // The individual baseline runs (seed 1 first) when `baseline` is their mean
   // (AverageBaselineSeeds); empty: the baseline is one run.

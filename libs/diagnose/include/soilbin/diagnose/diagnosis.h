@@ -230,16 +230,51 @@ struct ErrorBudgetLine {
   double residual = 0.0;     // |ȳ − ŷ|/|ŷ|.
 };
 
+// The outside-the-list check of a named effect (issue 18: an unlisted effect that looks like a
+// listed one is taken for it). The posterior compares the offered candidates only; what the data
+// can say against the named effect k (θ̂ its strength):
+//  - the outputs' ratio: the fingerprint fixes how much each output moves per unit strength, so
+//    every output fitted alone asks for the same θ when k is the cause. Per output o (its own
+//    whitened block, the same fit as the whole): θ̃_o = (Wf_o·Wr_o)/|Wf_o|², SE_o = 1/|Wf_o|
+//    (the sandwich SE with noisy fingerprints), and
+//      Q = Σ_o (θ̃_o − θ̄)²/SE_o²,  θ̄ = Σ_o θ̃_o/SE_o² / Σ_o 1/SE_o²,  p = P(χ²_{O'−1} > Q)
+//    over the O' outputs k moves (SE_o finite); p < alpha: the outputs ask for different
+//    strengths, so its fingerprint's shape across outputs is not the data's;
+//  - the catalogue's range: the strength's whole 95 % interval beyond the parameter's range
+//    (Candidate::value_max; no such effect can be that strong); a point estimate beyond it alone
+//    only says that no rerun can be made at it;
+//  - the effects of the catalogue not offered (Dataset::not_offered) on k's pair (or of unknown
+//    pair): the data cannot rule them out.
+// `evidence` (either of the first two fires): the verdict warns that k explains the misfit only
+// as a look-alike of something outside the list (warning "unlisted-look-alike"); without
+// evidence but with unoffered effects on its pair it says they cannot be told from k
+// ("untested-alternatives").
+struct OutsideListCheck {
+  bool checked = false;
+  int candidate = -1;
+  std::vector<double> theta_per_output, se_per_output;  // NaN/∞ where k does not move it.
+  double ratio_q = 0.0, ratio_p = 1.0, ratio_theta = 0.0;
+  int ratio_dof = 0;
+  bool ratio_fires = false;
+  bool value_beyond_range = false;           // θ̂'s value outside [value_min, value_max].
+  bool interval_beyond_range = false;        // The whole 95 % interval outside it.
+  std::vector<std::string> unoffered_alike;  // not_offered on k's pair.
+  bool evidence = false;
+};
+
 // The verdict as data: what is named, the steps, what is missed, and the flags the text states.
 struct VerdictStatement {
   Verdict verdict = Verdict::kAgrees;
   std::vector<std::string> named;     // The explanation (or look-alikes) the verdict names.
   bool misses_something = false;      // A misfit beyond the noise that nothing explains.
   bool resolution_limited = false;    // The resolution moves the outputs as much as the misfit.
+  OutsideListCheck outside;           // The named effect against effects outside the list.
   std::vector<std::string> warnings;  // Codes: "influential-conditions", "below-dem-noise",
                                       // "breaks-calibration", "negative-prediction",
                                       // "partial-confirmation", "screening",
-                                      // "preparation-unknown", "effect-not-beyond-recalibration".
+                                      // "preparation-unknown", "effect-not-beyond-recalibration",
+                                      // "unlisted-look-alike", "untested-alternatives",
+                                      // "value-beyond-range".
   std::string text;                   // The verdict in words (FormatVerdictText).
 };
 

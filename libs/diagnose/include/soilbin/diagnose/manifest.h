@@ -66,6 +66,7 @@ struct Manifest {
   std::filesystem::path baseline_resolution;  // The baseline at a second resolution.
   std::string resolution_label;
   std::vector<std::filesystem::path> lab_preparations;
+  std::vector<UnofferedEffect> not_offered;
   std::string command_template;
 };
 
