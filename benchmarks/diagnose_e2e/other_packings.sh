@@ -26,6 +26,8 @@
 #                        θ = 3 of the soil_friction candidate's +10 %)
 #              unlisted  linear_cohesion at UNLISTED_VALUE J/m3 (not among the candidates)
 #              two       liquid_bridge at HIDDEN_VALUE and tool_adhesion at TWO_ADHESION Pa
+#              bridge_friction  liquid_bridge at HIDDEN_VALUE on the bin with the soil-soil friction
+#                        x FRICTION_FACTOR: an effect and a mis-set parameter (two steps)
 #   TRUTH_SEEDS  the truths' packings: a list "101,102" or a range "101-120" [101-120]
 #   FP_ADHESION  the tool_adhesion fingerprint's reference stress, Pa [5e5] (since the bin walls
 #            have their own material it acts on the shank only: a larger one stands above the noise)
@@ -73,8 +75,8 @@ NICE=${NICE:-10}
 for t in soilbin-dem soilbin-synth soilbin-session soilbin-archive soilbin-diagnose; do
   [[ -x $B/$t ]] || { echo "other_packings.sh: $B/$t is missing (build it first)" >&2; exit 1; }
 done
-case $TRUTH in null | hidden | friction | unlisted | two) ;;
-  *) echo "other_packings.sh: TRUTH=$TRUTH (expected null, hidden, friction, unlisted, two)" >&2
+case $TRUTH in null | hidden | friction | unlisted | two | bridge_friction) ;;
+  *) echo "other_packings.sh: TRUTH=$TRUTH (expected null, hidden, friction, unlisted, two, bridge_friction)" >&2
      exit 2 ;;
 esac
 mkdir -p "$OUT"/{tables,scenarios,overrides,dem}
@@ -214,11 +216,14 @@ case $TRUTH in
   two) truth_ovr=overrides/truth_two.json
        override "$truth_ovr" "$(lb "$HIDDEN_VALUE")" "$(ta "$TWO_ADHESION")" ;;
   friction) truth_bin=$(scaled_bin "$FRICTION_FACTOR") ;;
+  bridge_friction) truth_ovr=overrides/truth_hidden.json; override "$truth_ovr" "$(lb "$HIDDEN_VALUE")"
+                   truth_bin=$(scaled_bin "$FRICTION_FACTOR") ;;
 esac
 tag=$TRUTH
 case $TRUTH in
   hidden) tag+="_lb$HIDDEN_VALUE" ;; unlisted) tag+="_lc$UNLISTED_VALUE" ;;
   two) tag+="_lb${HIDDEN_VALUE}_ta$TWO_ADHESION" ;; friction) tag+="_x$FRICTION_FACTOR" ;;
+  bridge_friction) tag+="_lb${HIDDEN_VALUE}_x$FRICTION_FACTOR" ;;
 esac
 mkdir -p "truth_$tag"
 

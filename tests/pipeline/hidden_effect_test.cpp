@@ -27,6 +27,10 @@
 // diagnosed with the shared-offset model on (its τ from the seeds 2-4): it must "agree" and state
 // the detectable sizes. (A hidden effect on another packing is not robust at this size: step 8.)
 //
+// A second TEST (OtherPackingsRecorded...) runs issue 18's cases whose truths are on other
+// packings through the same tools on DEM tables recorded by benchmarks/diagnose_e2e/
+// other_packings.sh (no DEM run: at this test's CI size those cases are not found, below).
+//
 // DEM runs: truth 6 + baseline 6 + seed 6 + 3 fingerprints x 6 + confirmation 6 = 42 runs of
 // bin_e2e (2 speeds x 3 depths), + 6 if the secant step asks for a correction rerun; 2 beds
 // (seeds 1 and 2); the null session needs none. The other-packing part: 2 more seeds (12 runs)
@@ -519,6 +523,112 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   // benchmarks/diagnose_e2e/other_packings.sh found them on 1 of 3 other packings. That case is
   // the benchmark's, on 15 conditions and 4 extra seeds (docs/diagnose.md, "DEM-made sessions from
   // other packings").
+}
+
+// ---- Issue 18 on recorded DEM tables from other packings -----------------------------------
+
+// The benchmark's recorded tables (tests/data/pipeline/other_packings/README.md: how they were
+// made, with which seeds and commands): the CI bin on 15 conditions, the baseline on seed 1 and
+// four extra seeds, the fingerprints on seed 1, and truths on packings 101-103, which are neither
+// the baseline's nor an extra seed's. These cases need the 15 conditions and four extra seeds of
+// the benchmark: on this file's CI size (6 conditions, 3 extra seeds: the draft's bed τ 11.7-13.6
+// %) none of them is found (docs/diagnose.md, "DEM-made cases, issue 18's must-show"), and the
+// DEM runs they need cost about 10 times this test's CPU budget, so the DEM part is recorded and
+// the rest (the synthetic lab session from the truth, its processing, the archive, the diagnosis)
+// runs here through the real tools, as in the benchmark (same lab seeds 1000·s + 7, same flags).
+std::string RecordedManifest(const fs::path& data) {
+  auto t = [&](const std::string& f) { return "\"" + (data / f).string() + "\""; };
+  return "{\n  \"description\": \"issue 18: recorded tables of other_packings.sh\",\n"
+         "  \"factors\": [\"speed_mm_s\", \"depth_mm\"],\n"
+         "  \"outputs\": [\"draft_N\", \"rupture_mm2\"],\n"
+         "  \"baseline\": " +
+         t("baseline.csv") +
+         ",\n"
+         "  \"baseline_seeds\": [" +
+         t("baseline_seed2.csv") + ", " + t("baseline_seed3.csv") + ", " + t("baseline_seed4.csv") +
+         ", " + t("baseline_seed5.csv") +
+         "],\n"
+         "  \"candidates\": [\n"
+         "    {\"name\": \"tool_adhesion\", \"effect\": \"tool_adhesion\", \"pair\": "
+         "\"particle-tool\", "
+         "\"parameter\": \"adhesion_stress\", \"unit\": \"Pa\", \"baseline_value\": 0, "
+         "\"reference_value\": 2000000, \"value_range\": [0, 1e8], \"table\": " +
+         t("fp_tool_adhesion_2000000.csv") +
+         "},\n"
+         "    {\"name\": \"liquid_bridge\", \"effect\": \"liquid_bridge\", \"pair\": "
+         "\"particle-particle\", \"parameter\": \"surface_tension\", \"unit\": \"N/m\", "
+         "\"baseline_value\": 0, \"reference_value\": 1.0, \"value_range\": [0, 1], \"table\": " +
+         t("fp_liquid_bridge.csv") +
+         "},\n"
+         "    {\"name\": \"rate_damping\", \"effect\": \"rate_damping\", \"pair\": "
+         "\"particle-particle\", \"parameter\": \"coefficient\", \"unit\": \"Pa\", "
+         "\"baseline_value\": 0, \"reference_value\": 2000000, \"value_range\": [0, 1e10], "
+         "\"table\": " +
+         t("fp_rate_damping.csv") +
+         "},\n"
+         "    {\"name\": \"soil_friction\", \"kind\": \"recalibration\", \"effect\": "
+         "\"soil_friction\", \"pair\": \"soil-soil\", \"parameter\": \"friction\", \"unit\": "
+         "\"-\", "
+         "\"baseline_value\": 0.5, \"reference_value\": 0.2, \"table\": " +
+         t("fp_soil_friction_x0p4.csv") +
+         "}\n  ],\n"
+         "  \"not_offered\": [{\"effect\": \"linear_cohesion\", \"pair\": \"particle-particle\"},\n"
+         "                  {\"effect\": \"hysteretic_spring\", \"pair\": \"particle-particle\"},\n"
+         "                  {\"effect\": \"eepa\", \"pair\": \"particle-particle\"}]\n}\n";
+}
+
+TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoEffectsUnlisted) {
+  testing::ScratchDir scratch;
+  const fs::path work = scratch.path();
+  const fs::path data = testing::TestDataPath("pipeline/other_packings");
+  ASSERT_TRUE(Write(work / "manifest.json", RecordedManifest(data)));
+  const std::string flags =
+      " --reference-is-dem --fingerprint-correlation 0 --no-report -q --experiment-archive " +
+      Q(work / "lab.sqlite") + " --archive-session ";
+  auto diagnose = [&](const std::string& truth, int seed, const std::string& id,
+                      std::string* out) -> nlohmann::json {
+    EXPECT_TRUE(MakeLabSession(work, data / truth, id, 1000 * seed + 7));
+    EXPECT_TRUE(Sh(work,
+                   Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + flags + id +
+                       " -o " + Q(work / ("diagnosis_" + id)),
+                   out));
+    std::cout << "[ pipeline ] recorded, " << id << ": " << *out;
+    return nlohmann::json::parse(ReadText(work / ("diagnosis_" + id) / "diagnosis.json"));
+  };
+  auto named = [](const nlohmann::json& j, const std::string& name) {
+    for (const auto& n : j["statement"]["named"])
+      if (n == name) return true;
+    return false;
+  };
+  std::string out;
+
+  // The recalibration case: the truth's soil–soil friction is half the baseline's (0.25 for 0.5),
+  // on packing 101. It is "recalibrate friction", downwards, and no effect.
+  {
+    const auto j = diagnose("truth_friction_x0.5_s101.csv", 101, "friction-s101", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "recalibration") << out;
+    EXPECT_TRUE(named(j, "soil_friction")) << out;
+    for (const char* e : {"tool_adhesion", "liquid_bridge", "rate_damping"})
+      EXPECT_FALSE(named(j, e)) << out;
+    EXPECT_NE(out.find("recalibrate friction by Δ = -"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(work / "diagnosis_friction-s101" / "effect_override.json"));
+  }
+  // The unlisted case: a linear cohesion (not a candidate; linear_cohesion is in the manifest's
+  // not_offered) on packing 101. It is taken for liquid_bridge, its look-alike on these outputs,
+  // and the verdict says so: named with the warning that the data cannot tell it from the
+  // catalogue's linear_cohesion (the outside-the-list check, docs/diagnose.md).
+  {
+    const auto j = diagnose("truth_unlisted_lc3e5_s101.csv", 101, "unlisted-s101", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "effect") << out;
+    EXPECT_TRUE(named(j, "liquid_bridge")) << out;
+    const auto& w = j["statement"]["warnings"];
+    const bool warned = std::find(w.begin(), w.end(), "unlisted-look-alike") != w.end() ||
+                        std::find(w.begin(), w.end(), "untested-alternatives") != w.end();
+    EXPECT_TRUE(warned) << out;
+    EXPECT_NE(out.find("linear_cohesion"), std::string::npos) << out;
+    EXPECT_EQ(j["statement"]["outside_list"]["unoffered_alike"][0], "linear_cohesion");
+  }
+  //@@MORE@@
 }
 
 }  // namespace
