@@ -27,7 +27,7 @@
 // diagnosed with the shared-offset model on (its τ from the seeds 2-4): it must "agree" and state
 // the detectable sizes. (A hidden effect on another packing is not robust at this size: step 8.)
 //
-// A second TEST (OtherPackingsRecorded...) runs issue 18's cases whose truths are on other
+// A second TEST (OtherPackingsRecorded...) runs two of issue 18's cases whose truths are on other
 // packings through the same tools on DEM tables recorded by benchmarks/diagnose_e2e/
 // other_packings.sh (no DEM run: at this test's CI size those cases are not found, below).
 //
@@ -577,7 +577,7 @@ std::string RecordedManifest(const fs::path& data) {
          "                  {\"effect\": \"eepa\", \"pair\": \"particle-particle\"}]\n}\n";
 }
 
-TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoEffectsUnlisted) {
+TEST(PipelineTest, OtherPackingsRecordedRecalibrationAndUnlistedEffect) {
   testing::ScratchDir scratch;
   const fs::path work = scratch.path();
   const fs::path data = testing::TestDataPath("pipeline/other_packings");
@@ -628,7 +628,6 @@ TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoEffectsUnlisted) {
     EXPECT_NE(out.find("linear_cohesion"), std::string::npos) << out;
     EXPECT_EQ(j["statement"]["outside_list"]["unoffered_alike"][0], "linear_cohesion");
   }
-  //@@MORE@@
 }
 
 }  // namespace
