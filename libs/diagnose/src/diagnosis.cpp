@@ -1245,7 +1245,13 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
       const int dof = d.num_cells - static_cast<int>(chosen.size());
       step.p_left = dof > 0 ? stats::ChiSquareUpperTail(jf.chi2, dof) : 1.0;
       d.steps.push_back(step);
-      if (step.p_left > alpha || static_cast<int>(chosen.size()) >= options.max_steps) break;
+      // The next step is tried whether or not the misfit left passes the omnibus test: that test
+      // spreads a one-dimensional remainder over N − p degrees of freedom and misses it (issue
+      // 18: liquid bridges with a mis-set friction, χ² 14 over 28 dof left, p 0.99, where the
+      // friction removes 8.2 of it at p 0.004). A step is added only when its own Δχ² is
+      // significant at α/(number tried) and its Bayes factor above 1, so a spurious step has
+      // probability at most α under the noise model.
+      if (static_cast<int>(chosen.size()) >= options.max_steps) break;
       // The next: not alike to anything chosen, the largest drop of the joint misfit.
       int best = -1;
       JointFit best_fit;

@@ -71,12 +71,13 @@
 //   θ_net = max(0, f⊥·r⊥/f⊥·f⊥), SE_net = 1/|f⊥|, Δχ²_net = |f⊥|²θ_net², p_net boundary: the joint
 //   least-squares fit of the effect with every recalibration free. An effect is named only when
 //   p_net < alpha (it explains what no recalibration explains as well).
-// - Steps: after the first explanation, while the misfit left (P(χ²_{N−p} ≥ χ²_left), p the
-//   strengths fitted) fails the gate, the candidate (or shift) not alike (|cos| ≤ threshold) to
+// - Steps: after the first explanation, the candidate (or shift) not alike (|cos| ≤ threshold) to
 //   those chosen that lowers the joint misfit most is added if its Δχ² is significant at
-//   alpha/(number tried); joint fits solve the least squares with θ ≥ 0 for effects by active
-//   sets. When the misfit still fails the gate, the model misses something none of the
-//   candidates explains, and the residual pattern left is reported.
+//   alpha/(number tried) and its conditional Bayes factor is above 1, whether or not the misfit
+//   left (P(χ²_{N−p} ≥ χ²_left), p the strengths fitted) passes the gate: that omnibus test
+//   misses a one-dimensional remainder; joint fits solve the least squares with θ ≥ 0 for
+//   effects by active sets. When the misfit left fails the gate, the model misses something none
+//   of the candidates explains, and the residual pattern left is reported.
 // - Detectable size: the smallest strength at which the gate fires with probability
 //   `detect_power` (nothing is fitted before it does): the omnibus χ² over the gate's N cells at
 //   alpha/(1 + O) is noncentral with λ = θ²|Wf|², each shift test's t_o is shifted by
