@@ -416,9 +416,9 @@ TEST(DiagnoseCases, AnUnlistedLookAlikeIsNamedWithTheWarning) {
       warned, trials, told, trials, silent_effect, silent_without_check, true_named, trials,
       false_warnings, example.c_str());
   EXPECT_GE(silent_without_check, 4);  // The case the check is for.
-  // Measured over 200 sessions (45000+, 46000+): warned 124, told 156, named silently 7 (54
-  // without the check); the listed rate_damping named 178, warned 16 (0.08 against α = 0.05: τ
-  // and σ_w come from five runs, as the gate's null rate with four seeds).
+  // Measured over 200 sessions (45000+, 46000+): warned 121, told 153, named silently 9 (54
+  // without the check); the listed rate_damping named 178, warned 10 (0.05 against α = 0.05; 16,
+  // 0.08, before the steps went on past a passing misfit left: τ and σ_w come from five runs).
   EXPECT_GE(told, 18);
   EXPECT_LE(silent_effect, 4);
   EXPECT_GE(true_named, 24);

@@ -27,7 +27,7 @@
 // diagnosed with the shared-offset model on (its τ from the seeds 2-4): it must "agree" and state
 // the detectable sizes. (A hidden effect on another packing is not robust at this size: step 8.)
 //
-// A second TEST (OtherPackingsRecorded...) runs two of issue 18's cases whose truths are on other
+// A second TEST (OtherPackingsRecorded...) runs three of issue 18's cases whose truths are on other
 // packings through the same tools on DEM tables recorded by benchmarks/diagnose_e2e/
 // other_packings.sh (no DEM run: at this test's CI size those cases are not found, below).
 //
@@ -577,7 +577,7 @@ std::string RecordedManifest(const fs::path& data) {
          "                  {\"effect\": \"eepa\", \"pair\": \"particle-particle\"}]\n}\n";
 }
 
-TEST(PipelineTest, OtherPackingsRecordedRecalibrationAndUnlistedEffect) {
+TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoStepsUnlisted) {
   testing::ScratchDir scratch;
   const fs::path work = scratch.path();
   const fs::path data = testing::TestDataPath("pipeline/other_packings");
@@ -613,6 +613,21 @@ TEST(PipelineTest, OtherPackingsRecordedRecalibrationAndUnlistedEffect) {
     EXPECT_NE(out.find("recalibrate friction by Δ = -"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(work / "diagnosis_friction-s101" / "effect_override.json"));
   }
+  // Two explanations in two steps: liquid bridges (0.8 N/m, θ = 0.8) on the bin with the friction
+  // at half the baseline's (θ = 0.833 of the recalibration), packing 101. The bridges alone leave
+  // a misfit within the noise (the omnibus test misses the friction's one-dimensional remainder);
+  // the second step's own test adds the friction.
+  {
+    const auto j = diagnose("truth_bridge_friction_s101.csv", 101, "bridge-friction-s101", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "effect") << out;
+    const auto& steps = j["statement"]["steps"];
+    ASSERT_GE(steps.size(), 2u) << out;
+    EXPECT_EQ(steps[0]["added"], "liquid_bridge") << out;
+    EXPECT_EQ(steps[1]["added"], "soil_friction") << out;
+    for (double th : steps[1]["theta"].get<std::vector<double>>()) EXPECT_GT(th, 0.0) << out;
+    EXPECT_NE(out.find("step 2: soil_friction"), std::string::npos) << out;
+  }
+
   // The unlisted case: a linear cohesion (not a candidate; linear_cohesion is in the manifest's
   // not_offered) on packing 101. It is taken for liquid_bridge, its look-alike on these outputs,
   // and the verdict says so: named with the warning that the data cannot tell it from the
