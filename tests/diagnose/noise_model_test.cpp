@@ -499,6 +499,60 @@ TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {
   EXPECT_NE(example.find("step 2"), std::string::npos);
 }
 
+// The second step when the misfit left after the first passes the omnibus test (issue 18's DEM
+// case: liquid bridges with a mis-set friction left χ² 14 over 28 dof, p 0.99, after the bridges,
+// and the friction removed 8.2 of it at p 0.004). The omnibus test over N − 1 dof misses a
+// remainder along one fingerprint; the step's own test (α/tried) sees it. Before, the steps
+// stopped at a passing misfit left, so the second explanation was never found in such a session.
+TEST(DiagnoseCases, ASecondExplanationIsFoundWhenTheMisfitLeftPassesTheOmnibus) {
+  const int trials = 30;
+  int both = 0, beyond_omnibus = 0, spurious = 0;
+  std::string example;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticSpec spec = OtherPacking(55000 + t);
+    spec.candidates = WithRecalibrations();
+    spec.hidden = "liquid_bridge";
+    spec.hidden_theta = 2.0;
+    spec.hidden_more = {{"soil_friction", -1.5}};  // The friction 15 % below the baseline's.
+    const auto syn = MakeSynthetic(spec);
+    auto d = Diagnose(syn.dataset, LabIsDem());
+    ASSERT_TRUE(d.ok());
+    const Diagnosis& dx = d.value();
+    const auto bridge = [](const std::string& n) {
+      return n == "liquid_bridge" || n == "hysteretic_spring";  // Look-alikes on these outputs.
+    };
+    if (dx.steps.size() >= 2 &&
+        ((bridge(dx.steps[0].name) && dx.steps[1].name == "soil_friction") ||
+         (dx.steps[0].name == "soil_friction" && bridge(dx.steps[1].name)))) {
+      ++both;
+      if (dx.steps[0].p_left > 0.05) {  // The old rule would have stopped here.
+        ++beyond_omnibus;
+        if (example.empty()) example = dx.summary;
+      }
+    }
+    // The null of the second step: liquid bridges alone, a second step is spurious.
+    SyntheticSpec one = OtherPacking(56000 + t);
+    one.candidates = WithRecalibrations();
+    one.hidden = "liquid_bridge";
+    one.hidden_theta = 2.0;
+    auto d1 = Diagnose(MakeSynthetic(one).dataset, LabIsDem());
+    ASSERT_TRUE(d1.ok());
+    if (d1.value().steps.size() >= 2) ++spurious;
+  }
+  std::printf(
+      "liquid_bridge 2 + soil_friction -1.5: both in steps %d/%d, %d of them after a misfit left "
+      "that passed the omnibus; liquid_bridge 2 alone: a second step in %d/%d\n  e.g. %s\n",
+      both, trials, beyond_omnibus, spurious, trials, example.c_str());
+  // Measured over 200 sessions (55000+, 56000+): both in steps 196 (159 with the old rule), 37 of
+  // them after a passing misfit left (0 with the old rule, by construction); liquid bridges alone:
+  // a second step in 18 (0.09 against α = 0.05; 5 with the old rule): the price of the rule, τ
+  // and σ_w being estimated from five runs and taken as known.
+  EXPECT_GE(beyond_omnibus, 2);
+  EXPECT_GE(both, 25);
+  EXPECT_LE(spurious, 6);
+  EXPECT_NE(example.find("step 2: "), std::string::npos) << example;
+}
+
 TEST(DiagnoseCases, NullSessionAgreesAndStatesWhatItCouldNotSee) {
   SyntheticSpec spec = OtherPacking(60001);
   spec.candidates = WithRecalibrations();
