@@ -532,10 +532,12 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
 // four extra seeds, the fingerprints on seed 1, and truths on packings 101-103, which are neither
 // the baseline's nor an extra seed's. These cases need the 15 conditions and four extra seeds of
 // the benchmark: on this file's CI size (6 conditions, 3 extra seeds: the draft's bed τ 11.7-13.6
-// %) none of them is found (docs/diagnose.md, "DEM-made cases, issue 18's must-show"), and the
-// DEM runs they need cost about 10 times this test's CPU budget, so the DEM part is recorded and
-// the rest (the synthetic lab session from the truth, its processing, the archive, the diagnosis)
-// runs here through the real tools, as in the benchmark (same lab seeds 1000·s + 7, same flags).
+// %) they are not found (friction: agrees 3/3; the cohesion: liquid_bridge 1/3; the bridges with
+// the friction: the second step 0/2; docs/diagnose.md, "DEM-made cases, issue 18's must-show"), and
+// the DEM runs they need cost about 10 times this test's CPU budget, so the DEM part is recorded
+// and the rest (the synthetic lab session from the truth, its processing, the archive, the
+// diagnosis) runs here through the real tools, as in the benchmark (same lab seeds 1000·s + 7, same
+// flags).
 std::string RecordedManifest(const fs::path& data) {
   auto t = [&](const std::string& f) { return "\"" + (data / f).string() + "\""; };
   return "{\n  \"description\": \"issue 18: recorded tables of other_packings.sh\",\n"
