@@ -11,6 +11,7 @@
 // the DEM-made cases are the benchmark benchmarks/diagnose_e2e/other_packings.sh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -360,6 +361,114 @@ TEST(DiagnoseCases, AnEffectOutsideTheListIsSaidToBeMissing) {
   EXPECT_NE(example.find("What is left"), std::string::npos);
 }
 
+// An unlisted effect that looks like a listed one on one output (issue 18: on the CI bin a linear
+// cohesion was named liquid_bridge 2/2 without a warning). viscous_cohesion raises the draft as
+// rate_damping does and the rupture area where rate_damping lowers it: rate_damping wins the
+// posterior (the draft carries most of the evidence) and, before the outside-the-list check, was
+// named with nothing said in most sessions. Now the outputs' ratio test says that the draft and
+// the rupture area ask for different strengths. The same check on rate_damping itself (the true
+// effect at the same strength) fires at about its level α.
+TEST(DiagnoseCases, AnUnlistedLookAlikeIsNamedWithTheWarning) {
+  const int trials = 30;
+  int told = 0, warned = 0, silent_effect = 0, false_warnings = 0, true_named = 0;
+  int silent_without_check = 0;  // What the diagnosis said before the check: an effect, no more.
+  std::string example;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticSpec spec = OtherPacking(45000 + t);
+    spec.candidates = WithRecalibrations();
+    spec.hidden = "viscous_cohesion";  // Not among the candidates.
+    spec.hidden_theta = 3.0;
+    auto syn = MakeSynthetic(spec);
+    syn.dataset.not_offered = {{"viscous_cohesion", ""}};
+    auto d = Diagnose(syn.dataset, LabIsDem());
+    ASSERT_TRUE(d.ok()) << d.status().ToString();
+    const Diagnosis& dx = d.value();
+    const bool warning = std::find(dx.statement.warnings.begin(), dx.statement.warnings.end(),
+                                   "unlisted-look-alike") != dx.statement.warnings.end();
+    if (warning) {
+      ++warned;
+      if (example.empty()) example = dx.summary;
+    }
+    if ((dx.verdict == Verdict::kEffect || dx.verdict == Verdict::kGroup) &&
+        !dx.statement.misses_something)
+      ++silent_without_check;
+    if (warning || dx.statement.misses_something || dx.verdict == Verdict::kNoneExplains)
+      ++told;
+    else if (dx.verdict == Verdict::kEffect || dx.verdict == Verdict::kGroup)
+      ++silent_effect;
+
+    // The listed effect itself at the same strength: named, and the warning at about α.
+    SyntheticSpec truth = OtherPacking(46000 + t);
+    truth.candidates = WithRecalibrations();
+    truth.hidden = "rate_damping";
+    truth.hidden_theta = 3.0;
+    auto syn2 = MakeSynthetic(truth);
+    auto d2 = Diagnose(syn2.dataset, LabIsDem());
+    ASSERT_TRUE(d2.ok());
+    if (Named(d2.value(), "rate_damping")) ++true_named;
+    const auto& w2 = d2.value().statement.warnings;
+    if (std::find(w2.begin(), w2.end(), "unlisted-look-alike") != w2.end()) ++false_warnings;
+  }
+  std::printf(
+      "viscous_cohesion (unlisted) 3: warned %d/%d, told (warning, misses or none-explains) "
+      "%d/%d, an effect named silently %d (without the check %d); rate_damping 3 (listed): "
+      "named %d/%d, warned %d\n  e.g. %s\n",
+      warned, trials, told, trials, silent_effect, silent_without_check, true_named, trials,
+      false_warnings, example.c_str());
+  EXPECT_GE(silent_without_check, 4);  // The case the check is for.
+  // Measured over 200 sessions (45000+, 46000+): warned 121, told 153, named silently 9 (54
+  // without the check); the listed rate_damping named 178, warned 10 (0.05 against α = 0.05; 16,
+  // 0.08, before the steps went on past a passing misfit left: τ and σ_w come from five runs).
+  EXPECT_GE(told, 18);
+  EXPECT_LE(silent_effect, 4);
+  EXPECT_GE(true_named, 24);
+  EXPECT_LE(false_warnings, 5);
+  EXPECT_NE(example.find("only as a look-alike"), std::string::npos) << example;
+  EXPECT_NE(example.find("viscous_cohesion"), std::string::npos) << example;
+}
+
+// Without evidence against the named effect, the catalogue's effects on its pair that were not
+// offered are still named: the data cannot tell them apart from it. A value beyond the
+// catalogue's range is said (no rerun can be made there); a whole interval beyond it is evidence.
+TEST(DiagnoseCases, UnofferedEffectsOnTheSamePairAndTheCatalogueRangeAreSaid) {
+  SyntheticSpec spec = OtherPacking(47000);
+  spec.candidates = WithRecalibrations();
+  spec.hidden = "tool_adhesion";
+  spec.hidden_theta = 4.0;
+  auto syn = MakeSynthetic(spec);
+  const int k = syn.dataset.CandidateIndex("tool_adhesion");
+  syn.dataset.candidates[k].pair = "particle-tool";
+  syn.dataset.not_offered = {{"linear_cohesion", "particle-particle"},
+                             {"tool_cohesion", "particle-tool"}};
+  auto d = Diagnose(syn.dataset, LabIsDem());
+  ASSERT_TRUE(d.ok());
+  const Diagnosis& dx = d.value();
+  ASSERT_TRUE(Named(dx, "tool_adhesion")) << dx.summary;
+  const OutsideListCheck& x = dx.statement.outside;
+  ASSERT_TRUE(x.checked);
+  EXPECT_EQ(x.unoffered_alike, std::vector<std::string>{"tool_cohesion"});  // Its pair only.
+  EXPECT_FALSE(x.value_beyond_range);                                       // No range given.
+  EXPECT_NE(dx.summary.find("cannot tell tool_adhesion from the catalogue's effects on its pair"),
+            std::string::npos)
+      << dx.summary;
+  // The range: a maximum below θ̂'s value (θ̂ ≈ 4, interval ± ~1): said, and evidence once the
+  // whole interval is beyond it.
+  const CandidateScore& s = dx.candidates[k];
+  syn.dataset.candidates[k].value_max = 0.5 * (s.value + s.value_ci_low);
+  auto d2 = Diagnose(syn.dataset, LabIsDem());
+  ASSERT_TRUE(d2.ok());
+  EXPECT_TRUE(d2.value().statement.outside.value_beyond_range);
+  EXPECT_FALSE(d2.value().statement.outside.interval_beyond_range);
+  EXPECT_NE(d2.value().summary.find("no rerun can be made at it"), std::string::npos);
+  syn.dataset.candidates[k].value_max = 0.5 * s.value_ci_low;
+  auto d3 = Diagnose(syn.dataset, LabIsDem());
+  ASSERT_TRUE(d3.ok());
+  EXPECT_TRUE(d3.value().statement.outside.interval_beyond_range);
+  EXPECT_TRUE(d3.value().statement.outside.evidence);
+  EXPECT_NE(d3.value().summary.find("no tool_adhesion can be that strong"), std::string::npos)
+      << d3.value().summary;
+}
+
 TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {
   const int trials = 30;
   int both = 0;
@@ -388,6 +497,60 @@ TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {
               trials, example.c_str());
   EXPECT_GE(both, 24);
   EXPECT_NE(example.find("step 2"), std::string::npos);
+}
+
+// The second step when the misfit left after the first passes the omnibus test (issue 18's DEM
+// case: liquid bridges with a mis-set friction left χ² 14 over 28 dof, p 0.99, after the bridges,
+// and the friction removed 8.2 of it at p 0.004). The omnibus test over N − 1 dof misses a
+// remainder along one fingerprint; the step's own test (α/tried) sees it. Before, the steps
+// stopped at a passing misfit left, so the second explanation was never found in such a session.
+TEST(DiagnoseCases, ASecondExplanationIsFoundWhenTheMisfitLeftPassesTheOmnibus) {
+  const int trials = 30;
+  int both = 0, beyond_omnibus = 0, spurious = 0;
+  std::string example;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticSpec spec = OtherPacking(55000 + t);
+    spec.candidates = WithRecalibrations();
+    spec.hidden = "liquid_bridge";
+    spec.hidden_theta = 2.0;
+    spec.hidden_more = {{"soil_friction", -1.5}};  // The friction 15 % below the baseline's.
+    const auto syn = MakeSynthetic(spec);
+    auto d = Diagnose(syn.dataset, LabIsDem());
+    ASSERT_TRUE(d.ok());
+    const Diagnosis& dx = d.value();
+    const auto bridge = [](const std::string& n) {
+      return n == "liquid_bridge" || n == "hysteretic_spring";  // Look-alikes on these outputs.
+    };
+    if (dx.steps.size() >= 2 &&
+        ((bridge(dx.steps[0].name) && dx.steps[1].name == "soil_friction") ||
+         (dx.steps[0].name == "soil_friction" && bridge(dx.steps[1].name)))) {
+      ++both;
+      if (dx.steps[0].p_left > 0.05) {  // The old rule would have stopped here.
+        ++beyond_omnibus;
+        if (example.empty()) example = dx.summary;
+      }
+    }
+    // The null of the second step: liquid bridges alone, a second step is spurious.
+    SyntheticSpec one = OtherPacking(56000 + t);
+    one.candidates = WithRecalibrations();
+    one.hidden = "liquid_bridge";
+    one.hidden_theta = 2.0;
+    auto d1 = Diagnose(MakeSynthetic(one).dataset, LabIsDem());
+    ASSERT_TRUE(d1.ok());
+    if (d1.value().steps.size() >= 2) ++spurious;
+  }
+  std::printf(
+      "liquid_bridge 2 + soil_friction -1.5: both in steps %d/%d, %d of them after a misfit left "
+      "that passed the omnibus; liquid_bridge 2 alone: a second step in %d/%d\n  e.g. %s\n",
+      both, trials, beyond_omnibus, spurious, trials, example.c_str());
+  // Measured over 200 sessions (55000+, 56000+): both in steps 196 (159 with the old rule), 37 of
+  // them after a passing misfit left (0 with the old rule, by construction); liquid bridges alone:
+  // a second step in 18 (0.09 against α = 0.05; 5 with the old rule): the price of the rule, τ
+  // and σ_w being estimated from five runs and taken as known.
+  EXPECT_GE(beyond_omnibus, 2);
+  EXPECT_GE(both, 25);
+  EXPECT_LE(spurious, 6);
+  EXPECT_NE(example.find("step 2: "), std::string::npos) << example;
 }
 
 TEST(DiagnoseCases, NullSessionAgreesAndStatesWhatItCouldNotSee) {
