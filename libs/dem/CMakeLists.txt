@@ -26,6 +26,11 @@ endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(
     src/simulation_impl.cpp src/neighbor_list.cpp src/wall_contacts.cpp src/pair_forces.cpp
-    src/integrator.cpp src/active_zone.cpp src/energy_ledger.cpp PROPERTIES COMPILE_OPTIONS
+    src/integrator.cpp src/active_zone.cpp src/energy_ledger.cpp src/pair_kernel.cpp PROPERTIES COMPILE_OPTIONS
     -fno-math-errno SKIP_PRECOMPILE_HEADERS ON)
+  # The vectorised pair kernel (src/pair_kernel.h) selects between the two sides of each branch
+  # of the contact law; GCC speculates the comparisons and divisions of a select only when
+  # floating-point exceptions may not trap. Value-preserving (no reassociation, no reciprocal,
+  # signed zeros and NaN kept): only the exception flags, which nothing reads, may differ.
+  set_property(SOURCE src/pair_kernel.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-trapping-math)
 endif()

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "contact_law.h"
+#include "pair_kernel.h"
 
 namespace soilbin::dem::internal {
 
@@ -56,144 +57,276 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
   const std::uint8_t* const fr = zone_state->frozen.data();
   std::uint8_t* const wk = zone_state->wake.data();
   const double rest2 = options.active_zone.rest_speed * options.active_zone.rest_speed;
-  constexpr std::uint32_t kListBlock = 64;  // Pairs tested per block of i's list.
+  constexpr std::uint32_t kBlock = PairBlock::kLanes;  // Listed pairs per block.
+  // The vectorised kernel (pair_kernel.h) takes the touching pairs whose model it covers, with
+  // the ledger off: kVecHm (no effects) or kVecEpsd (rolling_epsd alone); the rest stay scalar.
+  vec_kind_.assign(static_cast<std::size_t>(nm) * nm, kScalar);
+  if constexpr (!kEnergy) {
+    for (int a = 0; a < nm; ++a) {
+      for (int b = 0; b < nm; ++b) vec_kind_[a * nm + b] = VectorKind(mt.model(a, b));
+    }
+  }
+  const std::uint8_t* const vkind = vec_kind_.data();
   std::size_t touching = 0;
-  // Pass 1, each pair once (by the particle with the smaller id): the force and torque on i are
-  // summed in list order right away; what j receives is written to j's reverse buffer.
+  // Each pair once (by the particle with the smaller id): the force and torque on i are summed
+  // in list order; what j receives is written to j's reverse buffer.
   split_.Prepare(n, threads);
 #pragma omp parallel num_threads(threads) reduction(+ : touching)
   {
     const double t0 = WallSeconds();
     const auto [i_begin, i_end] = split_.Range(ThreadId(), NumThreads());
-    for (std::size_t i = i_begin; i < i_end; ++i) {
-      const PackedPosition& qi = pos[i];
-      const double xi = qi.x, yi = qi.y, zi = qi.z, ri = qi.r;
-      const int mi = pmat[i];
-      const PackedVelocity& ui = vel[i];
-      const double imi = ui.inv_mass;
-      const Eigen::Vector3d v_i(ui.vx, ui.vy, ui.vz);
-      const Eigen::Vector3d w_i(ui.wx, ui.wy, ui.wz);
-      const bool fi = zone && fr[i] != 0;
-      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-      int c = 0;
-      EnergyLedger::Tally tally;
-      const std::uint32_t kb = noff[i], ke = noff[i + 1];
-      // In blocks of the list: first the distance test alone, which keeps the pairs that touch,
-      // touched last step (to be released) or may interact apart (effects with a range); then
-      // the contact law on those, in list order. Half the listed pairs of a bed touch, so a
-      // branch on the distance inside the force loop is mispredicted about every other pair.
-      for (std::uint32_t k0 = kb; k0 < ke; k0 += kListBlock) {
-        const std::uint32_t k1 = std::min(ke, k0 + kListBlock);
-        // The kept pairs' separations, so the contact law does not recompute them.
-        std::uint32_t keep[kListBlock];
-        double sep[kListBlock][4];  // dx, dy, dz, r_j.
-        std::uint32_t nk = 0;
-        for (std::uint32_t k = k0; k < k1; ++k) {
-          const PackedPosition& qj = pos[nj[k]];
-          const double dx = xi - qj.x, dy = yi - qj.y, dz = zi - qj.z;
-          const double cut = ri + qj.r;
-          keep[nk] = k;
-          sep[nk][0] = dx;
-          sep[nk][1] = dy;
-          sep[nk][2] = dz;
-          sep[nk][3] = qj.r;
-          nk += static_cast<std::uint32_t>(
-              ((dx * dx + dy * dy + dz * dz < cut * cut) | (ntouch[k] != 0) | any_effects) &
-              !(fi && fr[nj[k]] != 0));
-        }
-        for (std::uint32_t a = 0; a < nk; ++a) {
-          const std::uint32_t k = keep[a];
-          const std::uint32_t j = nj[k];
-          const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          const double cut = ri + rj;
-          if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {
-            // A pair that stays apart writes nothing: its reverse slot is zero and rev_touch 0.
-            if (ntouch[k]) {
-              nl->ReleasePair<kEnergy>(k, &tally);
-              ntouch[k] = 0;
-              rtouch[rpos[k]] = 0;
-              std::fill_n(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 6, 0.0);
-            }
-            continue;
-          }
-          const std::uint32_t rp = rpos[k];
-          // One material (the usual bed): no per-pair lookup of j's material.
-          const PairModel& pm = nm == 1 ? pm0 : mt.model(mi, pmat[j]);
-          ContactInput in;
-          in.d = Eigen::Vector3d(dx, dy, dz);
-          in.dist = std::sqrt(d2);
-          in.r_i = ri;
-          in.r_j = rj;
-          const PackedVelocity& uj = vel[j];
-          in.m_eff = 1.0 / (imi + uj.inv_mass);
-          in.r_eff = ri * rj / cut;
-          in.v_i = v_i;
-          in.v_j = Eigen::Vector3d(uj.vx, uj.vy, uj.vz);
-          in.w_i = w_i;
-          in.w_j = Eigen::Vector3d(uj.wx, uj.wy, uj.wz);
-          in.dt = dt;
-          ContactOut o;
-          ContactEnergyOut eo;
-          if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], nl->EffectState(k),
-                                                 nl->EnergySlot<kEnergy>(k), &o, &eo)) {
-            if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
-            nl->ClearPair(k);
-            ntouch[k] = 0;
-            rtouch[rp] = 0;
-            std::fill_n(rbuf + 6 * static_cast<std::size_t>(rp), 6, 0.0);
-            continue;
-          }
-          const bool over = d2 < cut * cut;
-          if (zone && over && fi != (fr[j] != 0)) {
-            // A frozen particle touched by one that moves faster than the rest speed wakes.
-            const double v2 = fi ? in.v_j.squaredNorm() : in.v_i.squaredNorm();
-            if (v2 > rest2) {
-              std::atomic_ref<std::uint8_t>(wk[fi ? i : j]).store(1, std::memory_order_relaxed);
-            }
-          }
-          const std::uint8_t t = over ? 2 : 1;
-          ntouch[k] = t;
-          rtouch[rp] = t;
-          touching += over ? 1 : 0;
-          c += over ? 1 : 0;
-          fx += o.force_i.x();
-          fy += o.force_i.y();
-          fz += o.force_i.z();
-          tx += o.torque_i.x();
-          ty += o.torque_i.y();
-          tz += o.torque_i.z();
-          double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
-          rb[0] = -o.force_i.x();
-          rb[1] = -o.force_i.y();
-          rb[2] = -o.force_i.z();
-          rb[3] = o.torque_j.x();
-          rb[4] = o.torque_j.y();
-          rb[5] = o.torque_j.z();
-          if constexpr (kEnergy) {
-            ledger->Add(eo, pm, &tally);
-          }
-        }
-      }
-      if (!fi) {
-        pfx[i] = fx;
-        pfy[i] = fy;
-        pfz[i] = fz;
-        ptx[i] = tx;
-        pty[i] = ty;
-        ptz[i] = tz;
-        pcon[i] = c;
+    // The owners' pairs are contiguous in the list, so the thread walks its range of the list
+    // in blocks of kBlock pairs, across owners: enough touching pairs per block for the vector
+    // kernel (an owner lists about 6). The running sums of the owner `io`, written (unless it is
+    // frozen) when the walk passes its last pair, so every owner's sum keeps its list order.
+    std::size_t io = i_begin;
+    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+    int c = 0;
+    EnergyLedger::Tally tally;
+    const auto finish_owner = [&]() {
+      const bool f = zone && fr[io] != 0;
+      if (!f) {
+        pfx[io] = fx;
+        pfy[io] = fy;
+        pfz[io] = fz;
+        ptx[io] = tx;
+        pty[io] = ty;
+        ptz[io] = tz;
+        pcon[io] = c;
       }
       if constexpr (kEnergy) {
         // A frozen owner keeps the stored energy it froze with (its pairs with frozen particles
         // are not evaluated); what its pairs with moving ones dissipate is booked.
-        ledger->BookPairs(i, tally, /*keep_stored=*/fi);
+        ledger->BookPairs(io, tally, /*keep_stored=*/f);
+        tally = EnergyLedger::Tally();
+      }
+      fx = fy = fz = tx = ty = tz = 0;
+      c = 0;
+      ++io;
+    };
+    PairBlock blk;
+    const std::uint32_t k_begin = i_begin < i_end ? noff[i_begin] : 0;
+    const std::uint32_t k_end = i_begin < i_end ? noff[i_end] : 0;
+    std::size_t it = i_begin;  // Owner of the distance test's pair.
+    for (std::uint32_t k0 = k_begin; k0 < k_end; k0 += kBlock) {
+      const std::uint32_t k1 = std::min(k_end, k0 + kBlock);
+      // First the distance test alone, which keeps the pairs that touch, touched last step (to
+      // be released) or may interact apart (effects with a range); then the contact law on
+      // those, in list order. Half the listed pairs of a bed touch, so a branch on the distance
+      // inside the force loop is mispredicted about every other pair.
+      std::uint32_t keep[kBlock];
+      std::uint32_t owner[kBlock];
+      double sep[kBlock][4];  // dx, dy, dz, r_j.
+      std::uint32_t nk = 0;
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        while (noff[it + 1] <= k) ++it;
+        const PackedPosition& qi = pos[it];
+        const PackedPosition& qj = pos[nj[k]];
+        const double dx = qi.x - qj.x, dy = qi.y - qj.y, dz = qi.z - qj.z;
+        const double cut = qi.r + qj.r;
+        keep[nk] = k;
+        owner[nk] = static_cast<std::uint32_t>(it);
+        sep[nk][0] = dx;
+        sep[nk][1] = dy;
+        sep[nk][2] = dz;
+        sep[nk][3] = qj.r;
+        nk += static_cast<std::uint32_t>(
+            ((dx * dx + dy * dy + dz * dz < cut * cut) | (ntouch[k] != 0) | any_effects) &
+            !(zone && fr[it] != 0 && fr[nj[k]] != 0));
+      }
+      // The kernel's lanes: HM pairs from the front of the block, EPSD pairs from the back;
+      // lane[a] < 0 for a pair the scalar law computes.
+      int lane[kBlock];
+      int n_hm = 0, e_begin = static_cast<int>(kBlock);
+      if constexpr (!kEnergy) {
+        for (std::uint32_t a = 0; a < nk; ++a) {
+          const std::uint32_t k = keep[a], i = owner[a], j = nj[k];
+          const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          const PackedPosition& qi = pos[i];
+          const double cut = qi.r + rj;
+          const std::uint8_t kind = vkind[nm == 1 ? 0 : pmat[i] * nm + pmat[j]];
+          if (kind == kScalar || !(d2 < cut * cut)) {
+            lane[a] = -1;
+            continue;
+          }
+          const int l = kind == kVecHm ? n_hm++ : --e_begin;
+          lane[a] = l;
+          const PairModel& pm = nm == 1 ? pm0 : mt.model(pmat[i], pmat[j]);
+          const PackedVelocity& ui = vel[i];
+          const PackedVelocity& uj = vel[j];
+          blk.dx[l] = dx;
+          blk.dy[l] = dy;
+          blk.dz[l] = dz;
+          blk.d2[l] = d2;
+          blk.ri[l] = qi.r;
+          blk.rj[l] = rj;
+          blk.imi[l] = ui.inv_mass;
+          blk.imj[l] = uj.inv_mass;
+          blk.vix[l] = ui.vx;
+          blk.viy[l] = ui.vy;
+          blk.viz[l] = ui.vz;
+          blk.wix[l] = ui.wx;
+          blk.wiy[l] = ui.wy;
+          blk.wiz[l] = ui.wz;
+          blk.vjx[l] = uj.vx;
+          blk.vjy[l] = uj.vy;
+          blk.vjz[l] = uj.vz;
+          blk.wjx[l] = uj.wx;
+          blk.wjy[l] = uj.wy;
+          blk.wjz[l] = uj.wz;
+          blk.e_star[l] = pm.e_star;
+          blk.g_star[l] = pm.g_star;
+          blk.damping[l] = pm.damping;
+          blk.friction[l] = pm.friction;
+          const double* sh = nstate[k].shear;
+          blk.sx[l] = sh[0];
+          blk.sy[l] = sh[1];
+          blk.sz[l] = sh[2];
+          if (kind == kVecEpsd) {
+            const double* prm = pm.effects[0].params.data();
+            blk.mu_r[l] = prm[rolling_epsd::kCoefficient];
+            blk.stiffness_factor[l] = prm[rolling_epsd::kStiffnessFactor];
+            const double* m = nl->EffectState(k);
+            blk.mx[l] = m[rolling_epsd::kTorqueX];
+            blk.my[l] = m[rolling_epsd::kTorqueY];
+            blk.mz[l] = m[rolling_epsd::kTorqueZ];
+          }
+        }
+        if (n_hm > 0) PairKernel(&blk, 0, n_hm, dt, /*epsd=*/false);
+        if (e_begin < static_cast<int>(kBlock)) {
+          PairKernel(&blk, e_begin, static_cast<int>(kBlock), dt, /*epsd=*/true);
+        }
+      }
+      for (std::uint32_t a = 0; a < nk; ++a) {
+        const std::uint32_t k = keep[a];
+        const std::uint32_t j = nj[k];
+        while (io < owner[a]) finish_owner();
+        const std::size_t i = io;
+        const bool fi = zone && fr[i] != 0;
+        const std::uint32_t rp = rpos[k];
+        double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
+        if (!kEnergy && lane[a] >= 0) {
+          // The kernel's result for this pair, applied exactly as the scalar one below.
+          const int l = lane[a];
+          if (blk.act[l] == 0) {
+            if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
+            nl->ClearPair(k);
+            ntouch[k] = 0;
+            rtouch[rp] = 0;
+            std::fill_n(rb, 6, 0.0);
+            continue;
+          }
+          double* sh = nstate[k].shear;
+          sh[0] = blk.sx[l];
+          sh[1] = blk.sy[l];
+          sh[2] = blk.sz[l];
+          if (l >= e_begin) {
+            double* m = nl->EffectState(k);
+            m[rolling_epsd::kTorqueX] = blk.mx[l];
+            m[rolling_epsd::kTorqueY] = blk.my[l];
+            m[rolling_epsd::kTorqueZ] = blk.mz[l];
+          }
+          if (zone && fi != (fr[j] != 0)) {
+            const PackedVelocity& u = vel[fi ? j : i];
+            if (Eigen::Vector3d(u.vx, u.vy, u.vz).squaredNorm() > rest2) {
+              std::atomic_ref<std::uint8_t>(wk[fi ? i : j]).store(1, std::memory_order_relaxed);
+            }
+          }
+          ntouch[k] = 2;
+          rtouch[rp] = 2;
+          ++touching;
+          ++c;
+          fx += blk.fx[l];
+          fy += blk.fy[l];
+          fz += blk.fz[l];
+          tx += blk.tix[l];
+          ty += blk.tiy[l];
+          tz += blk.tiz[l];
+          rb[0] = -blk.fx[l];
+          rb[1] = -blk.fy[l];
+          rb[2] = -blk.fz[l];
+          rb[3] = blk.tjx[l];
+          rb[4] = blk.tjy[l];
+          rb[5] = blk.tjz[l];
+          continue;
+        }
+        const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        const double ri = pos[i].r;
+        const int mi = pmat[i];
+        const double cut = ri + rj;
+        if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {
+          // A pair that stays apart writes nothing: its reverse slot is zero and rev_touch 0.
+          if (ntouch[k]) {
+            nl->ReleasePair<kEnergy>(k, &tally);
+            ntouch[k] = 0;
+            rtouch[rp] = 0;
+            std::fill_n(rb, 6, 0.0);
+          }
+          continue;
+        }
+        // One material (the usual bed): no per-pair lookup of j's material.
+        const PairModel& pm = nm == 1 ? pm0 : mt.model(mi, pmat[j]);
+        const PackedVelocity& ui = vel[i];
+        const PackedVelocity& uj = vel[j];
+        ContactInput in;
+        in.d = Eigen::Vector3d(dx, dy, dz);
+        in.dist = std::sqrt(d2);
+        in.r_i = ri;
+        in.r_j = rj;
+        in.m_eff = 1.0 / (ui.inv_mass + uj.inv_mass);
+        in.r_eff = ri * rj / cut;
+        in.v_i = Eigen::Vector3d(ui.vx, ui.vy, ui.vz);
+        in.v_j = Eigen::Vector3d(uj.vx, uj.vy, uj.vz);
+        in.w_i = Eigen::Vector3d(ui.wx, ui.wy, ui.wz);
+        in.w_j = Eigen::Vector3d(uj.wx, uj.wy, uj.wz);
+        in.dt = dt;
+        ContactOut o;
+        ContactEnergyOut eo;
+        if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], nl->EffectState(k),
+                                               nl->EnergySlot<kEnergy>(k), &o, &eo)) {
+          if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
+          nl->ClearPair(k);
+          ntouch[k] = 0;
+          rtouch[rp] = 0;
+          std::fill_n(rb, 6, 0.0);
+          continue;
+        }
+        const bool over = d2 < cut * cut;
+        if (zone && over && fi != (fr[j] != 0)) {
+          // A frozen particle touched by one that moves faster than the rest speed wakes.
+          const double v2 = fi ? in.v_j.squaredNorm() : in.v_i.squaredNorm();
+          if (v2 > rest2) {
+            std::atomic_ref<std::uint8_t>(wk[fi ? i : j]).store(1, std::memory_order_relaxed);
+          }
+        }
+        const std::uint8_t t = over ? 2 : 1;
+        ntouch[k] = t;
+        rtouch[rp] = t;
+        touching += over ? 1 : 0;
+        c += over ? 1 : 0;
+        fx += o.force_i.x();
+        fy += o.force_i.y();
+        fz += o.force_i.z();
+        tx += o.torque_i.x();
+        ty += o.torque_i.y();
+        tz += o.torque_i.z();
+        rb[0] = -o.force_i.x();
+        rb[1] = -o.force_i.y();
+        rb[2] = -o.force_i.z();
+        rb[3] = o.torque_j.x();
+        rb[4] = o.torque_j.y();
+        rb[5] = o.torque_j.z();
+        if constexpr (kEnergy) {
+          ledger->Add(eo, pm, &tally);
+        }
       }
     }
+    while (io < i_end) finish_owner();
     split_.Record(ThreadId(), WallSeconds() - t0);
   }
   split_.Rebalance();
-  (void)nm;
   (void)ledger;
   return touching;
 }

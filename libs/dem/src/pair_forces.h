@@ -17,6 +17,7 @@
 #define SOILBIN_DEM_SRC_PAIR_FORCES_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "active_zone.h"
@@ -58,12 +59,24 @@ class PairForces {
   }
 
  private:
+  // Which path a pair model takes with the ledger off (pair_kernel.h).
+  enum : std::uint8_t { kScalar, kVecHm, kVecEpsd };
+  static std::uint8_t VectorKind(const PairModel& pm) {
+    if (pm.num_effects == 0) return kVecHm;
+    const EffectBinding& b = pm.effects[0];
+    if (pm.num_effects == 1 && !pm.has_normal_law && b.kernel == EffectKernel::kRollingEpsd &&
+        b.state_offset == 0) {
+      return kVecEpsd;
+    }
+    return kScalar;
+  }
   std::vector<PackedPosition> pos_;
   std::vector<PackedVelocity> vel_;
   // Thread ranges over the owners, balanced by the time each thread took last step (a settled
   // bed sorted by cell has its dense, floor-touching layers at the low indices, so equal counts
   // leave one thread waiting).
   LoopSplit split_;
+  std::vector<std::uint8_t> vec_kind_;  // Per material pair (a * nm + b): kScalar, kVecHm, ...
 };
 
 }  // namespace soilbin::dem::internal
