@@ -122,6 +122,11 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
         while (noff[it + 1] <= k) ++it;
         const PackedPosition& qi = pos[it];
         const PackedPosition& qj = pos[nj[k]];
+        // The gather below reads j's velocity record and the scatter writes j's reverse slot,
+        // a block (64 pairs) later: requested now, both lines are in cache by then (the misses
+        // on them were the pair loop's largest cost). No effect on any result.
+        __builtin_prefetch(&vel[nj[k]]);
+        __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
         const double dx = qi.x - qj.x, dy = qi.y - qj.y, dz = qi.z - qj.z;
         const double cut = qi.r + qj.r;
         keep[nk] = k;
