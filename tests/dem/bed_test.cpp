@@ -81,5 +81,55 @@ TEST(DemBedTest, EffectOnAnAbsentPairLeavesResultsBitIdentical) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
 }
 
+TEST(DemBedTest, LedgerOffGivesTheSameBitsThroughTheVectorKernel) {
+  // With the energy ledger off, plain Hertz-Mindlin pairs and pairs whose one effect is EPSD run
+  // in the vectorised pair kernel (libs/dem/src/pair_kernel.h); with it on, every pair runs the
+  // scalar contact law. The ledger only books work, so the trajectories must be the same bits:
+  // a settling bed of two materials (soil-soil with EPSD, the rest plain), sliding and rolling
+  // springs capped, contacts forming and releasing, on 1 and 2 threads.
+  auto run = [](bool track_energy, int threads) {
+    MaterialTable t;
+    const int a = t.AddMaterial(Material{"soil", kRho, kG, kNu}).value();
+    const int b = t.AddMaterial(Material{"grit", 2650, 2 * kG, 0.25}).value();
+    PairProperties plain{0.3, 0.5, 0.2, {}};
+    PairProperties epsd = plain;
+    epsd.effects = {{"rolling_epsd", {}}};
+    EXPECT_TRUE(t.SetPair(a, a, epsd).ok());
+    EXPECT_TRUE(t.SetPair(a, b, plain).ok());
+    EXPECT_TRUE(t.SetPair(b, b, plain).ok());
+    EXPECT_TRUE(t.Finalize(DampingCalibration::kEdem).ok());
+    SimulationOptions o;
+    o.time_step = 2e-5;
+    o.num_threads = threads;
+    o.min_particles_per_thread = 1;
+    o.track_energy = track_energy;
+    auto sim = std::make_unique<Simulation>(std::move(t), o);
+    testing::AddOpenBox(sim.get(), kLx, kLy);
+    // A lattice (as testing::FillLattice) with every third particle grit: soil-soil, soil-grit
+    // and grit-grit pairs share the kernel's blocks.
+    testing::TestRng rng(11);
+    const double d_max = 3.3e-3, d_min = 2.7e-3, s = d_max * 1.13;
+    const int nx = static_cast<int>((kLx - s) / s) + 1, ny = static_cast<int>((kLy - s) / s) + 1;
+    for (int k = 0; k < 200; ++k) {
+      const int layer = k / (nx * ny), r = k % (nx * ny);
+      ParticleSpec p;
+      p.radius = 0.5 * (d_min + (d_max - d_min) * rng.Uniform());
+      p.position =
+          Eigen::Vector3d(s * (r % nx) + s * 0.5 + 1e-5 * rng.Uniform(),
+                          s * (r / nx) + s * 0.5 + 1e-5 * rng.Uniform(), s * layer + s * 0.5);
+      p.material = k % 3 == 0 ? b : a;
+      EXPECT_TRUE(sim->AddParticle(p).ok());
+    }
+    EXPECT_TRUE(sim->Initialize().ok());
+    EXPECT_TRUE(sim->Step(1500).ok());  // 30 ms: the lower layers have landed.
+    EXPECT_GT(sim->stats().touching_pairs, 50u);
+    return testing::State(*sim);
+  };
+  const auto with_ledger = run(true, 1), off_1 = run(false, 1), off_2 = run(false, 2);
+  ASSERT_EQ(with_ledger.size(), off_1.size());
+  EXPECT_EQ(std::memcmp(with_ledger.data(), off_1.data(), off_1.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(off_1.data(), off_2.data(), off_1.size() * sizeof(double)), 0);
+}
+
 }  // namespace
 }  // namespace soilbin::dem
