@@ -37,6 +37,12 @@
 # (draft 353 N), the steady state reached after 63 mm of travel (the rule allows 683 mm); the
 # domain check reports every wall, from the coarse bed's creep over the 3.3 s stroke.
 #
+# MEASURED AT 12 mm (seed 1, 2 threads, nice 10, load 4-7, 2026-12-24; docs/resolution.md §7): the
+# bed has 205,308 particles and took 3,004 s wall (about 1,890 CPU s, inflated by two threads
+# waiting on a loaded machine); its bulk density is 1,392 kg/m3, 3.9 % above the lab's 1,340 (the
+# frictionless preparation packs denser at 12 mm): set a preparation_friction before comparing the
+# draft with the lab. The run of the condition did not finish in that session.
+#
 # WHAT IS NOT KNOWN: whether 12 mm is resolved (the half shank, 12.5 mm, is one particle wide; the
 # resolution ladder of §4 was not converged at 10 mm on a 40 mm deep bin), and the seed-to-seed CV
 # the issue asks for (2 % draft, 5 % rupture): no seed of this file has been run. The band of the
