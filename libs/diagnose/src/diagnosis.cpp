@@ -14,7 +14,6 @@
 namespace soilbin::diagnose {
 namespace {
 
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kLogHalf = -0.6931471805599453;
 
 // The fit of one fingerprint to the residual over the cells where mask is true. v: the
