@@ -147,8 +147,6 @@ TEST(DiagnoseNoiseModel, SignedBayesFactorMatchesQuadrature) {
       EXPECT_NEAR(LogBayesFactorSigned(a, s, ThetaPrior::kHalfNormal, 1.0), std::log(sum), 1e-4)
           << a << " " << s;
     }
-  EXPECT_NEAR(NormalQuantile(0.95), 1.6448536, 1e-6);
-  EXPECT_NEAR(NormalQuantile(0.5), 0.0, 1e-9);
 }
 
 TEST(DiagnoseStages, EachStageOnItsOwn) {

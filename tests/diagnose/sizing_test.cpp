@@ -141,7 +141,7 @@ TEST(DiagnoseSizing, PredictedSizeIsFoundAtThePowerInMonteCarlo) {
     for (const int seeds : {4, 12}) {
       const double theta = Row(*s, name, seeds, 1)->detectable_theta;
       int found = 0, false_alarms = 0;
-      double sum_t = 0.0, sum_t2 = 0.0;
+      double sum_t = 0.0, sum_t2 = 0.0, sum_se = 0.0;
       for (int t = 0; t < trials; ++t) {
         for (const bool hidden : {true, false}) {
           SyntheticSpec spec = Noise(5000 + 7 * t + seeds, seeds, false);
@@ -161,15 +161,16 @@ TEST(DiagnoseSizing, PredictedSizeIsFoundAtThePowerInMonteCarlo) {
             const double th = d.candidates[k].theta_unclipped;
             sum_t += th;
             sum_t2 += th * th;
+            sum_se += d.candidates[k].theta_se;
           }
           (hidden ? found : false_alarms) += fired ? 1 : 0;
         }
       }
       const double rate = static_cast<double>(found) / trials;
-      // The scatter of θ̃ over the sessions against the SE the prediction assumes (θ_det/z).
+      // The scatter of θ̃ over the sessions against the SE each session states for it (their
+      // mean): 1 when the diagnosis's own interval is honest (printed, not asserted).
       const double mean = sum_t / trials;
-      const double sd_ratio = std::sqrt(sum_t2 / trials - mean * mean) /
-                              (theta / (NormalQuantile(0.95) + NormalQuantile(0.8)));
+      const double sd_ratio = std::sqrt(sum_t2 / trials - mean * mean) / (sum_se / trials);
       const double alpha_rate = static_cast<double>(false_alarms) / trials;
       RecordProperty(fmt::format("{}_S{}_theta", name, seeds), fmt::format("{:.4f}", theta));
       RecordProperty(fmt::format("{}_S{}_rate", name, seeds), fmt::format("{:.3f}", rate));
@@ -177,7 +178,7 @@ TEST(DiagnoseSizing, PredictedSizeIsFoundAtThePowerInMonteCarlo) {
       RecordProperty(fmt::format("{}_S{}_sd_ratio", name, seeds), fmt::format("{:.3f}", sd_ratio));
       std::printf(
           "%s S=%d: θ_det %.4f, found %.3f (power 0.8), null %.3f (α 0.05), mean θ̃ %.4f, "
-          "sd(θ̃)/predicted SE %.3f\n",
+          "sd(θ̃)/mean stated SE %.3f\n",
           name.c_str(), seeds, theta, rate, alpha_rate, mean, sd_ratio);
       // Each session estimates τ, σ_w and the lab's CV from its own runs, which the prediction
       // takes as known (the rate falls short of the power), and the gate's power is taken as its

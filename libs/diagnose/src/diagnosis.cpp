@@ -332,18 +332,6 @@ std::vector<double> WhitenNoise(const std::vector<double>& v, const std::vector<
   return out;
 }
 
-double NormalQuantile(double p) {
-  double lo = -40.0, hi = 40.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 std::vector<double> Whiten(const std::vector<double>& x, const std::vector<double>& a,
                            const std::vector<int>& output_of, const std::vector<char>& mask) {
   std::vector<double> y = x;

@@ -388,7 +388,6 @@ struct JointFit {
 };
 JointFit FitJointly(const std::vector<std::vector<double>>& columns,
                     const std::vector<char>& is_signed, const std::vector<double>& r);
-double NormalQuantile(double p);  // Φ⁻¹(p), p in (0, 1).
 // P(|T_ν| > |t|) of Student's t (the normal's beyond 10⁶ dof).
 double StudentTwoSidedP(double t, double dof);
 // P(χ²_k(λ) > x), the noncentral χ² tail, as the Poisson mixture of central tails:
