@@ -104,6 +104,15 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
       c = 0;
       ++io;
     };
+    // A pair that no longer interacts: its history released (with what the ledger books for it),
+    // its touch flags cleared and j's reverse slot zeroed.
+    const auto release = [&](std::uint32_t k, std::uint32_t rp, double* rb) {
+      if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
+      nl->ClearPair(k);
+      ntouch[k] = 0;
+      rtouch[rp] = 0;
+      std::fill_n(rb, 6, 0.0);
+    };
     PairBlock blk;
     const std::uint32_t k_begin = i_begin < i_end ? noff[i_begin] : 0;
     const std::uint32_t k_end = i_begin < i_end ? noff[i_end] : 0;
@@ -215,11 +224,7 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
           // The kernel's result for this pair, applied exactly as the scalar one below.
           const int l = lane[a];
           if (blk.act[l] == 0) {
-            if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
-            nl->ClearPair(k);
-            ntouch[k] = 0;
-            rtouch[rp] = 0;
-            std::fill_n(rb, 6, 0.0);
+            release(k, rp, rb);
             continue;
           }
           double* sh = nstate[k].shear;
@@ -291,11 +296,7 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
         ContactEnergyOut eo;
         if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], nl->EffectState(k),
                                                nl->EnergySlot<kEnergy>(k), &o, &eo)) {
-          if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
-          nl->ClearPair(k);
-          ntouch[k] = 0;
-          rtouch[rp] = 0;
-          std::fill_n(rb, 6, 0.0);
+          release(k, rp, rb);
           continue;
         }
         const bool over = d2 < cut * cut;
