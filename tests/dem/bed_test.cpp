@@ -105,21 +105,10 @@ TEST(DemBedTest, LedgerOffGivesTheSameBitsThroughTheVectorKernel) {
     o.track_energy = track_energy;
     auto sim = std::make_unique<Simulation>(std::move(t), o);
     testing::AddOpenBox(sim.get(), kLx, kLy);
-    // A lattice (as testing::FillLattice) with every third particle grit: soil-soil, soil-grit
-    // and grit-grit pairs share the kernel's blocks.
-    testing::TestRng rng(11);
-    const double d_max = 3.3e-3, d_min = 2.7e-3, s = d_max * 1.13;
-    const int nx = static_cast<int>((kLx - s) / s) + 1, ny = static_cast<int>((kLy - s) / s) + 1;
-    for (int k = 0; k < 200; ++k) {
-      const int layer = k / (nx * ny), r = k % (nx * ny);
-      ParticleSpec p;
-      p.radius = 0.5 * (d_min + (d_max - d_min) * rng.Uniform());
-      p.position =
-          Eigen::Vector3d(s * (r % nx) + s * 0.5 + 1e-5 * rng.Uniform(),
-                          s * (r / nx) + s * 0.5 + 1e-5 * rng.Uniform(), s * layer + s * 0.5);
-      p.material = k % 3 == 0 ? b : a;
-      EXPECT_TRUE(sim->AddParticle(p).ok());
-    }
+    // Every third particle grit: soil-soil, soil-grit and grit-grit pairs share the kernel's
+    // blocks.
+    testing::FillLattice(sim.get(), kLx, kLy, 200, 2.7e-3, 3.3e-3, 11,
+                         [&](int k) { return k % 3 == 0 ? b : a; });
     EXPECT_TRUE(sim->Initialize().ok());
     EXPECT_TRUE(sim->Step(1500).ok());  // 30 ms: the lower layers have landed.
     EXPECT_GT(sim->stats().touching_pairs, 50u);

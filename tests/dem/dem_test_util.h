@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <memory>
 
 #include "soilbin/dem/simulation.h"
@@ -95,9 +96,11 @@ inline void AddOpenBox(Simulation* sim, double lx, double ly, int material = 0) 
 }
 
 // Simple-cubic lattice of spheres (diameter uniform in [d_min, d_max]) filling
-// [margin, lx - margin] x [margin, ly - margin] x [margin, ...) up to `count` particles.
+// [margin, lx - margin] x [margin, ly - margin] x [margin, ...) up to `count` particles; particle
+// k gets material_of(k) when given (else the default material).
 inline void FillLattice(Simulation* sim, double lx, double ly, int count, double d_min,
-                        double d_max, std::uint64_t seed) {
+                        double d_max, std::uint64_t seed,
+                        const std::function<int(int)>& material_of = nullptr) {
   TestRng rng(seed);
   const double a = d_max * 1.13;
   const int nx = static_cast<int>((lx - a) / a) + 1, ny = static_cast<int>((ly - a) / a) + 1;
@@ -108,6 +111,7 @@ inline void FillLattice(Simulation* sim, double lx, double ly, int count, double
     p.position =
         Eigen::Vector3d(a * (r % nx) + a * 0.5 + 1e-5 * rng.Uniform(),
                         a * (r / nx) + a * 0.5 + 1e-5 * rng.Uniform(), a * layer + a * 0.5);
+    if (material_of) p.material = material_of(k);
     EXPECT_TRUE(sim->AddParticle(p).ok());
   }
 }
