@@ -7,7 +7,10 @@ soilbin_test(NAME sweep_runner_test SOURCES ${_tests}
 # soilbin-dem sweep --scheduler slurm on real daemons (a one-node cluster on this machine,
 # scripts/slurm-local): the fixture starts munged, slurmctld and slurmd before the test and stops
 # them after. Runs DEM (five tiny-bin conditions; eight reduced compression tests of a
-# calibration): labelled long, not in the sanitizer pass.
+# calibration): labelled long, not in the sanitizer pass. Not RUN_SERIAL: its jobs run one at a
+# time or two at once on this machine's cores, so running it alone left a core
+# idle for its ~100 s at the end of CI's test phase; beside other tests its jobs only take longer,
+# far inside the 240 s each WaitForQueue allows.
 if(NOT SOILBIN_SANITIZE AND TARGET soilbin-dem AND TARGET soilbin-calibrate)
   set(_slurm_dir "${CMAKE_BINARY_DIR}/slurm_local")
   add_executable(slurm_cluster_test slurm_cluster_test.cpp)
@@ -24,6 +27,6 @@ if(NOT SOILBIN_SANITIZE AND TARGET soilbin-dem AND TARGET soilbin-calibrate)
   set_tests_properties(slurm_local_start PROPERTIES FIXTURES_SETUP slurm LABELS long)
   set_tests_properties(slurm_local_stop PROPERTIES FIXTURES_CLEANUP slurm LABELS long)
   set_tests_properties(slurm_cluster_test PROPERTIES
-    FIXTURES_REQUIRED slurm LABELS long RUN_SERIAL TRUE TIMEOUT 600
+    FIXTURES_REQUIRED slurm LABELS long TIMEOUT 600
     ENVIRONMENT "SLURM_CONF=${_slurm_dir}/slurm.conf;SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
 endif()
