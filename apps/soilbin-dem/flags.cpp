@@ -54,7 +54,9 @@ void Describe(const std::string& cmd, po::options_description& d, Flags* f,
     positional = &f->bin.bin;
     add("speed", OptionalValue(&f->bin.speed_mm_s), "travel speed (mm/s)")
        ("depth", OptionalValue(&f->bin.depth_mm), "working depth (mm)")
-       ("threads", OptionalValue(&f->bin.threads), "DEM threads (default: the bin file's)");
+       ("threads", OptionalValue(&f->bin.threads), "DEM threads (default: the bin file's)")
+       ("checkpoint-every", po::value(&f->bin.checkpoint_every_s),
+        "a mid-run checkpoint every S wall seconds (0: none); a rerun resumes from it");
     AddModelFlags(d, &f->bin.model, "output directory (default: BIN_NAME_out)");
   } else if (cmd == "export liggghts") {
     soil_bin::ExportLiggghtsFlags& e = f->export_liggghts;
@@ -76,7 +78,9 @@ void Describe(const std::string& cmd, po::options_description& d, Flags* f,
        ("threads", OptionalValue(&s.threads), "DEM threads per condition (default: the file's)")
        ("engine", OptionalValue(&s.engine),
         "soilbin (the bundled core, default) or liggghts (MPI decks)")
-       ("ranks", OptionalValue(&s.ranks), "--engine liggghts: MPI ranks per condition (default 1)");
+       ("ranks", OptionalValue(&s.ranks), "--engine liggghts: MPI ranks per condition (default 1)")
+       ("checkpoint-every", po::value(&s.checkpoint_every_s),
+        "each condition's mid-run checkpoint every S wall seconds (0: none)");
     AddModelFlags(d, &s.model, "output directory (default: SWEEP_NAME_out)");
     cli::AddSchedulerFlags(&d, &f->scheduler, /*with_no_wait=*/true);
   } else if (cmd == "resolution") {
@@ -96,6 +100,8 @@ void Describe(const std::string& cmd, po::options_description& d, Flags* f,
        ("output-dir", po::value(&r.output_dir), "output folder (default BIN_NAME_resolution)")
        ("bed-cache", po::value(&r.bed_cache), "folder of prepared beds (default OUTPUT_DIR/beds)")
        ("threads", po::value(&r.threads), "DEM threads per run (default 1)")
+       ("checkpoint-every", po::value(&r.checkpoint_every_s),
+        "each run's mid-run checkpoint every S wall seconds (0: none)")
        ("no-figure", po::bool_switch(&r.no_figure), "no resolution.png/.svg");
     pos->add("bin", 1);
   }

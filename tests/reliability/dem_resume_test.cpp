@@ -1,7 +1,9 @@
 // A DEM run killed (SIGKILL) and started again gives the same bytes as an uninterrupted run:
 //  - soilbin-dem bin, killed while the shank runs (the prepared bed is its checkpoint, written
 //    atomically to the bed cache; the rerun resumes from it): forces, energy and profile tables
-//    byte-identical to an uninterrupted run's;
+//    byte-identical to an uninterrupted run's; and the same with mid-run checkpoints
+//    (--checkpoint-every), killed after one was written: the rerun continues from it (on another
+//    thread count) to the same bytes, and the checkpoint files are gone at the end;
 //  - soilbin-dem sweep, killed after its first condition finished: the rerun keeps that unit,
 //    runs the rest and writes a simulation table byte-identical to an uninterrupted sweep's.
 // On the smallest bin (tests/data/soil_bin/bin_tiny.yaml, about 3,500 particles; `long`).
@@ -107,6 +109,23 @@ TEST(DemResumeTest, BinKilledInTheShankPassThenResumedGivesTheSameBytes) {
     ++compared;
   }
   EXPECT_GE(compared, 3);  // forces, energy, profile.
+
+  // Mid-run checkpoints every 0.1 s of wall time: killed a little after the first state was
+  // written, then rerun on two threads, which continues from the last state.
+  auto c = BinArgs(dir / "c", BedCache());
+  c.insert(c.end(), {"--checkpoint-every", "0.1"});
+  EXPECT_TRUE(KillWhen(
+      c, dir / "c.log", [&] { return fs::exists(dir / "c" / "run_state.json"); }, 0.1 * wall))
+      << "the run finished before its kill; " << Read(dir / "c.log");
+  ASSERT_TRUE(fs::exists(dir / "c" / "run_state.json"));
+  c.insert(c.end(), {"--threads", "2"});
+  std::erase(c, std::string("-q"));
+  RunToEnd(c, dir / "c.log");
+  EXPECT_NE(Read(dir / "c.log").find("resumed at step"), std::string::npos) << Read(dir / "c.log");
+  for (const char* f : {"forces.csv", "energy.csv", "profile.csv"})
+    EXPECT_EQ(Read(dir / "a" / f), Read(dir / "c" / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "c" / "run_state.json"));
+  EXPECT_FALSE(AnyFile(dir / "c", ".ckpt"));
 }
 
 TEST(DemResumeTest, SweepKilledAfterItsFirstUnitResumesToTheSameTable) {

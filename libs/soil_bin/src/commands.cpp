@@ -121,8 +121,12 @@ Status RunBinCommand(const BinFlags& f) {
   const fs::path cache = f.model.bed_cache ? fs::path(*f.model.bed_cache) : out / "beds";
   if (f.threads) s->num_threads = *f.threads;
   SOILBIN_ASSIGN_OR_RETURN(const BedSummary bed, PrepareBed(*s, cache, progress));
+  if (!(f.checkpoint_every_s >= 0)) {
+    return InvalidArgumentError("bin: --checkpoint-every must be >= 0 seconds");
+  }
   RunBinOptions o;
   o.progress = progress;
+  o.checkpoint_every_s = f.checkpoint_every_s;
   SOILBIN_ASSIGN_OR_RETURN(const BinRunSummary r,
                            RunBin(*s, bed, {*f.speed_mm_s, *f.depth_mm}, out, o, model.variant));
   LogInfo("{}", r.ToString());
@@ -164,6 +168,9 @@ Status RunExportLiggghtsCommand(const ExportLiggghtsFlags& f) {
 // no DEM time.
 Status RunSweepCommand(const SweepFlags& f) {
   if (f.scenario.empty()) return InvalidArgumentError("sweep: missing SCENARIO");
+  if (!(f.checkpoint_every_s >= 0)) {
+    return InvalidArgumentError("sweep: --checkpoint-every must be >= 0 seconds");
+  }
   auto sched =
       f.scheduling ? f.scheduling() : Result<sweep::SchedulingOptions>(sweep::SchedulingOptions());
   if (!sched.ok()) return InvalidArgumentError(sched.status().message());
@@ -284,8 +291,9 @@ Status RunSweepCommand(const SweepFlags& f) {
       const int parallel = std::min<int>(so.max_parallel, static_cast<int>(mine->size()));
       threads = std::max(1, so.max_parallel / std::max(1, parallel));
     }
-    const auto fn = on_liggghts ? MakeLiggghtsUnitFunction(*s, *bed, sw.variants, liggghts)
-                                : MakeBinUnitFunction(*s, *bed, sw.variants, threads);
+    const auto fn = on_liggghts
+                        ? MakeLiggghtsUnitFunction(*s, *bed, sw.variants, liggghts)
+                        : MakeBinUnitFunction(*s, *bed, sw.variants, threads, f.checkpoint_every_s);
     int task_failed = 0;
     for (auto& sw : sweeps) {
       sw.options.only_ids = sweep::TaskIdsFor(*mine, sw.options.state_directory);
@@ -326,8 +334,9 @@ Status RunSweepCommand(const SweepFlags& f) {
     // a failure (rerunning the command resubmits only those).
     for (auto& sw : sweeps) sw.options.run_missing = false;
   }
-  const auto fn = on_liggghts ? MakeLiggghtsUnitFunction(*s, *bed, sw.variants, liggghts)
-                              : MakeBinUnitFunction(*s, *bed, sw.variants, threads);
+  const auto fn = on_liggghts
+                      ? MakeLiggghtsUnitFunction(*s, *bed, sw.variants, liggghts)
+                      : MakeBinUnitFunction(*s, *bed, sw.variants, threads, f.checkpoint_every_s);
   int failed = 0;
   for (std::size_t k = 0; k < sw.variants.size(); ++k) {
     const std::vector<sweep::Unit>& vu = sweeps[k].units;
@@ -386,6 +395,7 @@ Status RunResolutionCommand(const ResolutionFlags& f) {
   o.target_draft_cv = 1e-2 * f.target_draft_cv_percent;
   o.target_rupture_cv = 1e-2 * f.target_rupture_cv_percent;
   o.num_threads = f.threads;
+  o.checkpoint_every_s = f.checkpoint_every_s;
   o.figure = !f.no_figure;
   o.progress = GetVerbosity() == Verbosity::kVerbose;
   std::string error;

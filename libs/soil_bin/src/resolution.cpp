@@ -254,6 +254,8 @@ bool ResolutionOptions::IsValid(std::string* error) const {
     e = "the ladder needs at least three distinct particle diameters";
   } else if (d.front() <= 0) {
     e = "particle diameters must be positive";
+  } else if (!(checkpoint_every_s >= 0)) {
+    e = "checkpoint_every_s must be >= 0";
   } else if (seeds.empty()) {
     e = "at least one seed";
   } else if (!(tolerance > 0 && tolerance < 1)) {
@@ -540,6 +542,7 @@ Result<ResolutionSummary> RunResolutionStudy(const BinSettings& s, const Resolut
       RunBinOptions ro;
       ro.num_threads = o.num_threads;
       ro.progress = o.progress;
+      ro.checkpoint_every_s = o.checkpoint_every_s;
       auto r = RunBin(sd, bed, o.condition, out_dir / "runs" / tag, ro);
       if (!r.ok()) return r.status().WithContext("resolution run " + tag);
       ResolutionRun rr;

@@ -30,6 +30,156 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Num(double v) { return FormatDoubleRoundTrip(v); }
 
+// What a bin run has recorded when it takes a mid-run checkpoint (RunBinOptions::
+// checkpoint_every_s), next to the simulation's own checkpoint: with it the shank pass continues
+// as if it had never stopped.
+constexpr char kRunStateFormat[] = "soilbin-bin-run-state/1";
+constexpr char kRunStateFile[] = "run_state.json";
+
+struct RunState {
+  std::int64_t step = 0;  // The last step taken; the sampler's box filter is empty after it.
+  std::string forces, energy;
+  ForceTrace trace;
+  std::vector<std::vector<Eigen::Vector3d>> wall_trace;
+  std::vector<Eigen::Vector3d> wall_start;
+  std::int64_t frozen_particle_steps = 0;  // Not in the engine's checkpoint (its stats).
+};
+
+// What identifies the run a state belongs to: the DEM scenario (shank, model, walls, zone; its
+// particles are read from a file whose name, not content, the hash covers), the bed, and the
+// sampling of its record.
+struct RunIdentity {
+  std::uint64_t scenario_hash = 0, bed_hash = 0;
+  std::int64_t steps = 0, force_every = 0, energy_every = 0;
+  std::size_t walls = 0;
+};
+
+json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+// nlohmann writes a double with 17 significant digits, so the record reads back to the bit.
+Status SaveRunState(const fs::path& dir, const RunIdentity& id, const RunState& st,
+                    const dem::Simulation& sim, std::string* checkpoint_name) {
+  const std::string name = fmt::format("run_{}.ckpt", st.step);
+  const fs::path tmp = dir / (name + ".partial");
+  SOILBIN_RETURN_IF_ERROR(sim.SaveCheckpoint(tmp, id.scenario_hash));
+  std::error_code ec;
+  fs::rename(tmp, dir / name, ec);
+  if (ec) return IoError(fmt::format("{}: cannot rename: {}", tmp.string(), ec.message()));
+  json walls = json::array(), start = json::array();
+  for (const auto& w : st.wall_trace) {
+    json a = json::array();
+    for (const auto& v : w) a.push_back(Vec(v));
+    walls.push_back(std::move(a));
+  }
+  for (const auto& v : st.wall_start) start.push_back(Vec(v));
+  const json j = {{"format", kRunStateFormat},
+                  {"scenario_hash", fmt::format("{:016x}", id.scenario_hash)},
+                  {"bed_hash", fmt::format("{:016x}", id.bed_hash)},
+                  {"steps", id.steps},
+                  {"force_every", id.force_every},
+                  {"energy_every", id.energy_every},
+                  {"step", st.step},
+                  {"checkpoint", name},
+                  {"frozen_particle_steps", st.frozen_particle_steps},
+                  {"forces", st.forces},
+                  {"energy", st.energy},
+                  {"time_s", st.trace.time_s},
+                  {"draft_N", st.trace.draft_N},
+                  {"vertical_N", st.trace.vertical_N},
+                  {"lateral_N", st.trace.lateral_N},
+                  {"wall_trace", walls},
+                  {"wall_start", start}};
+  SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(dir / kRunStateFile, j.dump() + "\n"));
+  // The older checkpoint only now: a kill before this line leaves a state naming a whole file.
+  if (!checkpoint_name->empty() && *checkpoint_name != name) fs::remove(dir / *checkpoint_name, ec);
+  *checkpoint_name = name;
+  return Status::Ok();
+}
+
+// Removes the mid-run state and every checkpoint of it (at the end of the run).
+void RemoveRunState(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove(dir / kRunStateFile, ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("run_", 0) == 0 && (n.ends_with(".ckpt") || n.ends_with(".ckpt.partial"))) {
+      fs::remove(e.path(), ec);
+    }
+  }
+}
+
+Eigen::Vector3d ReadVec(const json& a) {
+  return Eigen::Vector3d(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
+}
+
+// The state of this run in dir, with the simulation loaded from its checkpoint; nullopt when
+// there is none. A state of another run, or one that cannot be read, is reported as a warning
+// and not used (the simulation is then untouched, or must be rebuilt: *sim_dirty).
+std::optional<RunState> LoadRunState(const fs::path& dir, const std::string& run_name,
+                                     const RunIdentity& id, dem::Simulation* sim, bool* sim_dirty) {
+  *sim_dirty = false;
+  const fs::path file = dir / kRunStateFile;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  auto fail = [&](const std::string& why) -> std::optional<RunState> {
+    LogWarning("{}: {}: {}; the run starts again from the bed", run_name, file.string(), why);
+    return std::nullopt;
+  };
+  auto text = ReadFileToString(file);
+  if (!text.ok()) return fail(text.status().ToString());
+  const json j = json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return fail("not a JSON object");
+  RunState st;
+  std::string checkpoint;
+  try {
+    if (j.at("format").get<std::string>() != kRunStateFormat) return fail("another format");
+    if (j.at("scenario_hash").get<std::string>() != fmt::format("{:016x}", id.scenario_hash) ||
+        j.at("bed_hash").get<std::string>() != fmt::format("{:016x}", id.bed_hash) ||
+        j.at("steps").get<std::int64_t>() != id.steps ||
+        j.at("force_every").get<std::int64_t>() != id.force_every ||
+        j.at("energy_every").get<std::int64_t>() != id.energy_every) {
+      return fail("the state of another run (scenario, bed, steps or sampling differ)");
+    }
+    st.step = j.at("step").get<std::int64_t>();
+    checkpoint = j.at("checkpoint").get<std::string>();
+    st.frozen_particle_steps = j.at("frozen_particle_steps").get<std::int64_t>();
+    st.forces = j.at("forces").get<std::string>();
+    st.energy = j.at("energy").get<std::string>();
+    st.trace.time_s = j.at("time_s").get<std::vector<double>>();
+    st.trace.draft_N = j.at("draft_N").get<std::vector<double>>();
+    st.trace.vertical_N = j.at("vertical_N").get<std::vector<double>>();
+    st.trace.lateral_N = j.at("lateral_N").get<std::vector<double>>();
+    for (const auto& w : j.at("wall_trace")) {
+      std::vector<Eigen::Vector3d> v;
+      for (const auto& a : w) v.push_back(ReadVec(a));
+      st.wall_trace.push_back(std::move(v));
+    }
+    for (const auto& a : j.at("wall_start")) st.wall_start.push_back(ReadVec(a));
+  } catch (const json::exception& e) {
+    return fail(std::string("unexpected content: ") + e.what());
+  }
+  const std::size_t rows = st.trace.time_s.size();
+  if (st.step <= 0 || st.step >= id.steps || st.step % id.force_every != 0 ||
+      st.trace.draft_N.size() != rows || st.trace.vertical_N.size() != rows ||
+      st.trace.lateral_N.size() != rows ||
+      rows != static_cast<std::size_t>(st.step / id.force_every) ||
+      st.wall_trace.size() != id.walls || st.wall_start.size() != id.walls) {
+    return fail("inconsistent record (step, rows or walls)");
+  }
+  for (const auto& w : st.wall_trace)
+    if (w.size() != rows) return fail("inconsistent record (wall rows)");
+  if (checkpoint.find('/') != std::string::npos) return fail("checkpoint outside the folder");
+  *sim_dirty = true;
+  const Status s = sim->LoadCheckpoint(dir / checkpoint, id.scenario_hash);
+  if (!s.ok()) return fail(s.ToString());
+  if (sim->step_count() != st.step) {
+    return fail(
+        fmt::format("its checkpoint is at step {}, the record at {}", sim->step_count(), st.step));
+  }
+  *sim_dirty = false;
+  return st;
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, double>> BinRunSummary::Outputs() const {
@@ -189,7 +339,6 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   sc.options.domain_min = Eigen::Vector3d(-2 * dmax, s.YMin() - 2 * dmax, -2 * dmax);
   sc.options.domain_max = Eigen::Vector3d(s.length + 2 * dmax, s.width + 2 * dmax, s.height + 1.0);
   SOILBIN_ASSIGN_OR_RETURN(auto sim, dem::BuildSimulation(sc));
-  fs::remove(out_dir / "bed.dump", ec);
   sum.particles = sim->particles().size();
   sum.time_step = sim->time_step();
   const double duration = s.travel / speed + 0.5 * s.ramp_time;
@@ -221,14 +370,41 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   std::vector<std::vector<Eigen::Vector3d>> wall_trace(wall_index.size());
   std::vector<Eigen::Vector3d> wall_start;
   for (int g : wall_index) wall_start.push_back(sim->geometry_loads()[g].force);
+  // A mid-run state of this run in out_dir: continue from it.
+  const RunIdentity identity{sc.Hash(),   bed.bed_hash, steps,
+                             force_every, energy_every, wall_index.size()};
+  std::int64_t first_step = 1, frozen_before = 0;
+  std::string checkpoint_name;
+  {
+    bool dirty = false;
+    if (auto st = LoadRunState(out_dir, sc.name, identity, sim.get(), &dirty)) {
+      first_step = st->step + 1;
+      forces = std::move(st->forces);
+      energy = std::move(st->energy);
+      trace = std::move(st->trace);
+      wall_trace = std::move(st->wall_trace);
+      wall_start = std::move(st->wall_start);
+      frozen_before = st->frozen_particle_steps;
+      LogInfo("{}: resumed at step {} of {} from {}", sc.name, st->step, steps,
+              (out_dir / kRunStateFile).string());
+    } else if (dirty) {
+      // A checkpoint that failed half-way through its load: the bed's simulation again.
+      SOILBIN_ASSIGN_OR_RETURN(sim, dem::BuildSimulation(sc));
+    }
+  }
+  fs::remove(out_dir / "bed.dump", ec);
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> wall_acc(wall_index.size(), Eigen::Vector3d::Zero());
   double contacts_acc = 0;
   std::int64_t in_acc = 0;
   const double load = s.LoadFactor();
   std::optional<ProgressBar> bar;
-  if (o.progress) bar.emplace(steps, "steps");
-  for (std::int64_t k = 1; k <= steps; ++k) {
+  if (o.progress) {
+    bar.emplace(steps, "steps");
+    bar->Advance(first_step - 1);
+  }
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  for (std::int64_t k = first_step; k <= steps; ++k) {
     SOILBIN_RETURN_IF_ERROR(sim->Step(1));
     const auto& loads = sim->geometry_loads();
     acc += loads[shank_index].force;
@@ -263,11 +439,26 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
     }
     if (k % energy_every == 0) energy += dem::EnergyCsvRow(sim->Energy());
     if (bar && k % 100 == 0) bar->Advance(100);
+    // A mid-run checkpoint where the box filter has just been emptied.
+    if (o.checkpoint_every_s > 0 && k % force_every == 0 && k < steps &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+            o.checkpoint_every_s) {
+      RunState st;
+      st.step = k;
+      st.forces = forces;
+      st.energy = energy;
+      st.trace = trace;
+      st.wall_trace = wall_trace;
+      st.wall_start = wall_start;
+      st.frozen_particle_steps = frozen_before + sim->stats().frozen_particle_steps;
+      SOILBIN_RETURN_IF_ERROR(SaveRunState(out_dir, identity, st, *sim, &checkpoint_name));
+      last_checkpoint = std::chrono::steady_clock::now();
+    }
   }
   bar.reset();
   sum.steps = sim->step_count();
   if (sum.steps > 0 && sum.particles > 0) {
-    sum.frozen_fraction = static_cast<double>(sim->stats().frozen_particle_steps) /
+    sum.frozen_fraction = static_cast<double>(frozen_before + sim->stats().frozen_particle_steps) /
                           (static_cast<double>(sum.steps) * static_cast<double>(sum.particles));
   }
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "forces.csv", forces));
@@ -512,6 +703,7 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
                  {"through_mirror_plane", sum.through_mirror_plane}};
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "summary.json", j.dump(2) + "\n"));
   sum.outputs.push_back(out_dir / "summary.json");
+  RemoveRunState(out_dir);
   return sum;
 }
 

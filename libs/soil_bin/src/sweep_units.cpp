@@ -27,8 +27,9 @@ std::string SweepFingerprint(const BinSettings& s, const BedSummary& bed, const 
 }
 
 sweep::UnitFunction MakeBinUnitFunction(const BinSettings& s, const BedSummary& bed,
-                                        const std::vector<Variant>& variants, int threads) {
-  return [s, bed, variants, threads](
+                                        const std::vector<Variant>& variants, int threads,
+                                        double checkpoint_every_s) {
+  return [s, bed, variants, threads, checkpoint_every_s](
              const sweep::Unit& u, const std::filesystem::path& dir) -> Result<sweep::UnitResult> {
     const double vi = sweep::Get(u.values, "variant_index");
     const std::size_t k = std::isnan(vi) ? 0 : static_cast<std::size_t>(vi);
@@ -38,6 +39,7 @@ sweep::UnitFunction MakeBinUnitFunction(const BinSettings& s, const BedSummary& 
     Condition c{sweep::Get(u.values, "speed_mm_s"), sweep::Get(u.values, "depth_mm")};
     RunBinOptions o;
     o.num_threads = threads;
+    o.checkpoint_every_s = checkpoint_every_s;
     SOILBIN_ASSIGN_OR_RETURN(const BinRunSummary r, RunBin(s, bed, c, dir, o, variants[k]));
     LogInfo("{}", r.ToString());
     sweep::UnitResult out;

@@ -35,6 +35,7 @@ struct BinFlags {
   std::string bin;
   std::optional<double> speed_mm_s, depth_mm;  // Both required.
   std::optional<int> threads;
+  double checkpoint_every_s = 0;  // Mid-run checkpoints (RunBinOptions); 0: none.
   ModelFlags model;
 };
 Status RunBinCommand(const BinFlags& flags);
@@ -56,6 +57,7 @@ struct SweepFlags {
   std::optional<int> threads;             // DEM threads per condition.
   std::optional<std::string> engine;      // soilbin (default) or liggghts.
   std::optional<int> ranks;               // --engine liggghts: MPI ranks per condition.
+  double checkpoint_every_s = 0;          // Each condition's mid-run checkpoints; 0: none.
   ModelFlags model;
   // Where the units run (local, Slurm, a task's share); its error is a usage error.
   std::function<Result<sweep::SchedulingOptions>()> scheduling;
@@ -72,6 +74,7 @@ struct ResolutionFlags {
   double target_draft_cv_percent = 2, target_rupture_cv_percent = 5;
   std::string output_dir, bed_cache;
   int threads = 1;
+  double checkpoint_every_s = 0;  // Each run's mid-run checkpoints; 0: none.
   bool no_figure = false;
 };
 Status RunResolutionCommand(const ResolutionFlags& flags);

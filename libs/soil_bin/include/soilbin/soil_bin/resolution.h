@@ -73,7 +73,8 @@ struct ResolutionOptions {
   // Seed-to-seed CVs aimed at (the article bin's targets): each level reports the travel that
   // would reach them.
   double target_draft_cv = 0.02, target_rupture_cv = 0.05;
-  int num_threads = 1;  // DEM threads per run.
+  int num_threads = 1;            // DEM threads per run.
+  double checkpoint_every_s = 0;  // Each run's mid-run checkpoints (RunBinOptions); 0: none.
   bool progress = false;
   bool figure = true;
   bool IsValid(std::string* error) const;

@@ -330,10 +330,23 @@ struct BinRunSummary {
 struct RunBinOptions {
   int num_threads = -1;  // -1: the settings'.
   bool progress = false;
+  // Wall-clock seconds between mid-run checkpoints of the shank pass (0: none). A checkpoint is
+  // the simulation's state (Simulation::SaveCheckpoint) in out_dir/run_<step>.ckpt plus what the
+  // run has recorded so far (the force and energy rows, the wall forces, the frozen
+  // particle-steps) in out_dir/run_state.json, both written atomically, taken only where the force
+  // sampler's box filter is empty (a step that ends a force interval). Both are removed when the
+  // run finishes.
+  double checkpoint_every_s = 0;
 };
 
 // One condition on the prepared bed; writes forces.csv, energy.csv, profile.csv, summary.json
 // and (with figures) the velocity views and the energy plot into out_dir.
+//
+// Resume: when out_dir holds a run_state.json of the same run (the same DEM scenario hash, number
+// of steps, force and energy intervals) and its checkpoint, the shank pass continues from there
+// instead of from the bed, whatever checkpoint_every_s is; the outputs are the same bytes as an
+// uninterrupted run's (the engine is bit-identical across a checkpoint). A state of another run
+// is ignored with a warning (the run starts from the bed).
 Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const Condition& c,
                              const std::filesystem::path& out_dir, const RunBinOptions& o = {},
                              const Variant& variant = {});

@@ -70,10 +70,12 @@ std::vector<sweep::Unit> SweepUnits(const SweepFile& f);
 std::string SweepFingerprint(const BinSettings& s, const BedSummary& bed, const Variant& v);
 
 // The unit function: runs RunBin for the unit's condition and variant into the unit's folder,
-// with `threads` DEM threads; outputs as BinRunSummary::Outputs(). A run whose steady draft or
+// with `threads` DEM threads and a mid-run checkpoint every `checkpoint_every_s` wall seconds
+// (0: none; RunBinOptions); outputs as BinRunSummary::Outputs(). A run whose steady draft or
 // rupture was not found still succeeds (the outputs are NaN and steady_found/rupture_found 0).
 sweep::UnitFunction MakeBinUnitFunction(const BinSettings& s, const BedSummary& bed,
-                                        const std::vector<Variant>& variants, int threads);
+                                        const std::vector<Variant>& variants, int threads,
+                                        double checkpoint_every_s = 0);
 
 }  // namespace soilbin::soil_bin
 
