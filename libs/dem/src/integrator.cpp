@@ -19,16 +19,30 @@ double KickDrift(ParticleArrays& p, const SimulationOptions& options, double dt,
   const std::uint8_t* const frozen = zone_state.frozen.data();
   double max_d2 = 0.0;
   const bool zone = zone_state.Active(options);
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(max : max_d2)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (zone && frozen[i]) continue;  // Not integrated (at rest, at its frozen position).
-    HalfKick(p, i, h, gx, gy, gz);
-    p.x[i] += dt * p.vx[i];
-    p.y[i] += dt * p.vy[i];
-    p.z[i] += dt * p.vz[i];
-    pairs->Pack(p, i);
-    const double dx = p.x[i] - xr[i], dy = p.y[i] - yr[i], dz = p.z[i] - zr[i];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+#pragma omp parallel num_threads(threads) reduction(max : max_d2)
+  {
+    // Every array as a local pointer (KickArrays); the packed copies written here as
+    // PairForces::Pack writes them. `nowait`: the region's end is the one barrier (the loop's
+    // own would be a second per step, and on a loaded machine every barrier waits for a core).
+    const KickArrays a(p);
+    double* const x = p.x.data();
+    double* const y = p.y.data();
+    double* const z = p.z.data();
+    const double* const radius = p.radius.data();
+    PackedPosition* const pos = pairs->positions();
+    PackedVelocity* const vel = pairs->velocities();
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      if (zone && frozen[i]) continue;  // Not integrated (at rest, at its frozen position).
+      HalfKick(a, i, h, gx, gy, gz);
+      x[i] += dt * a.vx[i];
+      y[i] += dt * a.vy[i];
+      z[i] += dt * a.vz[i];
+      pos[i] = {x[i], y[i], z[i], radius[i]};
+      vel[i] = {a.vx[i], a.vy[i], a.vz[i], a.wx[i], a.wy[i], a.wz[i], a.inv_mass[i], 0.0};
+      const double dx = x[i] - xr[i], dy = y[i] - yr[i], dz = z[i] - zr[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+    }
   }
   return max_d2;
 }

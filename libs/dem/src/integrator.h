@@ -23,15 +23,39 @@
 
 namespace soilbin::dem::internal {
 
+// The arrays a half kick reads and writes, as raw pointers taken once per loop: through the
+// vectors the compiler reloads every array's address for every particle (a store of a double may
+// alias them as far as it knows), a third of the kick-and-drift loop's instructions.
+struct KickArrays {
+  explicit KickArrays(ParticleArrays& p)
+      : vx(p.vx.data()),
+        vy(p.vy.data()),
+        vz(p.vz.data()),
+        wx(p.wx.data()),
+        wy(p.wy.data()),
+        wz(p.wz.data()),
+        fx(p.fx.data()),
+        fy(p.fy.data()),
+        fz(p.fz.data()),
+        tx(p.tx.data()),
+        ty(p.ty.data()),
+        tz(p.tz.data()),
+        inv_mass(p.inv_mass.data()),
+        inv_inertia(p.inv_inertia.data()) {}
+  double *vx, *vy, *vz, *wx, *wy, *wz;
+  const double *fx, *fy, *fz, *tx, *ty, *tz, *inv_mass, *inv_inertia;
+};
+
 // v += h (F/m + g), omega += h T/I: half a velocity-Verlet kick of particle i.
-inline void HalfKick(ParticleArrays& p, std::size_t i, double h, double gx, double gy, double gz) {
-  const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-  p.vx[i] += h * (p.fx[i] * im + gx);
-  p.vy[i] += h * (p.fy[i] * im + gy);
-  p.vz[i] += h * (p.fz[i] * im + gz);
-  p.wx[i] += h * p.tx[i] * ii;
-  p.wy[i] += h * p.ty[i] * ii;
-  p.wz[i] += h * p.tz[i] * ii;
+inline void HalfKick(const KickArrays& a, std::size_t i, double h, double gx, double gy,
+                     double gz) {
+  const double im = a.inv_mass[i], ii = a.inv_inertia[i];
+  a.vx[i] += h * (a.fx[i] * im + gx);
+  a.vy[i] += h * (a.fy[i] * im + gy);
+  a.vz[i] += h * (a.fz[i] * im + gz);
+  a.wx[i] += h * a.tx[i] * ii;
+  a.wy[i] += h * a.ty[i] * ii;
+  a.wz[i] += h * a.tz[i] * ii;
 }
 
 // The first half kick and the drift over dt (see the contract); returns max |x - x_ref|^2.

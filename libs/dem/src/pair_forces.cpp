@@ -24,6 +24,17 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
                                 const SimulationOptions& options, double dt, double range_pad,
                                 int threads, NeighborList* nl, ActiveZone* zone_state,
                                 EnergyLedger* ledger) {
+  // The active zone's tests compiled out when no particle is frozen (the usual case).
+  return zone_state->Active(options)
+             ? Loop<kEnergy, true>(p, mt, options, dt, range_pad, threads, nl, zone_state, ledger)
+             : Loop<kEnergy, false>(p, mt, options, dt, range_pad, threads, nl, zone_state, ledger);
+}
+
+template <bool kEnergy, bool kZone>
+std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
+                             const SimulationOptions& options, double dt, double range_pad,
+                             int threads, NeighborList* nl, ActiveZone* zone_state,
+                             EnergyLedger* ledger) {
   const std::size_t n = p.size();
   const int nm = mt.num_materials();
   // Without an effect that acts before touching (range_pad = 0: rolling resistance, EEPA,
@@ -53,11 +64,12 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
   const PairModel& pm0 = mt.model(0, 0);
   // Active zone: pairs of two frozen particles are skipped (their history and reverse slot keep
   // what they held); a frozen owner's own sums are not written (it keeps the force it froze with).
-  const bool zone = zone_state->Active(options);
+  constexpr bool zone = kZone;
   const std::uint8_t* const fr = zone_state->frozen.data();
   std::uint8_t* const wk = zone_state->wake.data();
   const double rest2 = options.active_zone.rest_speed * options.active_zone.rest_speed;
-  constexpr std::uint32_t kBlock = PairBlock::kLanes;  // Listed pairs per block.
+  constexpr std::uint32_t kBlock = PairBlock::kLanes;  // Kept pairs per block, at most ...
+  constexpr std::uint32_t kMinRoom = 8;  // ... and at least kBlock - kMinRoom (or the range's end).
   // The vectorised kernel (pair_kernel.h) takes the touching pairs whose model it covers, with
   // the ledger off: kVecHm (no effects) or kVecEpsd (rolling_epsd alone); the rest stay scalar.
   vec_kind_.assign(static_cast<std::size_t>(nm) * nm, kScalar);
@@ -76,9 +88,10 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
     const double t0 = WallSeconds();
     const auto [i_begin, i_end] = split_.Range(ThreadId(), NumThreads());
     // The owners' pairs are contiguous in the list, so the thread walks its range of the list
-    // in blocks of kBlock pairs, across owners: enough touching pairs per block for the vector
-    // kernel (an owner lists about 6). The running sums of the owner `io`, written (unless it is
-    // frozen) when the walk passes its last pair, so every owner's sum keeps its list order.
+    // in blocks of up to kBlock kept pairs, across owners: enough touching pairs per block for
+    // the vector kernel (an owner lists about 6). The running sums of the owner `io`, written
+    // (unless it is frozen) when the walk passes its last pair, so every owner's sum keeps its list
+    // order.
     std::size_t io = i_begin;
     double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
     int c = 0;
@@ -114,39 +127,62 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
       std::fill_n(rb, 6, 0.0);
     };
     PairBlock blk;
+    if (nm == 1 && !kEnergy) {
+      // One material (the usual bed): the model's lanes are set once, not per pair.
+      const PairModel& pm = pm0;
+      const bool epsd = VectorKind(pm) == kVecEpsd;
+      for (int l = 0; l < PairBlock::kLanes; ++l) {
+        blk.e_star[l] = pm.e_star;
+        blk.g_star[l] = pm.g_star;
+        blk.damping[l] = pm.damping;
+        blk.friction[l] = pm.friction;
+        if (epsd) {
+          blk.mu_r[l] = pm.effects[0].params[rolling_epsd::kCoefficient];
+          blk.stiffness_factor[l] = pm.effects[0].params[rolling_epsd::kStiffnessFactor];
+        }
+      }
+    }
     const std::uint32_t k_begin = i_begin < i_end ? noff[i_begin] : 0;
     const std::uint32_t k_end = i_begin < i_end ? noff[i_end] : 0;
-    std::size_t it = i_begin;  // Owner of the distance test's pair.
-    for (std::uint32_t k0 = k_begin; k0 < k_end; k0 += kBlock) {
-      const std::uint32_t k1 = std::min(k_end, k0 + kBlock);
+    std::uint32_t k = k_begin;  // The distance test's next pair ...
+    std::size_t it = i_begin;   // ... and its owner.
+    while (k < k_end) {
       // First the distance test alone, which keeps the pairs that touch, touched last step (to
       // be released) or may interact apart (effects with a range); then the contact law on
       // those, in list order. Half the listed pairs of a bed touch, so a branch on the distance
-      // inside the force loop is mispredicted about every other pair.
+      // inside the force loop is mispredicted about every other pair. The block fills owner by
+      // owner until it holds nearly kBlock kept pairs (a fixed count of listed pairs gave the
+      // kernel about half that); where a block ends changes no result (each pair's arithmetic
+      // is its own, and every sum keeps list order).
       std::uint32_t keep[kBlock];
       std::uint32_t owner[kBlock];
       double sep[kBlock][4];  // dx, dy, dz, r_j.
       std::uint32_t nk = 0;
-      for (std::uint32_t k = k0; k < k1; ++k) {
+      while (k < k_end && nk + kMinRoom <= kBlock) {
         while (noff[it + 1] <= k) ++it;
-        const PackedPosition& qi = pos[it];
-        const PackedPosition& qj = pos[nj[k]];
-        // The gather below reads j's velocity record and the scatter writes j's reverse slot,
-        // a block (64 pairs) later: requested now, both lines are in cache by then (the misses
-        // on them were the pair loop's largest cost). No effect on any result.
-        __builtin_prefetch(&vel[nj[k]]);
-        __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
-        const double dx = qi.x - qj.x, dy = qi.y - qj.y, dz = qi.z - qj.z;
-        const double cut = qi.r + qj.r;
-        keep[nk] = k;
-        owner[nk] = static_cast<std::uint32_t>(it);
-        sep[nk][0] = dx;
-        sep[nk][1] = dy;
-        sep[nk][2] = dz;
-        sep[nk][3] = qj.r;
-        nk += static_cast<std::uint32_t>(
-            ((dx * dx + dy * dy + dz * dz < cut * cut) | (ntouch[k] != 0) | any_effects) &
-            !(zone && fr[it] != 0 && fr[nj[k]] != 0));
+        // At most the lanes left: every tested pair may be kept.
+        const std::uint32_t ke = std::min<std::uint32_t>(noff[it + 1], k + (kBlock - nk));
+        const PackedPosition qi = pos[it];
+        const bool fi = kZone && fr[it] != 0;
+        for (; k < ke; ++k) {
+          const std::uint32_t j = nj[k];
+          const PackedPosition& qj = pos[j];
+          // The gather below reads j's velocity record after this block's distance tests:
+          // requested now, the line is in cache by then (the misses on it were the pair loop's
+          // largest cost). No effect on any result.
+          __builtin_prefetch(&vel[j]);
+          const double dx = qi.x - qj.x, dy = qi.y - qj.y, dz = qi.z - qj.z;
+          const double cut = qi.r + qj.r;
+          keep[nk] = k;
+          owner[nk] = static_cast<std::uint32_t>(it);
+          sep[nk][0] = dx;
+          sep[nk][1] = dy;
+          sep[nk][2] = dz;
+          sep[nk][3] = qj.r;
+          bool kept = (dx * dx + dy * dy + dz * dz < cut * cut) | (ntouch[k] != 0) | any_effects;
+          if constexpr (kZone) kept &= !(fi && fr[j] != 0);
+          nk += static_cast<std::uint32_t>(kept);
+        }
       }
       // The kernel's lanes: HM pairs from the front of the block, EPSD pairs from the back;
       // lane[a] < 0 for a pair the scalar law computes.
@@ -155,6 +191,9 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
       if constexpr (!kEnergy) {
         for (std::uint32_t a = 0; a < nk; ++a) {
           const std::uint32_t k = keep[a], i = owner[a], j = nj[k];
+          // The scatter writes j's reverse slot after the kernel: requested now (kept pairs
+          // only; the others write nothing).
+          __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
           const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
           const double d2 = dx * dx + dy * dy + dz * dz;
           const PackedPosition& qi = pos[i];
@@ -166,7 +205,6 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
           }
           const int l = kind == kVecHm ? n_hm++ : --e_begin;
           lane[a] = l;
-          const PairModel& pm = nm == 1 ? pm0 : mt.model(pmat[i], pmat[j]);
           const PackedVelocity& ui = vel[i];
           const PackedVelocity& uj = vel[j];
           blk.dx[l] = dx;
@@ -189,18 +227,23 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
           blk.wjx[l] = uj.wx;
           blk.wjy[l] = uj.wy;
           blk.wjz[l] = uj.wz;
-          blk.e_star[l] = pm.e_star;
-          blk.g_star[l] = pm.g_star;
-          blk.damping[l] = pm.damping;
-          blk.friction[l] = pm.friction;
+          if (nm != 1) {
+            const PairModel& pm = mt.model(pmat[i], pmat[j]);
+            blk.e_star[l] = pm.e_star;
+            blk.g_star[l] = pm.g_star;
+            blk.damping[l] = pm.damping;
+            blk.friction[l] = pm.friction;
+            if (kind == kVecEpsd) {
+              const double* prm = pm.effects[0].params.data();
+              blk.mu_r[l] = prm[rolling_epsd::kCoefficient];
+              blk.stiffness_factor[l] = prm[rolling_epsd::kStiffnessFactor];
+            }
+          }
           const double* sh = nstate[k].shear;
           blk.sx[l] = sh[0];
           blk.sy[l] = sh[1];
           blk.sz[l] = sh[2];
           if (kind == kVecEpsd) {
-            const double* prm = pm.effects[0].params.data();
-            blk.mu_r[l] = prm[rolling_epsd::kCoefficient];
-            blk.stiffness_factor[l] = prm[rolling_epsd::kStiffnessFactor];
             const double* m = nl->EffectState(k);
             blk.mx[l] = m[rolling_epsd::kTorqueX];
             blk.my[l] = m[rolling_epsd::kTorqueY];

@@ -46,6 +46,9 @@ class PairForces {
     pos_[i] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
     vel_[i] = {p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.inv_mass[i], 0.0};
   }
+  // The copies, for the integrator's drift, which refreshes them as Pack does.
+  PackedPosition* positions() { return pos_.data(); }
+  PackedVelocity* velocities() { return vel_.data(); }
   // Resizes the copies to the particle count and refreshes them all.
   void PackAll(const ParticleArrays& p, int threads);
   // Forces of all pairs (see the contract); returns the number of overlapping pairs.
@@ -70,6 +73,11 @@ class PairForces {
     }
     return kScalar;
   }
+  // Compute's loop, with the active zone's tests compiled in (kZone) or out.
+  template <bool kEnergy, bool kZone>
+  std::size_t Loop(ParticleArrays& p, const MaterialTable& mt, const SimulationOptions& options,
+                   double dt, double range_pad, int threads, NeighborList* nl, ActiveZone* zone,
+                   EnergyLedger* ledger);
   std::vector<PackedPosition> pos_;
   std::vector<PackedVelocity> vel_;
   // Thread ranges over the owners, balanced by the time each thread took last step (a settled

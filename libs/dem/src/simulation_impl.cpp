@@ -132,6 +132,7 @@ void Simulation::Impl::ParticlePass(Simulation* s, double kick) {
 #pragma omp parallel num_threads(threads)
   {
     const double t0 = WallSeconds();
+    const internal::KickArrays ka(p);
     const auto [ch_begin, ch_end] = chunk_split.Range(ThreadId(), NumThreads());
     for (std::size_t ch = ch_begin; ch < ch_end; ++ch) {
       double* loads = walls.ChunkLoads(ch, ng);  // Empty without geometry.
@@ -159,7 +160,7 @@ void Simulation::Impl::ParticlePass(Simulation* s, double kick) {
           walls.Contacts<kEnergy>(p, i, s->geometries_, s->materials_, dt, range_pad, &ledger,
                                   loads);
         }
-        if (kick > 0.0) HalfKick(p, i, kick, gx, gy, gz);
+        if (kick > 0.0) HalfKick(ka, i, kick, gx, gy, gz);
       }
     }
     chunk_split.Record(ThreadId(), WallSeconds() - t0);
