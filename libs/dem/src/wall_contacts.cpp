@@ -253,18 +253,21 @@ void WallContacts::Contacts(ParticleArrays& p, std::size_t i,
         double* neff = es > 0 ? &new_eff[nn * es] : nullptr;
         ns.key = acc[a].key;
         ns.state.Clear();
-        if (es > 0) std::fill_n(neff, es, 0.0);
         if constexpr (kEnergy) ne->Clear();
         int from = -1;
         for (int q = 0; q < old_n; ++q) {
           if (old[q].key == ns.key) {
             ns.state = old[q].state;
-            if (es > 0) std::copy_n(old_eff + q * es, es, neff);
             if constexpr (kEnergy) *ne = old_e[q];
             from = q;
             break;
           }
         }
+        // The effect state: last step's for a matched contact, else zeros. An element loop with
+        // a select, not fill_n/copy_n: for these 3-6 doubles those were calls to memset and
+        // memmove, 3-4 % of a bed's time with EPSD.
+        const double* const src = from >= 0 ? old_eff + from * es : nullptr;
+        for (int e = 0; e < es; ++e) neff[e] = src != nullptr ? src[e] : 0.0;
         ContactInput in;
         in.d = x - acc[a].c;
         in.dist = std::max(in.d.norm(), 1e-9 * r);
