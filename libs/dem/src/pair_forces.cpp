@@ -171,6 +171,11 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           // requested now, the line is in cache by then (the misses on it were the pair loop's
           // largest cost). No effect on any result.
           __builtin_prefetch(&vel[j]);
+          // With the ledger on there is no gather: j's reverse slot requested here, as the
+          // energy-free path does in its gather below.
+          if constexpr (kEnergy) {
+            __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
+          }
           const double dx = qi.x - qj.x, dy = qi.y - qj.y, dz = qi.z - qj.z;
           const double cut = qi.r + qj.r;
           keep[nk] = k;
