@@ -19,7 +19,7 @@
 #   BIN      bin file [tests/data/pipeline/bin_e2e.yaml]
 #   SPEEDS   [350,400,450]   DEPTHS [30,35,40,45,50]   (mm/s, mm; every combination)
 #   SEEDS    extra baseline seeds [4] (seeds 2 .. SEEDS+1; the shared offset's τ has SEEDS dof)
-#   TRUTH    null | hidden | friction | unlisted | two [null]
+#   TRUTH    null | hidden | friction | unlisted | two | bridge_friction | bridge_damping [null]
 #              null      the baseline scenario itself
 #              hidden    liquid_bridge at HIDDEN_VALUE N/m (a candidate; θ = HIDDEN_VALUE)
 #              friction  soil-soil friction x FRICTION_FACTOR (a recalibration case: +30 % is
@@ -28,10 +28,15 @@
 #              two       liquid_bridge at HIDDEN_VALUE and tool_adhesion at TWO_ADHESION Pa
 #              bridge_friction  liquid_bridge at HIDDEN_VALUE on the bin with the soil-soil friction
 #                        x FRICTION_FACTOR: an effect and a mis-set parameter (two steps)
+#              bridge_damping  liquid_bridge at HIDDEN_VALUE and rate_damping at TWO_DAMPING Pa:
+#                        two physical effects (two steps)
 #   TRUTH_SEEDS  the truths' packings: a list "101,102" or a range "101-120" [101-120]
 #   FP_ADHESION  the tool_adhesion fingerprint's reference stress, Pa [5e5] (since the bin walls
 #            have their own material it acts on the shank only: a larger one stands above the noise)
+#   FP_RATE_DAMPING  the rate_damping fingerprint's coefficient, Pa [2000000] (a larger one
+#            stands above the noise: 2 MPa moves this bin's draft by +6 ± 14 %)
 #   HIDDEN_VALUE [0.8]   FRICTION_FACTOR [1.3]   UNLISTED_VALUE [3e5]   TWO_ADHESION [1e6]
+#   TWO_DAMPING [2e7]
 #   DRAFT_CV RUPTURE_CV replicate CVs [0.04 0.05]   REPLICATES [3]
 #   FLAGS    analyze flags [--reference-is-dem --fingerprint-correlation 0]: the "lab" is one
 #            DEM run on its own packing (its bed offset τ_lab = the bed's τ)
@@ -62,6 +67,7 @@ HIDDEN_VALUE=${HIDDEN_VALUE:-0.8}
 FRICTION_FACTOR=${FRICTION_FACTOR:-1.3}
 UNLISTED_VALUE=${UNLISTED_VALUE:-3e5}
 TWO_ADHESION=${TWO_ADHESION:-1e6}
+TWO_DAMPING=${TWO_DAMPING:-2e7}
 DRAFT_CV=${DRAFT_CV:-0.04}
 RUPTURE_CV=${RUPTURE_CV:-0.05}
 REPLICATES=${REPLICATES:-3}
@@ -70,13 +76,14 @@ ALT_FLAGS=${ALT_FLAGS---reference-is-dem}
 RECAL=${RECAL:-1}
 RECAL_FACTOR=${RECAL_FACTOR:-1.1}
 FP_ADHESION=${FP_ADHESION:-500000}
+FP_RATE_DAMPING=${FP_RATE_DAMPING:-2000000}
 REANALYZE=${REANALYZE:-0}
 NICE=${NICE:-10}
 for t in soilbin-dem soilbin-synth soilbin-session soilbin-archive soilbin-diagnose; do
   [[ -x $B/$t ]] || { echo "other_packings.sh: $B/$t is missing (build it first)" >&2; exit 1; }
 done
-case $TRUTH in null | hidden | friction | unlisted | two | bridge_friction) ;;
-  *) echo "other_packings.sh: TRUTH=$TRUTH (expected null, hidden, friction, unlisted, two, bridge_friction)" >&2
+case $TRUTH in null | hidden | friction | unlisted | two | bridge_friction | bridge_damping) ;;
+  *) echo "other_packings.sh: TRUTH=$TRUTH (expected null, hidden, friction, unlisted, two, bridge_friction, bridge_damping)" >&2
      exit 2 ;;
 esac
 mkdir -p "$OUT"/{tables,scenarios,overrides,dem}
@@ -147,7 +154,10 @@ ta_name=fp_tool_adhesion
 [[ $FP_ADHESION == 500000 ]] || ta_name=fp_tool_adhesion_$FP_ADHESION
 override "overrides/$ta_name.json" "$(ta "$FP_ADHESION")"
 override overrides/fp_liquid_bridge.json "$(lb 1.0)"
-override overrides/fp_rate_damping.json "$(rd 2000000)"
+# The 2 MPa table keeps its old name too.
+rd_name=fp_rate_damping
+[[ $FP_RATE_DAMPING == 2000000 ]] || rd_name=fp_rate_damping_$FP_RATE_DAMPING
+override "overrides/$rd_name.json" "$(rd "$FP_RATE_DAMPING")"
 
 # One sweep: sweep NAME SCENARIO SEED TABLE [OVERRIDE]; a finished table is kept. Its wall and
 # CPU seconds go to timing.csv with the 1-minute load average at its start.
@@ -167,9 +177,8 @@ sweep() {
 sweep base_s1 "$BIN" 1 tables/baseline.csv
 for s in $(seq 2 $((SEEDS + 1))); do sweep "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
 sweep "$ta_name" "$BIN" 1 "tables/$ta_name.csv" "overrides/$ta_name.json"
-for c in liquid_bridge rate_damping; do
-  sweep "fp_$c" "$BIN" 1 "tables/fp_$c.csv" "overrides/fp_$c.json"
-done
+sweep fp_liquid_bridge "$BIN" 1 tables/fp_liquid_bridge.csv overrides/fp_liquid_bridge.json
+sweep "$rd_name" "$BIN" 1 "tables/$rd_name.csv" "overrides/$rd_name.json"
 [[ $RECAL != 1 ]] || sweep "$(basename "${recal_table%.csv}")" "$recal_bin" 1 "$recal_table"
 
 # The manifest (relative paths to it).
@@ -198,8 +207,8 @@ cat > manifest.json <<EOF
      "parameter": "surface_tension", "unit": "N/m", "baseline_value": 0, "reference_value": 1.0,
      "value_range": [0, 1], "table": "tables/fp_liquid_bridge.csv"},
     {"name": "rate_damping", "effect": "rate_damping", "pair": "particle-particle",
-     "parameter": "coefficient", "unit": "Pa", "baseline_value": 0, "reference_value": 2000000,
-     "value_range": [0, 1e10], "table": "tables/fp_rate_damping.csv"}$recal_json
+     "parameter": "coefficient", "unit": "Pa", "baseline_value": 0, "reference_value": $FP_RATE_DAMPING,
+     "value_range": [0, 1e10], "table": "tables/$rd_name.csv"}$recal_json
   ],
   "not_offered": [{"effect": "linear_cohesion", "pair": "particle-particle"},
                   {"effect": "hysteretic_spring", "pair": "particle-particle"},
@@ -216,6 +225,8 @@ case $TRUTH in
   two) truth_ovr=overrides/truth_two.json
        override "$truth_ovr" "$(lb "$HIDDEN_VALUE")" "$(ta "$TWO_ADHESION")" ;;
   friction) truth_bin=$(scaled_bin "$FRICTION_FACTOR") ;;
+  bridge_damping) truth_ovr=overrides/truth_bridge_damping.json
+                  override "$truth_ovr" "$(lb "$HIDDEN_VALUE")" "$(rd "$TWO_DAMPING")" ;;
   bridge_friction) truth_ovr=overrides/truth_hidden.json; override "$truth_ovr" "$(lb "$HIDDEN_VALUE")"
                    truth_bin=$(scaled_bin "$FRICTION_FACTOR") ;;
 esac
@@ -224,6 +235,7 @@ case $TRUTH in
   hidden) tag+="_lb$HIDDEN_VALUE" ;; unlisted) tag+="_lc$UNLISTED_VALUE" ;;
   two) tag+="_lb${HIDDEN_VALUE}_ta$TWO_ADHESION" ;; friction) tag+="_x$FRICTION_FACTOR" ;;
   bridge_friction) tag+="_lb${HIDDEN_VALUE}_x$FRICTION_FACTOR" ;;
+  bridge_damping) tag+="_lb${HIDDEN_VALUE}_rd$TWO_DAMPING" ;;
 esac
 mkdir -p "truth_$tag"
 

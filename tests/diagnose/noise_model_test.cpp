@@ -117,6 +117,31 @@ TEST(DiagnoseNoiseModel, JointFitKeepsEffectsNonNegativeAndRecalibrationsFree) {
   }());
 }
 
+// The steps' strengths come with the joint fit's standard errors, √[(XᵀX)⁻¹]_jj: for two
+// columns at cosine c, 1/(|f_j| √(1 − c²)) (each strength's error grows as the fingerprints
+// become alike), whether or not the active set holds one at 0; one column alone, 1/|f|.
+TEST(DiagnoseNoiseModel, JointFitStandardErrorsAreThoseOfTheTwoColumnTheory) {
+  const std::vector<double> f1{2, 0, 1, 1}, f2{1, 1, 0, 2}, r{0.3, -0.2, 0.5, 0.1};
+  double n1 = 0, n2 = 0, d12 = 0;
+  for (int i = 0; i < 4; ++i) {
+    n1 += f1[i] * f1[i];
+    n2 += f2[i] * f2[i];
+    d12 += f1[i] * f2[i];
+  }
+  const double c = d12 / std::sqrt(n1 * n2);
+  for (const std::vector<char>& sg : {std::vector<char>{1, 1}, std::vector<char>{0, 0}}) {
+    const JointFit j = FitJointly({f1, f2}, sg, r);
+    ASSERT_EQ(j.theta_se.size(), 2u);
+    EXPECT_NEAR(j.theta_se[0], 1.0 / std::sqrt(n1 * (1 - c * c)), 1e-12);
+    EXPECT_NEAR(j.theta_se[1], 1.0 / std::sqrt(n2 * (1 - c * c)), 1e-12);
+  }
+  const JointFit one = FitJointly({f1}, {0}, r);
+  EXPECT_NEAR(one.theta_se[0], 1.0 / std::sqrt(n1), 1e-12);
+  // Identical columns: the joint strengths are not determined.
+  const JointFit same = FitJointly({f1, f1}, {1, 1}, r);
+  EXPECT_TRUE(std::isinf(same.theta_se[0]));
+}
+
 TEST(DiagnoseNoiseModel, NoncentralChiSquareTailMatchesTheNormalForOneDof) {
   // χ²_1(λ) is (Z + √λ)²: P(> x) = Φ(−√x − √λ) + Φ(√λ − √x), in closed form.
   const auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
@@ -469,7 +494,7 @@ TEST(DiagnoseCases, UnofferedEffectsOnTheSamePairAndTheCatalogueRangeAreSaid) {
 
 TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {
   const int trials = 30;
-  int both = 0;
+  int both = 0, covered = 0, intervals = 0;
   std::string example;
   for (int t = 0; t < trials; ++t) {
     SyntheticSpec spec = OtherPacking(50000 + t);
@@ -489,11 +514,26 @@ TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {
     if (adhesion && damping && dx.steps.size() >= 2) {
       ++both;
       if (example.empty()) example = dx.summary;
+      // The last step's joint strengths and their standard errors (θ ± 1.96 SE). Measured: they
+      // cover the truth in 48/60, below the nominal 95 %: the SE takes τ as known (it has 4
+      // dof here) and a spurious further step (a shift) pulls the others. The bound is a floor
+      // against a gross error, not the nominal rate.
+      const DiagnosisStep& last = dx.steps.back();
+      for (std::size_t j = 0; j < last.names.size(); ++j) {
+        const double truth = last.names[j] == "tool_adhesion"  ? 4.0
+                             : last.names[j] == "rate_damping" ? 3.0
+                                                               : 0.0;
+        ++intervals;
+        if (std::abs(last.theta[j] - truth) <= 1.96 * last.theta_se[j]) ++covered;
+      }
     }
   }
-  std::printf("tool_adhesion 4 + rate_damping 3: both found in steps %d/%d\n  e.g. %s\n", both,
-              trials, example.c_str());
+  std::printf(
+      "tool_adhesion 4 + rate_damping 3: both found in steps %d/%d; the last step's 95 %% "
+      "intervals cover the truth %d/%d\n  e.g. %s\n",
+      both, trials, covered, intervals, example.c_str());
   EXPECT_GE(both, 24);
+  EXPECT_GE(covered, 0.7 * intervals);
   EXPECT_NE(example.find("step 2"), std::string::npos);
 }
 

@@ -414,6 +414,31 @@ JointFit FitJointly(const std::vector<std::vector<double>>& cols,
       best.theta = theta;
     }
   }
+  // The standard errors: the diagonal of (XᵀX)⁻¹ over all columns, by Gauss–Jordan on [XᵀX | I].
+  best.theta_se.assign(p, std::numeric_limits<double>::infinity());
+  std::vector<std::vector<double>> G(p, std::vector<double>(2 * p, 0.0));
+  for (int a = 0; a < p; ++a) {
+    for (int b = 0; b < p; ++b)
+      for (std::size_t i = 0; i < r.size(); ++i) G[a][b] += cols[a][i] * cols[b][i];
+    G[a][p + a] = 1.0;
+  }
+  const double scale = p > 0 ? 1.0 + std::abs(G[0][0]) : 1.0;
+  for (int c = 0; c < p; ++c) {
+    int piv = c;
+    for (int a = c + 1; a < p; ++a)
+      if (std::abs(G[a][c]) > std::abs(G[piv][c])) piv = a;
+    std::swap(G[c], G[piv]);
+    if (!(std::abs(G[c][c]) > 1e-12 * scale)) return best;
+    const double inv = 1.0 / G[c][c];
+    for (double& x : G[c]) x *= inv;
+    for (int a = 0; a < p; ++a) {
+      if (a == c) continue;
+      const double m = G[a][c];
+      for (int b = 0; b < 2 * p; ++b) G[a][b] -= m * G[c][b];
+    }
+  }
+  for (int j = 0; j < p; ++j)
+    if (G[j][p + j] > 0.0) best.theta_se[j] = std::sqrt(G[j][p + j]);
   return best;
 }
 
@@ -1223,6 +1248,7 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
       step.shift_output = chosen.back() >= K ? chosen.back() - K : -1;
       for (int it : chosen) step.names.push_back(item_name(it));
       step.theta = jf.theta;
+      step.theta_se = jf.theta_se;
       step.chi2_before = chi2_before;
       step.chi2_after = jf.chi2;
       const double dchi = chi2_before - jf.chi2;

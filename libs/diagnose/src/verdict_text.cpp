@@ -244,7 +244,7 @@ std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
       const DiagnosisStep& s = d.steps[i];
       std::vector<std::string> th;
       for (std::size_t j = 0; j < s.names.size(); ++j)
-        th.push_back(fmt::format("{} θ = {:.3g}", s.names[j], s.theta[j]));
+        th.push_back(fmt::format("{} θ = {:.3g} ± {:.2g}", s.names[j], s.theta[j], s.theta_se[j]));
       parts.push_back(fmt::format("step {}: {} (χ² {:.1f} → {:.1f}, p = {:.3g}; jointly {})", i + 1,
                                   s.name, s.chi2_before, s.chi2_after, s.p_added,
                                   fmt::join(th, ", ")));

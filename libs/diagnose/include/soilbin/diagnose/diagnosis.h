@@ -203,6 +203,7 @@ struct DiagnosisStep {
   int shift_output = -1;           // For a shift.
   std::vector<std::string> names;  // Everything in the joint fit after this step.
   std::vector<double> theta;       // Their joint strengths.
+  std::vector<double> theta_se;    // Their standard errors (JointFit::theta_se).
   double chi2_before = 0.0, chi2_after = 0.0;  // χ² (GLS) before and after this step.
   double p_added = 1.0;                        // Significance of this step's Δχ².
   double p_left = 1.0;                         // P(χ²_{N−p} ≥ χ²_after): the misfit left.
@@ -382,8 +383,14 @@ std::string FormatVerdictText(const Dataset& dataset, const Diagnosis& diagnosis
 std::vector<double> Whiten(const std::vector<double>& x, const std::vector<double>& a,
                            const std::vector<int>& output_of, const std::vector<char>& mask = {});
 // The joint least-squares fit of several whitened fingerprints to r, θ ≥ 0 where !is_signed.
+// theta_se: the standard errors of the unconstrained joint fit, √[(XᵀX)⁻¹]_jj with X the
+// columns (r is in SE units, so these are in θ units): each strength's error with every other
+// strength free, whether or not the active set holds it at 0. Two columns at cosine c give
+// 1/(|f_j| √(1 − c²)). Infinity where XᵀX is singular. The fingerprints' own noise is not in it
+// (the linear fit, ρ = 1).
 struct JointFit {
   std::vector<double> theta;
+  std::vector<double> theta_se;
   double chi2 = 0.0;
 };
 JointFit FitJointly(const std::vector<std::vector<double>>& columns,
