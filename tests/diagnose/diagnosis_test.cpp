@@ -441,6 +441,44 @@ TEST(DiagnoseScreening, CornersAndCentreFindTheLeadersAndListTheRunsToComplete) 
   EXPECT_EQ(FormatEffectOverrideJson(ds, dx, "", ""), "");  // Not before the completion.
 }
 
+// A fingerprint that ran at every condition but found no rupture at some (issue 18: the CI bin's
+// tool_adhesion at 10 MPa found a rupture at 5 of 15 conditions) is not a screening pass: a rerun
+// gives the same empty cell, so next_runs.csv asks for none, and the verdict says which cells
+// were left out and why. Before, such a table was taken for a screening and its "missing"
+// conditions were listed as runs to complete.
+TEST(DiagnoseScreening, AFingerprintRunWithoutOneOutputIsNotAScreening) {
+  SyntheticSpec spec;
+  spec.hidden = "liquid_bridge";
+  spec.hidden_theta = 2.0;
+  spec.seed = 23;
+  auto syn = MakeSynthetic(spec);
+  Dataset& ds = syn.dataset;
+  const int k = ds.CandidateIndex("tool_adhesion");
+  ASSERT_GE(k, 0);
+  ASSERT_EQ(ds.outputs[1], "rupture_mm2");
+  for (int cond : {0, 3, 5}) ds.candidates[k].simulated[1][cond] = std::nan("");
+  auto d = Diagnose(ds);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  const Diagnosis& dx = d.value();
+  EXPECT_FALSE(dx.screening);
+  EXPECT_EQ(dx.num_cells, static_cast<int>(dx.cells.size()) - 3);  // Still left out.
+  ASSERT_EQ(dx.no_value_cells.size(), 3u);
+  EXPECT_NE(dx.no_value_cells[0].find("tool_adhesion: rupture_mm2 at"), std::string::npos);
+  for (const auto& w : dx.statement.warnings) EXPECT_NE(w, "screening");
+  auto runs = io::ParseCsv(FormatNextRunsCsv(ds, dx), "next_runs.csv");
+  ASSERT_TRUE(runs.ok());
+  for (std::size_t i = 0; i < runs.value().num_rows(); ++i)
+    EXPECT_NE(runs.value().cell(i, 0), "complete-fingerprint");
+  EXPECT_NE(dx.summary.find("Not scored (3 of"), std::string::npos) << dx.summary;
+  EXPECT_EQ(dx.summary.find("Screening"), std::string::npos) << dx.summary;
+  // Not run at a condition (both outputs empty): still a screening, still completed.
+  ds.candidates[k].simulated[0][0] = std::nan("");
+  auto d2 = Diagnose(ds);
+  ASSERT_TRUE(d2.ok());
+  EXPECT_TRUE(d2.value().screening);
+  EXPECT_EQ(d2.value().no_value_cells.size(), 2u);
+}
+
 TEST(DiagnoseLeaveOneOut, FlagsASingleDominatingCondition) {
   // A null dataset, except that one condition is off by 10 SE in draft, and a candidate whose
   // fingerprint sits almost entirely on that condition.

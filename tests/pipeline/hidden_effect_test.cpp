@@ -27,7 +27,7 @@
 // diagnosed with the shared-offset model on (its τ from the seeds 2-4): it must "agree" and state
 // the detectable sizes. (A hidden effect on another packing is not robust at this size: step 8.)
 //
-// A second TEST (OtherPackingsRecorded...) runs three of issue 18's cases whose truths are on other
+// A second TEST (OtherPackingsRecorded...) runs four of issue 18's cases whose truths are on other
 // packings through the same tools on DEM tables recorded by benchmarks/diagnose_e2e/
 // other_packings.sh (no DEM run: at this test's CI size those cases are not found, below).
 //
@@ -538,7 +538,11 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
 // and the rest (the synthetic lab session from the truth, its processing, the archive, the
 // diagnosis) runs here through the real tools, as in the benchmark (same lab seeds 1000·s + 7, same
 // flags).
-std::string RecordedManifest(const fs::path& data) {
+// The tool_adhesion fingerprint: at 2 MPa (within one run's scatter) for the first three cases,
+// at 10 MPa (a draft change of −47 %) for the pair of effects.
+std::string RecordedManifest(const fs::path& data,
+                             const std::string& adhesion_reference = "2000000",
+                             const std::string& adhesion_table = "fp_tool_adhesion_2000000.csv") {
   auto t = [&](const std::string& f) { return "\"" + (data / f).string() + "\""; };
   return "{\n  \"description\": \"issue 18: recorded tables of other_packings.sh\",\n"
          "  \"factors\": [\"speed_mm_s\", \"depth_mm\"],\n"
@@ -554,8 +558,8 @@ std::string RecordedManifest(const fs::path& data) {
          "    {\"name\": \"tool_adhesion\", \"effect\": \"tool_adhesion\", \"pair\": "
          "\"particle-tool\", "
          "\"parameter\": \"adhesion_stress\", \"unit\": \"Pa\", \"baseline_value\": 0, "
-         "\"reference_value\": 2000000, \"value_range\": [0, 1e8], \"table\": " +
-         t("fp_tool_adhesion_2000000.csv") +
+         "\"reference_value\": " +
+         adhesion_reference + ", \"value_range\": [0, 1e8], \"table\": " + t(adhesion_table) +
          "},\n"
          "    {\"name\": \"liquid_bridge\", \"effect\": \"liquid_bridge\", \"pair\": "
          "\"particle-particle\", \"parameter\": \"surface_tension\", \"unit\": \"N/m\", "
@@ -644,6 +648,33 @@ TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoStepsUnlisted) {
     EXPECT_TRUE(warned) << out;
     EXPECT_NE(out.find("linear_cohesion"), std::string::npos) << out;
     EXPECT_EQ(j["statement"]["outside_list"]["unoffered_alike"][0], "linear_cohesion");
+  }
+
+  // Two physical effects at once, each at about its detectable size alone: liquid bridges (0.8
+  // N/m) and a 10 MPa shank adhesion, packing 101 (two of its 15 conditions failed in the DEM, a
+  // particle thrown out of the box: the session has 13). They cancel on the draft (the bridges
+  // +54 %, the adhesion −47 % alone; together −20 %) and the adhesion loses most ruptures, so
+  // what is left is below the detectable sizes: "agrees", no effect invented, and the verdict
+  // states the sizes it could not have seen. Not the must-show's "both found in two steps",
+  // which this bin cannot give with these effects (docs/diagnose.md). The adhesion fingerprint
+  // found no rupture at 10 of 15 conditions: those cells are left out and said, not taken for a
+  // screening whose "missing" runs a rerun would complete (it would find none again).
+  {
+    ASSERT_TRUE(
+        Write(work / "manifest.json", RecordedManifest(data, "1e7", "fp_tool_adhesion_1e7.csv")));
+    const auto j = diagnose("truth_two_lb0.8_ta1e7_s101.csv", 101, "two-s101", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "agrees") << out;
+    EXPECT_TRUE(j["statement"]["named"].empty()) << out;
+    EXPECT_FALSE(j["misfit"]["screening"].get<bool>()) << out;
+    EXPECT_FALSE(j["misfit"]["no_value_cells"].empty()) << out;
+    EXPECT_NE(out.find("Not scored"), std::string::npos) << out;
+    int stated = 0;
+    for (const auto& x : j["statement"]["detectable"])
+      if ((x["name"] == "liquid_bridge" || x["name"] == "tool_adhesion") && x["theta"].is_number())
+        ++stated;
+    EXPECT_EQ(stated, 2) << out;
+    EXPECT_EQ(ReadText(work / "diagnosis_two-s101" / "next_runs.csv").find("complete-fingerprint"),
+              std::string::npos);
   }
 }
 

@@ -820,6 +820,8 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
   SOILBIN_ASSIGN_OR_RETURN(d.uncertainty, ComputeUncertainty(ds, options.uncertainty));
   // Residual map over every cell the tables have (a missing cell, Dataset::HasCell, takes no
   // part: it is named in the dataset's notes); the scoring cells are those every candidate covers.
+  d.screening = false;
+  d.no_value_cells.clear();
   for (int o = 0; o < ds.num_outputs(); ++o)
     for (int c = 0; c < ds.num_conditions(); ++c) {
       if (!ds.HasCell(o, c)) continue;
@@ -834,14 +836,25 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
       cell.z = (cell.baseline - cell.measured) / cell.se;
       d.chi2_baseline += cell.z * cell.z;
       bool all = true;
-      for (const auto& cand : ds.candidates) all = all && std::isfinite(cand.simulated[o][c]);
+      for (const auto& cand : ds.candidates) {
+        if (std::isfinite(cand.simulated[o][c])) continue;
+        all = false;
+        // Run there (another output has a value) but without this one: not a screening cell.
+        bool ran = false;
+        for (int o2 = 0; o2 < ds.num_outputs(); ++o2)
+          ran = ran || std::isfinite(cand.simulated[o2][c]);
+        if (ran)
+          d.no_value_cells.push_back(
+              fmt::format("{}: {} at {}", cand.name, ds.outputs[o], ds.conditions[c].label));
+        else
+          d.screening = true;
+      }
       if (all) d.scoring_cells.push_back(static_cast<int>(d.cells.size()));
       d.shared_loading.push_back(d.uncertainty[o].shared_sd[c] / cell.se);
       d.cells.push_back(cell);
     }
   const int n_all = static_cast<int>(d.cells.size());
   d.num_cells = static_cast<int>(d.scoring_cells.size());
-  d.screening = d.num_cells < n_all;
   // The gate over all cells: the whitened omnibus χ² and one common-shift test per output.
   std::vector<double> r, g;
   std::vector<int> out;

@@ -421,9 +421,11 @@ std::string FormatNextRunsCsv(const Dataset& ds, const Diagnosis& d) {
     for (int k : d.leading) {
       const Candidate& c = ds.candidates[k];
       for (int cond = 0; cond < ds.num_conditions(); ++cond) {
-        bool missing = false;
+        // Not run there (every output empty); a run that gave no value for one output (no
+        // rupture found) would give the same again (Diagnosis::no_value_cells).
+        bool missing = true;
         for (int o = 0; o < ds.num_outputs(); ++o)
-          missing = missing || !std::isfinite(c.simulated[o][cond]);
+          missing = missing && !std::isfinite(c.simulated[o][cond]);
         if (!missing) continue;
         std::vector<std::string> row{"complete-fingerprint", c.name, c.parameter,
                                      Num(c.reference_value)};
@@ -578,7 +580,7 @@ std::string FormatDiagnosisJson(const Dataset& ds, const Diagnosis& d,
   j["misfit"] = {{"chi2", d.chi2_baseline},      {"cells", static_cast<int>(d.cells.size())},
                  {"p", d.chi2_baseline_p},       {"gate_passed", d.gate_passed},
                  {"scoring_cells", d.num_cells}, {"chi2_scoring", d.chi2_scoring},
-                 {"screening", d.screening}};
+                 {"screening", d.screening},     {"no_value_cells", d.no_value_cells}};
   ordered_json cs = ordered_json::array();
   for (std::size_t k = 0; k < d.candidates.size(); ++k) {
     const auto& s = d.candidates[k];

@@ -334,6 +334,11 @@ std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
         "no --preparation-cv) and taken as 0: a shift of the level may be the preparation's.";
   if (d.screening)
     text += fmt::format(" Screening: scored on {} of {} cells.", d.num_cells, d.cells.size());
+  if (!d.no_value_cells.empty())
+    text += fmt::format(
+        " Not scored ({} of {} cells left out): a fingerprint's run gave no value there although "
+        "it ran ({}); a rerun gives the same, so only the cells every candidate has are compared.",
+        d.cells.size() - d.num_cells, d.cells.size(), fmt::join(d.no_value_cells, "; "));
   return text;
 }
 

@@ -319,9 +319,15 @@ struct Diagnosis {
   int num_cells = 0;                      // Cells used for scoring (all candidates present).
   std::vector<int> scoring_cells;         // Indices into `cells`.
   std::vector<double> fingerprint_noise;  // v_i over the scoring cells (see above).
-  bool screening = false;                 // Some candidate lacks some conditions.
-  double chi2_baseline = 0.0;             // Plain Σ z² over all cells.
-  double chi2_baseline_p = 1.0;           // P(χ²_N ≥ χ²_gls): the omnibus test.
+  // Some candidate was not run at some condition (every output of its table empty there): a
+  // screening pass, whose fingerprints next_runs.csv completes.
+  bool screening = false;
+  // Cells not scored because a candidate's run gave no value there although it ran (another
+  // output of that condition has one: e.g. no rupture found). A rerun gives the same, so they
+  // are not a screening; "candidate: output at condition", said in the verdict.
+  std::vector<std::string> no_value_cells;
+  double chi2_baseline = 0.0;     // Plain Σ z² over all cells.
+  double chi2_baseline_p = 1.0;   // P(χ²_N ≥ χ²_gls): the omnibus test.
   double chi2_gls = 0.0;          // rᵀV⁻¹r over all cells (= chi2_baseline when τ = 0).
   std::vector<double> shift_t;    // Per output: the common-shift statistic t_o.
   std::vector<double> shift_p;    // Its two-sided p.
