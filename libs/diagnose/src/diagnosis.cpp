@@ -414,6 +414,31 @@ JointFit FitJointly(const std::vector<std::vector<double>>& cols,
       best.theta = theta;
     }
   }
+  // The standard errors: the diagonal of (XᵀX)⁻¹ over all columns, by Gauss–Jordan on [XᵀX | I].
+  best.theta_se.assign(p, std::numeric_limits<double>::infinity());
+  std::vector<std::vector<double>> G(p, std::vector<double>(2 * p, 0.0));
+  for (int a = 0; a < p; ++a) {
+    for (int b = 0; b < p; ++b)
+      for (std::size_t i = 0; i < r.size(); ++i) G[a][b] += cols[a][i] * cols[b][i];
+    G[a][p + a] = 1.0;
+  }
+  const double scale = p > 0 ? 1.0 + std::abs(G[0][0]) : 1.0;
+  for (int c = 0; c < p; ++c) {
+    int piv = c;
+    for (int a = c + 1; a < p; ++a)
+      if (std::abs(G[a][c]) > std::abs(G[piv][c])) piv = a;
+    std::swap(G[c], G[piv]);
+    if (!(std::abs(G[c][c]) > 1e-12 * scale)) return best;
+    const double inv = 1.0 / G[c][c];
+    for (double& x : G[c]) x *= inv;
+    for (int a = 0; a < p; ++a) {
+      if (a == c) continue;
+      const double m = G[a][c];
+      for (int b = 0; b < 2 * p; ++b) G[a][b] -= m * G[c][b];
+    }
+  }
+  for (int j = 0; j < p; ++j)
+    if (G[j][p + j] > 0.0) best.theta_se[j] = std::sqrt(G[j][p + j]);
   return best;
 }
 
@@ -795,6 +820,8 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
   SOILBIN_ASSIGN_OR_RETURN(d.uncertainty, ComputeUncertainty(ds, options.uncertainty));
   // Residual map over every cell the tables have (a missing cell, Dataset::HasCell, takes no
   // part: it is named in the dataset's notes); the scoring cells are those every candidate covers.
+  d.screening = false;
+  d.no_value_cells.clear();
   for (int o = 0; o < ds.num_outputs(); ++o)
     for (int c = 0; c < ds.num_conditions(); ++c) {
       if (!ds.HasCell(o, c)) continue;
@@ -809,14 +836,25 @@ Status UncertaintyStage(const Dataset& ds, Diagnosis* dp) {
       cell.z = (cell.baseline - cell.measured) / cell.se;
       d.chi2_baseline += cell.z * cell.z;
       bool all = true;
-      for (const auto& cand : ds.candidates) all = all && std::isfinite(cand.simulated[o][c]);
+      for (const auto& cand : ds.candidates) {
+        if (std::isfinite(cand.simulated[o][c])) continue;
+        all = false;
+        // Run there (another output has a value) but without this one: not a screening cell.
+        bool ran = false;
+        for (int o2 = 0; o2 < ds.num_outputs(); ++o2)
+          ran = ran || std::isfinite(cand.simulated[o2][c]);
+        if (ran)
+          d.no_value_cells.push_back(
+              fmt::format("{}: {} at {}", cand.name, ds.outputs[o], ds.conditions[c].label));
+        else
+          d.screening = true;
+      }
       if (all) d.scoring_cells.push_back(static_cast<int>(d.cells.size()));
       d.shared_loading.push_back(d.uncertainty[o].shared_sd[c] / cell.se);
       d.cells.push_back(cell);
     }
   const int n_all = static_cast<int>(d.cells.size());
   d.num_cells = static_cast<int>(d.scoring_cells.size());
-  d.screening = d.num_cells < n_all;
   // The gate over all cells: the whitened omnibus χ² and one common-shift test per output.
   std::vector<double> r, g;
   std::vector<int> out;
@@ -1223,6 +1261,7 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
       step.shift_output = chosen.back() >= K ? chosen.back() - K : -1;
       for (int it : chosen) step.names.push_back(item_name(it));
       step.theta = jf.theta;
+      step.theta_se = jf.theta_se;
       step.chi2_before = chi2_before;
       step.chi2_after = jf.chi2;
       const double dchi = chi2_before - jf.chi2;

@@ -244,7 +244,7 @@ std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
       const DiagnosisStep& s = d.steps[i];
       std::vector<std::string> th;
       for (std::size_t j = 0; j < s.names.size(); ++j)
-        th.push_back(fmt::format("{} θ = {:.3g}", s.names[j], s.theta[j]));
+        th.push_back(fmt::format("{} θ = {:.3g} ± {:.2g}", s.names[j], s.theta[j], s.theta_se[j]));
       parts.push_back(fmt::format("step {}: {} (χ² {:.1f} → {:.1f}, p = {:.3g}; jointly {})", i + 1,
                                   s.name, s.chi2_before, s.chi2_after, s.p_added,
                                   fmt::join(th, ", ")));
@@ -334,6 +334,11 @@ std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
         "no --preparation-cv) and taken as 0: a shift of the level may be the preparation's.";
   if (d.screening)
     text += fmt::format(" Screening: scored on {} of {} cells.", d.num_cells, d.cells.size());
+  if (!d.no_value_cells.empty())
+    text += fmt::format(
+        " Not scored ({} of {} cells left out): a fingerprint's run gave no value there although "
+        "it ran ({}); a rerun gives the same, so only the cells every candidate has are compared.",
+        d.cells.size() - d.num_cells, d.cells.size(), fmt::join(d.no_value_cells, "; "));
   return text;
 }
 

@@ -203,6 +203,7 @@ struct DiagnosisStep {
   int shift_output = -1;           // For a shift.
   std::vector<std::string> names;  // Everything in the joint fit after this step.
   std::vector<double> theta;       // Their joint strengths.
+  std::vector<double> theta_se;    // Their standard errors (JointFit::theta_se).
   double chi2_before = 0.0, chi2_after = 0.0;  // χ² (GLS) before and after this step.
   double p_added = 1.0;                        // Significance of this step's Δχ².
   double p_left = 1.0;                         // P(χ²_{N−p} ≥ χ²_after): the misfit left.
@@ -318,9 +319,15 @@ struct Diagnosis {
   int num_cells = 0;                      // Cells used for scoring (all candidates present).
   std::vector<int> scoring_cells;         // Indices into `cells`.
   std::vector<double> fingerprint_noise;  // v_i over the scoring cells (see above).
-  bool screening = false;                 // Some candidate lacks some conditions.
-  double chi2_baseline = 0.0;             // Plain Σ z² over all cells.
-  double chi2_baseline_p = 1.0;           // P(χ²_N ≥ χ²_gls): the omnibus test.
+  // Some candidate was not run at some condition (every output of its table empty there): a
+  // screening pass, whose fingerprints next_runs.csv completes.
+  bool screening = false;
+  // Cells not scored because a candidate's run gave no value there although it ran (another
+  // output of that condition has one: e.g. no rupture found). A rerun gives the same, so they
+  // are not a screening; "candidate: output at condition", said in the verdict.
+  std::vector<std::string> no_value_cells;
+  double chi2_baseline = 0.0;     // Plain Σ z² over all cells.
+  double chi2_baseline_p = 1.0;   // P(χ²_N ≥ χ²_gls): the omnibus test.
   double chi2_gls = 0.0;          // rᵀV⁻¹r over all cells (= chi2_baseline when τ = 0).
   std::vector<double> shift_t;    // Per output: the common-shift statistic t_o.
   std::vector<double> shift_p;    // Its two-sided p.
@@ -382,8 +389,14 @@ std::string FormatVerdictText(const Dataset& dataset, const Diagnosis& diagnosis
 std::vector<double> Whiten(const std::vector<double>& x, const std::vector<double>& a,
                            const std::vector<int>& output_of, const std::vector<char>& mask = {});
 // The joint least-squares fit of several whitened fingerprints to r, θ ≥ 0 where !is_signed.
+// theta_se: the standard errors of the unconstrained joint fit, √[(XᵀX)⁻¹]_jj with X the
+// columns (r is in SE units, so these are in θ units): each strength's error with every other
+// strength free, whether or not the active set holds it at 0. Two columns at cosine c give
+// 1/(|f_j| √(1 − c²)). Infinity where XᵀX is singular. The fingerprints' own noise is not in it
+// (the linear fit, ρ = 1).
 struct JointFit {
   std::vector<double> theta;
+  std::vector<double> theta_se;
   double chi2 = 0.0;
 };
 JointFit FitJointly(const std::vector<std::vector<double>>& columns,
