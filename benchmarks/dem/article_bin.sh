@@ -12,7 +12,10 @@
 # Not run in CI (hours): about 30 min per condition on 2 cores by the file's estimate, 7.5 h for
 # the sweep with one seed. One DEM process at a time; nice -n 10. It resumes: a run whose folder
 # has its summary.json and time file is not run again (its row is rebuilt from them), so the sweep
-# can be run in pieces (stop it between runs; a run cut short is rerun whole). RERUN=1 reruns all.
+# can be run in pieces: a finished run is kept, and a run cut short continues from its last
+# mid-run checkpoint (every CHECKPOINT_S = 600 wall seconds; its time is the sum of its pieces,
+# less a piece killed together with its /usr/bin/time, which leaves no line).
+# RERUN=1 reruns all.
 #
 #   benchmarks/dem/article_bin.sh [BUILD_DIR] [OUT_DIR]
 #   BIN=sample_data/dem/soil_bin_article_resolved.yaml SPEEDS="350 400 450" \
@@ -30,6 +33,13 @@ SPEEDS="${SPEEDS:-350 400 450}"
 DEPTHS="${DEPTHS:-100 150 175 200 250}"
 SEEDS="${SEEDS:-1}"
 THREADS="${THREADS:-2}"
+# Two threads on a shared machine wait at the barriers for a core another job holds; libgomp's
+# default spin-wait then takes that core (docs/dem-engine.md, issue 19's night round: 2-4x slower
+# at load 4). Passive waiting unless the caller says otherwise.
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+# Every run checkpoints its shank pass every CHECKPOINT_S wall seconds (default 600), so a run
+# killed at a session's end continues from its last checkpoint when the script is run again.
+CHECKPOINT_S="${CHECKPOINT_S:-600}"
 mkdir -p "$OUT/runs" "$OUT/beds"
 CSV="$OUT/article_bin.csv"
 echo "seed,speed_mm_s,depth_mm,with_bed,particles,steps,wall_s,user_s,sys_s,peak_rss_kB,load_start,load_end,draft_N,vertical_N,rupture_mm2,rupture_section_sd_mm2,steady_found,domain_warnings,reach_ahead_depths,frozen_fraction,length_m,travel_m" \
@@ -67,11 +77,22 @@ for seed in $SEEDS; do
         echo "kept $dir (finished earlier)"
         continue
       fi
-      rm -rf "$dir" "$dir.load"
+      # A run killed after a mid-run checkpoint keeps its folder and continues from it; its
+      # pieces' times add up ($dir.pieces: one "wall user sys rss" line per piece).
+      if [ -f "$dir/run_state.json" ] && [ "${RERUN:-0}" != 1 ]; then
+        echo "resuming $dir from its checkpoint"
+      else
+        rm -rf "$dir" "$dir.pieces"
+      fi
+      rm -f "$dir.load"
       l0=$(cut -d' ' -f1 /proc/loadavg)
-      nice -n 10 /usr/bin/time -f "%e %U %S %M" -o "$dir.time" "$DEM" bin "$BIN" --speed "$v" \
+      nice -n 10 /usr/bin/time -f "%e %U %S %M" -o "$dir.piece" "$DEM" bin "$BIN" --speed "$v" \
         --depth "$dep" --seed "$seed" --threads "$THREADS" --output-dir "$dir" \
-        --bed-cache "$OUT/beds" > "$dir.log" 2>&1 || echo "run s$seed v$v d$dep failed (see $dir.log)" >&2
+        --bed-cache "$OUT/beds" --checkpoint-every "$CHECKPOINT_S" >> "$dir.log" 2>&1 ||
+        echo "run s$seed v$v d$dep failed (see $dir.log)" >&2
+      tail -1 "$dir.piece" >> "$dir.pieces"
+      awk '{w += $1; u += $2; s += $3; if ($4 > m) m = $4} END {print w, u, s, m}' "$dir.pieces" \
+        > "$dir.time"
       l1=$(cut -d' ' -f1 /proc/loadavg)
       [ -f "$dir/summary.json" ] && echo "$l0 $l1" > "$dir.load"
       row "$seed" "$v" "$dep" "$first" "$dir" "$dir.time" "$l0" "$l1"
