@@ -8,6 +8,9 @@
 # can take at worst are spread over several sessions (stop it between harnesses or in one: a
 # harness cut short is run again whole, from the corpus it had grown in OUT/work). Touch
 # OUT/PAUSE to hold it before the next harness (for a quiet benchmark), remove it to go on.
+# Never stop a running fuzzer with SIGSTOP instead: libFuzzer's per-input -timeout counts wall
+# time, so the input it was on when stopped is reported as a timeout after SIGCONT (session 11:
+# csv_table "timeout after 884 s" on a 35-byte input that runs in 0.07 s).
 #
 #   benchmarks/fuzz/long.sh [--build DIR] [--out DIR] [--runs N] [--seconds S] [--nice K]
 #                           [--only a,b]
@@ -35,7 +38,7 @@ while [[ $# -gt 0 ]]; do
     --seconds) seconds=$2; shift ;;
     --nice) nice_level=$2; shift ;;
     --only) only=$2; shift ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "long.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
