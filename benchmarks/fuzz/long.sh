@@ -38,7 +38,7 @@ while [[ $# -gt 0 ]]; do
     --seconds) seconds=$2; shift ;;
     --nice) nice_level=$2; shift ;;
     --only) only=$2; shift ;;
-    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "long.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
