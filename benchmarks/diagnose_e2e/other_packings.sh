@@ -51,7 +51,10 @@
 #   NICE [10]   (one DEM process at a time, one thread: the shared machine's rule)
 # Writes OUT/results.csv (one row per truth, seed and flag set: verdict, what it names, the gate's
 # p-values, the leading candidate), OUT/timing.csv (wall and CPU seconds of every DEM sweep, with
-# the load average) and prints the counts; OUT/summary_<TRUTH>.txt keeps them.
+# the load average) and prints the counts; OUT/summary_<TRUTH>.txt keeps them. A truth whose DEM
+# sweep fails (a condition that stopped writes no table) gets the verdict `dem-failed` in
+# results.csv and the other packings go on; the next call retries it. A shared table (step 1) that
+# fails stops the script.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:-$repo/build/ci}" && pwd)
@@ -162,24 +165,32 @@ override "overrides/$rd_name.json" "$(rd "$FP_RATE_DAMPING")"
 # One sweep: sweep NAME SCENARIO SEED TABLE [OVERRIDE]; a finished table is kept. Its wall and
 # CPU seconds go to timing.csv with the 1-minute load average at its start.
 [[ -f timing.csv ]] || echo "name,conditions,wall_s,user_s,sys_s,load_1min" > timing.csv
+# A sweep in which a condition failed writes no table (soilbin-dem sweep --table): it returns 1
+# after its timing row, so that a truth's failure costs that packing only (below); the shared
+# tables of step 1 stop the script (nothing can be diagnosed without them).
 sweep() {
-  local name=$1 scenario=$2 seed=$3 table=$4 ovr=${5:-} load
+  local name=$1 scenario=$2 seed=$3 table=$4 ovr=${5:-} load rc=0
   [[ -f $table ]] && return 0
   load=$(cut -d' ' -f1 /proc/loadavg)
   /usr/bin/time -f '%e,%U,%S' -o "dem/$name.time" nice -n "$NICE" "$B/soilbin-dem" sweep "$scenario" \
     --conditions conditions.csv --seed "$seed" ${ovr:+--effect-override "$ovr"} --table "$table" \
-    --output-dir "dem/$name" --bed-cache beds --max-parallel 1 --threads 1 -q
-  echo "$name,$n,$(cat "dem/$name.time"),$load" >> timing.csv
-  echo "  DEM $name: $(cut -d, -f1,2 "dem/$name.time" | sed 's/,/ s wall, /') s CPU (load $load)" >&2
+    --output-dir "dem/$name" --bed-cache beds --max-parallel 1 --threads 1 -q || rc=$?
+  echo "$name,$n,$(tail -1 "dem/$name.time"),$load" >> timing.csv
+  echo "  DEM $name: $(tail -1 "dem/$name.time" | cut -d, -f1,2 | sed 's/,/ s wall, /') s CPU (load $load)" >&2
+  if (( rc != 0 )); then
+    echo "  DEM $name: the sweep failed (exit $rc; dem/$name/ has each condition's error)" >&2
+    return 1
+  fi
 }
+shared() { sweep "$@" || { echo "other_packings.sh: a shared table failed: $1" >&2; exit 1; }; }
 
 # 1. The shared tables: baseline, extra seeds, fingerprints, the recalibration.
-sweep base_s1 "$BIN" 1 tables/baseline.csv
-for s in $(seq 2 $((SEEDS + 1))); do sweep "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
-sweep "$ta_name" "$BIN" 1 "tables/$ta_name.csv" "overrides/$ta_name.json"
-sweep fp_liquid_bridge "$BIN" 1 tables/fp_liquid_bridge.csv overrides/fp_liquid_bridge.json
-sweep "$rd_name" "$BIN" 1 "tables/$rd_name.csv" "overrides/$rd_name.json"
-[[ $RECAL != 1 ]] || sweep "$(basename "${recal_table%.csv}")" "$recal_bin" 1 "$recal_table"
+shared base_s1 "$BIN" 1 tables/baseline.csv
+for s in $(seq 2 $((SEEDS + 1))); do shared "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
+shared "$ta_name" "$BIN" 1 "tables/$ta_name.csv" "overrides/$ta_name.json"
+shared fp_liquid_bridge "$BIN" 1 tables/fp_liquid_bridge.csv overrides/fp_liquid_bridge.json
+shared "$rd_name" "$BIN" 1 "tables/$rd_name.csv" "overrides/$rd_name.json"
+[[ $RECAL != 1 ]] || shared "$(basename "${recal_table%.csv}")" "$recal_bin" 1 "$recal_table"
 
 # The manifest (relative paths to it).
 recal_json=
@@ -262,12 +273,24 @@ analyze() {  # analyze SEED OUTDIR FLAGS...
 }
 for s in "${seeds[@]}"; do
   table=truth_$tag/truth_s$s.csv
-  if [[ $TRUTH == null ]]; then
-    sweep "null_s$s" "$BIN" "$s" "$table"
-  else
-    sweep "${tag}_s$s" "$truth_bin" "$s" "$table" "$truth_ovr"
-  fi
   key="^\"$tag\",\"$(basename "$BIN")\",\"$s\","
+  truth_ok=1
+  if [[ $TRUTH == null ]]; then
+    sweep "null_s$s" "$BIN" "$s" "$table" || truth_ok=0
+  else
+    sweep "${tag}_s$s" "$truth_bin" "$s" "$table" "$truth_ovr" || truth_ok=0
+  fi
+  if (( truth_ok == 0 )); then
+    # One packing's failed DEM run costs that packing, not the rest of the benchmark.
+    grep -q "$key" results.csv ||
+      printf '"%s","%s","%s","%s","dem-failed",,,,,,,,,,\n' "$tag" "$(basename "$BIN")" "$s" "$FLAGS" >> results.csv
+    continue
+  fi
+  # A packing whose DEM failed on an earlier call and ran now: its old row goes.
+  if grep -q "${key}.*\"dem-failed\"" results.csv; then
+    grep -v "${key}.*\"dem-failed\"" results.csv > results.tmp || true
+    mv results.tmp results.csv
+  fi
   if [[ $REANALYZE == 1 && -d truth_$tag/processed_s$s ]]; then
     grep -v "$key" results.csv > results.tmp || true
     mv results.tmp results.csv
@@ -319,7 +342,7 @@ done
   for f in "$FLAGS" ${ALT_FLAGS:+"$ALT_FLAGS"}; do
     echo "-- analyze $f:"
     awk -F'","' -v t="\"$tag" -v b="$(basename "$BIN")" -v f="$f" '
-      $1 == t && $2 == b && $4 == f {v[$5]++; if ($5 == "no-session" || $5 == "error") next
+      $1 == t && $2 == b && $4 == f {v[$5]++; if ($5 == "no-session" || $5 == "error" || $5 == "dem-failed") next
                                      n++; if ($5 != "agrees") fa++}
       END {
         for (k in v) printf "   %-14s %d\n", k, v[k]
