@@ -39,9 +39,12 @@
 #
 # MEASURED AT 12 mm (seed 1, 2 threads, nice 10, load 4-7, 2026-12-24; docs/resolution.md §7): the
 # bed has 205,308 particles and took 3,004 s wall (about 1,890 CPU s, inflated by two threads
-# waiting on a loaded machine); its bulk density is 1,392 kg/m3, 3.9 % above the lab's 1,340 (the
-# frictionless preparation packs denser at 12 mm): set a preparation_friction before comparing the
-# draft with the lab. The run of the condition did not finish in that session.
+# waiting on a loaded machine); its bulk density was 1,392 kg/m3, 3.9 % above the lab's 1,340 (the
+# frictionless preparation packs denser at 12 mm). So the preparation runs at a friction of 0.08
+# (session 11, a 0.40 m piece of this cross-section, 36,979 particles, seed 1: preparation friction
+# 0 / 0.08 / 0.15 / 0.30 gave 1,387 / 1,345 / 1,310 / 1,260 kg/m3; the piece at 0 is within 0.4 %
+# of the full bed's 1,392): expected 1,345, +0.4 %. That bed (a new cache key) has not been
+# prepared at full size yet. The run of the condition did not finish in that session.
 #
 # WHAT IS NOT KNOWN: whether 12 mm is resolved (the half shank, 12.5 mm, is one particle wide; the
 # resolution ladder of §4 was not converged at 10 mm on a 40 mm deep bin), and the seed-to-seed CV
@@ -52,7 +55,7 @@ name: soil_bin_article_resolved
 physics: soil_bin_physics.yaml
 bin: {length: auto, width: 0.61, height: 0.61, mirror_plane: true}
 particles: {diameter: 0.012, spread: 0.1}
-bed: {target_bulk_density: 1340, height: 0.45, settle_time: 0.6, preparation_friction: 0.0,
+bed: {target_bulk_density: 1340, height: 0.45, settle_time: 0.6, preparation_friction: 0.08,
       relax_time: 0.1}
 tool: {start_x: 0.30, travel: auto, ramp_time: 0.05}
 sizing: {max_speed_mm_s: 450, max_depth_mm: 250}
