@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
@@ -52,26 +51,6 @@ TEST(DemEffectRegistryTest, EveryEffectHasNamedDistinctParametersAndItsStrength)
       EXPECT_TRUE(names.count(param)) << info.name << ": size rule for unknown " << param;
     }
   }
-}
-
-// The scenario schema's list of effect names (so that a misspelt one is reported with its line
-// and column) is the catalogue's.
-TEST(DemEffectRegistryTest, SchemaListsEveryRegisteredEffect) {
-  auto text = ReadFileToString(SourcePath("data_schema/dem_scenario.schema.json"));
-  ASSERT_TRUE(text.ok()) << text.status().ToString();
-  const auto schema = nlohmann::json::parse(*text);
-  const auto& names = schema.at("properties")
-                          .at("pairs")
-                          .at("items")
-                          .at("properties")
-                          .at("effects")
-                          .at("items")
-                          .at("properties")
-                          .at("name")
-                          .at("enum");
-  std::set<std::string> in_schema(names.begin(), names.end());
-  const std::vector<std::string> catalogue = CatalogueNames();
-  EXPECT_EQ(in_schema, std::set<std::string>(catalogue.begin(), catalogue.end()));
 }
 
 // The generator refuses two effects with one key and a file without its registration line,

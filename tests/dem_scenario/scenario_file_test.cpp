@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "soilbin/core/check.h"
 #include "soilbin/core/file_util.h"
@@ -56,16 +59,27 @@ TEST(DemScenarioFileTest, SchemaErrorsNameLineColumnAndPath) {
   EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
 }
 
-TEST(DemScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchema) {
+TEST(DemScenarioFileTest, EmbeddedSchemaIsTheOneInDataSchemaWithTheCatalogueFilledIn) {
   auto text =
       ReadFileToString(soilbin::testing::SourcePath("data_schema/dem_scenario.schema.json"));
   ASSERT_TRUE(text.ok());
-  EXPECT_EQ(*text, ScenarioSchemaText());
+  // The loader's schema is the file's, but for the effect names: the file says "a string", the
+  // loader lists this build's catalogue in its order.
+  nlohmann::ordered_json file = nlohmann::ordered_json::parse(*text);
+  const nlohmann::ordered_json loader = nlohmann::ordered_json::parse(ScenarioSchemaText());
+  auto& name =
+      file["properties"]["pairs"]["items"]["properties"]["effects"]["items"]["properties"]["name"];
+  EXPECT_FALSE(name.contains("enum")) << "the file lists effect names again";
+  std::vector<std::string> catalogue;
+  for (const auto& e : EffectCatalogue::Get().effects()) catalogue.push_back(e->info().name);
+  ASSERT_FALSE(catalogue.empty());
+  name["enum"] = catalogue;
+  EXPECT_EQ(file, loader);
 }
 
 TEST(DemScenarioFileTest, EveryCatalogueEffectCanBeEnabledFromAScenarioFile) {
-  // The schema's list of effect names must follow the catalogue: an effect that is registered but
-  // missing from the schema could not be switched on from a scenario file.
+  // Every registered effect can be switched on from a scenario file (the loader's schema lists the
+  // catalogue; before, a hand-kept list in the file could miss one).
   const std::string tiny = kTiny;
   const std::string key = "{name: rolling_epsd}";
   const std::size_t at = tiny.find(key);

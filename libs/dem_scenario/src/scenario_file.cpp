@@ -5,8 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "schemas/dem_scenario_schema.h"
+#include "soilbin/core/check.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/strings.h"
+#include "soilbin/dem/effect.h"
 #include "soilbin/io/config_file.h"
 
 namespace soilbin::dem {
@@ -194,7 +196,20 @@ Result<Scenario> LoadScenarioFile(const std::filesystem::path& path) {
 }
 
 const std::string& ScenarioSchemaText() {
-  static const std::string kText(schemas::kDemScenarioSchema);
+  // data_schema/dem_scenario.schema.json leaves the effect names out (a string, its description
+  // says which); the loader's copy lists this build's catalogue in its order, so a misspelt
+  // effect is reported with its line, column and the names it could be, and an effect needs no
+  // line outside its own file (docs/dem-adding-an-effect.md).
+  static const std::string kText = [] {
+    nlohmann::ordered_json schema = nlohmann::ordered_json::parse(schemas::kDemScenarioSchema);
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    for (const auto& e : EffectCatalogue::Get().effects()) names.push_back(e->info().name);
+    nlohmann::ordered_json& name = schema["properties"]["pairs"]["items"]["properties"]["effects"]
+                                         ["items"]["properties"]["name"];
+    SOILBIN_CHECK(name.is_object() && name.value("type", "") == "string");
+    name["enum"] = std::move(names);
+    return schema.dump(2) + "\n";
+  }();
   return kText;
 }
 

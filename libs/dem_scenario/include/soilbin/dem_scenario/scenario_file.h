@@ -18,7 +18,8 @@
 
 namespace soilbin::dem {
 
-// The schema, as built into the library.
+// The schema the loader validates against: data_schema/dem_scenario.schema.json as built into
+// the library, with the effect names (pairs[].effects[].name) restricted to this build's catalogue.
 const std::string& ScenarioSchemaText();
 
 Result<Scenario> LoadScenarioFile(const std::filesystem::path& path);
