@@ -15,6 +15,21 @@ option(SOILBIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOILBIN_BUILD_BENCHMARKS "Build the google/benchmark programs" ON)
 option(SOILBIN_PCH "Precompiled headers for the libraries and the tests (g++; on in the ci preset)" OFF)
 option(SOILBIN_FUZZ "Build the libFuzzer harnesses, target fuzzers (clang; the fuzz preset)" OFF)
+option(SOILBIN_UNITY "Unity build: each target's files compiled 16 at a time as one (the CI presets)" OFF)
+
+# A unity build compiles up to 16 of a target's .cpp files as one translation unit, so the
+# headers and the inline and template code they share (std, {fmt}, GoogleTest, json) are parsed
+# and optimised once per batch instead of once per file: the CI presets' compile CPU falls by
+# about a quarter (docs/reliability.md, "What CI costs"). The code is the same; what it asks of
+# the sources is that two files of one target never define the same name in an anonymous
+# namespace (shared constants live in soilbin/core/numbers.h). A file that must keep its own
+# names (the DEM effect plug-ins, each with its Param and kParams) or its own flags (those with
+# COMPILE_OPTIONS, which CMake never batches) stays a file of its own. The default and debug
+# presets keep one file at a time: incremental rebuilds stay small and a missing #include shows.
+if(SOILBIN_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
 
 # ccache caches a compile that uses a precompiled header only with these sloppiness settings
 # (it cannot see what the .gch defines, and the .gch is newer than the compile's start); without

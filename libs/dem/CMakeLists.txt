@@ -3,6 +3,10 @@
 file(GLOB _effect_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/effects/*.cpp")
 soilbin_library(NAME dem PUBLIC_DEPS soilbin::core Eigen3::Eigen)
 target_sources(soilbin_dem PRIVATE ${_effect_srcs})
+# Every plug-in names its parameters and state Param, kParams, State in its own anonymous
+# namespace (the pattern of docs/dem-adding-an-effect.md), so a unity build (SOILBIN_UNITY)
+# compiles each on its own.
+set_source_files_properties(${_effect_srcs} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Each effect registers itself in its own file (SOILBIN_REGISTER_EFFECT(Class, order), see
 # src/effects/builtin_effects.h); the catalogue's table is collected from those lines at build
 # time, so adding an effect is its file, its test and its docs section.

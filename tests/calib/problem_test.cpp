@@ -16,7 +16,7 @@
 namespace soilbin::calib {
 namespace {
 
-constexpr char kSoilModel[] = R"(name: soil_model_test
+constexpr char kProblemSoilModel[] = R"(name: soil_model_test
 seed: 3
 duration: 0.001
 rayleigh_fraction: 0.2
@@ -78,7 +78,7 @@ double EffectParam(const dem::Scenario& s, const std::string& name) {
 TEST(CalibProblem, ApplyAndWriteAgreeAndTheWrittenFileLoads) {
   testing::ScratchDir dir;
   const auto base = dir / "soil_model.yaml";
-  SOILBIN_ASSERT_OK(WriteFileAtomically(base, kSoilModel));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(base, kProblemSoilModel));
   auto scenario = dem::LoadScenarioFile(base);
   ASSERT_TRUE(scenario.ok()) << scenario.status().ToString();
   const std::vector<Parameter> params = ArticleParameters();
@@ -109,7 +109,7 @@ TEST(CalibProblem, ApplyAndWriteAgreeAndTheWrittenFileLoads) {
 TEST(CalibProblem, MissingEffectOrPairIsNamed) {
   testing::ScratchDir dir;
   const auto base = dir / "soil_model.yaml";
-  SOILBIN_ASSERT_OK(WriteFileAtomically(base, kSoilModel));
+  SOILBIN_ASSERT_OK(WriteFileAtomically(base, kProblemSoilModel));
   auto scenario = dem::LoadScenarioFile(base);
   ASSERT_TRUE(scenario.ok());
   std::vector<Parameter> params = ArticleParameters();

@@ -19,7 +19,7 @@ using testing::SoilModel;
 
 // The test size: 5 mm spheres in a 44 mm column 30 mm high (about 400 particles), the plunger
 // driven 8 mm at 40x the lab speed (inertial number ~0.02: fast but still dense flow).
-CompressionOptions TestOptions() {
+CompressionOptions CompressionTestOptions() {
   CompressionOptions o = CompressionOptions::Reduced();
   o.bed.container_diameter = 0.044;
   o.bed.bed_height = 0.03;
@@ -31,7 +31,7 @@ CompressionOptions TestOptions() {
 TEST(LabCompressionTest, ForceRisesWithDisplacementAndEnergyIsTheIntegralOfTheWrittenCurve) {
   SoilKnobs k;
   k.shear_modulus = 2e6;
-  CompressionOptions o = TestOptions();
+  CompressionOptions o = CompressionTestOptions();
   const auto dir = std::filesystem::path(::testing::TempDir()) / "compression_curve_test";
   std::filesystem::remove_all(dir);
   o.output_directory = dir;
@@ -87,8 +87,8 @@ TEST(LabCompressionTest, StifferShearModulusGivesHigherMaximumStress) {
   SoilKnobs soft, stiff;
   soft.shear_modulus = 1e6;
   stiff.shear_modulus = 8e6;
-  auto a = RunConfinedCompression(SoilModel(soft), TestOptions());
-  auto b = RunConfinedCompression(SoilModel(stiff), TestOptions());
+  auto a = RunConfinedCompression(SoilModel(soft), CompressionTestOptions());
+  auto b = RunConfinedCompression(SoilModel(stiff), CompressionTestOptions());
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   EXPECT_GT(b->max_stress_kpa, 1.2 * a->max_stress_kpa);
@@ -96,7 +96,7 @@ TEST(LabCompressionTest, StifferShearModulusGivesHigherMaximumStress) {
 }
 
 TEST(LabCompressionTest, SameInputsGiveIdenticalNumbersAndACachedBedReproducesThem) {
-  CompressionOptions o = TestOptions();
+  CompressionOptions o = CompressionTestOptions();
   const auto cache = std::filesystem::path(::testing::TempDir()) / "compression_bed_cache";
   std::filesystem::remove_all(cache);
   o.bed.cache_directory = cache;
@@ -119,12 +119,12 @@ TEST(LabCompressionTest, SameInputsGiveIdenticalNumbersAndACachedBedReproducesTh
 }
 
 TEST(LabCompressionTest, InvalidOptionsAreRefusedWithTheReason) {
-  CompressionOptions o = TestOptions();
+  CompressionOptions o = CompressionTestOptions();
   o.plunger_diameter = 0.1;
   auto r = RunConfinedCompression(SoilModel(), o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("plunger_diameter"), std::string::npos);
-  o = TestOptions();
+  o = CompressionTestOptions();
   o.roles.soil = "clay";
   r = RunConfinedCompression(SoilModel(), o);
   ASSERT_FALSE(r.ok());

@@ -18,7 +18,7 @@ using testing::SoilModel;
 // The test size: 5 mm spheres in a 44 mm x 45 mm column (about 600 particles). The cone is the
 // ASABE base (323 mm2) with a 60 degree apex so that it is 17.6 mm long instead of 37.8 mm and
 // its tip stays 2 particle diameters above the floor at 15 mm base depth.
-ConeOptions TestOptions() {
+ConeOptions ConeTestOptions() {
   ConeOptions o = ConeOptions::Reduced();
   o.bed.container_diameter = 0.044;
   o.bed.bed_height = 0.045;
@@ -33,7 +33,7 @@ ConeOptions TestOptions() {
 // EEPA with a contact plasticity ratio of 0.7 instead of 0.926: the unloading branch is 3.3x
 // instead of 13.5x stiffer than loading, so the stable step is 2x longer (bed.h
 // StiffnessStepFactor); the physics checked here does not depend on it.
-SoilKnobs TestSoil() {
+SoilKnobs ConeTestSoil() {
   SoilKnobs k;
   k.shear_modulus = 2e6;
   k.plasticity = 0.7;
@@ -41,7 +41,7 @@ SoilKnobs TestSoil() {
 }
 
 TEST(LabConeTest, ConeIndexRisesWithDepthInASettledBed) {
-  auto r = RunConePenetrometer(SoilModel(TestSoil()), TestOptions());
+  auto r = RunConePenetrometer(SoilModel(ConeTestSoil()), ConeTestOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const ConeSummary& s = *r;
   std::printf("%s\n", s.ToString().c_str());
@@ -65,22 +65,22 @@ TEST(LabConeTest, ConeIndexRisesWithDepthInASettledBed) {
 }
 
 TEST(LabConeTest, ConeIndexRisesWithShearModulusAndRunsAreDeterministic) {
-  SoilKnobs soft = TestSoil(), stiff = TestSoil();
+  SoilKnobs soft = ConeTestSoil(), stiff = ConeTestSoil();
   soft.shear_modulus = 1e6;
   stiff.shear_modulus = 8e6;
-  auto a = RunConePenetrometer(SoilModel(soft), TestOptions());
-  auto b = RunConePenetrometer(SoilModel(stiff), TestOptions());
+  auto a = RunConePenetrometer(SoilModel(soft), ConeTestOptions());
+  auto b = RunConePenetrometer(SoilModel(stiff), ConeTestOptions());
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   EXPECT_GT(b->max_cone_index_kpa, a->max_cone_index_kpa);
-  auto again = RunConePenetrometer(SoilModel(soft), TestOptions());
+  auto again = RunConePenetrometer(SoilModel(soft), ConeTestOptions());
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->max_cone_index_kpa, a->max_cone_index_kpa);
   EXPECT_EQ(again->cone_index_kpa, a->cone_index_kpa);
 }
 
 TEST(LabConeTest, ATipBelowTheBedIsRefused) {
-  ConeOptions o = TestOptions();
+  ConeOptions o = ConeTestOptions();
   o.max_depth = 0.04;
   auto r = RunConePenetrometer(SoilModel(), o);
   ASSERT_FALSE(r.ok());

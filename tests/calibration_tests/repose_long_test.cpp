@@ -15,7 +15,7 @@ using testing::SoilKnobs;
 using testing::SoilModel;
 
 // 4 mm spheres, a 40 mm x 40 mm tube (about 900 particles) lifted at 0.1 m/s.
-ReposeOptions TestOptions() {
+ReposeOptions ReposeTestOptions() {
   ReposeOptions o = ReposeOptions::Reduced();
   o.bed.particle_diameter = 0.004;
   o.bed.container_diameter = 0.04;
@@ -27,7 +27,7 @@ ReposeOptions TestOptions() {
 
 // Without EEPA and with G = 1 MPa the stable step is 2.6x that of the Table 4 soil; the pile's
 // angle is set by sliding and rolling friction, which the tests vary.
-SoilKnobs TestSoil() {
+SoilKnobs ReposeTestSoil() {
   SoilKnobs k;
   k.shear_modulus = 1e6;
   k.eepa = false;
@@ -94,18 +94,18 @@ TEST(LabReposeTest, HeightWindowFitsTheFlankOfAPileWithAPlateau) {
 }
 
 TEST(LabReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalBounds) {
-  SoilKnobs slick = TestSoil();
+  SoilKnobs slick = ReposeTestSoil();
   slick.friction = 0;
   slick.rolling_friction = 0;
   slick.eepa = false;
-  auto flat = RunAngleOfRepose(SoilModel(slick), TestOptions());
+  auto flat = RunAngleOfRepose(SoilModel(slick), ReposeTestOptions());
   ASSERT_TRUE(flat.ok()) << flat.status().ToString();
   std::printf("frictionless: %s\n", flat->ToString().c_str());
   EXPECT_LT(flat->repose_deg, 8.0);
-  SoilKnobs rough = TestSoil();
+  SoilKnobs rough = ReposeTestSoil();
   rough.friction = 0.5;
   rough.rolling_friction = 0.4;
-  auto pile = RunAngleOfRepose(SoilModel(rough), TestOptions());
+  auto pile = RunAngleOfRepose(SoilModel(rough), ReposeTestOptions());
   ASSERT_TRUE(pile.ok()) << pile.status().ToString();
   std::printf("frictional: %s\n", pile->ToString().c_str());
   EXPECT_EQ(pile->method, "sector_fit");
@@ -114,11 +114,11 @@ TEST(LabReposeTest, FrictionlessBedSpreadsFlatAndAFrictionalOneStandsInPhysicalB
 }
 
 TEST(LabReposeTest, AngleIncreasesWithRollingFriction) {
-  SoilKnobs low = TestSoil(), high = TestSoil();
+  SoilKnobs low = ReposeTestSoil(), high = ReposeTestSoil();
   low.rolling_friction = 0.02;
   high.rolling_friction = 0.5;
-  auto a = RunAngleOfRepose(SoilModel(low), TestOptions());
-  auto b = RunAngleOfRepose(SoilModel(high), TestOptions());
+  auto a = RunAngleOfRepose(SoilModel(low), ReposeTestOptions());
+  auto b = RunAngleOfRepose(SoilModel(high), ReposeTestOptions());
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   std::printf("mu_r 0.02: %.2f, 0.5: %.2f\n", a->repose_deg, b->repose_deg);
@@ -126,16 +126,16 @@ TEST(LabReposeTest, AngleIncreasesWithRollingFriction) {
 }
 
 TEST(LabReposeTest, AngleIncreasesWithSlidingFrictionAndIsDeterministic) {
-  SoilKnobs low = TestSoil(), high = TestSoil();
+  SoilKnobs low = ReposeTestSoil(), high = ReposeTestSoil();
   low.friction = 0.1;
   high.friction = 0.6;
-  auto a = RunAngleOfRepose(SoilModel(low), TestOptions());
-  auto b = RunAngleOfRepose(SoilModel(high), TestOptions());
+  auto a = RunAngleOfRepose(SoilModel(low), ReposeTestOptions());
+  auto b = RunAngleOfRepose(SoilModel(high), ReposeTestOptions());
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   std::printf("mu 0.1: %.2f, 0.6: %.2f\n", a->repose_deg, b->repose_deg);
   EXPECT_GT(b->repose_deg, a->repose_deg + 2 * std::hypot(a->repose_se_deg, b->repose_se_deg));
-  auto again = RunAngleOfRepose(SoilModel(low), TestOptions());
+  auto again = RunAngleOfRepose(SoilModel(low), ReposeTestOptions());
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->repose_deg, a->repose_deg);
   EXPECT_EQ(again->mean_height, a->mean_height);

@@ -11,7 +11,7 @@ namespace soilbin::diagnose {
 namespace {
 
 TEST(DiagnoseManifest, SampleWalkthroughLoadsAndJoins) {
-  auto m = ReadManifest(testing::SampleDataPath("diagnose/manifest.json"));
+  auto m = ReadManifest(soilbin::testing::SampleDataPath("diagnose/manifest.json"));
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   ASSERT_EQ(m.value().candidates.size(), 4u);
   auto exp = io::ReadCsvFile(m.value().experiment);

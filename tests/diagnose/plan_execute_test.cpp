@@ -37,7 +37,7 @@ esac
 )";
 
 struct Fixture {
-  testing::ScratchDir dir;
+  soilbin::testing::ScratchDir dir;
   std::vector<PlannedRun> runs;
   Fixture() {
     std::ofstream(dir / "sweep.sh") << kStandIn;

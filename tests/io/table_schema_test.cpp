@@ -7,7 +7,7 @@
 namespace soilbin::io {
 namespace {
 
-constexpr char kSchema[] = R"({
+constexpr char kTableSchema[] = R"({
   "fields": [
     {"name": "speed_mm_s", "type": "number", "title": "Speed", "unit": "mm/s",
      "constraints": {"required": true, "minimum": 0}},
@@ -18,7 +18,7 @@ constexpr char kSchema[] = R"({
 })";
 
 TEST(TableSchemaTest, ParsesFieldsAndConstraints) {
-  const auto s = ParseTableSchema(kSchema, "s.json");
+  const auto s = ParseTableSchema(kTableSchema, "s.json");
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   ASSERT_EQ(s->fields.size(), 3u);
   EXPECT_EQ(s->fields[0].unit, "mm/s");
@@ -29,7 +29,7 @@ TEST(TableSchemaTest, ParsesFieldsAndConstraints) {
 }
 
 TEST(TableSchemaTest, ValidTablePasses) {
-  const auto s = ParseTableSchema(kSchema, "s.json");
+  const auto s = ParseTableSchema(kTableSchema, "s.json");
   const auto t =
       ParseCsv("speed_mm_s,depth_mm,draft_N_sd,extra\n350,100,3.8,x\n350,150,,y\n", "t.csv");
   ASSERT_TRUE(t.ok());
@@ -37,7 +37,7 @@ TEST(TableSchemaTest, ValidTablePasses) {
 }
 
 TEST(TableSchemaTest, ReportsEveryProblemWithLineAndColumn) {
-  const auto s = ParseTableSchema(kSchema, "s.json");
+  const auto s = ParseTableSchema(kTableSchema, "s.json");
   const auto t = ParseCsv(
       "speed_mm_s,depth_mm,draft_N_sd\n"
       "fast,100,1\n"  // line 2: not a number

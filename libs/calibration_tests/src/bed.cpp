@@ -16,7 +16,6 @@
 namespace soilbin::calibration_tests {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kPouredSolidFraction = 0.59;
 
 // SplitMix64 (Steele, Lea, Flood 2014): the bed's random numbers, from the seed alone.
@@ -58,7 +57,8 @@ Eigen::Vector3d Ring(double radius, double angle, double z) {
 void AddAnnulus(std::vector<dem::Triangle>* t, double r_in, double r_out, double z, int segments,
                 bool up) {
   for (int i = 0; i < segments; ++i) {
-    const double a0 = 2 * kPi * i / segments, a1 = 2 * kPi * (i + 1) / segments;
+    const double a0 = 2 * std::numbers::pi * i / segments,
+                 a1 = 2 * std::numbers::pi * (i + 1) / segments;
     const Eigen::Vector3d o0 = Ring(r_out, a0, z), o1 = Ring(r_out, a1, z);
     if (r_in <= 0) {
       const Eigen::Vector3d c(0, 0, z);
@@ -96,14 +96,14 @@ void FinishBed(const BedOptions& b, double solid_density, PreparedBed* bed) {
   const double radius = 0.5 * b.container_diameter;
   double mass = 0, dsum = 0;
   for (const auto& p : bed->particles) {
-    mass += solid_density * 4.0 / 3.0 * kPi * p.radius * p.radius * p.radius;
+    mass += solid_density * 4.0 / 3.0 * std::numbers::pi * p.radius * p.radius * p.radius;
     dsum += 2 * p.radius;
   }
   bed->container_diameter = b.container_diameter;
   bed->solid_density = solid_density;
   bed->particle_diameter = bed->particles.empty() ? 0 : dsum / bed->particles.size();
   bed->surface_height = SurfaceHeight(bed->particles, 0.8 * radius, 2 * b.particle_diameter);
-  const double volume = kPi * radius * radius * bed->surface_height;
+  const double volume = std::numbers::pi * radius * radius * bed->surface_height;
   bed->bulk_density = volume > 0 ? mass / volume : 0;
   bed->solid_fraction = bed->bulk_density / solid_density;
 }
@@ -233,7 +233,8 @@ double SurfaceHeight(const std::vector<dem::ParticleSpec>& particles, double rad
 std::vector<dem::Triangle> CylinderTube(double radius, double z0, double z1, int segments) {
   std::vector<dem::Triangle> t;
   for (int i = 0; i < segments; ++i) {
-    const double a0 = 2 * kPi * i / segments, a1 = 2 * kPi * (i + 1) / segments;
+    const double a0 = 2 * std::numbers::pi * i / segments,
+                 a1 = 2 * std::numbers::pi * (i + 1) / segments;
     AddQuad(&t, Ring(radius, a0, z0), Ring(radius, a1, z0), Ring(radius, a1, z1),
             Ring(radius, a0, z1));
   }
@@ -249,11 +250,12 @@ std::vector<dem::Triangle> ClosedCylinder(double radius, double thickness, int s
 
 std::vector<dem::Triangle> ConeOnShaft(double base_radius, double apex_angle_deg,
                                        double shaft_radius, double shaft_length, int segments) {
-  const double h = base_radius / std::tan(0.5 * apex_angle_deg * kPi / 180.0);
+  const double h = base_radius / std::tan(0.5 * apex_angle_deg * std::numbers::pi / 180.0);
   std::vector<dem::Triangle> t;
   const Eigen::Vector3d apex(0, 0, 0);
   for (int i = 0; i < segments; ++i) {
-    const double a0 = 2 * kPi * i / segments, a1 = 2 * kPi * (i + 1) / segments;
+    const double a0 = 2 * std::numbers::pi * i / segments,
+                 a1 = 2 * std::numbers::pi * (i + 1) / segments;
     t.push_back({{apex, Ring(base_radius, a1, h), Ring(base_radius, a0, h)}});
   }
   if (shaft_radius < base_radius) AddAnnulus(&t, shaft_radius, base_radius, h, segments, true);
@@ -300,9 +302,10 @@ Result<PreparedBed> PrepareBed(const dem::Scenario& soil_model, const MaterialRo
   const double d = b.particle_diameter;
   const double d_max = d * (1 + b.diameter_spread);
   const double radius = 0.5 * b.container_diameter;
-  const double mean_volume = kPi / 6 * d * d * d * (1 + b.diameter_spread * b.diameter_spread);
-  const auto target = static_cast<std::size_t>(
-      std::llround(kPouredSolidFraction * kPi * radius * radius * b.bed_height / mean_volume));
+  const double mean_volume =
+      std::numbers::pi / 6 * d * d * d * (1 + b.diameter_spread * b.diameter_spread);
+  const auto target = static_cast<std::size_t>(std::llround(
+      kPouredSolidFraction * std::numbers::pi * radius * radius * b.bed_height / mean_volume));
   const double s = 1.2 * d_max;
   const double r_allowed = radius - 0.5 * d_max - 0.1 * d_max;
   SplitMix64 rng(b.seed);

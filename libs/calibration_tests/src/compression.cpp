@@ -14,8 +14,6 @@
 namespace soilbin::calibration_tests {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 // Integral of F dx from x = 0 to x = travel over the samples (F interpolated at both ends).
 double EnergyOver(const std::vector<double>& x, const std::vector<double>& f, double x0,
                   double x1) {
@@ -109,7 +107,7 @@ Result<CompressionSummary> RunConfinedCompression(const dem::Scenario& soil_mode
       internal::PenetrationRecord rec,
       internal::RunPenetration(soil_model, options.roles, bed, options.numerics, setup));
   CompressionSummary s;
-  const double area = kPi * radius * radius;
+  const double area = std::numbers::pi * radius * radius;
   s.time = rec.time;
   s.displacement = rec.depth;
   s.force = rec.force;

@@ -14,10 +14,8 @@
 namespace soilbin::calibration_tests {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 double ConeHeight(const ConeOptions& o) {
-  return 0.5 * o.BaseDiameter() / std::tan(0.5 * o.apex_angle_deg * kPi / 180.0);
+  return 0.5 * o.BaseDiameter() / std::tan(0.5 * o.apex_angle_deg * std::numbers::pi / 180.0);
 }
 
 // Linear interpolation of y at x (x increasing); NaN outside.
@@ -33,7 +31,7 @@ double Interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 
 }  // namespace
 
-double ConeOptions::BaseDiameter() const { return std::sqrt(4 * base_area / kPi); }
+double ConeOptions::BaseDiameter() const { return std::sqrt(4 * base_area / std::numbers::pi); }
 
 ConeOptions ConeOptions::Reduced() {
   ConeOptions o;

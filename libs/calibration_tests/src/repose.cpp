@@ -10,14 +10,12 @@
 #include <optional>
 
 #include "outputs.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/progress.h"
 #include "soilbin/figure/figure.h"
 
 namespace soilbin::calibration_tests {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = 180.0 / kPi;
 
 struct LineFit {
   double intercept = 0, slope = 0, slope_se = 0;
@@ -124,8 +122,9 @@ ReposeSummary FitPileSurface(const std::vector<dem::ParticleSpec>& particles, do
   s.sector_height.assign(o.sectors, std::vector<double>(bins, 0.0));
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const auto& p = particles[i];
-    const double theta = std::atan2(p.position.y(), p.position.x()) + kPi;
-    const int k = std::min(o.sectors - 1, static_cast<int>(theta / (2 * kPi) * o.sectors));
+    const double theta = std::atan2(p.position.y(), p.position.x()) + std::numbers::pi;
+    const int k =
+        std::min(o.sectors - 1, static_cast<int>(theta / (2 * std::numbers::pi) * o.sectors));
     const int b = std::min(bins - 1, static_cast<int>(radii[i] / w));
     s.sector_height[k][b] = std::max(s.sector_height[k][b], p.position.z() + p.radius);
   }
@@ -165,7 +164,7 @@ ReposeSummary FitPileSurface(const std::vector<dem::ParticleSpec>& particles, do
     std::sort(sorted.begin(), sorted.end());
     const double r95 =
         sorted.empty() ? 0 : sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
-    s.repose_deg = r95 > 0 ? std::atan(s.pile_height / r95) * kDeg : 0;
+    s.repose_deg = r95 > 0 ? std::atan(s.pile_height / r95) * kDegPerRad : 0;
     s.pooled_deg = s.repose_deg;
     return s;
   }
@@ -181,7 +180,7 @@ ReposeSummary FitPileSurface(const std::vector<dem::ParticleSpec>& particles, do
     all_x.insert(all_x.end(), x.begin(), x.end());
     all_y.insert(all_y.end(), y.begin(), y.end());
     const LineFit f = FitLine(x, y);
-    if (f.n >= 3) s.sector_deg.push_back(std::atan(-f.slope) * kDeg);
+    if (f.n >= 3) s.sector_deg.push_back(std::atan(-f.slope) * kDegPerRad);
   }
   double mean = 0;
   for (double a : s.sector_deg) mean += a;
@@ -195,8 +194,8 @@ ReposeSummary FitPileSurface(const std::vector<dem::ParticleSpec>& particles, do
   const LineFit pooled = FitLine(all_x, all_y);
   s.fit_intercept = pooled.intercept;
   s.fit_slope = pooled.slope;
-  s.pooled_deg = std::atan(-pooled.slope) * kDeg;
-  s.pooled_se_deg = pooled.slope_se / (1 + pooled.slope * pooled.slope) * kDeg;
+  s.pooled_deg = std::atan(-pooled.slope) * kDegPerRad;
+  s.pooled_se_deg = pooled.slope_se / (1 + pooled.slope * pooled.slope) * kDegPerRad;
   return s;
 }
 

@@ -8,13 +8,12 @@
 #include <map>
 #include <set>
 
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/validation/validation_table.h"
 
 namespace soilbin::diagnose {
 namespace {
-
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string Key(const std::vector<std::string>& values) {
   std::string key;
@@ -61,15 +60,15 @@ double SimulatedAt(const io::CsvTable& t, int line, const std::string& output) {
   } else if (t.HasColumn(output + "_mean")) {
     col = *t.ColumnIndex(output + "_mean");
   } else {
-    return kNan;
+    return kNaN;
   }
   for (std::size_t r = 0; r < t.num_rows(); ++r) {
     if (t.line_of_row(r) != line) continue;
-    if (Trim(t.cell(r, col)).empty()) return kNan;
+    if (Trim(t.cell(r, col)).empty()) return kNaN;
     auto v = t.Number(r, col);
-    return v.ok() ? *v : kNan;
+    return v.ok() ? *v : kNaN;
   }
-  return kNan;
+  return kNaN;
 }
 
 }  // namespace
@@ -218,13 +217,13 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
     c.factor_values = *sc.factor_values;
     c.experiment_line = sc.experiment_line;
     for (std::size_t f = 0; f < factors.size(); ++f) {
-      c.factor_numbers.push_back(ParseDouble(Trim((*sc.factor_values)[f])).value_or(kNan));
+      c.factor_numbers.push_back(ParseDouble(Trim((*sc.factor_values)[f])).value_or(kNaN));
       c.label += fmt::format("{}{}={}", f ? " " : "", factors[f], (*sc.factor_values)[f]);
     }
     d.conditions.push_back(std::move(c));
   }
   const std::size_t nc = d.conditions.size();
-  d.measured_mean.assign(outputs.size(), std::vector<double>(nc, kNan));
+  d.measured_mean.assign(outputs.size(), std::vector<double>(nc, kNaN));
   d.measured_sd = d.measured_mean;
   d.baseline = d.measured_mean;
   d.measured_n.assign(outputs.size(), std::vector<int>(nc, 1));
@@ -237,7 +236,7 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
       const int c = index_of_order.at(mc.order);
       const auto& p = mc.pair;
       d.measured_mean[o][c] = p.measured;
-      d.measured_sd[o][c] = p.measured_sd.value_or(kNan);
+      d.measured_sd[o][c] = p.measured_sd.value_or(kNaN);
       d.measured_n[o][c] = p.measured_n.value_or(1);
       d.baseline[o][c] = p.simulated;
     }
@@ -271,7 +270,7 @@ Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experim
   std::map<std::string, int> index;
   for (int c = 0; c < dataset.num_conditions(); ++c)
     index[Key(dataset.conditions[c].factor_values)] = c;
-  Grid g(dataset.outputs.size(), std::vector<double>(dataset.conditions.size(), kNan));
+  Grid g(dataset.outputs.size(), std::vector<double>(dataset.conditions.size(), kNaN));
   for (std::size_t o = 0; o < report.responses.size(); ++o)
     for (const auto& mc : report.responses[o].conditions) {
       const auto it = index.find(Key(mc.factor_values));
@@ -392,11 +391,11 @@ Result<std::vector<OutputUncertainty>> ComputeUncertainty(const Dataset& d,
     }
     for (int c = 0; c < nc; ++c) {
       if (!d.HasCell(o, c)) {  // A missing cell: no residual, no standard error.
-        u.se_measured.push_back(kNan);
-        u.s_dem.push_back(kNan);
-        u.s_reference.push_back(kNan);
-        u.se.push_back(kNan);
-        u.shared_sd.push_back(kNan);
+        u.se_measured.push_back(kNaN);
+        u.s_dem.push_back(kNaN);
+        u.s_reference.push_back(kNaN);
+        u.se.push_back(kNaN);
+        u.shared_sd.push_back(kNaN);
         u.runs_averaged.push_back(0);
         continue;
       }

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "soilbin/core/file_util.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/figure/figure.h"
 #include "soilbin/report/html_report.h"
@@ -22,7 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string Num(double v) { return std::isfinite(v) ? FormatDoubleRoundTrip(v) : ""; }
 std::string Fix(double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : "–"; }
@@ -60,7 +60,7 @@ std::vector<std::string> Levels(const Dataset& ds, std::size_t f) {
 
 // z over the conditions of output o for a simulated grid, NaN where the grid has none.
 std::vector<double> ZOf(const Dataset& ds, const Diagnosis& d, const Grid& sim, int o) {
-  std::vector<double> z(ds.num_conditions(), kNan);
+  std::vector<double> z(ds.num_conditions(), kNaN);
   for (const auto& cell : d.cells)
     if (cell.output == o && std::isfinite(sim[o][cell.condition]))
       z[cell.condition] = (sim[o][cell.condition] - cell.measured) / cell.se;
@@ -80,7 +80,7 @@ figure::Panel MapOf(const Dataset& ds, const std::vector<double>& z, const std::
   m.marks = {2.0, 3.0};
   panel.x_label = ds.factors[fx];
   panel.y_label = ds.factors.size() > 1 ? ds.factors[fy] : "";
-  m.values.assign(m.y_labels.size() * m.x_labels.size(), kNan);
+  m.values.assign(m.y_labels.size() * m.x_labels.size(), kNaN);
   for (int c = 0; c < ds.num_conditions(); ++c) {
     const auto& fv = ds.conditions[c].factor_values;
     const auto col = std::find(m.x_labels.begin(), m.x_labels.end(), fv[fx]) - m.x_labels.begin();
@@ -140,14 +140,14 @@ Result<std::vector<StageMetrics>> ComputeStages(const Dataset& ds, const Diagnos
         if (std::abs(z) > 2.0) ++beyond;
       }
       if (pairs.empty()) {
-        s.aare_pct.push_back(kNan);
-        s.rmse.push_back(kNan);
-        s.r_squared.push_back(kNan);
+        s.aare_pct.push_back(kNaN);
+        s.rmse.push_back(kNaN);
+        s.r_squared.push_back(kNaN);
       } else {
         SOILBIN_ASSIGN_OR_RETURN(stats::ValidationMetrics m, stats::ComputeMetrics(pairs));
         s.aare_pct.push_back(m.aare_pct);
         s.rmse.push_back(m.rmse);
-        s.r_squared.push_back(m.r_squared.value_or(kNan));
+        s.r_squared.push_back(m.r_squared.value_or(kNaN));
       }
       s.chi2.push_back(chi2);
       s.beyond_2se.push_back(beyond);

@@ -129,7 +129,7 @@ Prediction Predict(const Diagnosis& d, const std::vector<CellParts>& cells,
   return p;
 }
 
-std::string Num(double v, int digits = 3) {
+std::string Short(double v, int digits = 3) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "";
   return fmt::format("{:.{}g}", v, digits);
@@ -472,9 +472,9 @@ std::string FormatSizingText(const Dataset& pilot, const Sizing& s) {
                                s.options.target_theta, s.options.diagnosis.detect_power,
                                s.options.diagnosis.gate_alpha);
   for (const auto& c : s.candidates) {
-    t +=
-        fmt::format("  {}: θ_T = {}; θ_det now {} (S/N {}), floor {} ", c.name, Num(c.target_theta),
-                    Num(c.pilot_theta), Num(c.pilot_snr, 2), Num(c.floor_theta));
+    t += fmt::format("  {}: θ_T = {}; θ_det now {} (S/N {}), floor {} ", c.name,
+                     Short(c.target_theta), Short(c.pilot_theta), Short(c.pilot_snr, 2),
+                     Short(c.floor_theta));
     if (!std::isfinite(c.target_theta)) {
       t += fmt::format("— it does not move {}\n", out);
     } else if (!c.reachable) {
@@ -501,7 +501,7 @@ std::string FormatSizingText(const Dataset& pilot, const Sizing& s) {
             "— its fingerprint stays below S/N {:g} (at most {}) within the seeds tried: run it on "
             "more paired seeds (S/N grows like √F) or at a higher reference strength (S/N grows "
             "with it)\n",
-            s.options.min_fingerprint_snr, Num(best_snr, 2));
+            s.options.min_fingerprint_snr, Short(best_snr, 2));
       else
         t += "— not met within the seeds tried (try more)\n";
     }
@@ -554,9 +554,9 @@ Status WriteSizing(const Dataset& pilot, const Sizing& s, const std::filesystem:
     rows.push_back(std::move(row));
     md += fmt::format("| {} | {} | {} | {} |", r.name, r.seeds,
                       r.kind == "shift" ? "" : std::to_string(r.fingerprint_seeds),
-                      Num(r.detectable_theta));
-    for (double c : r.detectable_change_pct) md += fmt::format(" {} % |", Num(c, 3));
-    md += fmt::format(" {} | {} | {} | {} |\n", Num(r.fingerprint_snr, 2), r.meets ? "yes" : "",
+                      Short(r.detectable_theta));
+    for (double c : r.detectable_change_pct) md += fmt::format(" {} % |", Short(c, 3));
+    md += fmt::format(" {} | {} | {} | {} |\n", Short(r.fingerprint_snr, 2), r.meets ? "yes" : "",
                       r.dem_runs, r.cpu_s >= 0.0 ? fmt::format("{:.0f}", r.cpu_s) : "");
   }
   SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(dir / "sizing.csv", io::FormatCsv(header, rows)));

@@ -18,8 +18,6 @@ namespace fs = std::filesystem;
 const std::set<std::string> kReserved = {"file",         "format",     "timestep_s", "step_origin",
                                          "draft_column", "draft_sign", "geometry"};
 
-std::string Num(double v) { return FormatDoubleRoundTrip(v); }
-
 // The bundled core's geometry_forces.csv as a trace of one geometry.
 Result<io::DemForceTrace> ReadSoilbinForces(const TraceEntry& e) {
   SOILBIN_ASSIGN_OR_RETURN(io::CsvTable t, io::ReadCsvFile(e.path));
@@ -234,7 +232,7 @@ std::string SimulationTableCsv(const TraceList& list, const std::vector<TraceRec
   std::vector<std::vector<std::string>> rows;
   for (std::size_t g = 0; g < keys.size(); ++g) {
     std::vector<std::string> row;
-    for (double v : keys[g]) row.push_back(Num(v));
+    for (double v : keys[g]) row.push_back(FormatDoubleRoundTrip(v));
     const auto& members = groups[g];
     double sum = 0;
     for (const auto* m : members) sum += m->steady.mean;
@@ -242,8 +240,8 @@ std::string SimulationTableCsv(const TraceList& list, const std::vector<TraceRec
     const double mean = sum / n;
     double ss = 0;
     for (const auto* m : members) ss += (m->steady.mean - mean) * (m->steady.mean - mean);
-    row.push_back(Num(mean));
-    row.push_back(members.size() > 1 ? Num(std::sqrt(ss / (n - 1))) : "");
+    row.push_back(FormatDoubleRoundTrip(mean));
+    row.push_back(members.size() > 1 ? FormatDoubleRoundTrip(std::sqrt(ss / (n - 1))) : "");
     row.push_back(std::to_string(members.size()));
     for (std::size_t x = 0; x < list.extra_names.size(); ++x) {
       double s = 0;
@@ -253,7 +251,7 @@ std::string SimulationTableCsv(const TraceList& list, const std::vector<TraceRec
         s += *ParseDouble(m->entry->extra[x]);
         ++k;
       }
-      row.push_back(k > 0 ? Num(s / k) : "");
+      row.push_back(k > 0 ? FormatDoubleRoundTrip(s / k) : "");
     }
     rows.push_back(std::move(row));
   }
@@ -270,8 +268,10 @@ std::string TraceRunsCsv(const TraceList& list, const std::vector<TraceRecord>& 
     const bool ok = r.status.ok();
     row.insert(row.end(), {r.entry->file, ToString(r.entry->format), ok ? "ok" : "error",
                            ok ? "" : r.status.message(), std::to_string(r.time_s.size()),
-                           ok ? Num(r.steady.mean) : "", ok ? Num(r.steady.sd) : "",
-                           ok ? Num(r.steady.start_s) : "", ok ? Num(r.steady.end_s) : ""});
+                           ok ? FormatDoubleRoundTrip(r.steady.mean) : "",
+                           ok ? FormatDoubleRoundTrip(r.steady.sd) : "",
+                           ok ? FormatDoubleRoundTrip(r.steady.start_s) : "",
+                           ok ? FormatDoubleRoundTrip(r.steady.end_s) : ""});
     rows.push_back(std::move(row));
   }
   return io::FormatCsv(header, rows);

@@ -16,7 +16,7 @@ using nlohmann::ordered_json;
 
 constexpr std::array<const char*, kRoles> kRoleNames = {"draft", "vertical", "lateral"};
 
-std::string Num(double v, int digits = 6) {
+std::string Rounded(double v, int digits = 6) {
   if (!std::isfinite(v)) return "";
   return fmt::format("{:.{}g}", v, digits);
 }
@@ -48,33 +48,33 @@ std::string RunsCsv(const std::vector<RunRecord>& runs) {
         run.file,
         ToString(run.status),
         run.reason,
-        run.condition ? Num(run.condition->speed_mm_s) : "",
-        run.condition ? Num(run.condition->depth_mm) : "",
+        run.condition ? Rounded(run.condition->speed_mm_s) : "",
+        run.condition ? Rounded(run.condition->depth_mm) : "",
         run.condition && run.condition->replicate > 0 ? std::to_string(run.condition->replicate)
                                                       : "",
         run.format,
         run.time_base,
         run.start_time,
         run.samples > 0 ? std::to_string(run.samples) : "",
-        run.rate_hz > 0 ? Num(run.rate_hz) : "",
+        run.rate_hz > 0 ? Rounded(run.rate_hz) : "",
         run.timing_issues,
         run.status == RunStatus::kError ? "" : signal::ToString(run.tare_source)};
     for (const auto& ch : run.channels)
-      row.push_back(ch.present && run.status != RunStatus::kError ? Num(ch.tare_n) : "");
+      row.push_back(ch.present && run.status != RunStatus::kError ? Rounded(ch.tare_n) : "");
     for (const auto& ch : run.channels) {
-      row.push_back(ok && ch.present ? Num(ch.mean_n) : "");
-      row.push_back(ok && ch.present ? Num(ch.sd_n) : "");
+      row.push_back(ok && ch.present ? Rounded(ch.mean_n) : "");
+      row.push_back(ok && ch.present ? Rounded(ch.sd_n) : "");
     }
     const auto& s = run.steady;
-    row.push_back(ok ? Num(s.start_s) : "");
-    row.push_back(ok ? Num(s.end_s) : "");
+    row.push_back(ok ? Rounded(s.start_s) : "");
+    row.push_back(ok ? Rounded(s.end_s) : "");
     row.push_back(ok ? std::to_string(s.window_samples) : "");
     row.push_back(ok ? std::to_string(s.samples_used) : "");
     row.push_back(ok ? std::to_string(s.spikes_in_window) : "");
-    row.push_back(ok ? Num(s.in_band_share, 4) : "");
-    row.push_back(ok ? Num(s.max_deviation, 4) : "");
+    row.push_back(ok ? Rounded(s.in_band_share, 4) : "");
+    row.push_back(ok ? Rounded(s.max_deviation, 4) : "");
     row.push_back(ok && run.condition ? (run.outlier ? "true" : "false") : "");
-    row.push_back(ok && run.condition ? Num(run.outlier_score, 4) : "");
+    row.push_back(ok && run.condition ? Rounded(run.outlier_score, 4) : "");
     rows.push_back(std::move(row));
   }
   return io::FormatCsv(header, rows);
@@ -92,13 +92,13 @@ std::string ConditionsCsv(const std::vector<ConditionRecord>& conditions) {
   header.push_back("outliers");
   std::vector<std::vector<std::string>> rows;
   for (const auto& c : conditions) {
-    std::vector<std::string> row = {Num(c.condition.speed_mm_s), Num(c.condition.depth_mm),
+    std::vector<std::string> row = {Rounded(c.condition.speed_mm_s), Rounded(c.condition.depth_mm),
                                     std::to_string(c.runs), std::to_string(c.analysed)};
     for (int r = 0; r < kRoles; ++r) {
       const bool has = c.has[static_cast<std::size_t>(r)];
       const auto& st = c.stats[static_cast<std::size_t>(r)];
-      row.push_back(has ? Num(st.mean) : "");
-      row.push_back(has && st.n > 1 ? Num(st.sd) : "");
+      row.push_back(has ? Rounded(st.mean) : "");
+      row.push_back(has && st.n > 1 ? Rounded(st.sd) : "");
       row.push_back(has ? std::to_string(st.n) : "");
     }
     std::string outliers;

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "soilbin/core/file_util.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/io/csv_table.h"
 #include "soilbin/io/units.h"
@@ -16,16 +17,14 @@
 namespace soilbin::io {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct Line {
+struct TraceLine {
   int number;  // 1-based.
   std::string_view text;
 };
 
-std::vector<Line> SplitLines(std::string_view text) {
+std::vector<TraceLine> SplitTraceLines(std::string_view text) {
   if (StartsWith(text, "\xEF\xBB\xBF")) text.remove_prefix(3);
-  std::vector<Line> lines;
+  std::vector<TraceLine> lines;
   int number = 1;
   while (!text.empty()) {
     const std::size_t end = text.find('\n');
@@ -233,7 +232,7 @@ Result<int> PickColumn(const std::vector<std::string>& labels, const std::string
   return candidates[0];
 }
 
-Result<DemForceTrace> ParseEdem(const std::vector<Line>& lines, const std::string& source,
+Result<DemForceTrace> ParseEdem(const std::vector<TraceLine>& lines, const std::string& source,
                                 const DemTraceReadOptions& options) {
   // The delimiter is the first of ',', tab, ';' that splits some line into two or more numbers.
   char delimiter = '\0';
@@ -264,7 +263,7 @@ Result<DemForceTrace> ParseEdem(const std::vector<Line>& lines, const std::strin
         "{}:{}: the data rows have no column-label row above them, expected a row of labels such "
         "as 'Time (s),Total Force X (N),...' (export without 'Omit All Text')",
         source, lines[first_data].number));
-  const Line& label_line = lines[label_index - 1];
+  const TraceLine& label_line = lines[label_index - 1];
   const std::vector<std::string> labels = SplitFields(label_line.text, delimiter);
   const std::string where = fmt::format("{}:{}", source, label_line.number);
 
@@ -333,7 +332,7 @@ Result<DemForceTrace> ParseEdem(const std::vector<Line>& lines, const std::strin
 // ---------------------------------------------------------------------------------------------
 // LIGGGHTS fix ave/time
 
-Result<DemForceTrace> ParseLiggghts(const std::vector<Line>& lines, const std::string& source,
+Result<DemForceTrace> ParseLiggghts(const std::vector<TraceLine>& lines, const std::string& source,
                                     const DemTraceReadOptions& options) {
   std::vector<std::string> names;
   int names_line = 0;
@@ -509,7 +508,7 @@ bool DemTraceReadOptions::IsValid(std::string* error) const {
 }
 
 DemTraceFormat DetectDemTraceFormat(std::string_view text) {
-  for (const Line& line : SplitLines(text)) {
+  for (const TraceLine& line : SplitTraceLines(text)) {
     const std::string_view t = Trim(line.text);
     if (t.empty()) continue;
     if (t.front() == '#') {
@@ -539,9 +538,9 @@ Result<DemForceTrace> ParseDemTrace(std::string_view text, std::string source,
   if (!o.IsValid(&error)) return InvalidArgumentError(source + ": " + error);
   switch (o.format) {
     case DemTraceFormat::kEdemCsv:
-      return ParseEdem(SplitLines(text), source, o);
+      return ParseEdem(SplitTraceLines(text), source, o);
     case DemTraceFormat::kLiggghtsAveTime:
-      return ParseLiggghts(SplitLines(text), source, o);
+      return ParseLiggghts(SplitTraceLines(text), source, o);
     case DemTraceFormat::kPlainCsv:
       return ParsePlain(text, source);
     case DemTraceFormat::kAuto:

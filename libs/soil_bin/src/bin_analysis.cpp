@@ -6,13 +6,12 @@
 #include <cmath>
 
 #include "soilbin/core/check.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/profile/rupture.h"
 
 namespace soilbin::soil_bin {
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
+namespace {}  // namespace
 
 Result<SteadyForces> SummarizeSteadyForces(const ForceTrace& trace,
                                            const signal::SteadyStateOptions& options) {

@@ -27,8 +27,6 @@ constexpr double kMinLiggghtsRestitution = 0.05;
 // (epsd2 is another spring: k_r = k_t R*^2, 3.2x stiffer on the benchmark material.)
 constexpr double kDefaultStiffnessFactor = 2.25;
 
-std::string Num(double v) { return FormatDoubleRoundTrip(v); }
-
 const dem::Material* FindMaterial(const dem::Scenario& sc, const std::string& name) {
   for (const auto& m : sc.materials) {
     if (m.name == name) return &m;
@@ -36,8 +34,8 @@ const dem::Material* FindMaterial(const dem::Scenario& sc, const std::string& na
   return nullptr;
 }
 
-const dem::PairProperties* FindPair(const dem::Scenario& sc, const std::string& a,
-                                    const std::string& b) {
+const dem::PairProperties* FindPairProperties(const dem::Scenario& sc, const std::string& a,
+                                              const std::string& b) {
   for (const auto& p : sc.pairs) {
     if ((p.a == a && p.b == b) || (p.a == b && p.b == a)) return &p.properties;
   }
@@ -59,7 +57,7 @@ struct PairMap {
 };
 
 Result<PairMap> MapPair(const dem::Scenario& sc, const std::string& a, const std::string& b) {
-  const dem::PairProperties* p = FindPair(sc, a, b);
+  const dem::PairProperties* p = FindPairProperties(sc, a, b);
   if (!p) return InvalidArgumentError(fmt::format("the model has no pair {}-{}", a, b));
   PairMap m;
   m.restitution = p->restitution;
@@ -129,7 +127,7 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
   // Tool-tool contacts never happen (one rigid shank, fixed walls) but LIGGGHTS wants every
   // type pair: the model's, else the soil-tool one (also for tool-walls and walls-walls).
   PairMap tt = st;
-  if (FindPair(sc, s.tool_material, s.tool_material)) {
+  if (FindPairProperties(sc, s.tool_material, s.tool_material)) {
     SOILBIN_ASSIGN_OR_RETURN(tt, MapPair(sc, s.tool_material, s.tool_material));
   }
   const double speed = 1e-3 * c.speed_mm_s;
@@ -159,8 +157,10 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
     if (InsideOrTouching(tris, ps[i].position, ps[i].radius)) continue;
     ++kept;
     rmin = std::min(rmin, ps[i].radius);
-    atoms += fmt::format("{} 1 {} {} {} {} {}\n", kept, Num(2 * ps[i].radius), Num(soil->density),
-                         Num(ps[i].position.x()), Num(ps[i].position.y()), Num(ps[i].position.z()));
+    atoms += fmt::format(
+        "{} 1 {} {} {} {} {}\n", kept, FormatDoubleRoundTrip(2 * ps[i].radius),
+        FormatDoubleRoundTrip(soil->density), FormatDoubleRoundTrip(ps[i].position.x()),
+        FormatDoubleRoundTrip(ps[i].position.y()), FormatDoubleRoundTrip(ps[i].position.z()));
   }
   if (kept == 0) return FailedPreconditionError(bed.checkpoint.string() + ": no particles left");
   const double dt = sc.options.time_step > 0
@@ -183,13 +183,15 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
       "LIGGGHTS data file of soil bin {} (soilbin-dem export liggghts): the bed {:016x} less the "
       "shank's start position\n\n{} atoms\n3 atom types\n\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} "
       "zlo zhi\n\nAtoms\n\n{}",
-      s.name, bed.bed_hash, kept, Num(lo.x()), Num(hi.x()), Num(lo.y()), Num(hi.y()), Num(lo.z()),
-      Num(hi.z()), atoms);
+      s.name, bed.bed_hash, kept, FormatDoubleRoundTrip(lo.x()), FormatDoubleRoundTrip(hi.x()),
+      FormatDoubleRoundTrip(lo.y()), FormatDoubleRoundTrip(hi.y()), FormatDoubleRoundTrip(lo.z()),
+      FormatDoubleRoundTrip(hi.z()), atoms);
 
   // Types 1 soil, 2 tool (the shank), 3 the bin walls: a symmetric 3 x 3 matrix, row by row.
   auto pair3 = [](double ss_v, double st_v, double sw_v, double tt_v) {
-    return fmt::format("{0} {1} {2} {1} {3} {3} {2} {3} {3}", Num(ss_v), Num(st_v), Num(sw_v),
-                       Num(tt_v));
+    return fmt::format("{0} {1} {2} {1} {3} {3} {2} {3} {3}", FormatDoubleRoundTrip(ss_v),
+                       FormatDoubleRoundTrip(st_v), FormatDoubleRoundTrip(sw_v),
+                       FormatDoubleRoundTrip(tt_v));
   };
   // epsd3's stiffness factor is one global value: the pairs with rolling must agree on it.
   for (const auto& [name, p] : {std::pair{"soil-tool", &st}, std::pair{"soil-walls", &sw}}) {
@@ -265,11 +267,14 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
       "run {steps}\n"
       "# Every particle at the end, for the rupture analysis (start: bed.data).\n"
       "write_dump all custom particles_end.txt id radius x y z modify sort id\n",
-      fmt::arg("bin", s.name), fmt::arg("v", Num(c.speed_mm_s)), fmt::arg("d", Num(c.depth_mm)),
-      fmt::arg("var", variant.name), fmt::arg("hash", bed.bed_hash), fmt::arg("n", kept),
-      fmt::arg("skin", Num(skin)), fmt::arg("e1", Num(soil->YoungsModulus())),
-      fmt::arg("e2", Num(tool->YoungsModulus())), fmt::arg("nu1", Num(soil->poisson_ratio)),
-      fmt::arg("nu2", Num(tool->poisson_ratio)),
+      fmt::arg("bin", s.name), fmt::arg("v", FormatDoubleRoundTrip(c.speed_mm_s)),
+      fmt::arg("d", FormatDoubleRoundTrip(c.depth_mm)), fmt::arg("var", variant.name),
+      fmt::arg("hash", bed.bed_hash), fmt::arg("n", kept),
+      fmt::arg("skin", FormatDoubleRoundTrip(skin)),
+      fmt::arg("e1", FormatDoubleRoundTrip(soil->YoungsModulus())),
+      fmt::arg("e2", FormatDoubleRoundTrip(tool->YoungsModulus())),
+      fmt::arg("nu1", FormatDoubleRoundTrip(soil->poisson_ratio)),
+      fmt::arg("nu2", FormatDoubleRoundTrip(tool->poisson_ratio)),
       fmt::arg("rest", pair3(ss.restitution, st.restitution, sw.restitution, tt.restitution)),
       fmt::arg("fric", pair3(ss.friction, st.friction, sw.friction, tt.friction)),
       fmt::arg("rollfix",
@@ -283,16 +288,17 @@ Result<LiggghtsDeck> WriteLiggghtsDeck(const BinSettings& s, const BedSummary& b
                                          pair3(ss.rolling, st.has_rolling ? st.rolling : 0.0,
                                                sw.has_rolling ? sw.rolling : 0.0,
                                                tt.has_rolling ? tt.rolling : 0.0),
-                                         Num(stiffness_factor))
+                                         FormatDoubleRoundTrip(stiffness_factor))
                            : std::string()),
       fmt::arg("pmodel", particle_model), fmt::arg("wmodel", wall_model),
-      fmt::arg("tmodel", tool_model), fmt::arg("dt", Num(dt)),
-      fmt::arg("g", Num(sc.options.gravity.norm())),
-      fmt::arg("gx", Num(sc.options.gravity.x() / sc.options.gravity.norm())),
-      fmt::arg("gy", Num(sc.options.gravity.y() / sc.options.gravity.norm())),
-      fmt::arg("gz", Num(sc.options.gravity.z() / sc.options.gravity.norm())),
-      fmt::arg("L", Num(s.length)), fmt::arg("W", Num(s.width)), fmt::arg("speed", Num(speed)),
-      fmt::arg("ramp", Num(s.ramp_time)), fmt::arg("every", deck.force_every),
+      fmt::arg("tmodel", tool_model), fmt::arg("dt", FormatDoubleRoundTrip(dt)),
+      fmt::arg("g", FormatDoubleRoundTrip(sc.options.gravity.norm())),
+      fmt::arg("gx", FormatDoubleRoundTrip(sc.options.gravity.x() / sc.options.gravity.norm())),
+      fmt::arg("gy", FormatDoubleRoundTrip(sc.options.gravity.y() / sc.options.gravity.norm())),
+      fmt::arg("gz", FormatDoubleRoundTrip(sc.options.gravity.z() / sc.options.gravity.norm())),
+      fmt::arg("L", FormatDoubleRoundTrip(s.length)), fmt::arg("W", FormatDoubleRoundTrip(s.width)),
+      fmt::arg("speed", FormatDoubleRoundTrip(speed)),
+      fmt::arg("ramp", FormatDoubleRoundTrip(s.ramp_time)), fmt::arg("every", deck.force_every),
       fmt::arg("thermo", std::max<std::int64_t>(1, deck.steps / 10)),
       fmt::arg("steps", deck.steps));
 
@@ -486,7 +492,7 @@ Result<LiggghtsRun> RunLiggghtsDeck(const LiggghtsDeck& deck, const BinSettings&
   {
     std::string csv = "y_mm,z_mm\n";
     for (const auto& q : run.rupture.profile) {
-      csv += fmt::format("{},{}\n", Num(q.x_mm), Num(q.z_mm));
+      csv += fmt::format("{},{}\n", FormatDoubleRoundTrip(q.x_mm), FormatDoubleRoundTrip(q.z_mm));
     }
     SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(deck.directory / "profile.csv", csv));
   }

@@ -14,6 +14,7 @@
 
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/sha256.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/figure/figure.h"
@@ -24,8 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // (h3^p - h2^p) / (h2^p - h1^p) for h1 < h2 < h3; its limit ln(h3/h2) / ln(h2/h1) at p = 0.
 double StepRatio(double h1, double h2, double h3, double p) {

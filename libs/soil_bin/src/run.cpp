@@ -13,6 +13,7 @@
 #include "internal.h"
 #include "soilbin/core/file_util.h"
 #include "soilbin/core/logging.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/progress.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/profile/envelope.h"
@@ -25,10 +26,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Num(double v) { return FormatDoubleRoundTrip(v); }
 
 // What a bin run has recorded when it takes a mid-run checkpoint (RunBinOptions::
 // checkpoint_every_s), next to the simulation's own checkpoint: with it the shank pass continues
@@ -305,8 +302,10 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
     std::size_t kept = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (InsideOrTouching(tris, ps[i].position, ps[i].radius)) continue;
-      dump += fmt::format("{} 1 {} {} {} {}\n", i + 1, Num(ps[i].radius), Num(ps[i].position.x()),
-                          Num(ps[i].position.y()), Num(ps[i].position.z()));
+      dump += fmt::format("{} 1 {} {} {} {}\n", i + 1, FormatDoubleRoundTrip(ps[i].radius),
+                          FormatDoubleRoundTrip(ps[i].position.x()),
+                          FormatDoubleRoundTrip(ps[i].position.y()),
+                          FormatDoubleRoundTrip(ps[i].position.z()));
       ++kept;
     }
     // The header's count must match the atoms written.
@@ -424,12 +423,15 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
       trace.draft_N.push_back(draft);
       trace.vertical_N.push_back(vertical);
       trace.lateral_N.push_back(lateral);
-      forces += fmt::format("{},{},{},{},{:.3g}", Num(t), Num(draft), Num(vertical), Num(lateral),
-                            load * contacts_acc / static_cast<double>(in_acc));
+      forces +=
+          fmt::format("{},{},{},{},{:.3g}", FormatDoubleRoundTrip(t), FormatDoubleRoundTrip(draft),
+                      FormatDoubleRoundTrip(vertical), FormatDoubleRoundTrip(lateral),
+                      load * contacts_acc / static_cast<double>(in_acc));
       for (std::size_t w = 0; w < wall_index.size(); ++w) {
         const Eigen::Vector3d fw = wall_acc[w] / static_cast<double>(in_acc);
         wall_trace[w].push_back(fw);
-        forces += fmt::format(",{},{},{}", Num(fw.x()), Num(fw.y()), Num(fw.z()));
+        forces += fmt::format(",{},{},{}", FormatDoubleRoundTrip(fw.x()),
+                              FormatDoubleRoundTrip(fw.y()), FormatDoubleRoundTrip(fw.z()));
         wall_acc[w].setZero();
       }
       forces += "\n";
@@ -605,7 +607,8 @@ Result<BinRunSummary> RunBin(const BinSettings& s, const BedSummary& bed, const 
   }
   {
     std::string csv = "y_mm,z_mm\n";
-    for (const auto& q : prof) csv += fmt::format("{},{}\n", Num(q.x_mm), Num(q.z_mm));
+    for (const auto& q : prof)
+      csv += fmt::format("{},{}\n", FormatDoubleRoundTrip(q.x_mm), FormatDoubleRoundTrip(q.z_mm));
     SOILBIN_RETURN_IF_ERROR(WriteFileAtomically(out_dir / "profile.csv", csv));
     sum.outputs.push_back(out_dir / "profile.csv");
   }

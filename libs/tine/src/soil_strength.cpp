@@ -7,13 +7,12 @@
 #include <limits>
 #include <numbers>
 
+#include "soilbin/core/numbers.h"
 #include "soilbin/io/csv_table.h"
 
 namespace soilbin::tine {
 
-namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-}
+namespace {}
 
 Result<MohrCoulombFit> FitMohrCoulomb(const std::vector<double>& sigma,
                                       const std::vector<double>& tau) {
@@ -44,7 +43,7 @@ Result<MohrCoulombFit> FitMohrCoulomb(const std::vector<double>& sigma,
   MohrCoulombFit fit;
   fit.num_points = n;
   fit.cohesion = my - slope * mx;
-  fit.friction_angle_deg = std::atan(slope) / kDeg;
+  fit.friction_angle_deg = std::atan(slope) / kRadPerDeg;
   double sse = 0;
   for (int i = 0; i < n; ++i) {
     const double e = tau[i] - (fit.cohesion + slope * sigma[i]);
@@ -55,7 +54,8 @@ Result<MohrCoulombFit> FitMohrCoulomb(const std::vector<double>& sigma,
     const double s = std::sqrt(sse / (n - 2));
     const double se_slope = s / std::sqrt(sxx);
     fit.cohesion_se = s * std::sqrt(1.0 / n + mx * mx / sxx);
-    fit.friction_angle_se_deg = se_slope / (1.0 + slope * slope) / kDeg;  // dφ = d(tanφ)·cos²φ.
+    fit.friction_angle_se_deg =
+        se_slope / (1.0 + slope * slope) / kRadPerDeg;  // dφ = d(tanφ)·cos²φ.
   } else {
     fit.cohesion_se = std::numeric_limits<double>::quiet_NaN();
     fit.friction_angle_se_deg = std::numeric_limits<double>::quiet_NaN();
@@ -82,7 +82,7 @@ Result<MohrCoulombFit> ReadDirectShear(const std::filesystem::path& path) {
 
 BearingFactors CircularBearingFactors(double friction_angle_deg) {
   BearingFactors f;
-  const double phi = friction_angle_deg * kDeg;
+  const double phi = friction_angle_deg * kRadPerDeg;
   const double tp = std::tan(phi);
   const double t = std::tan(std::numbers::pi / 4 + phi / 2);
   f.n_q = std::exp(std::numbers::pi * tp) * t * t;

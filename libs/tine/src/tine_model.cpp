@@ -9,10 +9,11 @@
 #include <limits>
 #include <numbers>
 
+#include "soilbin/core/numbers.h"
+
 namespace soilbin::tine {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Cot(double x) { return std::cos(x) / std::sin(x); }
@@ -81,8 +82,8 @@ CrescentForce CrescentAt(const SoilProperties& soil, const TineGeometry& tool, d
     return out;
   }
   const WedgeFactors& f = out.factors;
-  const double alpha = tool.rake_angle_deg * kDeg;
-  const double delta = soil.tool_friction_angle_deg * kDeg;
+  const double alpha = tool.rake_angle_deg * kRadPerDeg;
+  const double delta = soil.tool_friction_angle_deg * kRadPerDeg;
   const double w = tool.width, d = depth;
   const double dyn = options.inertia_factor * soil.unit_weight * speed * speed / kGravity;
   double p_weight, p_cohesion, p_surcharge, p_adhesion, p_inertia;
@@ -180,9 +181,9 @@ WedgeFactors FactorsAt(const SoilProperties& soil, const TineGeometry& tool, Fai
                        double depth, double beta) {
   WedgeFactors f;
   f.beta = beta;
-  const double alpha = tool.rake_angle_deg * kDeg;
-  const double phi = soil.friction_angle_deg * kDeg;
-  const double delta = soil.tool_friction_angle_deg * kDeg;
+  const double alpha = tool.rake_angle_deg * kRadPerDeg;
+  const double phi = soil.friction_angle_deg * kRadPerDeg;
+  const double delta = soil.tool_friction_angle_deg * kRadPerDeg;
   const double cot_a = Cot(alpha), cot_b = Cot(beta), cot_bp = Cot(beta + phi);
   const double denom = std::cos(alpha + delta) + std::sin(alpha + delta) * cot_bp;
   if (!(denom > 1e-9) || !(beta + phi < std::numbers::pi)) return f;
@@ -221,12 +222,12 @@ CrescentForce SolveCrescent(const SoilProperties& soil, const TineGeometry& tool
   }
   double beta = 0.0;
   MinimizeScalar([&](double b) { return CrescentAt(soil, tool, depth, speed, options, b).draft; },
-                 0.5 * kDeg, 89.5 * kDeg, 89, &beta);
+                 0.5 * kRadPerDeg, 89.5 * kRadPerDeg, 89, &beta);
   return CrescentAt(soil, tool, depth, speed, options, beta);
 }
 
 double LateralKc(double friction_angle_deg) {
-  const double phi = friction_angle_deg * kDeg;
+  const double phi = friction_angle_deg * kRadPerDeg;
   const double tp = std::tan(phi);
   double nc;
   if (phi < 1e-6) {
@@ -240,7 +241,7 @@ double LateralKc(double friction_angle_deg) {
 }
 
 double LateralKq(double friction_angle_deg) {
-  const double phi = friction_angle_deg * kDeg;
+  const double phi = friction_angle_deg * kRadPerDeg;
   return LateralKc(friction_angle_deg) * (1.0 - std::sin(phi)) * std::tan(phi);
 }
 
@@ -308,7 +309,7 @@ Result<TinePrediction> PredictTine(const SoilProperties& soil, const TineGeometr
   out.rupture_area = mix(a_full, a_top);
   out.crescent_depth = mix(depth, lateral ? d_c : depth);
   const CrescentForce& shown = wl >= 0.5 ? top : full;
-  out.failure_angle_deg = shown.factors.beta / kDeg;
+  out.failure_angle_deg = shown.factors.beta / kRadPerDeg;
   out.rupture_distance = shown.factors.rupture_distance;
   return out;
 }

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "soilbin/core/file_util.h"
+#include "soilbin/core/numbers.h"
 #include "soilbin/core/strings.h"
 #include "soilbin/figure/figure.h"
 #include "soilbin/report/html_report.h"
@@ -26,8 +27,6 @@ bool HtmlReportOptions::IsValid(std::string* error) const {
 }
 
 namespace {
-
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string UnitSuffix(const ResponseValidation& rv) {
   return rv.unit.empty() ? "" : " (" + rv.unit + ")";
@@ -52,7 +51,7 @@ figure::Panel ParityPanel(const ValidationReport& r, const ResponseValidation& r
     points.y.push_back(s);
     if (sd > 0.0) {  // One series; NaN separates the bars.
       bars.x.insert(bars.x.end(), {y - sd, y + sd, y});
-      bars.y.insert(bars.y.end(), {s, s, kNan});
+      bars.y.insert(bars.y.end(), {s, s, kNaN});
     }
     lo = std::min({lo, y - sd, s});
     hi = std::max({hi, y + sd, s});
