@@ -268,6 +268,13 @@ function(soilbin_test)
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} soilbin_test_util GTest::gtest
                         GTest::gtest_main soilbin_build_flags)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
+  # Under the sanitizers the test files themselves compile at -O0 (the last -O wins): their own
+  # work is setup and assertions, still instrumented by ASan and UBSan, while the code under
+  # test, the libraries and the tools, keeps the preset's -O1. Half the compile CPU of a test
+  # file (docs/reliability.md, "What CI costs").
+  if(SOILBIN_SANITIZE)
+    target_compile_options(${ARG_NAME} PRIVATE -O0)
+  endif()
   set_property(GLOBAL APPEND PROPERTY SOILBIN_PCH_test_TARGETS ${ARG_NAME})
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "SOILBIN_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
