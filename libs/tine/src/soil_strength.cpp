@@ -12,8 +12,6 @@
 
 namespace soilbin::tine {
 
-namespace {}
-
 Result<MohrCoulombFit> FitMohrCoulomb(const std::vector<double>& sigma,
                                       const std::vector<double>& tau) {
   if (sigma.size() != tau.size())
