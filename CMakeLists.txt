@@ -19,8 +19,8 @@ option(SOILBIN_UNITY "Unity build: each target's files compiled 16 at a time as 
 
 # A unity build compiles up to 16 of a target's .cpp files as one translation unit, so the
 # headers and the inline and template code they share (std, {fmt}, GoogleTest, json) are parsed
-# and optimised once per batch instead of once per file: the CI presets' compile CPU falls by
-# about a quarter (docs/reliability.md, "What CI costs"). The code is the same; what it asks of
+# and optimised once per batch instead of once per file: the asan preset's compile CPU fell to
+# 0.73 of file by file on 29 targets (docs/reliability.md, "What CI costs"; ci not measured apart). The code is the same; what it asks of
 # the sources is that two files of one target never define the same name in an anonymous
 # namespace (shared constants live in soilbin/core/numbers.h). A file that must keep its own
 # names (the DEM effect plug-ins, each with its Param and kParams) or its own flags (those with

@@ -270,8 +270,8 @@ function(soilbin_test)
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests")
   # Under the sanitizers the test files themselves compile at -O0 (the last -O wins): their own
   # work is setup and assertions, still instrumented by ASan and UBSan, while the code under
-  # test, the libraries and the tools, keeps the preset's -O1. Half the compile CPU of a test
-  # file (docs/reliability.md, "What CI costs").
+  # test, the libraries and the tools, keeps the preset's -O1. Measured: 0.49 of the compile CPU
+  # on one test batch, 0.70 over all test files in a clean clone (docs/reliability.md).
   if(SOILBIN_SANITIZE)
     target_compile_options(${ARG_NAME} PRIVATE -O0)
   endif()

@@ -10,7 +10,7 @@ namespace soilbin {
 
 // "No value": a missing or undefined number (an empty CSV cell, a statistic of too few values).
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Radians per degree (angles are stored in degrees in configurations, radians in the physics).
+// Radians per degree and degrees per radian (angles given in degrees, trigonometry in radians).
 inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
