@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -140,6 +142,95 @@ TEST(DiagnoseNoiseModel, JointFitStandardErrorsAreThoseOfTheTwoColumnTheory) {
   // Identical columns: the joint strengths are not determined.
   const JointFit same = FitJointly({f1, f1}, {1, 1}, r);
   EXPECT_TRUE(std::isinf(same.theta_se[0]));
+}
+
+// Noisy fingerprints (errors in variables): each observed column is its true fingerprint plus
+// the difference of two DEM runs' errors (its own and the baseline's, variance s² each in SE
+// units), and r carries the baseline's error with the opposite sign. The joint moment estimator
+// (JointNoise) is unbiased where least squares is diluted towards 0, and its sandwich errors
+// are the strengths' scatter over many draws, so θ ± 1.96 SE covers the truth at about 95 %.
+TEST(DiagnoseNoiseModel, JointFitWithNoisyFingerprintsIsUnbiasedAndItsErrorsAreItsScatter) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 30, draws = 4000;
+  const double s2 = 0.3, truth[2] = {1.5, 2.0};
+  std::vector<double> t1(n), t2(n);
+  for (int i = 0; i < n; ++i) {
+    t1[i] = 3.0 + 1.5 * std::sin(0.7 * i);
+    t2[i] = 2.5 * std::cos(0.4 * i) + 0.05 * i;
+  }
+  JointNoise noise;
+  noise.v.assign(n, 2.0 * s2);
+  noise.noisy = {1, 1};
+  double sum[2] = {0, 0}, sum2[2] = {0, 0}, se_sum[2] = {0, 0}, lin_sum[2] = {0, 0};
+  int covered = 0, lin_covered = 0;
+  for (int k = 0; k < draws; ++k) {
+    std::vector<double> f1(n), f2(n), r(n);
+    for (int i = 0; i < n; ++i) {
+      const double e0 = std::sqrt(s2) * normal(rng);
+      f1[i] = t1[i] + std::sqrt(s2) * normal(rng) - e0;
+      f2[i] = t2[i] + std::sqrt(s2) * normal(rng) - e0;
+      r[i] = truth[0] * t1[i] + truth[1] * t2[i] + std::sqrt(1.0 - s2) * normal(rng) - e0;
+    }
+    const JointFit j = FitJointly({f1, f2}, {0, 0}, r, noise);
+    const JointFit lin = FitJointly({f1, f2}, {0, 0}, r);
+    ASSERT_EQ(j.theta.size(), 2u);
+    for (int c = 0; c < 2; ++c) {
+      sum[c] += j.theta[c];
+      sum2[c] += j.theta[c] * j.theta[c];
+      se_sum[c] += j.theta_se[c];
+      lin_sum[c] += lin.theta[c];
+      covered += std::abs(j.theta[c] - truth[c]) <= 1.96 * j.theta_se[c];
+      lin_covered += std::abs(lin.theta[c] - truth[c]) <= 1.96 * lin.theta_se[c];
+    }
+  }
+  for (int c = 0; c < 2; ++c) {
+    const double mean = sum[c] / draws, sd = std::sqrt(sum2[c] / draws - mean * mean);
+    std::printf("θ%d: truth %.2f, mean %.3f (least squares %.3f), SD %.3f, mean SE %.3f\n", c + 1,
+                truth[c], mean, lin_sum[c] / draws, sd, se_sum[c] / draws);
+    EXPECT_NEAR(mean, truth[c], 0.03 * truth[c]) << c;
+    EXPECT_NEAR(se_sum[c] / draws, sd, 0.1 * sd) << c;
+  }
+  const double rate = covered / (2.0 * draws), lin_rate = lin_covered / (2.0 * draws);
+  std::printf("noisy columns: θ ± 1.96 SE covers %.3f (least squares %.3f)\n", rate, lin_rate);
+  // Measured: θ₁ 1.504 (least squares 1.472), θ₂ 2.046 (1.699); SE 0.135 and 0.260 against the
+  // SDs 0.135 and 0.278; coverage 0.951 against least squares' 0.481.
+  EXPECT_NEAR(rate, 0.95, 0.02);
+  EXPECT_LT(lin_rate, 0.8);
+  // Exact columns (v = 0) with the noise struct given: the linear fit to the bit.
+  JointNoise zero = noise;
+  zero.v.assign(n, 0.0);
+  const JointFit a = FitJointly({t1, t2}, {0, 0}, t1, zero), b = FitJointly({t1, t2}, {0, 0}, t1);
+  EXPECT_EQ(a.theta, b.theta);
+  EXPECT_EQ(a.theta_se, b.theta_se);
+  // A fingerprint within its own noise (XᵀX − S not positive definite): no error is claimed.
+  JointNoise loud = noise;
+  loud.v.assign(n, 50.0);
+  const JointFit lost = FitJointly({t1, t2}, {0, 0}, t1, loud);
+  EXPECT_TRUE(std::isinf(lost.theta_se[0]) && std::isinf(lost.theta_se[1]));
+}
+
+// The strengths' degrees of freedom when the bed's τ is estimated from ν runs: one column f and
+// a whitened bed loading b give θ̂ = f·r/|f|² with the bed's share w = (f·b)²/|f|² of its
+// variance 1/|f|², so ν_θ = ν/w² (Satterthwaite), the gate's shift-test formula; without a bed
+// (or τ known) the normal's.
+TEST(DiagnoseNoiseModel, JointFitDegreesOfFreedomAreTheBedsSatterthwaite) {
+  const std::vector<double> f{2.0, 1.0, 0.5, 1.5}, b{0.3, 0.4, 0.2, 0.1}, r{1, 0, 1, 0};
+  JointNoise noise;
+  noise.bed = {b};
+  noise.bed_dof = {4.0};
+  double ff = 0, fb = 0;
+  for (int i = 0; i < 4; ++i) {
+    ff += f[i] * f[i];
+    fb += f[i] * b[i];
+  }
+  const double w = fb * fb / ff;
+  const JointFit j = FitJointly({f}, {1}, r, noise);
+  EXPECT_NEAR(j.theta_dof[0], 4.0 / (w * w), 1e-9 * 4.0 / (w * w));
+  EXPECT_NEAR(j.theta_se[0], 1.0 / std::sqrt(ff), 1e-12);
+  EXPECT_TRUE(std::isinf(FitJointly({f}, {1}, r).theta_dof[0]));
+  noise.bed_dof = {std::numeric_limits<double>::infinity()};
+  EXPECT_TRUE(std::isinf(FitJointly({f}, {1}, r, noise).theta_dof[0]));
 }
 
 TEST(DiagnoseNoiseModel, NoncentralChiSquareTailMatchesTheNormalForOneDof) {
@@ -492,49 +583,121 @@ TEST(DiagnoseCases, UnofferedEffectsOnTheSamePairAndTheCatalogueRangeAreSaid) {
       << d3.value().summary;
 }
 
+// The two-sided 95 % critical value of Student's t with ν dof (the normal's 1.96 at ν = ∞).
+double TCritical95(double dof) {
+  double lo = 0.0, hi = 1.0;
+  while (StudentTwoSidedP(hi, dof) > 0.05) hi *= 2.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (StudentTwoSidedP(mid, dof) > 0.05 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// What the last step of a two-effect session shows: were both found, and do its joint 95 %
+// intervals (θ ± t_ν·SE, the step's own dof; and θ ± 1.96 SE, τ taken as known) cover the truth.
+struct TwoStepTally {
+  int both = 0, intervals = 0, covered_t = 0, covered_normal = 0;
+  std::string example;
+  void Add(const Diagnosis& dx, const std::vector<std::pair<std::string, double>>& truth) {
+    std::vector<bool> found(truth.size(), false);
+    for (const auto& s : dx.steps)
+      for (std::size_t k = 0; k < truth.size(); ++k)
+        found[k] = found[k] || s.name == truth[k].first;
+    if (dx.steps.size() < 2 || std::find(found.begin(), found.end(), false) != found.end()) return;
+    ++both;
+    if (example.empty()) example = dx.summary;
+    const DiagnosisStep& last = dx.steps.back();
+    ASSERT_EQ(last.theta_dof.size(), last.names.size());
+    for (std::size_t j = 0; j < last.names.size(); ++j) {
+      double value = 0.0;
+      for (const auto& [name, theta] : truth)
+        if (last.names[j] == name) value = theta;
+      const double miss = std::abs(last.theta[j] - value);
+      ++intervals;
+      if (miss <= TCritical95(last.theta_dof[j]) * last.theta_se[j]) ++covered_t;
+      if (miss <= 1.96 * last.theta_se[j]) ++covered_normal;
+    }
+  }
+};
+
 TEST(DiagnoseCases, TwoEffectsAreFoundInTwoSteps) {
   const int trials = 30;
-  int both = 0, covered = 0, intervals = 0;
-  std::string example;
+  TwoStepTally tally;
+  const std::vector<std::pair<std::string, double>> truth{{"tool_adhesion", 4.0},
+                                                          {"rate_damping", 3.0}};
   for (int t = 0; t < trials; ++t) {
     SyntheticSpec spec = OtherPacking(50000 + t);
     spec.candidates = WithRecalibrations();
-    spec.hidden = "tool_adhesion";
-    spec.hidden_theta = 4.0;
-    spec.hidden_more = {{"rate_damping", 3.0}};
+    spec.hidden = truth[0].first;
+    spec.hidden_theta = truth[0].second;
+    spec.hidden_more = {truth[1]};
     const auto syn = MakeSynthetic(spec);
     auto d = Diagnose(syn.dataset, LabIsDem());
     ASSERT_TRUE(d.ok());
-    const Diagnosis& dx = d.value();
-    bool adhesion = false, damping = false;
-    for (const auto& s : dx.steps) {
-      adhesion = adhesion || s.name == "tool_adhesion";
-      damping = damping || s.name == "rate_damping";
-    }
-    if (adhesion && damping && dx.steps.size() >= 2) {
-      ++both;
-      if (example.empty()) example = dx.summary;
-      // The last step's joint strengths and their standard errors (θ ± 1.96 SE). Measured: they
-      // cover the truth in 48/60, below the nominal 95 %: the SE takes τ as known (it has 4
-      // dof here) and a spurious further step (a shift) pulls the others. The bound is a floor
-      // against a gross error, not the nominal rate.
-      const DiagnosisStep& last = dx.steps.back();
-      for (std::size_t j = 0; j < last.names.size(); ++j) {
-        const double truth = last.names[j] == "tool_adhesion"  ? 4.0
-                             : last.names[j] == "rate_damping" ? 3.0
-                                                               : 0.0;
-        ++intervals;
-        if (std::abs(last.theta[j] - truth) <= 1.96 * last.theta_se[j]) ++covered;
-      }
-    }
+    tally.Add(d.value(), truth);
   }
   std::printf(
       "tool_adhesion 4 + rate_damping 3: both found in steps %d/%d; the last step's 95 %% "
-      "intervals cover the truth %d/%d\n  e.g. %s\n",
-      both, trials, covered, intervals, example.c_str());
-  EXPECT_GE(both, 24);
-  EXPECT_GE(covered, 0.7 * intervals);
-  EXPECT_NE(example.find("step 2"), std::string::npos);
+      "intervals cover the truth %d/%d with the bed's dof (%d/%d with the normal's 1.96)\n"
+      "  e.g. %s\n",
+      tally.both, trials, tally.covered_t, tally.intervals, tally.covered_normal, tally.intervals,
+      tally.example.c_str());
+  // Measured: 28/30 found; the intervals cover the truth 48/60 with 1.96 SE (τ taken as known;
+  // it has 4 dof here) and more with t_ν. What stays below the nominal 95 % is a spurious further
+  // step (a shift) that pulls the others. The bounds are floors against a gross error.
+  EXPECT_GE(tally.both, 24);
+  EXPECT_GE(tally.covered_normal, 0.7 * tally.intervals);
+  EXPECT_NE(tally.example.find("step 2"), std::string::npos);
+  EXPECT_NE(tally.example.find(" dof)"), std::string::npos) << tally.example;
+}
+
+// The same two effects when the fingerprints carry their own DEM noise (each fingerprint run
+// scatters like a run on another seed, ρ = 0): the steps' joint strengths come from the
+// errors-in-variables estimator and its sandwich errors (FitJointly with JointNoise). The linear
+// joint fit on those fingerprints (ρ = 1 on the same sessions) is diluted towards 0 and its
+// errors leave out the fingerprints' noise, so its intervals miss the truth far more often.
+TEST(DiagnoseCases, TwoEffectsWithNoisyFingerprintsHaveJointErrorsThatCarryTheirNoise) {
+  const int trials = 30;
+  TwoStepTally corrected, linear;
+  const std::vector<std::pair<std::string, double>> truth{{"liquid_bridge", 1.5},
+                                                          {"rate_damping", 1.5}};
+  DiagnosisOptions rho0 = LabIsDem();
+  rho0.fingerprint_correlation = 0.0;
+  for (int t = 0; t < trials; ++t) {
+    SyntheticSpec spec = OtherPacking(52000 + t);
+    // Without hysteretic_spring, liquid_bridge's look-alike (the steps would name either).
+    spec.candidates = {"liquid_bridge", "rate_damping", "tool_adhesion", "soil_friction",
+                       "tool_friction"};
+    spec.fingerprint_noise = true;
+    spec.dem_cv = 0.01;  // Fingerprints well above their noise: where ρ = 0 is meant for.
+    spec.hidden = truth[0].first;
+    spec.hidden_theta = truth[0].second;
+    spec.hidden_more = {truth[1]};
+    const auto syn = MakeSynthetic(spec);
+    auto d = Diagnose(syn.dataset, rho0);
+    ASSERT_TRUE(d.ok());
+    corrected.Add(d.value(), truth);
+    auto dl = Diagnose(syn.dataset, LabIsDem());
+    ASSERT_TRUE(dl.ok());
+    linear.Add(dl.value(), truth);
+  }
+  std::printf(
+      "noisy fingerprints, liquid_bridge 1.5 + rate_damping 1.5: errors-in-variables found %d/%d, "
+      "intervals cover %d/%d (t) %d/%d (1.96); linear found %d/%d, cover %d/%d (t) %d/%d (1.96)\n"
+      "  e.g. %s\n",
+      corrected.both, trials, corrected.covered_t, corrected.intervals, corrected.covered_normal,
+      corrected.intervals, linear.both, trials, linear.covered_t, linear.intervals,
+      linear.covered_normal, linear.intervals, corrected.example.c_str());
+  EXPECT_GE(corrected.both, 20);
+  ASSERT_GT(corrected.intervals, 0);
+  ASSERT_GT(linear.intervals, 0);
+  const double rate = static_cast<double>(corrected.covered_t) / corrected.intervals;
+  const double rate_linear = static_cast<double>(linear.covered_t) / linear.intervals;
+  // Measured (seeds 52000+): found 26/30 both ways; the intervals cover 48/58 (0.83) against
+  // the linear fit's 27/58 (0.47), whose strengths are diluted towards 0.
+  EXPECT_GE(rate, 0.75);
+  EXPECT_GE(rate, rate_linear + 0.2);
 }
 
 // The second step when the misfit left after the first passes the omnibus test (issue 18's DEM

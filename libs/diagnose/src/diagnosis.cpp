@@ -354,91 +354,214 @@ std::vector<double> Whiten(const std::vector<double>& x, const std::vector<doubl
   return y;
 }
 
+namespace {
+
+using Matrix = std::vector<std::vector<double>>;
+
+// Solves A x = rhs (A small and square) by Gaussian elimination with partial pivoting; false
+// when A is singular to the relative tolerance 1e-12 of its first diagonal entry.
+bool SolveSmall(Matrix A, std::vector<double> rhs, std::vector<double>* x) {
+  const int q = static_cast<int>(A.size());
+  const double scale = q > 0 ? 1.0 + std::abs(A[0][0]) : 1.0;
+  for (int c = 0; c < q; ++c) {
+    int piv = c;
+    for (int a = c + 1; a < q; ++a)
+      if (std::abs(A[a][c]) > std::abs(A[piv][c])) piv = a;
+    std::swap(A[c], A[piv]);
+    std::swap(rhs[c], rhs[piv]);
+    if (!(std::abs(A[c][c]) > 1e-12 * scale)) return false;
+    for (int a = 0; a < q; ++a) {
+      if (a == c) continue;
+      const double m = A[a][c] / A[c][c];
+      for (int b = c; b < q; ++b) A[a][b] -= m * A[c][b];
+      rhs[a] -= m * rhs[c];
+    }
+  }
+  x->assign(q, 0.0);
+  for (int a = 0; a < q; ++a) (*x)[a] = rhs[a] / A[a][a];
+  return true;
+}
+
+// A⁻¹ by Gauss–Jordan; false when A is singular (as SolveSmall).
+bool InvertSmall(const Matrix& A, Matrix* inverse) {
+  const int p = static_cast<int>(A.size());
+  Matrix& inv = *inverse;
+  inv.assign(p, std::vector<double>(p, 0.0));
+  for (int j = 0; j < p; ++j) {
+    std::vector<double> e(p, 0.0), x;
+    e[j] = 1.0;
+    if (!SolveSmall(A, e, &x)) return false;
+    for (int a = 0; a < p; ++a) inv[a][j] = x[a];
+  }
+  return true;
+}
+
+// Whether a symmetric A is positive definite (Cholesky succeeds).
+bool PositiveDefinite(Matrix A) {
+  const int p = static_cast<int>(A.size());
+  for (int c = 0; c < p; ++c) {
+    double d = A[c][c];
+    for (int k = 0; k < c; ++k) d -= A[c][k] * A[c][k];
+    if (!(d > 1e-12 * (1.0 + std::abs(A[0][0])))) return false;
+    A[c][c] = std::sqrt(d);
+    for (int a = c + 1; a < p; ++a) {
+      double x = A[a][c];
+      for (int k = 0; k < c; ++k) x -= A[a][k] * A[c][k];
+      A[a][c] = x / A[c][c];
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 JointFit FitJointly(const std::vector<std::vector<double>>& cols,
-                    const std::vector<char>& is_signed, const std::vector<double>& r) {
+                    const std::vector<char>& is_signed, const std::vector<double>& r,
+                    const JointNoise& noise) {
   const int p = static_cast<int>(cols.size());
-  JointFit best;
-  best.theta.assign(p, 0.0);
-  best.chi2 = 0.0;
-  for (double x : r) best.chi2 += x * x;
-  // Active sets: every subset of the one-sided columns may be held at 0.
-  std::vector<int> one_sided;
-  for (int j = 0; j < p; ++j)
-    if (!is_signed[j]) one_sided.push_back(j);
-  const int subsets = 1 << one_sided.size();
-  for (int mask = 0; mask < subsets; ++mask) {
-    std::vector<int> free;
-    for (int j = 0; j < p; ++j) {
-      const auto it = std::find(one_sided.begin(), one_sided.end(), j);
-      if (it != one_sided.end() && (mask >> (it - one_sided.begin())) & 1) continue;
-      free.push_back(j);
+  const std::size_t n = r.size();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The noise terms (JointNoise): S, s and whether there are any.
+  std::vector<char> noisy(p, 0);
+  double half_v = 0.0;  // Σ_i v_i / 2.
+  for (std::size_t i = 0; i < noise.v.size() && i < n; ++i) half_v += 0.5 * noise.v[i];
+  bool has_noise = false;
+  for (int j = 0; j < p; ++j) {
+    noisy[j] = half_v > 0.0 && j < static_cast<int>(noise.noisy.size()) && noise.noisy[j];
+    has_noise = has_noise || noisy[j];
+  }
+  Matrix G(p, std::vector<double>(p, 0.0)), A;
+  std::vector<double> xr(p, 0.0), rhs;
+  for (int a = 0; a < p; ++a) {
+    for (int b = 0; b < p; ++b)
+      for (std::size_t i = 0; i < n; ++i) G[a][b] += cols[a][i] * cols[b][i];
+    for (std::size_t i = 0; i < n; ++i) xr[a] += cols[a][i] * r[i];
+  }
+  A = G;
+  rhs = xr;
+  if (has_noise) {
+    for (int a = 0; a < p; ++a) {
+      if (!noisy[a]) continue;
+      rhs[a] -= half_v;
+      for (int b = 0; b < p; ++b)
+        if (noisy[b]) A[a][b] -= half_v * (a == b ? 2.0 : 1.0);
     }
-    const int q = static_cast<int>(free.size());
-    if (q == 0) continue;
-    // Normal equations (q ≤ a few), Gaussian elimination with partial pivoting.
-    std::vector<std::vector<double>> A(q, std::vector<double>(q + 1, 0.0));
-    for (int a = 0; a < q; ++a) {
-      for (int b = 0; b < q; ++b)
-        for (std::size_t i = 0; i < r.size(); ++i) A[a][b] += cols[free[a]][i] * cols[free[b]][i];
-      for (std::size_t i = 0; i < r.size(); ++i) A[a][q] += cols[free[a]][i] * r[i];
+    // A fingerprint within its own noise: no corrected strengths (the linear fit, SE infinite).
+    if (!PositiveDefinite(A)) {
+      JointFit exact = FitJointly(cols, is_signed, r);
+      exact.theta_se.assign(p, kInf);
+      exact.theta_dof.assign(p, kInf);
+      return exact;
     }
-    bool singular = false;
-    for (int c = 0; c < q && !singular; ++c) {
-      int piv = c;
-      for (int a = c + 1; a < q; ++a)
-        if (std::abs(A[a][c]) > std::abs(A[piv][c])) piv = a;
-      std::swap(A[c], A[piv]);
-      if (!(std::abs(A[c][c]) > 1e-12 * (1.0 + std::abs(A[0][0])))) singular = true;
-      for (int a = 0; a < q && !singular; ++a) {
-        if (a == c) continue;
-        const double m = A[a][c] / A[c][c];
-        for (int b = c; b <= q; ++b) A[a][b] -= m * A[c][b];
-      }
-    }
-    if (singular) continue;
-    std::vector<double> theta(p, 0.0);
-    bool feasible = true;
-    for (int a = 0; a < q; ++a) {
-      theta[free[a]] = A[a][q] / A[a][a];
-      if (!is_signed[free[a]] && theta[free[a]] < 0.0) feasible = false;
-    }
-    if (!feasible) continue;
+  }
+  const auto plain_chi2 = [&](const std::vector<double>& theta) {
     double chi2 = 0.0;
-    for (std::size_t i = 0; i < r.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       double e = r[i];
       for (int j = 0; j < p; ++j) e -= theta[j] * cols[j][i];
       chi2 += e * e;
     }
-    if (chi2 < best.chi2) {
-      best.chi2 = chi2;
-      best.theta = theta;
+    return chi2;
+  };
+  // The strengths with the columns of `free` free and the others at 0; false if singular or a
+  // one-sided strength comes out negative.
+  const auto solve = [&](const std::vector<int>& free, std::vector<double>* theta) {
+    const int q = static_cast<int>(free.size());
+    Matrix Af(q, std::vector<double>(q));
+    std::vector<double> bf(q), x;
+    for (int a = 0; a < q; ++a) {
+      for (int b = 0; b < q; ++b) Af[a][b] = A[free[a]][free[b]];
+      bf[a] = rhs[free[a]];
+    }
+    if (!SolveSmall(Af, bf, &x)) return false;
+    theta->assign(p, 0.0);
+    for (int a = 0; a < q; ++a) {
+      (*theta)[free[a]] = x[a];
+      if (!is_signed[free[a]] && x[a] < 0.0) return false;
+    }
+    return true;
+  };
+  JointFit best;
+  best.theta.assign(p, 0.0);
+  best.chi2 = plain_chi2(best.theta);
+  std::vector<int> all(p);
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<double> theta;
+  if (has_noise && solve(all, &theta)) {
+    // The corrected estimator does not minimise Σe²: the full set when it is feasible.
+    best.theta = theta;
+    best.chi2 = plain_chi2(theta);
+  } else {
+    // Active sets: every subset of the one-sided columns may be held at 0; the least Σe².
+    std::vector<int> one_sided;
+    for (int j = 0; j < p; ++j)
+      if (!is_signed[j]) one_sided.push_back(j);
+    const int subsets = 1 << one_sided.size();
+    for (int mask = 0; mask < subsets; ++mask) {
+      std::vector<int> free;
+      for (int j = 0; j < p; ++j) {
+        const auto it = std::find(one_sided.begin(), one_sided.end(), j);
+        if (it != one_sided.end() && (mask >> (it - one_sided.begin())) & 1) continue;
+        free.push_back(j);
+      }
+      if (free.empty() || !solve(free, &theta)) continue;
+      const double chi2 = plain_chi2(theta);
+      if (chi2 < best.chi2) {
+        best.chi2 = chi2;
+        best.theta = theta;
+      }
     }
   }
-  // The standard errors: the diagonal of (XᵀX)⁻¹ over all columns, by Gauss–Jordan on [XᵀX | I].
-  best.theta_se.assign(p, std::numeric_limits<double>::infinity());
-  std::vector<std::vector<double>> G(p, std::vector<double>(2 * p, 0.0));
-  for (int a = 0; a < p; ++a) {
-    for (int b = 0; b < p; ++b)
-      for (std::size_t i = 0; i < r.size(); ++i) G[a][b] += cols[a][i] * cols[b][i];
-    G[a][p + a] = 1.0;
-  }
-  const double scale = p > 0 ? 1.0 + std::abs(G[0][0]) : 1.0;
-  for (int c = 0; c < p; ++c) {
-    int piv = c;
-    for (int a = c + 1; a < p; ++a)
-      if (std::abs(G[a][c]) > std::abs(G[piv][c])) piv = a;
-    std::swap(G[c], G[piv]);
-    if (!(std::abs(G[c][c]) > 1e-12 * scale)) return best;
-    const double inv = 1.0 / G[c][c];
-    for (double& x : G[c]) x *= inv;
-    for (int a = 0; a < p; ++a) {
-      if (a == c) continue;
-      const double m = G[a][c];
-      for (int b = 0; b < 2 * p; ++b) G[a][b] -= m * G[c][b];
+  // The standard errors of the unconstrained fit: Cov = A⁻¹ M A⁻¹ (M = G without noise).
+  best.theta_se.assign(p, kInf);
+  best.theta_dof.assign(p, kInf);
+  Matrix Ainv;
+  if (p == 0 || !InvertSmall(A, &Ainv)) return best;
+  Matrix M = G;
+  if (has_noise) {
+    std::vector<double> theta_u;
+    if (!solve(all, &theta_u)) {  // Infeasible unconstrained: its values all the same.
+      theta_u.assign(p, 0.0);
+      for (int a = 0; a < p; ++a)
+        for (int b = 0; b < p; ++b) theta_u[a] += Ainv[a][b] * rhs[b];
+    }
+    double sum = 0.0, sq = 0.0;
+    for (int j = 0; j < p; ++j)
+      if (noisy[j]) {
+        sum += theta_u[j];
+        sq += theta_u[j] * theta_u[j];
+      }
+    const double q = (1.0 - sum) * (1.0 - sum) + sq - 1.0;
+    for (auto& row : M) std::fill(row.begin(), row.end(), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vi = i < noise.v.size() ? noise.v[i] : 0.0;
+      const double V = std::max(0.0, 1.0 + 0.5 * vi * q);
+      for (int a = 0; a < p; ++a)
+        for (int b = 0; b < p; ++b) M[a][b] += cols[a][i] * cols[b][i] * V;
     }
   }
+  // L = A⁻¹Xᵀ: θ̃ = L r (rows l_j), for the bed's share of the variance.
+  Matrix L(p, std::vector<double>(n, 0.0));
   for (int j = 0; j < p; ++j)
-    if (G[j][p + j] > 0.0) best.theta_se[j] = std::sqrt(G[j][p + j]);
+    for (int b = 0; b < p; ++b)
+      for (std::size_t i = 0; i < n; ++i) L[j][i] += Ainv[j][b] * cols[b][i];
+  for (int j = 0; j < p; ++j) {
+    double var = 0.0;
+    for (int a = 0; a < p; ++a)
+      for (int b = 0; b < p; ++b) var += Ainv[j][a] * M[a][b] * Ainv[j][b];
+    if (!(var > 0.0)) continue;
+    best.theta_se[j] = std::sqrt(var);
+    double denom = 0.0;
+    for (std::size_t o = 0; o < noise.bed.size(); ++o) {
+      const double nu = o < noise.bed_dof.size() ? noise.bed_dof[o] : kInf;
+      if (!(nu > 0.0) || !std::isfinite(nu)) continue;
+      double lb = 0.0;
+      for (std::size_t i = 0; i < n && i < noise.bed[o].size(); ++i)
+        lb += L[j][i] * noise.bed[o][i];
+      denom += lb * lb * lb * lb / nu;
+    }
+    if (denom > 0.0) best.theta_dof[j] = var * var / denom;
+  }
   return best;
 }
 
@@ -1243,14 +1366,32 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
       return item < K ? ds.candidates[item].name : d.shifts[item - K].name;
     };
     std::vector<int> chosen{d.chosen >= 0 ? d.chosen : K + d.chosen_shift};
-    const auto joint = [&](const std::vector<int>& items) {
+    // The joint fits carry the fingerprints' noise (a shift's column is exact) and the bed's
+    // degrees of freedom: W a_o per output over the scoring cells.
+    JointNoise noise;
+    noise.v = w.v;
+    for (int o = 0; o < O; ++o) {
+      std::vector<double> ao(w.a.size(), 0.0);
+      for (std::size_t i = 0; i < ao.size(); ++i)
+        if (w.output_of[i] == o) ao[i] = w.a[i];
+      noise.bed.push_back(Whiten(ao, w.a, w.output_of));
+      const int nu = o < static_cast<int>(d.uncertainty.size()) ? d.uncertainty[o].bed_dof : 0;
+      noise.bed_dof.push_back(nu > 0 ? nu : std::numeric_limits<double>::infinity());
+    }
+    // The steps are chosen and tested on the linear joint fit (its Δχ² is the most a column can
+    // remove; the misfit left and its pattern are that fit's); the strengths and errors a step
+    // reports are the errors-in-variables fit's (the same when the fingerprints are exact).
+    const auto joint = [&](const std::vector<int>& items, bool with_noise = false) {
       std::vector<std::vector<double>> cols;
       std::vector<char> sg;
+      JointNoise n = noise;
+      if (!with_noise) n.v.clear();
       for (int it : items) {
         cols.push_back(column(it));
         sg.push_back(item_signed(it));
+        n.noisy.push_back(it < K);
       }
-      return FitJointly(cols, sg, w.r);
+      return FitJointly(cols, sg, w.r, n);
     };
     double chi2_before = d.chi2_scoring;
     JointFit jf = joint(chosen);
@@ -1260,8 +1401,10 @@ Status VerdictStage(const Dataset& ds, Diagnosis* dp) {
       step.candidate = chosen.back() < K ? chosen.back() : -1;
       step.shift_output = chosen.back() >= K ? chosen.back() - K : -1;
       for (int it : chosen) step.names.push_back(item_name(it));
-      step.theta = jf.theta;
-      step.theta_se = jf.theta_se;
+      const JointFit reported = joint(chosen, /*with_noise=*/true);
+      step.theta = reported.theta;
+      step.theta_se = reported.theta_se;
+      step.theta_dof = reported.theta_dof;
       step.chi2_before = chi2_before;
       step.chi2_after = jf.chi2;
       const double dchi = chi2_before - jf.chi2;

@@ -511,6 +511,7 @@ std::string FormatDiagnosisJson(const Dataset& ds, const Diagnosis& d,
                        {"joint", s.names},
                        {"theta", s.theta},
                        {"theta_se", s.theta_se},
+                       {"theta_dof", s.theta_dof},
                        {"chi2_before", s.chi2_before},
                        {"chi2_after", s.chi2_after},
                        {"p_added", s.p_added},
@@ -928,7 +929,8 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
       const DiagnosisStep& s = d.steps[i];
       std::vector<std::string> th;
       for (std::size_t j = 0; j < s.names.size(); ++j)
-        th.push_back(fmt::format("{} {} ± {}", s.names[j], Sig(s.theta[j]), Sig(s.theta_se[j])));
+        th.push_back(fmt::format("{} {} ± {}", s.names[j], Sig(s.theta[j]),
+                                 std::isfinite(s.theta_se[j]) ? Sig(s.theta_se[j]) : "∞"));
       rows.push_back({std::to_string(i + 1), s.name, Fix(s.chi2_before, 1), Fix(s.chi2_after, 1),
                       Sig(s.p_added), Sig(s.p_left), fmt::format("{}", fmt::join(th, ", "))});
     }

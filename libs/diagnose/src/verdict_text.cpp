@@ -244,7 +244,12 @@ std::string FormatVerdictText(const Dataset& ds, const Diagnosis& d) {
       const DiagnosisStep& s = d.steps[i];
       std::vector<std::string> th;
       for (std::size_t j = 0; j < s.names.size(); ++j)
-        th.push_back(fmt::format("{} θ = {:.3g} ± {:.2g}", s.names[j], s.theta[j], s.theta_se[j]));
+        th.push_back(fmt::format(
+            "{} θ = {:.3g} ± {}{}", s.names[j], s.theta[j],
+            std::isfinite(s.theta_se[j]) ? fmt::format("{:.2g}", s.theta_se[j]) : std::string("∞"),
+            j < s.theta_dof.size() && std::isfinite(s.theta_dof[j])
+                ? fmt::format(" ({:.0f} dof)", std::max(1.0, s.theta_dof[j]))
+                : std::string()));
       parts.push_back(fmt::format("step {}: {} (χ² {:.1f} → {:.1f}, p = {:.3g}; jointly {})", i + 1,
                                   s.name, s.chi2_before, s.chi2_after, s.p_added,
                                   fmt::join(th, ", ")));

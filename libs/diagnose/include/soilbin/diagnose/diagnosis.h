@@ -204,6 +204,7 @@ struct DiagnosisStep {
   std::vector<std::string> names;  // Everything in the joint fit after this step.
   std::vector<double> theta;       // Their joint strengths.
   std::vector<double> theta_se;    // Their standard errors (JointFit::theta_se).
+  std::vector<double> theta_dof;   // Student's dof of θ/SE (JointFit::theta_dof; ∞: normal).
   double chi2_before = 0.0, chi2_after = 0.0;  // χ² (GLS) before and after this step.
   double p_added = 1.0;                        // Significance of this step's Δχ².
   double p_left = 1.0;                         // P(χ²_{N−p} ≥ χ²_after): the misfit left.
@@ -388,19 +389,49 @@ std::string FormatVerdictText(const Dataset& dataset, const Diagnosis& diagnosis
 // of each entry are parallel. Cells outside the mask are returned unchanged.
 std::vector<double> Whiten(const std::vector<double>& x, const std::vector<double>& a,
                            const std::vector<int>& output_of, const std::vector<char>& mask = {});
-// The joint least-squares fit of several whitened fingerprints to r, θ ≥ 0 where !is_signed.
-// theta_se: the standard errors of the unconstrained joint fit, √[(XᵀX)⁻¹]_jj with X the
-// columns (r is in SE units, so these are in θ units): each strength's error with every other
-// strength free, whether or not the active set holds it at 0. Two columns at cosine c give
-// 1/(|f_j| √(1 − c²)). Infinity where XᵀX is singular. The fingerprints' own noise is not in it
-// (the linear fit, ρ = 1).
+// The joint fit of several whitened fingerprints to r, θ ≥ 0 where !is_signed (the steps).
+//
+// Exact columns (noise.v empty or zero, the default ρ = 1): least squares over the active sets,
+// theta_se = √[(XᵀX)⁻¹]_jj with X the columns (r is in SE units, so these are in θ units): each
+// strength's error with every other strength free, whether or not the active set holds it at 0.
+// Two columns at cosine c give 1/(|f_j| √(1 − c²)). Infinity where XᵀX is singular.
+//
+// Noisy fingerprints (noise.v the whitened v_i, noise.noisy marking the DEM fingerprints; a
+// shift's column is exact): the joint form of the single fit's moment estimator. Fingerprint j
+// is the difference of its run and the baseline's, so in SE units its noise per cell has
+// variance v_i, two fingerprints' noises covary by v_i/2 (the shared baseline), and each
+// fingerprint's noise covaries with r's by v_i/2. With S_jk = Σ_i v_i (1 + δ_jk)/2 and
+// s_j = Σ_i v_i/2 over the noisy columns,
+//   (XᵀX − S) θ̃ = Xᵀr − s,
+// solved over the active sets (the full set when it is feasible, else the feasible subset of
+// least plain Σ(r − Xθ)²); the standard errors are the sandwich of that estimating equation,
+//   Cov θ̃ = A⁻¹ [Σ_i x_i x_iᵀ V_i(θ̃)] A⁻¹,   A = XᵀX − S,
+//   V_i(θ) = 1 + (v_i/2)·[(1 − Σ_j θ_j)² + Σ_j θ_j² − 1]   (the sums over the noisy columns),
+// the variance of r_i − Σ θ_j x_ij when the baseline and every fingerprint run scatter
+// independently (one column: 1 + v_i θ(θ − 1), the single fit's). Where A is not positive
+// definite (a fingerprint within its own noise) the strengths are the linear fit's and every
+// standard error is infinite. With v = 0 everything is the exact case.
+//
+// theta_dof: Student's degrees of freedom of θ_j / SE_j when the bed's τ² of output o comes from
+// ν_o runs (noise.bed_dof; noise.bed the whitened loadings W a_o of output o over the cells):
+// θ̃ = L r with L = A⁻¹Xᵀ, whose variance has the bed's part Σ_o (l_j·W a_o)², so by
+// Satterthwaite ν_j = SE_j⁴ / Σ_o (l_j·W a_o)⁴/ν_o (the independent part's dof infinite; the
+// gate's shift test is the one-column case). Infinity without noise.bed.
+struct JointNoise {
+  std::vector<double> v;                 // Per cell (whitened), empty: exact columns.
+  std::vector<char> noisy;               // Per column: a DEM fingerprint (1) or exact (0).
+  std::vector<std::vector<double>> bed;  // Per output: W a_o over the cells.
+  std::vector<double> bed_dof;           // Per output: ν_o (0 or ∞: τ known).
+};
 struct JointFit {
   std::vector<double> theta;
   std::vector<double> theta_se;
-  double chi2 = 0.0;
+  std::vector<double> theta_dof;  // ∞ where τ is known or no bed is given.
+  double chi2 = 0.0;              // Plain Σ (r − Xθ)² at θ.
 };
 JointFit FitJointly(const std::vector<std::vector<double>>& columns,
-                    const std::vector<char>& is_signed, const std::vector<double>& r);
+                    const std::vector<char>& is_signed, const std::vector<double>& r,
+                    const JointNoise& noise = {});
 // P(|T_ν| > |t|) of Student's t (the normal's beyond 10⁶ dof).
 double StudentTwoSidedP(double t, double dof);
 // P(χ²_k(λ) > x), the noncentral χ² tail, as the Poisson mixture of central tails:
