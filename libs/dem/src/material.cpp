@@ -183,6 +183,7 @@ Status MaterialTable::Finalize(DampingCalibration calibration) {
               mb.name, kMaxEffectState));
         }
         Status st = ResolveEffectParameters(*e, given, bnd.params.data());
+        if (st.ok()) st = e->CheckStiffness(bnd.params.data(), m.e_star);
         if (!st.ok()) return st.WithContext(fmt::format("pair {}-{}", ma.name, mb.name));
         if (e->info().stage == EffectStage::kNormalLaw) ++normal_laws;
         if (std::find(active_effects_.begin(), active_effects_.end(), idx) ==

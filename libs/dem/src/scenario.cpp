@@ -254,7 +254,8 @@ Result<std::unique_ptr<Simulation>> BuildSimulation(const Scenario& s) {
     SOILBIN_ASSIGN_OR_RETURN(const int b, table.IndexOf(p.b));
     SOILBIN_RETURN_IF_ERROR(table.SetPair(a, b, p.properties));
   }
-  SOILBIN_RETURN_IF_ERROR(table.Finalize(s.options.damping));
+  if (Status st = table.Finalize(s.options.damping); !st.ok())
+    return s.source.empty() ? st : st.WithContext(s.source.string());
   auto sim = std::make_unique<Simulation>(table, s.options);
   // Geometry first: carving needs the meshes.
   std::vector<std::pair<std::shared_ptr<const TriangleMesh>, double>> carvers;

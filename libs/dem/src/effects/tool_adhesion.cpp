@@ -15,7 +15,18 @@
 //   stored U = sigma_a pi R* delta_max (delta_max / 2 - delta),   power_in = -F_a v_n,
 // continuous with the loading potential -sigma_a pi R* delta^2 / 2; what is left at separation,
 // sigma_a pi R* delta_max^2 / 2, is the work lost to pulling the patch off (dissipated).
+// The stiffness limit: with nothing else pressing, a touching particle is pulled in until the
+// Hertz force (4/3) E* sqrt(R*) delta^(3/2) balances sigma_a pi R* delta, at
+//   delta_eq / R* = (3 pi sigma_a / (4 E*))^2,
+// whatever the size. For sigma_a >= 4 E* / (3 pi) that is a radius or more: the particle is
+// pulled into the tool, which then drags a body of soil stuck inside its surface instead of
+// cutting it (issue 18's 10 MPa shank on the reduced-stiffness bin, E* 8.2 MPa: the draft fell by
+// 47 % and most ruptures vanished). CheckStiffness refuses that; the Hertz law's usual range,
+// delta <= 0.1 R*, ends at sigma_a = 0.134 E*.
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "effects/builtin_effects.h"
@@ -51,6 +62,20 @@ class ToolAdhesion final : public ContactEffect {
     info_.parameters = ParameterList<kNumParams>(kParams);
   }
   const EffectInfo& info() const override { return info_; }
+
+  Status CheckStiffness(const double* p, double e_star) const override {
+    const double sigma = p[kAdhesionStress];
+    if (!(sigma > 0.0) || !(e_star > 0.0)) return Status::Ok();
+    const double x = 3.0 * std::numbers::pi * sigma / (4.0 * e_star);
+    if (x * x < 1.0) return Status::Ok();
+    return InvalidArgumentError(fmt::format(
+        "tool_adhesion: adhesion_stress = {:g} Pa against the pair's E* = {:g} Pa pulls a "
+        "touching particle to an overlap of (3 pi sigma_a / (4 E*))^2 = {:.3g} radii before the "
+        "Hertz force holds it: it would be pulled into the tool. Keep adhesion_stress below "
+        "4 E* / (3 pi) = {:.4g} Pa (a tenth of a radius: {:.4g} Pa), or stiffen the pair",
+        sigma, e_star, x * x, 4.0 * e_star / (3.0 * std::numbers::pi),
+        4.0 * std::sqrt(0.1) * e_star / (3.0 * std::numbers::pi)));
+  }
 
   void Apply(const ContactFrame& f, const double* p, double* state, ContactTerms* terms,
              EffectEnergy* energy) const override {

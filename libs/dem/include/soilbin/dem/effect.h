@@ -172,6 +172,14 @@ class ContactEffect {
   // Checks a parameter set beyond the per-parameter ranges (e.g. relations between them).
   virtual Status Validate(const double* /*params*/) const { return Status::Ok(); }
 
+  // Checks a parameter set against the elastic law of the pair it is enabled on (e_star: the
+  // pair's effective Young's modulus E*, Pa): an error where the effect's forces would overwhelm
+  // the contact's stiffness (e.g. an attraction that pulls a particle deeper than its radius
+  // before the Hertz force can hold it). Called by MaterialTable::Finalize.
+  virtual Status CheckStiffness(const double* /*params*/, double /*e_star*/) const {
+    return Status::Ok();
+  }
+
   // Whether size_exponents make this parameter set scale-invariant; an error says why not (e.g.
   // a normal law whose stiffness the engine derives from E* with a non-Hertzian exponent).
   virtual Status CheckCoarseGraining(const double* /*params*/) const { return Status::Ok(); }
