@@ -147,9 +147,10 @@ TEST(DiagnoseNoiseModel, JointFitStandardErrorsAreThoseOfTheTwoColumnTheory) {
 // Noisy fingerprints (errors in variables): each observed column is its true fingerprint plus
 // the difference of two DEM runs' errors (its own and the baseline's, variance s² each in SE
 // units), and r carries the baseline's error with the opposite sign. The joint moment estimator
-// (JointNoise) is unbiased where least squares is diluted towards 0, and its sandwich errors
-// are the strengths' scatter over many draws, so θ ± 1.96 SE covers the truth at about 95 %.
-TEST(DiagnoseNoiseModel, JointFitWithNoisyFingerprintsIsUnbiasedAndItsErrorsAreItsScatter) {
+// (JointNoise) is consistent where least squares is biased (diluted towards 0, or pulled by the
+// shared baseline's noise), and its sandwich errors are the strengths' scatter over many draws,
+// so θ ± 1.96 SE covers the truth at about 95 %.
+TEST(DiagnoseNoiseModel, JointFitWithNoisyFingerprintsIsConsistentAndItsErrorsAreItsScatter) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int n = 30, draws = 4000;
@@ -188,13 +189,15 @@ TEST(DiagnoseNoiseModel, JointFitWithNoisyFingerprintsIsUnbiasedAndItsErrorsAreI
     const double mean = sum[c] / draws, sd = std::sqrt(sum2[c] / draws - mean * mean);
     std::printf("θ%d: truth %.2f, mean %.3f (least squares %.3f), SD %.3f, mean SE %.3f\n", c + 1,
                 truth[c], mean, lin_sum[c] / draws, sd, se_sum[c] / draws);
-    EXPECT_NEAR(mean, truth[c], 0.03 * truth[c]) << c;
-    EXPECT_NEAR(se_sum[c] / draws, sd, 0.1 * sd) << c;
+    // Consistent, with a small O(1/n) bias: at most half of least squares' on each strength.
+    EXPECT_LT(std::abs(mean - truth[c]), 0.5 * std::abs(lin_sum[c] / draws - truth[c])) << c;
+    EXPECT_NEAR(se_sum[c] / draws, sd, 0.05 * sd) << c;
   }
   const double rate = covered / (2.0 * draws), lin_rate = lin_covered / (2.0 * draws);
   std::printf("noisy columns: θ ± 1.96 SE covers %.3f (least squares %.3f)\n", rate, lin_rate);
-  // Measured: θ₁ 1.504 (least squares 1.472), θ₂ 2.046 (1.699); SE 0.135 and 0.260 against the
-  // SDs 0.135 and 0.278; coverage 0.951 against least squares' 0.481.
+  // Measured: θ₁ 1.504 (least squares 1.472), θ₂ 2.046 (1.699); SE 0.135 and 0.271 against the
+  // SDs 0.135 and 0.278 (0.260 without Isserlis' cross term); coverage 0.955 against least
+  // squares' 0.481.
   EXPECT_NEAR(rate, 0.95, 0.02);
   EXPECT_LT(lin_rate, 0.8);
   // Exact columns (v = 0) with the noise struct given: the linear fit to the bit.
@@ -208,6 +211,7 @@ TEST(DiagnoseNoiseModel, JointFitWithNoisyFingerprintsIsUnbiasedAndItsErrorsAreI
   loud.v.assign(n, 50.0);
   const JointFit lost = FitJointly({t1, t2}, {0, 0}, t1, loud);
   EXPECT_TRUE(std::isinf(lost.theta_se[0]) && std::isinf(lost.theta_se[1]));
+  EXPECT_EQ(lost.theta, b.theta);  // The linear fit's strengths.
 }
 
 // The strengths' degrees of freedom when the bed's τ is estimated from ν runs: one column f and
@@ -615,8 +619,11 @@ struct TwoStepTally {
         if (last.names[j] == name) value = theta;
       const double miss = std::abs(last.theta[j] - value);
       ++intervals;
-      if (miss <= TCritical95(last.theta_dof[j]) * last.theta_se[j]) ++covered_t;
-      if (miss <= 1.96 * last.theta_se[j]) ++covered_normal;
+      // An unbounded interval (the strengths within the fingerprints' noise) counts as a miss.
+      const double se = last.theta_se[j];
+      if (!std::isfinite(se)) continue;
+      if (miss <= TCritical95(last.theta_dof[j]) * se) ++covered_t;
+      if (miss <= 1.96 * se) ++covered_normal;
     }
   }
 };
@@ -694,7 +701,7 @@ TEST(DiagnoseCases, TwoEffectsWithNoisyFingerprintsHaveJointErrorsThatCarryTheir
   ASSERT_GT(linear.intervals, 0);
   const double rate = static_cast<double>(corrected.covered_t) / corrected.intervals;
   const double rate_linear = static_cast<double>(linear.covered_t) / linear.intervals;
-  // Measured (seeds 52000+): found 26/30 both ways; the intervals cover 48/58 (0.83) against
+  // Measured (seeds 52000+): found 26/30 both ways; the intervals cover 49/58 (0.84) against
   // the linear fit's 27/58 (0.47), whose strengths are diluted towards 0.
   EXPECT_GE(rate, 0.75);
   EXPECT_GE(rate, rate_linear + 0.2);

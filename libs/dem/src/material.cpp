@@ -155,6 +155,9 @@ Status MaterialTable::Finalize(DampingCalibration calibration) {
       });
       int state_offset = 0;
       int normal_laws = 0;
+      bool has_normal_law = false;
+      for (int idx : order)
+        has_normal_law |= catalogue.effects()[idx]->info().stage == EffectStage::kNormalLaw;
       for (int idx : order) {
         const ContactEffect* e = catalogue.effects()[idx].get();
         const EffectSetting* setting = nullptr;
@@ -183,7 +186,8 @@ Status MaterialTable::Finalize(DampingCalibration calibration) {
               mb.name, kMaxEffectState));
         }
         Status st = ResolveEffectParameters(*e, given, bnd.params.data());
-        if (st.ok()) st = e->CheckStiffness(bnd.params.data(), m.e_star);
+        // The Hertz stiffness E* resists an effect's pull only when no normal law replaces it.
+        if (st.ok() && !has_normal_law) st = e->CheckStiffness(bnd.params.data(), m.e_star);
         if (!st.ok()) return st.WithContext(fmt::format("pair {}-{}", ma.name, mb.name));
         if (e->info().stage == EffectStage::kNormalLaw) ++normal_laws;
         if (std::find(active_effects_.begin(), active_effects_.end(), idx) ==

@@ -118,11 +118,15 @@ Fit FitOne(const std::vector<double>& f, const std::vector<double>& r,
       fit.theta_u = (fit.b - 0.5 * sv / unit) / denom;
       fit.theta = clip(fit.theta_u);
       // Sandwich SE of the estimating equation Σ f_i e_i(θ) + Σ v_i (θ/u − ½)/u = 0, whose
-      // terms have variance f_i² V_i(θ) and whose slope is −denom.
+      // terms have variance f_i² V_i(θ) + c_i² (c_i = Cov(noise of f_i, e_i) = v_i(½ − θ/u)/u,
+      // Isserlis' cross term) and whose slope is −denom.
       double meat = 0.0;
       const double uu = fit.theta_u / unit;
-      for (std::size_t i = 0; i < f.size(); ++i)
-        if (mask[i]) meat += f[i] * f[i] * std::max(0.0, 1.0 + v[i] * uu * (uu - 1.0));
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        if (!mask[i]) continue;
+        const double c = 0.5 * v[i] * (1.0 - 2.0 * uu) / unit;
+        meat += f[i] * f[i] * std::max(0.0, 1.0 + v[i] * uu * (uu - 1.0)) + c * c;
+      }
       fit.se = std::sqrt(meat) / denom;
       const double half = std::sqrt((fit.theta - fit.theta_u) * (fit.theta - fit.theta_u) +
                                     o.profile_delta * fit.se * fit.se);
@@ -359,17 +363,16 @@ namespace {
 using Matrix = std::vector<std::vector<double>>;
 
 // Solves A x = rhs (A small and square) by Gaussian elimination with partial pivoting; false
-// when A is singular to the relative tolerance 1e-12 of its first diagonal entry.
+// when a pivot is below 1e-12 (1 + |A₀₀|), A₀₀ as it stands after the pivot's row swap.
 bool SolveSmall(Matrix A, std::vector<double> rhs, std::vector<double>* x) {
   const int q = static_cast<int>(A.size());
-  const double scale = q > 0 ? 1.0 + std::abs(A[0][0]) : 1.0;
   for (int c = 0; c < q; ++c) {
     int piv = c;
     for (int a = c + 1; a < q; ++a)
       if (std::abs(A[a][c]) > std::abs(A[piv][c])) piv = a;
     std::swap(A[c], A[piv]);
     std::swap(rhs[c], rhs[piv]);
-    if (!(std::abs(A[c][c]) > 1e-12 * scale)) return false;
+    if (!(std::abs(A[c][c]) > 1e-12 * (1.0 + std::abs(A[0][0])))) return false;
     for (int a = 0; a < q; ++a) {
       if (a == c) continue;
       const double m = A[a][c] / A[c][c];
@@ -382,17 +385,33 @@ bool SolveSmall(Matrix A, std::vector<double> rhs, std::vector<double>* x) {
   return true;
 }
 
-// A⁻¹ by Gauss–Jordan; false when A is singular (as SolveSmall).
+// A⁻¹ by Gauss–Jordan on [A | I] (rows normalised by their pivot); false when a pivot is below
+// 1e-12 (1 + |A₀₀|) of the A given.
 bool InvertSmall(const Matrix& A, Matrix* inverse) {
   const int p = static_cast<int>(A.size());
-  Matrix& inv = *inverse;
-  inv.assign(p, std::vector<double>(p, 0.0));
-  for (int j = 0; j < p; ++j) {
-    std::vector<double> e(p, 0.0), x;
-    e[j] = 1.0;
-    if (!SolveSmall(A, e, &x)) return false;
-    for (int a = 0; a < p; ++a) inv[a][j] = x[a];
+  Matrix G(p, std::vector<double>(2 * p, 0.0));
+  for (int a = 0; a < p; ++a) {
+    for (int b = 0; b < p; ++b) G[a][b] = A[a][b];
+    G[a][p + a] = 1.0;
   }
+  const double scale = p > 0 ? 1.0 + std::abs(A[0][0]) : 1.0;
+  for (int c = 0; c < p; ++c) {
+    int piv = c;
+    for (int a = c + 1; a < p; ++a)
+      if (std::abs(G[a][c]) > std::abs(G[piv][c])) piv = a;
+    std::swap(G[c], G[piv]);
+    if (!(std::abs(G[c][c]) > 1e-12 * scale)) return false;
+    const double inv = 1.0 / G[c][c];
+    for (double& x : G[c]) x *= inv;
+    for (int a = 0; a < p; ++a) {
+      if (a == c) continue;
+      const double m = G[a][c];
+      for (int b = 0; b < 2 * p; ++b) G[a][b] -= m * G[c][b];
+    }
+  }
+  inverse->assign(p, std::vector<double>(p, 0.0));
+  for (int a = 0; a < p; ++a)
+    for (int b = 0; b < p; ++b) (*inverse)[a][b] = G[a][p + b];
   return true;
 }
 
@@ -512,19 +531,20 @@ JointFit FitJointly(const std::vector<std::vector<double>>& cols,
       }
     }
   }
-  // The standard errors of the unconstrained fit: Cov = A⁻¹ M A⁻¹ (M = G without noise).
+  // The standard errors of the unconstrained fit: [G⁻¹]_jj for exact columns (the linear fit),
+  // Cov = A⁻¹ M A⁻¹ with noisy ones.
   best.theta_se.assign(p, kInf);
   best.theta_dof.assign(p, kInf);
   Matrix Ainv;
   if (p == 0 || !InvertSmall(A, &Ainv)) return best;
-  Matrix M = G;
+  std::vector<double> var(p);
+  for (int j = 0; j < p; ++j) var[j] = Ainv[j][j];
   if (has_noise) {
-    std::vector<double> theta_u;
-    if (!solve(all, &theta_u)) {  // Infeasible unconstrained: its values all the same.
-      theta_u.assign(p, 0.0);
-      for (int a = 0; a < p; ++a)
-        for (int b = 0; b < p; ++b) theta_u[a] += Ainv[a][b] * rhs[b];
-    }
+    // M = Σ_i [x_i x_iᵀ V_i(θ̃) + c_i c_iᵀ], c_ij = Cov(noise of x_ij, e_i) = (v_i/2)(1 − Σθ̃ − θ̃_j)
+    // for a noisy column (0 for an exact one), at the unconstrained θ̃ = A⁻¹(Xᵀr − s).
+    std::vector<double> theta_u(p, 0.0);
+    for (int a = 0; a < p; ++a)
+      for (int b = 0; b < p; ++b) theta_u[a] += Ainv[a][b] * rhs[b];
     double sum = 0.0, sq = 0.0;
     for (int j = 0; j < p; ++j)
       if (noisy[j]) {
@@ -532,12 +552,19 @@ JointFit FitJointly(const std::vector<std::vector<double>>& cols,
         sq += theta_u[j] * theta_u[j];
       }
     const double q = (1.0 - sum) * (1.0 - sum) + sq - 1.0;
-    for (auto& row : M) std::fill(row.begin(), row.end(), 0.0);
+    Matrix M(p, std::vector<double>(p, 0.0));
+    std::vector<double> c(p);
     for (std::size_t i = 0; i < n; ++i) {
       const double vi = i < noise.v.size() ? noise.v[i] : 0.0;
       const double V = std::max(0.0, 1.0 + 0.5 * vi * q);
+      for (int j = 0; j < p; ++j) c[j] = noisy[j] ? 0.5 * vi * (1.0 - sum - theta_u[j]) : 0.0;
       for (int a = 0; a < p; ++a)
-        for (int b = 0; b < p; ++b) M[a][b] += cols[a][i] * cols[b][i] * V;
+        for (int b = 0; b < p; ++b) M[a][b] += cols[a][i] * cols[b][i] * V + c[a] * c[b];
+    }
+    for (int j = 0; j < p; ++j) {
+      var[j] = 0.0;
+      for (int a = 0; a < p; ++a)
+        for (int b = 0; b < p; ++b) var[j] += Ainv[j][a] * M[a][b] * Ainv[j][b];
     }
   }
   // L = A⁻¹Xᵀ: θ̃ = L r (rows l_j), for the bed's share of the variance.
@@ -546,11 +573,8 @@ JointFit FitJointly(const std::vector<std::vector<double>>& cols,
     for (int b = 0; b < p; ++b)
       for (std::size_t i = 0; i < n; ++i) L[j][i] += Ainv[j][b] * cols[b][i];
   for (int j = 0; j < p; ++j) {
-    double var = 0.0;
-    for (int a = 0; a < p; ++a)
-      for (int b = 0; b < p; ++b) var += Ainv[j][a] * M[a][b] * Ainv[j][b];
-    if (!(var > 0.0)) continue;
-    best.theta_se[j] = std::sqrt(var);
+    if (!(var[j] > 0.0)) continue;
+    best.theta_se[j] = std::sqrt(var[j]);
     double denom = 0.0;
     for (std::size_t o = 0; o < noise.bed.size(); ++o) {
       const double nu = o < noise.bed_dof.size() ? noise.bed_dof[o] : kInf;
@@ -560,7 +584,7 @@ JointFit FitJointly(const std::vector<std::vector<double>>& cols,
         lb += L[j][i] * noise.bed[o][i];
       denom += lb * lb * lb * lb / nu;
     }
-    if (denom > 0.0) best.theta_dof[j] = var * var / denom;
+    if (denom > 0.0) best.theta_dof[j] = var[j] * var[j] / denom;
   }
   return best;
 }

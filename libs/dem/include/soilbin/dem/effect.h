@@ -175,7 +175,8 @@ class ContactEffect {
   // Checks a parameter set against the elastic law of the pair it is enabled on (e_star: the
   // pair's effective Young's modulus E*, Pa): an error where the effect's forces would overwhelm
   // the contact's stiffness (e.g. an attraction that pulls a particle deeper than its radius
-  // before the Hertz force can hold it). Called by MaterialTable::Finalize.
+  // before the Hertz force can hold it). Called by MaterialTable::Finalize on pairs whose normal
+  // force is Hertz's (not on a pair with a normal-law effect, whose stiffness is its own).
   virtual Status CheckStiffness(const double* /*params*/, double /*e_star*/) const {
     return Status::Ok();
   }

@@ -32,7 +32,9 @@
 // on a noisy f is biased towards 0 (regression dilution): E[f·r] = θ·F_true + Σv/2 and
 // E[f·f] = F_true + Σv. The strength is the moment estimator that removes both biases,
 //   θ̃_k = (b_k − Σv_i/2) / (F_k − Σv_i),  θ̂_k = max(0, θ̃_k),
-//   SE(θ_k) = √(Σ f_i² V_i(θ̃_k)) / (F_k − Σv_i)   (the sandwich of its estimating equation),
+//   SE(θ_k) = √(Σ [f_i² V_i(θ̃_k) + c_i²]) / (F_k − Σv_i),   c_i = v_i (½ − θ̃_k)
+// (the sandwich of its estimating equation; c_i, the covariance of f_i's noise with the residual's,
+// is Isserlis' cross term),
 // with the interval built as in the linear case from θ̃ and that SE (no strength and an
 // unbounded interval when F_k ≤ Σv_i: the fingerprint is within its own noise). The estimator
 // is consistent and, unlike a misfit Σe²/V(θ), cannot lower its objective by inflating V with a
@@ -202,9 +204,13 @@ struct DiagnosisStep {
   int candidate = -1;              // Index into Diagnosis::candidates, or −1 for a shift.
   int shift_output = -1;           // For a shift.
   std::vector<std::string> names;  // Everything in the joint fit after this step.
-  std::vector<double> theta;       // Their joint strengths.
-  std::vector<double> theta_se;    // Their standard errors (JointFit::theta_se).
-  std::vector<double> theta_dof;   // Student's dof of θ/SE (JointFit::theta_dof; ∞: normal).
+  // Their joint strengths: the errors-in-variables fit's where the fingerprints are noisy
+  // (ρ < 1; FitJointly with JointNoise), else the linear fit's. chi2_after, p_added, p_left and
+  // the residual pattern are always the linear fit's (the most the columns can remove), so with
+  // ρ < 1, Σ(r − Σθ_j f_j)² at these θ is not chi2_after.
+  std::vector<double> theta;
+  std::vector<double> theta_se;   // Their standard errors (JointFit::theta_se).
+  std::vector<double> theta_dof;  // Student's dof of θ/SE (JointFit::theta_dof; ∞: normal).
   double chi2_before = 0.0, chi2_after = 0.0;  // χ² (GLS) before and after this step.
   double p_added = 1.0;                        // Significance of this step's Δχ².
   double p_left = 1.0;                         // P(χ²_{N−p} ≥ χ²_after): the misfit left.
@@ -405,10 +411,12 @@ std::vector<double> Whiten(const std::vector<double>& x, const std::vector<doubl
 //   (XᵀX − S) θ̃ = Xᵀr − s,
 // solved over the active sets (the full set when it is feasible, else the feasible subset of
 // least plain Σ(r − Xθ)²); the standard errors are the sandwich of that estimating equation,
-//   Cov θ̃ = A⁻¹ [Σ_i x_i x_iᵀ V_i(θ̃)] A⁻¹,   A = XᵀX − S,
+//   Cov θ̃ = A⁻¹ [Σ_i x_i x_iᵀ V_i(θ̃) + c_i c_iᵀ] A⁻¹,   A = XᵀX − S,
 //   V_i(θ) = 1 + (v_i/2)·[(1 − Σ_j θ_j)² + Σ_j θ_j² − 1]   (the sums over the noisy columns),
-// the variance of r_i − Σ θ_j x_ij when the baseline and every fingerprint run scatter
-// independently (one column: 1 + v_i θ(θ − 1), the single fit's). Where A is not positive
+//   c_ij = (v_i/2)(1 − Σ_k θ_k − θ_j) for a noisy column, 0 for an exact one,
+// V_i the variance of r_i − Σ θ_j x_ij when the baseline and every fingerprint run scatter
+// independently, c_ij the covariance of column j's noise with it (one column: 1 + v_i θ(θ − 1)
+// and v_i(½ − θ), the single fit's). Where A is not positive
 // definite (a fingerprint within its own noise) the strengths are the linear fit's and every
 // standard error is infinite. With v = 0 everything is the exact case.
 //
@@ -416,7 +424,9 @@ std::vector<double> Whiten(const std::vector<double>& x, const std::vector<doubl
 // ν_o runs (noise.bed_dof; noise.bed the whitened loadings W a_o of output o over the cells):
 // θ̃ = L r with L = A⁻¹Xᵀ, whose variance has the bed's part Σ_o (l_j·W a_o)², so by
 // Satterthwaite ν_j = SE_j⁴ / Σ_o (l_j·W a_o)⁴/ν_o (the independent part's dof infinite; the
-// gate's shift test is the one-column case). Infinity without noise.bed.
+// gate's shift test is, approximately, the one-column case: it takes the bed's share along the
+// unwhitened shift). Infinity without noise.bed. The whole shared loading (the bed's and the
+// lab preparation's offsets) is given the bed's ν, as in the gate.
 struct JointNoise {
   std::vector<double> v;                 // Per cell (whitened), empty: exact columns.
   std::vector<char> noisy;               // Per column: a DEM fingerprint (1) or exact (0).
