@@ -827,6 +827,46 @@ TEST(DiagnoseCases, AnEffectAtItsDetectableSizeMakesTheGateFireWithThePower) {
 // --fingerprint-correlation 0 the diagnosis knows how much): its detectable size comes from the
 // signal's part, and a "fingerprint" that is only scatter (a seed run offered as a candidate)
 // has none: the verdict says it could not be seen at any strength instead of a small θ.
+// A relative shift, or an effect, whose change grows the SEs with it (the replicate scatter and
+// the lab's preparation offset are relative) has a gate power that levels off: with a large bed
+// offset it never reaches the target, and the detectable size is "not at any size", not the
+// search's cap. (Seen on issue 18's lengthened bin: the rupture area with τ = 22 % on 4 dof was
+// said to need a common shift of ±4.8·10¹³ %.)
+TEST(DiagnoseCases, ADetectableSizeIsNeverTheSearchCap) {
+  int saturated = 0, finite = 0;
+  std::string example;
+  for (int t = 0; t < 10; ++t) {
+    SyntheticSpec spec = OtherPacking(56000 + t);
+    spec.bed_cv = 0.3;
+    spec.dem_cv = 0.25;
+    const auto syn = MakeSynthetic(spec);
+    auto d = Diagnose(syn.dataset, LabIsDem());
+    ASSERT_TRUE(d.ok());
+    const Diagnosis& dx = d.value();
+    std::vector<const CandidateScore*> all;
+    for (const auto& c : dx.candidates) all.push_back(&c);
+    for (const auto& c : dx.shifts) all.push_back(&c);
+    for (const CandidateScore* c : all) {
+      if (std::isfinite(c->detectable_theta)) {
+        ++finite;
+        for (double x : c->detectable_change_pct) EXPECT_LT(std::abs(x), 1e6) << c->name;
+      } else if (c->detectable_saturated) {
+        ++saturated;
+        for (double x : c->detectable_change_pct) EXPECT_TRUE(std::isnan(x)) << c->name;
+      }
+    }
+    if (example.empty() && dx.summary.find("not at any size") != std::string::npos)
+      example = dx.summary;
+  }
+  std::printf("detectable sizes: %d finite, %d levelling off below the power\n  e.g. %s\n", finite,
+              saturated, example.c_str());
+  // Measured: 18 finite (the largest +16,000 %, real crossings), 42 levelling off; the search's
+  // cap, which the old code returned, is 10¹² / |Wf|, changes of 10¹⁰ % and more.
+  EXPECT_GT(saturated, 0);
+  EXPECT_GT(finite, 0);
+  EXPECT_FALSE(example.empty());
+}
+
 TEST(DiagnoseCases, ANoisyFingerprintIsNotCalledDetectableByItsNoise) {
   SyntheticSpec spec = OtherPacking(63001);
   spec.fingerprint_noise = true;

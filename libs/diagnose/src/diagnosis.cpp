@@ -844,13 +844,24 @@ void Detectability(const Dataset& ds, const Diagnosis& d, const std::vector<doub
   } else {
     double lo = 0.0, hi = 1.0 / norm;
     while (power_at(hi) < power && hi < 1e12 / norm) hi *= 2.0;
-    for (int it = 0; it < 100 && hi - lo > 1e-4 * hi; ++it) {  // 4 digits
-      const double mid = 0.5 * (lo + hi);
-      (power_at(mid) < power ? lo : hi) = mid;
+    if (power_at(hi) < power) {
+      // The power levels off below the target: the SEs grow with the change (relative scatter,
+      // the lab's and the preparation's parts), so no strength is seen at that rate.
+      s->detectable_theta = std::numeric_limits<double>::infinity();
+      s->detectable_saturated = true;
+    } else {
+      for (int it = 0; it < 100 && hi - lo > 1e-4 * hi; ++it) {  // 4 digits
+        const double mid = 0.5 * (lo + hi);
+        (power_at(mid) < power ? lo : hi) = mid;
+      }
+      s->detectable_theta = hi;
     }
-    s->detectable_theta = hi;
   }
   s->detectable_change_pct.assign(ds.num_outputs(), 0.0);
+  if (!std::isfinite(s->detectable_theta)) {
+    s->detectable_change_pct.assign(ds.num_outputs(), std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   std::vector<int> n(ds.num_outputs(), 0);
   for (int j = 0; j < d.num_cells; ++j) {
     const ResidualCell& c = d.cells[d.scoring_cells[j]];

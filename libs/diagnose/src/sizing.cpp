@@ -107,11 +107,15 @@ Prediction Predict(const Diagnosis& d, const std::vector<CellParts>& cells,
     const auto power_at = [&](double theta) { return GatePower(d, wf_at(theta), wshift, theta); };
     double lo = 0.0, hi = 1.0 / norm;
     while (power_at(hi) < power && hi < 1e12 / norm) hi *= 2.0;
-    for (int it = 0; it < 100 && hi - lo > 1e-4 * hi; ++it) {  // 4 digits, as the diagnosis
-      const double mid = 0.5 * (lo + hi);
-      (power_at(mid) < power ? lo : hi) = mid;
+    if (power_at(hi) < power) {  // The power levels off below the target (as the diagnosis).
+      p.theta = kInf;
+    } else {
+      for (int it = 0; it < 100 && hi - lo > 1e-4 * hi; ++it) {  // 4 digits, as the diagnosis
+        const double mid = 0.5 * (lo + hi);
+        (power_at(mid) < power ? lo : hi) = mid;
+      }
+      p.theta = hi;
     }
-    p.theta = hi;
   }
   // |W f| against one paired difference's whitened noise over √F, as the diagnosis's "below DEM
   // noise".

@@ -34,7 +34,11 @@ std::string Detectable(const Dataset& ds, const Diagnosis& d) {
     const CandidateScore& s = d.candidates[k];
     const Candidate& c = ds.candidates[k];
     if (!std::isfinite(s.detectable_theta)) {
-      parts.push_back(s.fingerprint_norm > 0.0
+      parts.push_back(s.detectable_saturated
+                          ? fmt::format("{} (not at any strength: the scatter grows with its "
+                                        "change, so the gate's power levels off below {:.0f} %)",
+                                        s.name, 100.0 * d.options.detect_power)
+                      : s.fingerprint_norm > 0.0
                           ? fmt::format("{} (not at any strength: its fingerprint is within its "
                                         "own DEM scatter; rerun it stronger or over paired seeds)",
                                         s.name)
@@ -46,8 +50,13 @@ std::string Detectable(const Dataset& ds, const Diagnosis& d) {
                                 c.StrengthToValue(s.detectable_theta), Unit(c), Changes(ds, s)));
   }
   for (const auto& s : d.shifts)
-    parts.push_back(fmt::format("a common shift of {} by ±{:.1f} %", ds.outputs[s.shift_output],
-                                10.0 * s.detectable_theta));
+    parts.push_back(
+        std::isfinite(s.detectable_theta)
+            ? fmt::format("a common shift of {} by ±{:.1f} %", ds.outputs[s.shift_output],
+                          10.0 * s.detectable_theta)
+            : fmt::format("a common shift of {} (not at any size: the bed's offset and the "
+                          "scatter, which grows with the shift, hide it)",
+                          ds.outputs[s.shift_output]));
   return fmt::format("{}", fmt::join(parts, "; "));
 }
 

@@ -191,7 +191,10 @@ struct CandidateScore {
   bool has_net = false;
   // The smallest strength at which the gate fires with probability detect_power (GatePower),
   // and the mean relative change (%) of every output it causes (signed).
-  double detectable_theta = 0.0;
+  double detectable_theta = 0.0;  // ∞: not at any strength (changes NaN).
+  // ∞ because the gate's power levels off below detect_power (the SEs grow with the change),
+  // not because the fingerprint is within its noise.
+  bool detectable_saturated = false;
   std::vector<double> detectable_change_pct;
   // The calibration tests at θ̂: broken when any is beyond its tolerance.
   bool breaks_calibration = false;
