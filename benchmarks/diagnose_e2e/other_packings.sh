@@ -49,6 +49,8 @@
 #   REANALYZE  1 = analyze again every session of this truth already made (after a change of
 #            soilbin-diagnose; no DEM run, no new session) [0]
 #   NICE [10]   (one DEM process at a time, one thread: the shared machine's rule)
+#   LANES [1]   2 = the shared tables of step 1 as two lanes of one-thread sweeps (a machine of
+#            your own with two free cores; the CPU seconds per sweep stay comparable)
 # Writes OUT/results.csv (one row per truth, seed and flag set: verdict, what it names, the gate's
 # p-values, the leading candidate), OUT/timing.csv (wall and CPU seconds of every DEM sweep, with
 # the load average) and prints the counts; OUT/summary_<TRUTH>.txt keeps them. A truth whose DEM
@@ -82,6 +84,8 @@ FP_ADHESION=${FP_ADHESION:-500000}
 FP_RATE_DAMPING=${FP_RATE_DAMPING:-2000000}
 REANALYZE=${REANALYZE:-0}
 NICE=${NICE:-10}
+LANES=${LANES:-1}
+[[ $LANES == 1 || $LANES == 2 ]] || { echo "other_packings.sh: LANES=$LANES (expected 1 or 2)" >&2; exit 2; }
 for t in soilbin-dem soilbin-synth soilbin-session soilbin-archive soilbin-diagnose; do
   [[ -x $B/$t ]] || { echo "other_packings.sh: $B/$t is missing (build it first)" >&2; exit 1; }
 done
@@ -185,12 +189,37 @@ sweep() {
 shared() { sweep "$@" || { echo "other_packings.sh: a shared table failed: $1" >&2; exit 1; }; }
 
 # 1. The shared tables: baseline, extra seeds, fingerprints, the recalibration.
-shared base_s1 "$BIN" 1 tables/baseline.csv
-for s in $(seq 2 $((SEEDS + 1))); do shared "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
-shared "$ta_name" "$BIN" 1 "tables/$ta_name.csv" "overrides/$ta_name.json"
-shared fp_liquid_bridge "$BIN" 1 tables/fp_liquid_bridge.csv overrides/fp_liquid_bridge.json
-shared "$rd_name" "$BIN" 1 "tables/$rd_name.csv" "overrides/$rd_name.json"
-[[ $RECAL != 1 ]] || shared "$(basename "${recal_table%.csv}")" "$recal_bin" 1 "$recal_table"
+# With LANES=2 they run as two lanes of one-thread sweeps: seed 1 and its fingerprints (seed 1's
+# bed is prepared first, by base_s1) next to the extra seeds, which reach rate_damping and the
+# recalibration (seed 1's bed again, from the cache) only after their own four beds.
+lane_seed1() {
+  shared base_s1 "$BIN" 1 tables/baseline.csv
+  shared "$ta_name" "$BIN" 1 "tables/$ta_name.csv" "overrides/$ta_name.json"
+  shared fp_liquid_bridge "$BIN" 1 tables/fp_liquid_bridge.csv overrides/fp_liquid_bridge.json
+}
+lane_seeds() {
+  local s
+  for s in $(seq 2 $((SEEDS + 1))); do shared "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
+  [[ -f tables/baseline.csv ]] || { echo "other_packings.sh: lane 2 needs seed 1's bed (tables/baseline.csv)" >&2; exit 1; }
+  shared "$rd_name" "$BIN" 1 "tables/$rd_name.csv" "overrides/$rd_name.json"
+  [[ $RECAL != 1 ]] || shared "$(basename "${recal_table%.csv}")" "$recal_bin" 1 "$recal_table"
+}
+if [[ $LANES == 2 ]]; then
+  lane_seed1 &
+  lane1=$!
+  # lane 2 waits for seed 1's bed only if its own seeds finish first
+  (for s in $(seq 2 $((SEEDS + 1))); do shared "base_s$s" "$BIN" "$s" "tables/baseline_seed$s.csv"; done
+   while [[ ! -f tables/baseline.csv ]] && kill -0 "$lane1" 2> /dev/null; do sleep 5; done
+   lane_seeds) &
+  lane2=$!
+  rc1=0 rc2=0
+  wait "$lane1" || rc1=$?
+  wait "$lane2" || rc2=$?
+  (( rc1 == 0 && rc2 == 0 )) || { echo "other_packings.sh: a shared lane failed" >&2; exit 1; }
+else
+  lane_seed1
+  lane_seeds
+fi
 
 # The manifest (relative paths to it).
 recal_json=
