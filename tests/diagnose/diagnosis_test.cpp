@@ -410,6 +410,63 @@ TEST(DiagnoseMissingCells, TheDemScatterIsEstimatedOnEveryConditionTheRunsCover)
   EXPECT_DOUBLE_EQ(u[1][1].within_dem_cv, u[0][1].within_dem_cv);
 }
 
+// A fingerprint's run that found no value of an output at any condition the lab measured it (seen
+// on the lengthened bin: liquid bridges found a rupture at 3 of 15 conditions, none of them where
+// a truth with bridges and a shank adhesion had one) makes that output all missing in its grid,
+// said cell by cell, not an error; the diagnosis goes on with the cells every candidate has.
+TEST(DiagnoseMissingCells, AFingerprintWithNoValueWhereTheLabMeasuredLeavesThatOutputOut) {
+  const std::string head =
+      "speed_mm_s,depth_mm,draft_N_mean,draft_N_sd,draft_N_n,rupture_mm2_mean,rupture_mm2_sd,"
+      "rupture_mm2_n\n";
+  auto exp = io::ParseCsv(head +
+                              "350,100,10,1,3,1000,50,3\n350,150,20,1,3,,,\n"
+                              "400,100,12,1,3,,,\n400,150,23,1,3,2100,60,3\n",
+                          "exp.csv");
+  auto base = io::ParseCsv(
+      "speed_mm_s,depth_mm,draft_N,rupture_mm2\n350,100,11,1050\n350,150,19,1900\n"
+      "400,100,12.5,1150\n400,150,22,2000\n",
+      "base.csv");
+  auto fp = io::ParseCsv(
+      "speed_mm_s,depth_mm,draft_N,rupture_mm2\n350,100,13,\n350,150,25,1800\n"
+      "400,100,15,1300\n400,150,28,\n",
+      "fp.csv");
+  ASSERT_TRUE(exp.ok() && base.ok() && fp.ok());
+  auto ds = LoadBaseline(*exp, *base, {"speed_mm_s", "depth_mm"}, {"draft_N", "rupture_mm2"});
+  ASSERT_TRUE(ds.ok()) << ds.status().ToString();
+  std::vector<std::string> notes;
+  auto g = AlignSimulation(*ds, *exp, *fp, &notes);
+  ASSERT_TRUE(g.ok()) << g.status().ToString();
+  EXPECT_DOUBLE_EQ((*g)[0][0], 13.0);
+  EXPECT_DOUBLE_EQ((*g)[0][3], 28.0);
+  EXPECT_TRUE(std::isnan((*g)[1][0]));
+  EXPECT_TRUE(std::isnan((*g)[1][3]));
+  EXPECT_DOUBLE_EQ((*g)[1][1], 1800.0);  // Where only the lab is empty the run's value is kept.
+  std::string all;
+  for (const auto& n : notes) all += n + "\n";
+  EXPECT_NE(all.find("fp.csv:2: no rupture_mm2 value"), std::string::npos) << all;
+  EXPECT_NE(all.find("fp.csv:5: no rupture_mm2 value"), std::string::npos) << all;
+
+  // The diagnosis on such a fingerprint: a hidden tool adhesion, one candidate's rupture gone at
+  // every measured cell. Only the draft's cells are scored, and the draft still finds it.
+  SyntheticSpec spec;
+  spec.hidden = "tool_adhesion";
+  spec.hidden_theta = 1.0;
+  spec.seed = 902;
+  auto syn = MakeSynthetic(spec);
+  Dataset& sd = syn.dataset;
+  const int lb = IndexOf(sd, "liquid_bridge");
+  for (int c = 0; c < sd.num_conditions(); ++c)
+    sd.candidates[lb].simulated[1][c] = std::numeric_limits<double>::quiet_NaN();
+  auto d = Diagnose(sd);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  ASSERT_GT(d->num_cells, 0);
+  for (int i : d->scoring_cells) EXPECT_EQ(d->cells[i].output, 0);
+  EXPECT_EQ(d->num_cells, sd.num_conditions());
+  EXPECT_FALSE(d->screening);
+  EXPECT_EQ(static_cast<int>(d->no_value_cells.size()), sd.num_conditions());
+  EXPECT_NE(d->verdict, Verdict::kAgrees);
+}
+
 TEST(DiagnoseScreening, CornersAndCentreFindTheLeadersAndListTheRunsToComplete) {
   SyntheticSpec spec;
   spec.hidden = "rate_damping";

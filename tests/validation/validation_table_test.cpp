@@ -193,6 +193,28 @@ TEST(ValidationTableTest, EmptyCellsLeaveOneResponseOfOneConditionOut) {
   EXPECT_NE(e.status().message().find("response 'draft_N': none of the 2 shared conditions"),
             std::string::npos)
       << e.status().message();
+  // Unless the caller takes the cells it has: then the response is kept unscored, every cell in
+  // `missing`, and the tables say it was not compared instead of printing empty metrics.
+  spec.allow_unscored_response = true;
+  const auto rupture_none =
+      Csv("speed_mm_s,depth_mm,draft_N,rupture_mm2\n350,100,11,\n350,150,19,1900\n350,200,33,\n"
+          "350,250,38,\n",
+          "sim.csv");
+  const auto u = BuildValidationReport(exp, rupture_none, spec);
+  ASSERT_TRUE(u.ok()) << u.status().ToString();
+  EXPECT_TRUE(u->responses[0].scored);
+  EXPECT_EQ(u->responses[0].metrics.n, 4);
+  EXPECT_FALSE(u->responses[1].scored);
+  EXPECT_TRUE(u->responses[1].conditions.empty());
+  EXPECT_EQ(u->responses[1].missing.size(), 4u);
+  const std::string umd = FormatMarkdown(*u);
+  EXPECT_NE(umd.find("No condition compared"), std::string::npos) << umd;
+  EXPECT_NE(umd.find("- rupture_mm2: empty in simulation (exp.csv:2, sim.csv:2)"),
+            std::string::npos)
+      << umd;
+  const std::string ucsv = FormatSummaryCsv(*u);
+  EXPECT_NE(ucsv.find("rupture_mm2,mm2,0,,"), std::string::npos) << ucsv;
+  EXPECT_NE(FormatJson(*u).find("\"scored\": false"), std::string::npos);
 }
 
 TEST(ValidationTableTest, MissingColumnsAndZeroMeasurement) {

@@ -24,13 +24,17 @@ std::string Key(const std::vector<std::string>& values) {
   return key;
 }
 
+// `allow_unscored`: an output with no shared cell is kept as all missing (a candidate's table),
+// not an error (the baseline's, which the diagnosis cannot do without).
 Result<validation::ValidationReport> Join(const io::CsvTable& experiment,
                                           const io::CsvTable& simulation,
                                           const std::vector<std::string>& factors,
-                                          const std::vector<std::string>& outputs) {
+                                          const std::vector<std::string>& outputs,
+                                          bool allow_unscored = false) {
   validation::ValidationSpec spec;
   spec.factors = factors;
   spec.responses = outputs;
+  spec.allow_unscored_response = allow_unscored;
   std::string error;
   if (!spec.IsValid(&error)) return InvalidArgumentError(error);
   return validation::BuildValidationReport(experiment, simulation, spec);
@@ -265,7 +269,8 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
 Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experiment,
                              const io::CsvTable& simulation, std::vector<std::string>* notes) {
   SOILBIN_ASSIGN_OR_RETURN(validation::ValidationReport report,
-                           Join(experiment, simulation, dataset.factors, dataset.outputs));
+                           Join(experiment, simulation, dataset.factors, dataset.outputs,
+                                /*allow_unscored=*/true));
   NoteUnmatched(report, /*experiment_side_too=*/false, notes);
   std::map<std::string, int> index;
   for (int c = 0; c < dataset.num_conditions(); ++c)

@@ -890,6 +890,9 @@ Result<WriteSummary> WriteDiagnosis(const Dataset& ds, const Diagnosis& d, const
     validation::ValidationSpec spec;
     spec.factors = ds.factors;
     spec.responses = ds.outputs;
+    // A prediction is NaN where its fingerprint has no value (e.g. no rupture found), possibly
+    // at every condition the lab measured: that output is then written as not compared.
+    spec.allow_unscored_response = true;
     for (const auto& s : stages) {
       SOILBIN_ASSIGN_OR_RETURN(
           io::CsvTable sim,

@@ -171,6 +171,12 @@ std::string FormatMarkdown(const ValidationReport& r, const FormatOptions& o) {
   out += DescribeDenominator(r) + ". z = (simulated − measured) / SE, SE = sqrt(SD²/n).\n\n";
   for (const auto& rv : r.responses) {
     out += "## " + WithUnit(rv.title, rv.unit) + "\n\n";
+    if (!rv.scored) {
+      out +=
+          "No condition compared: every shared condition is empty on one side (listed under "
+          "*Missing values*).\n\n";
+      continue;
+    }
     const auto headings = Headings(r, rv);
     out += "| " + fmt::format("{}", fmt::join(headings, " | ")) + " |\n|";
     for (std::size_t i = 0; i < headings.size(); ++i) out += "---:|";
@@ -257,6 +263,11 @@ std::string FormatSummaryCsv(const ValidationReport& r) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& rv : r.responses) {
     const auto& m = rv.metrics;
+    if (!rv.scored) {  // No condition compared: n = 0 and no metric.
+      rows.push_back({rv.response, rv.unit, "0", "", "", "", "", "",
+                      stats::ToString(r.spec.denominator), "0", "", "", "0", "0"});
+      continue;
+    }
     rows.push_back({rv.response, rv.unit, std::to_string(m.n), FormatDoubleRoundTrip(m.aare_pct),
                     FormatDoubleRoundTrip(m.rmse), FormatDoubleRoundTrip(m.mae),
                     FormatDoubleRoundTrip(m.mean_bias), num(m.r_squared),
@@ -272,6 +283,11 @@ std::string FormatLatex(const ValidationReport& r, const FormatOptions& o) {
   if (!o.generator.empty()) out += "% " + o.generator + "\n";
   out += "% " + LatexEscape(DescribeDenominator(r)) + "\n";
   for (const auto& rv : r.responses) {
+    if (!rv.scored) {
+      out += "% " + LatexEscape(rv.title) +
+             ": no condition compared (every cell empty on a side).\n\n";
+      continue;
+    }
     auto headings = Headings(r, rv);
     const std::string u = rv.unit.empty() ? "" : " (" + LatexUnit(rv.unit) + ")";
     for (auto& h : headings) h = LatexEscape(h);
@@ -323,6 +339,7 @@ std::string FormatJson(const ValidationReport& r, const FormatOptions& o) {
     j["response"] = rv.response;
     j["title"] = rv.title;
     j["unit"] = rv.unit;
+    if (!rv.scored) j["scored"] = false;  // No condition compared: the metrics are empty.
     j["n"] = m.n;
     j["aare_pct"] = m.aare_pct;
     j["rmse"] = m.rmse;

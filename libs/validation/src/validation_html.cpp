@@ -164,6 +164,11 @@ Result<HtmlReportSummary> WriteValidationHtml(const ValidationReport& r,
   for (const auto& rv : r.responses) {
     const auto& m = rv.metrics;
     html.AddHeading(2, rv.title + UnitSuffix(rv));
+    if (!rv.scored) {
+      html.AddParagraph(
+          "No condition compared: every shared condition is empty on one side (see the notices).");
+      continue;
+    }
     html.AddParagraph(fmt::format(
         "{} conditions: AARE {:.2f} %, RMSE {:.3g}{}, MAE {:.3g}, mean bias {:+.3g}, R² {}.", m.n,
         m.aare_pct, m.rmse, rv.unit.empty() ? "" : " " + rv.unit, m.mae, m.mean_bias,

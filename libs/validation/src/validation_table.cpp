@@ -269,6 +269,11 @@ Result<ValidationReport> BuildValidationReport(const io::CsvTable& experiment,
       values.push_back(p);
       rv.conditions.push_back(std::move(mc));
     }
+    if (values.empty() && spec.allow_unscored_response) {
+      rv.scored = false;
+      report.responses.push_back(std::move(rv));
+      continue;
+    }
     if (values.empty())
       return FailedPreconditionError(fmt::format(
           "response '{}': none of the {} shared conditions has both a measured value ({}, column "

@@ -201,6 +201,9 @@ Result<Dataset> LoadBaseline(const io::CsvTable& experiment, const io::CsvTable&
 
 // Aligns any further simulation table (seed, fingerprint, confirmation) to the dataset's
 // conditions. Conditions the table lacks are NaN; rows the experiment lacks are noted and ignored.
+// An output with no value at any condition the lab measured (a fingerprint that found no rupture
+// where the session has one) is all NaN, said cell by cell, not an error: the diagnosis compares
+// only the cells every candidate has.
 Result<Grid> AlignSimulation(const Dataset& dataset, const io::CsvTable& experiment,
                              const io::CsvTable& simulation, std::vector<std::string>* notes);
 

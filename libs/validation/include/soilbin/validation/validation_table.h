@@ -16,7 +16,8 @@
 //  - An empty response cell (a mean that was not measured, a run that found no value, e.g. no
 //    rupture) is not an error: that condition is left out of that response's comparison and
 //    metrics, and listed in ResponseValidation::missing with the table, file and line that lack
-//    it, never dropped silently. A response left with no condition at all is an error.
+//    it, never dropped silently. A response left with no condition at all is an error, unless
+//    ValidationSpec::allow_unscored_response (then it has no metrics, `scored` false).
 #ifndef SOILBIN_VALIDATION_VALIDATION_TABLE_H_
 #define SOILBIN_VALIDATION_VALIDATION_TABLE_H_
 
@@ -41,6 +42,11 @@ struct ValidationSpec {
   bool keep_order = false;
   std::string measured_label = "Experiment";
   std::string simulated_label = "DEM";
+  // Keep a response whose every shared condition is empty on a side (e.g. a run that found no
+  // rupture wherever the lab measured one) as unscored: no metrics, every condition in
+  // `missing`. For a caller that takes the cells it has, cell by cell (the diagnosis aligning a
+  // fingerprint's table); a validation table wants the error.
+  bool allow_unscored_response = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -82,6 +88,7 @@ struct ResponseValidation {
   std::vector<MatchedCondition> conditions;  // The compared conditions, in report order.
   std::vector<MissingValue> missing;         // Conditions without a value on a side.
   stats::ValidationMetrics metrics;          // Over `conditions` only.
+  bool scored = true;  // False: no condition compared (allow_unscored_response); no metrics.
 };
 
 struct ValidationReport {
