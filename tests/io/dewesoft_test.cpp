@@ -245,6 +245,29 @@ TEST(DewesoftMatTest, ReadsAVersion4File) {
   EXPECT_EQ(log->time_s, t);
 }
 
+// Absolute time is a MATLAB datenum in days; a stamp far outside a lab's dates would overflow
+// the microseconds (fuzzing found 4.5e17 days): refused with the variable and the sample, while a
+// real datenum (2026-08-03, 740197.5) reads as seconds from the first stamp.
+TEST(DewesoftMatTest, AbsoluteTimeOutsideTheLabsYearsIsRefused) {
+  testing::ScratchDir dir;
+  const std::vector<double> fx = {10.0, 12.5, 11.0};
+  const double day = 1.0 / 86400.0;
+  const std::vector<double> ok = {740197.5, 740197.5 + 0.01 * day, 740197.5 + 0.02 * day};
+  SOILBIN_ASSERT_OK(WriteFileAtomically(
+      dir / "abs.mat",
+      V4Matrix("Data1_AI_1_Draft_Fx", fx) + V4Matrix("Data1_time_AI_1_Draft_Fx", ok)));
+  const auto log = ReadDewesoftMat(dir / "abs.mat");
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  EXPECT_EQ(log->time_base, TimeBase::kAbsolute);
+  EXPECT_NEAR(log->time_s[2], 0.02, 1e-5);
+  const std::vector<double> bad = {740197.5, 740197.5 + 0.01 * day, 4.5e17};
+  SOILBIN_ASSERT_OK(WriteFileAtomically(
+      dir / "abs_bad.mat",
+      V4Matrix("Data1_AI_1_Draft_Fx", fx) + V4Matrix("Data1_time_AI_1_Draft_Fx", bad)));
+  ExpectMessage(ReadDewesoftMat(dir / "abs_bad.mat").status(), "abs_bad.mat",
+                "Data1_time_AI_1_Draft_Fx[2]: absolute time 4.5e+17, expected a MATLAB datenum");
+}
+
 // matio allocates a v4 matrix from its header before reading it: a row count the file cannot
 // hold (a flipped bit) is refused with the byte, not handed over.
 TEST(DewesoftMatTest, Version4HeaderLargerThanTheFileIsRefused) {

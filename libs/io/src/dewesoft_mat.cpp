@@ -438,6 +438,15 @@ Result<DewesoftLog> ReadDewesoftMat(const std::filesystem::path& path) {
   log.time_s.resize(master_raw.size());
   if (master_raw.front() > 1e5) {
     log.time_base = TimeBase::kAbsolute;
+    // A datenum far outside a lab's dates would overflow the microseconds (found by fuzzing:
+    // 4.5e17 µs minus an out-of-range stamp); every stamp must be a date of years 1900-2199.
+    constexpr double kDatenum1900 = 693962.0, kDatenum2200 = 803535.0;
+    for (std::size_t i = 0; i < master_raw.size(); ++i)
+      if (!(master_raw[i] >= kDatenum1900 && master_raw[i] < kDatenum2200))
+        return DataError(fmt::format(
+            "{}:{}[{}]: absolute time {:g}, expected a MATLAB datenum (days) of the years "
+            "1900-2199 ({:g} to {:g}; a first stamp above 1e5 makes the time base absolute)",
+            log.source, log.time_header, i, master_raw[i], kDatenum1900, kDatenum2200));
     const std::int64_t t0 = DatenumToMicros(master_raw.front());
     log.start_time = FormatIsoTime(t0);
     for (std::size_t i = 0; i < master_raw.size(); ++i)
