@@ -516,11 +516,13 @@ Result<std::vector<ParticleSpec>> ReadCheckpointParticles(const std::filesystem:
   std::vector<std::int64_t> id;
   if (const auto it = blocks.find("material"); it != blocks.end()) {
     material.resize(it->second.size() / sizeof(int));
-    std::memcpy(material.data(), it->second.data(), material.size() * sizeof(int));
+    // A block shorter than one value leaves the vector empty, whose data() may be null.
+    if (!material.empty())
+      std::memcpy(material.data(), it->second.data(), material.size() * sizeof(int));
   }
   if (const auto it = blocks.find("id"); it != blocks.end()) {
     id.resize(it->second.size() / sizeof(std::int64_t));
-    std::memcpy(id.data(), it->second.data(), id.size() * sizeof(std::int64_t));
+    if (!id.empty()) std::memcpy(id.data(), it->second.data(), id.size() * sizeof(std::int64_t));
   }
   const std::size_t n = radius.size();
   for (const auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz}) {
