@@ -583,28 +583,35 @@ std::string RecordedManifest(const fs::path& data,
          "                  {\"effect\": \"eepa\", \"pair\": \"particle-particle\"}]\n}\n";
 }
 
+// The lab session of a recorded truth table (its packing's lab noise seed 1000 s + 7, as the
+// benchmark's) diagnosed with work/manifest.json and the benchmark's flags.
+nlohmann::json DiagnoseRecorded(const fs::path& work, const fs::path& truth, int seed,
+                                const std::string& id, std::string* out) {
+  const std::string flags =
+      " --reference-is-dem --fingerprint-correlation 0 --no-report -q --experiment-archive " +
+      Q(work / "lab.sqlite") + " --archive-session ";
+  EXPECT_TRUE(MakeLabSession(work, truth, id, 1000 * seed + 7));
+  EXPECT_TRUE(Sh(work,
+                 Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + flags + id +
+                     " -o " + Q(work / ("diagnosis_" + id)),
+                 out));
+  std::cout << "[ pipeline ] recorded, " << id << ": " << *out;
+  return nlohmann::json::parse(ReadText(work / ("diagnosis_" + id) / "diagnosis.json"));
+}
+
+bool Named(const nlohmann::json& j, const std::string& name) {
+  for (const auto& n : j["statement"]["named"])
+    if (n == name) return true;
+  return false;
+}
+
 TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoStepsUnlisted) {
   testing::ScratchDir scratch;
   const fs::path work = scratch.path();
   const fs::path data = testing::TestDataPath("pipeline/other_packings");
   ASSERT_TRUE(Write(work / "manifest.json", RecordedManifest(data)));
-  const std::string flags =
-      " --reference-is-dem --fingerprint-correlation 0 --no-report -q --experiment-archive " +
-      Q(work / "lab.sqlite") + " --archive-session ";
-  auto diagnose = [&](const std::string& truth, int seed, const std::string& id,
-                      std::string* out) -> nlohmann::json {
-    EXPECT_TRUE(MakeLabSession(work, data / truth, id, 1000 * seed + 7));
-    EXPECT_TRUE(Sh(work,
-                   Tool("soilbin-diagnose") + " analyze --manifest manifest.json" + flags + id +
-                       " -o " + Q(work / ("diagnosis_" + id)),
-                   out));
-    std::cout << "[ pipeline ] recorded, " << id << ": " << *out;
-    return nlohmann::json::parse(ReadText(work / ("diagnosis_" + id) / "diagnosis.json"));
-  };
-  auto named = [](const nlohmann::json& j, const std::string& name) {
-    for (const auto& n : j["statement"]["named"])
-      if (n == name) return true;
-    return false;
+  auto diagnose = [&](const std::string& truth, int seed, const std::string& id, std::string* out) {
+    return DiagnoseRecorded(work, data / truth, seed, id, out);
   };
   std::string out;
 
@@ -613,9 +620,9 @@ TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoStepsUnlisted) {
   {
     const auto j = diagnose("truth_friction_x0.5_s101.csv", 101, "friction-s101", &out);
     EXPECT_EQ(j["statement"]["verdict"], "recalibration") << out;
-    EXPECT_TRUE(named(j, "soil_friction")) << out;
+    EXPECT_TRUE(Named(j, "soil_friction")) << out;
     for (const char* e : {"tool_adhesion", "liquid_bridge", "rate_damping"})
-      EXPECT_FALSE(named(j, e)) << out;
+      EXPECT_FALSE(Named(j, e)) << out;
     EXPECT_NE(out.find("recalibrate friction by Δ = -"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(work / "diagnosis_friction-s101" / "effect_override.json"));
   }
@@ -641,7 +648,7 @@ TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoStepsUnlisted) {
   {
     const auto j = diagnose("truth_unlisted_lc3e5_s101.csv", 101, "unlisted-s101", &out);
     EXPECT_EQ(j["statement"]["verdict"], "effect") << out;
-    EXPECT_TRUE(named(j, "liquid_bridge")) << out;
+    EXPECT_TRUE(Named(j, "liquid_bridge")) << out;
     const auto& w = j["statement"]["warnings"];
     const bool warned = std::find(w.begin(), w.end(), "unlisted-look-alike") != w.end() ||
                         std::find(w.begin(), w.end(), "untested-alternatives") != w.end();
@@ -675,6 +682,46 @@ TEST(PipelineTest, OtherPackingsRecordedRecalibrationTwoStepsUnlisted) {
     EXPECT_EQ(stated, 2) << out;
     EXPECT_EQ(ReadText(work / "diagnosis_two-s101" / "next_runs.csv").find("complete-fingerprint"),
               std::string::npos);
+  }
+}
+
+// The lengthened bin (benchmarks/diagnose_e2e/bin_e2e_long3.yaml, three times the stroke) on
+// recorded tables of the benchmark (tests/data/pipeline/other_packings_long3/, packing 101):
+// its null agrees with detectable sizes three times finer than the CI bin's; liquid bridges with
+// a 2 MPa shank adhesion, whose liquid-bridge fingerprint found no rupture where the session has
+// one (the session was refused before), are diagnosed on the draft and named as look-alikes, not
+// as one effect; hidden bridges alone are named as the group that holds them.
+TEST(PipelineTest, LengthenedBinRecordedNullBridgesAndBridgesWithAdhesion) {
+  testing::ScratchDir scratch;
+  const fs::path work = scratch.path();
+  const fs::path data = testing::TestDataPath("pipeline/other_packings_long3");
+  ASSERT_TRUE(Write(work / "manifest.json", RecordedManifest(data)));
+  std::string out;
+  {
+    const auto j = DiagnoseRecorded(work, data / "truth_null_s101.csv", 101, "long-null", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "agrees") << out;
+    bool stated = false;
+    for (const auto& x : j["statement"]["detectable"])
+      if (x["name"] == "liquid_bridge" && x["theta"].is_number()) {
+        stated = true;
+        EXPECT_LT(x["theta"].get<double>(), 0.5) << out;  // The CI bin's: 0.94 (docs/diagnose.md).
+      }
+    EXPECT_TRUE(stated) << out;
+  }
+  {
+    const auto j =
+        DiagnoseRecorded(work, data / "truth_two_lb0.5_ta2e6_s101.csv", 101, "long-two", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "look-alike") << out;
+    EXPECT_TRUE(Named(j, "liquid_bridge")) << out;
+    EXPECT_TRUE(Named(j, "tool_adhesion")) << out;
+    EXPECT_FALSE(j["misfit"]["no_value_cells"].empty()) << out;
+    EXPECT_FALSE(fs::exists(work / "diagnosis_long-two" / "effect_override.json"));
+  }
+  {
+    const auto j =
+        DiagnoseRecorded(work, data / "truth_hidden_lb0.8_s101.csv", 101, "long-hidden", &out);
+    EXPECT_EQ(j["statement"]["verdict"], "group") << out;
+    EXPECT_TRUE(Named(j, "liquid_bridge")) << out;
   }
 }
 
