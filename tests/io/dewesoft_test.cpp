@@ -246,7 +246,7 @@ TEST(DewesoftMatTest, ReadsAVersion4File) {
 }
 
 // Absolute time is a MATLAB datenum in days; a stamp far outside a lab's dates would overflow
-// the microseconds (fuzzing found 4.5e17 days): refused with the variable and the sample, while a
+// the microseconds (fuzzing found 1.3e241 days): refused with the variable and the sample, while a
 // real datenum (2026-08-03, 740197.5) reads as seconds from the first stamp.
 TEST(DewesoftMatTest, AbsoluteTimeOutsideTheLabsYearsIsRefused) {
   testing::ScratchDir dir;

@@ -438,8 +438,9 @@ Result<DewesoftLog> ReadDewesoftMat(const std::filesystem::path& path) {
   log.time_s.resize(master_raw.size());
   if (master_raw.front() > 1e5) {
     log.time_base = TimeBase::kAbsolute;
-    // A datenum far outside a lab's dates would overflow the microseconds (found by fuzzing:
-    // 4.5e17 µs minus an out-of-range stamp); every stamp must be a date of years 1900-2199.
+    // A datenum far outside a lab's dates overflows the microseconds (found by fuzzing: a stamp
+    // of 1.3e241 days rounds to INT64_MIN µs, and its difference from the first stamp's
+    // overflows); every stamp must be a date of the years 1900-2199.
     constexpr double kDatenum1900 = 693962.0, kDatenum2200 = 803535.0;
     for (std::size_t i = 0; i < master_raw.size(); ++i)
       if (!(master_raw[i] >= kDatenum1900 && master_raw[i] < kDatenum2200))
