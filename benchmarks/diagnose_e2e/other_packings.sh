@@ -378,7 +378,8 @@ done
         if (n == 0) exit
         p = fa / n; z = 1.96
         c = (p + z*z/(2*n)) / (1 + z*z/n); h = z * sqrt(p*(1-p)/n + z*z/(4*n*n)) / (1 + z*z/n)
-        printf "   not \"agrees\": %d of %d sessions = %.3f (Wilson 95 %% %.3f-%.3f)\n", fa, n, p, c-h, c+h
+        lo = c - h; hi = c + h; if (lo < 0) lo = 0; if (hi > 1) hi = 1  # rounding at p = 0 or 1
+        printf "   not \"agrees\": %d of %d sessions = %.3f (Wilson 95 %% %.3f-%.3f)\n", fa, n, p, lo, hi
       }' results.csv
   done
   d=$(ls -d truth_"$tag"/diag_s* 2>/dev/null | head -1)

@@ -9,3 +9,6 @@ endif()
 soilbin_library(NAME io PUBLIC_DEPS soilbin::core nlohmann_json::nlohmann_json
                 PRIVATE_DEPS ${_matio} yaml-cpp)
 target_compile_definitions(soilbin_io PRIVATE SOILBIN_WITH_MATIO=$<BOOL:${SOILBIN_WITH_MATIO}>)
+# valijson aborts the process where it cannot go on (e.g. a "format" constraint on a map, found by
+# fuzzing session manifests) unless it may throw: config_file.cpp catches and reports it.
+target_compile_definitions(soilbin_io PRIVATE VALIJSON_USE_EXCEPTIONS=1)

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -629,7 +630,16 @@ Status ValidateConfig(const ConfigDocument& doc, std::string_view schema_text,
   valijson::Validator validator;
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter document(doc.root);
-  if (validator.validate(schema, document, &results)) return Status::Ok();
+  try {
+    if (validator.validate(schema, document, &results)) return Status::Ok();
+  } catch (const std::exception& e) {
+    // valijson stops where a value's kind breaks a constraint's own assumption (a "format"
+    // constraint given a map): said as a violation of the document, not a crash.
+    return Status(options.code,
+                  fmt::format("{}: schema violation ({}): {}; expected each value to have the "
+                              "kind (string, number, list or map) its schema entry gives",
+                              doc.source, options.schema_name, e.what()));
+  }
   const auto violations = DescribeViolations(results, doc, schema_json);
   std::string message = fmt::format("{}: {} schema violation(s) ({}):", doc.source,
                                     violations.size(), options.schema_name);
