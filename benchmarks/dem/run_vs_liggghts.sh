@@ -9,6 +9,9 @@
 #   NPS=1 ...                                           only 1 rank / thread (default "1 2")
 #   SKIP_LIGGGHTS=1 ...                                 soilbin-dem only (compare with LIGGGHTS
 #                                   figures measured before, e.g. ../shared/bench/README.md)
+#   PRECISION=mixed ...                                 soilbin's runs with precision: mixed
+#                                   (docs/dem-engine.md "Precision"; the baseline gets it too, and
+#                                   a build older than the option refuses the key)
 #   EPSD_STIFFNESS=7.224 WORKLOADS="W2:20k:1" ...       soilbin's rolling_epsd with this
 #                                   stiffness_factor (7.224 is LIGGGHTS epsd2's spring on this
 #                                   material, docs/dem-effects.md; default 2.25, LIGGGHTS epsd)
@@ -61,6 +64,7 @@ steps: $steps
 time_step: 2.0e-5
 skin: 0.001
 track_energy: false
+$( [ -n "${PRECISION:-}" ] && echo "precision: $PRECISION" )
 domain: {min: [-0.01, -0.01, -0.01], max: [$(python3 -c "print($lx + 0.01)"), $(python3 -c "print($ly + 0.01)"), 0.2]}
 materials:
   - {name: m, density: 2177, shear_modulus: 5.63e6, poisson_ratio: 0.32}

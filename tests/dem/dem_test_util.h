@@ -120,9 +120,11 @@ inline void FillLattice(Simulation* sim, double lx, double ly, int count, double
 // G = 5.63 MPa) in a 24 x 24 mm open box, ready to settle: the fixture of the bed tests.
 inline constexpr double kBedLx = 0.024, kBedLy = 0.024;
 inline std::unique_ptr<Simulation> BoxBed(int n, int threads, double e = 0.3, double mu = 0.5,
-                                          int sort_interval = 1000) {
+                                          int sort_interval = 1000,
+                                          Precision precision = Precision::kDouble) {
   SimulationOptions o;
   o.time_step = 2e-5;
+  o.precision = precision;
   o.num_threads = threads;
   o.min_particles_per_thread = 1;
   o.sort_interval = sort_interval;

@@ -102,6 +102,24 @@ TEST(DemScenarioFileTest, HashCoversDynamicsNotOutputs) {
   EXPECT_NE(a.Hash(), b.Hash());
 }
 
+TEST(DemScenarioFileTest, PrecisionIsReadAndHashedOnlyWhenNotTheDefault) {
+  const Scenario a = ParseScenarioYaml(kTiny, "a.yaml").value();
+  EXPECT_EQ(a.options.precision, Precision::kDouble);
+  std::string text = kTiny;
+  text.replace(text.find("time_step:"), 10, "precision: double\ntime_step:");
+  const Scenario d = ParseScenarioYaml(text, "d.yaml").value();
+  // Scenarios and checkpoints written before the option keep their hash.
+  EXPECT_EQ(d.Hash(), a.Hash());
+  text.replace(text.find("precision: double"), 17, "precision: mixed");
+  const Scenario m = ParseScenarioYaml(text, "m.yaml").value();
+  EXPECT_EQ(m.options.precision, Precision::kMixed);
+  EXPECT_NE(m.Hash(), a.Hash());
+  text.replace(text.find("precision: mixed"), 16, "precision: single");
+  const auto bad = ParseScenarioYaml(text, "s.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("s.yaml:4:"), std::string::npos) << bad.status().message();
+}
+
 TEST(DemScenarioFileTest, CommonRandomNumbersGiveTheSameBedWithAnotherEffect) {
   const Scenario a = ParseScenarioYaml(kTiny, "a.yaml").value();
   Scenario b = a;

@@ -83,7 +83,7 @@ void ActiveZone::Update(ParticleArrays& p, const SimulationOptions& options,
           f = 1;
           p.vx[i] = p.vy[i] = p.vz[i] = 0.0;
           p.wx[i] = p.wy[i] = p.wz[i] = 0.0;
-          pairs->Pack(p, i);
+          pairs->PackVelocity(p, i);
         }
       }
     }

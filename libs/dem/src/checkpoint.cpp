@@ -447,7 +447,7 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
     }
   }
   m.walls.near_geom.assign(n, 1);  // Until the next build every particle checks its geometry.
-  m.pairs.PackAll(p_, 1);
+  m.pairs.PackAll(p_, m.neighbors, options_.precision, 1);
   m.neighbors.rev_buf.assign(6 * m.neighbors.nl_j.size(), 0.0);
   m.neighbors.rev_touch.assign(m.neighbors.nl_j.size(), 0);
   m.reach.r_max = 0;

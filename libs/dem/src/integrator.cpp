@@ -30,6 +30,8 @@ double KickDrift(ParticleArrays& p, const SimulationOptions& options, double dt,
     double* const z = p.z.data();
     const double* const radius = p.radius.data();
     PackedPosition* const pos = pairs->positions();
+    PackedOffset* const off = pairs->offsets();
+    const bool mixed = pairs->mixed();
     PackedVelocity* const vel = pairs->velocities();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
@@ -38,9 +40,14 @@ double KickDrift(ParticleArrays& p, const SimulationOptions& options, double dt,
       x[i] += dt * a.vx[i];
       y[i] += dt * a.vy[i];
       z[i] += dt * a.vz[i];
-      pos[i] = {x[i], y[i], z[i], radius[i]};
-      vel[i] = {a.vx[i], a.vy[i], a.vz[i], a.wx[i], a.wy[i], a.wz[i], a.inv_mass[i], 0.0};
+      vel[i] = {a.vx[i], a.vy[i], a.vz[i], a.wx[i], a.wy[i], a.wz[i], a.inv_mass[i], radius[i]};
       const double dx = x[i] - xr[i], dy = y[i] - yr[i], dz = z[i] - zr[i];
+      if (mixed) {
+        off[i] = {static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz),
+                  static_cast<float>(radius[i])};
+      } else {
+        pos[i] = {x[i], y[i], z[i], radius[i]};
+      }
       max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
     }
   }

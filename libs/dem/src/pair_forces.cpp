@@ -11,12 +11,44 @@
 
 namespace soilbin::dem::internal {
 
-void PairForces::PackAll(const ParticleArrays& p, int threads) {
+void PairForces::PackAll(const ParticleArrays& p, const NeighborList& nl, Precision precision,
+                         int threads) {
   const std::size_t n = p.size();
-  pos_.resize(n);
+  mixed_ = precision == Precision::kMixed;
   vel_.resize(n);
+  // The array the other mode reads is released, so Bytes() counts what a run uses.
+  if (mixed_) {
+    std::vector<PackedPosition>().swap(pos_);
+    off_.resize(n);
+    sep0_.resize(nl.nl_j.size());
+  } else {
+    std::vector<PackedOffset>().swap(off_);
+    std::vector<PairSeparation>().swap(sep0_);
+    pos_.resize(n);
+  }
+  const double* const xr = nl.xr.data();
+  const double* const yr = nl.yr.data();
+  const double* const zr = nl.zr.data();
+  const std::uint32_t* const noff = nl.nl_offset.data();
+  const std::uint32_t* const nj = nl.nl_j.data();
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) Pack(p, i);
+  for (std::size_t i = 0; i < n; ++i) {
+    PackVelocity(p, i);
+    if (!mixed_) {
+      pos_[i] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
+      continue;
+    }
+    // The same statements as the drift's (integrator.cpp), so a run loaded from a checkpoint
+    // reads the bits an uninterrupted one does.
+    const double dx = p.x[i] - xr[i], dy = p.y[i] - yr[i], dz = p.z[i] - zr[i];
+    off_[i] = {static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz),
+               static_cast<float>(p.radius[i])};
+    for (std::uint32_t k = noff[i]; k < noff[i + 1]; ++k) {
+      const std::uint32_t j = nj[k];
+      sep0_[k] = {static_cast<float>(xr[i] - xr[j]), static_cast<float>(yr[i] - yr[j]),
+                  static_cast<float>(zr[i] - zr[j])};
+    }
+  }
 }
 
 template <bool kEnergy>
@@ -25,12 +57,20 @@ std::size_t PairForces::Compute(ParticleArrays& p, const MaterialTable& mt,
                                 int threads, NeighborList* nl, ActiveZone* zone_state,
                                 EnergyLedger* ledger) {
   // The active zone's tests compiled out when no particle is frozen (the usual case).
-  return zone_state->Active(options)
-             ? Loop<kEnergy, true>(p, mt, options, dt, range_pad, threads, nl, zone_state, ledger)
-             : Loop<kEnergy, false>(p, mt, options, dt, range_pad, threads, nl, zone_state, ledger);
+  const bool zone = zone_state->Active(options);
+  if (mixed_) {
+    return zone ? Loop<kEnergy, true, true>(p, mt, options, dt, range_pad, threads, nl, zone_state,
+                                            ledger)
+                : Loop<kEnergy, false, true>(p, mt, options, dt, range_pad, threads, nl, zone_state,
+                                             ledger);
+  }
+  return zone ? Loop<kEnergy, true, false>(p, mt, options, dt, range_pad, threads, nl, zone_state,
+                                           ledger)
+              : Loop<kEnergy, false, false>(p, mt, options, dt, range_pad, threads, nl, zone_state,
+                                            ledger);
 }
 
-template <bool kEnergy, bool kZone>
+template <bool kEnergy, bool kZone, bool kMixed>
 std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
                              const SimulationOptions& options, double dt, double range_pad,
                              int threads, NeighborList* nl, ActiveZone* zone_state,
@@ -43,6 +83,8 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
   // already, so this skips only work whose result is discarded (bit-identical).
   const bool any_effects = !mt.active_effects().empty() && range_pad > 0.0;
   const PackedPosition* const pos = pos_.data();
+  const PackedOffset* const off = off_.data();
+  const PairSeparation* const sep0 = sep0_.data();
   const PackedVelocity* const vel = vel_.data();
   // Every array the loop reads or writes, hoisted: the stores to the histories and buffers would
   // otherwise make the compiler reload each vector's data pointer per pair.
@@ -162,11 +204,17 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
         while (noff[it + 1] <= k) ++it;
         // At most the lanes left: every tested pair may be kept.
         const std::uint32_t ke = std::min<std::uint32_t>(noff[it + 1], k + (kBlock - nk));
-        const PackedPosition qi = pos[it];
+        // The owner's record: the positions in double, or (kMixed) its float offset.
+        PackedPosition qi{};
+        PackedOffset qo{};
+        if constexpr (kMixed) {
+          qo = off[it];
+        } else {
+          qi = pos[it];
+        }
         const bool fi = kZone && fr[it] != 0;
         for (; k < ke; ++k) {
           const std::uint32_t j = nj[k];
-          const PackedPosition& qj = pos[j];
           // The gather below reads j's velocity record after this block's distance tests:
           // requested now, the line is in cache by then (the misses on it were the pair loop's
           // largest cost). No effect on any result.
@@ -176,15 +224,37 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           if constexpr (kEnergy) {
             __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
           }
-          const double dx = qi.x - qj.x, dy = qi.y - qj.y, dz = qi.z - qj.z;
-          const double cut = qi.r + qj.r;
+          double dx, dy, dz, rj;
+          bool overlap;
+          if constexpr (kMixed) {
+            // s_ij = (x_i^ref - x_j^ref) + (d_i - d_j), every term small (Precision): the test
+            // in float; j's radius in double comes with its velocity record, for kept pairs.
+            const PackedOffset& qj = off[j];
+            const PairSeparation& s0 = sep0[k];
+            const float ex = s0.x + (qo.dx - qj.dx), ey = s0.y + (qo.dy - qj.dy),
+                        ez = s0.z + (qo.dz - qj.dz);
+            const float cut = qo.r + qj.r;
+            overlap = ex * ex + ey * ey + ez * ez < cut * cut;
+            dx = ex;
+            dy = ey;
+            dz = ez;
+            rj = 0.0;
+          } else {
+            const PackedPosition& qj = pos[j];
+            dx = qi.x - qj.x;
+            dy = qi.y - qj.y;
+            dz = qi.z - qj.z;
+            const double cut = qi.r + qj.r;
+            overlap = dx * dx + dy * dy + dz * dz < cut * cut;
+            rj = qj.r;
+          }
           keep[nk] = k;
           owner[nk] = static_cast<std::uint32_t>(it);
           sep[nk][0] = dx;
           sep[nk][1] = dy;
           sep[nk][2] = dz;
-          sep[nk][3] = qj.r;
-          bool kept = (dx * dx + dy * dy + dz * dz < cut * cut) | (ntouch[k] != 0) | any_effects;
+          sep[nk][3] = rj;
+          bool kept = overlap | (ntouch[k] != 0) | any_effects;
           if constexpr (kZone) kept &= !(fi && fr[j] != 0);
           nk += static_cast<std::uint32_t>(kept);
         }
@@ -199,10 +269,11 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           // The scatter writes j's reverse slot after the kernel: requested now (kept pairs
           // only; the others write nothing).
           __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
-          const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
+          const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2];
+          const double rj = kMixed ? vel[j].r : sep[a][3];
+          const double ri = kMixed ? vel[i].r : pos[i].r;
           const double d2 = dx * dx + dy * dy + dz * dz;
-          const PackedPosition& qi = pos[i];
-          const double cut = qi.r + rj;
+          const double cut = ri + rj;
           const std::uint8_t kind = vkind[nm == 1 ? 0 : pmat[i] * nm + pmat[j]];
           if (kind == kScalar || !(d2 < cut * cut)) {
             lane[a] = -1;
@@ -216,7 +287,7 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           blk.dy[l] = dy;
           blk.dz[l] = dz;
           blk.d2[l] = d2;
-          blk.ri[l] = qi.r;
+          blk.ri[l] = ri;
           blk.rj[l] = rj;
           blk.imi[l] = ui.inv_mass;
           blk.imj[l] = uj.inv_mass;
@@ -309,9 +380,10 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           rb[5] = blk.tjz[l];
           continue;
         }
-        const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2], rj = sep[a][3];
+        const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2];
+        const double rj = kMixed ? vel[j].r : sep[a][3];
         const double d2 = dx * dx + dy * dy + dz * dz;
-        const double ri = pos[i].r;
+        const double ri = kMixed ? vel[i].r : pos[i].r;
         const int mi = pmat[i];
         const double cut = ri + rj;
         if (d2 >= cut * cut && (!any_effects || mt.model(mi, pmat[j]).num_effects == 0)) {

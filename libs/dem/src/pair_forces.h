@@ -30,27 +30,42 @@
 namespace soilbin::dem::internal {
 
 // What the pair loop reads of a neighbour j, packed (one or two cache lines instead of eleven
-// arrays): position and radius for every listed pair, velocities and inverse mass for the
+// arrays): position and radius for every listed pair, velocities, inverse mass and radius for the
 // touching ones. Copies of ParticleArrays.
 struct alignas(32) PackedPosition {
   double x, y, z, r;
 };
 struct alignas(64) PackedVelocity {
-  double vx, vy, vz, wx, wy, wz, inv_mass, unused;
+  double vx, vy, vz, wx, wy, wz, inv_mass, r;
+};
+// Precision::kMixed: what the distance test reads of j instead of its PackedPosition, the
+// displacement since the last neighbour build (x - x^ref, at most half the skin) and the radius,
+// in float (16 B against 32 B); and per listed pair the separation of the two reference positions,
+// x_i^ref - x_j^ref, rounded to float at the build.
+struct alignas(16) PackedOffset {
+  float dx, dy, dz, r;
+};
+struct PairSeparation {
+  float x, y, z;
 };
 
 class PairForces {
  public:
-  // Refreshes particle i's packed copies from the arrays.
-  void Pack(const ParticleArrays& p, std::size_t i) {
-    pos_[i] = {p.x[i], p.y[i], p.z[i], p.radius[i]};
-    vel_[i] = {p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.inv_mass[i], 0.0};
+  // Refreshes particle i's packed velocity record from the arrays (the active zone stops a
+  // particle where it is: its position record stays what it was).
+  void PackVelocity(const ParticleArrays& p, std::size_t i) {
+    vel_[i] = {p.vx[i], p.vy[i], p.vz[i], p.wx[i], p.wy[i], p.wz[i], p.inv_mass[i], p.radius[i]};
   }
-  // The copies, for the integrator's drift, which refreshes them as Pack does.
+  // The copies, for the integrator's drift, which refreshes them as PackAll does: the positions
+  // with Precision::kDouble, the offsets with kMixed (the other array is empty).
   PackedPosition* positions() { return pos_.data(); }
+  PackedOffset* offsets() { return off_.data(); }
   PackedVelocity* velocities() { return vel_.data(); }
-  // Resizes the copies to the particle count and refreshes them all.
-  void PackAll(const ParticleArrays& p, int threads);
+  bool mixed() const { return mixed_; }
+  // Resizes the copies to the particle count and refreshes them all in the form `precision`
+  // asks for; with kMixed also each listed pair's reference separation from nl's reference
+  // positions. Called after every neighbour build and checkpoint load.
+  void PackAll(const ParticleArrays& p, const NeighborList& nl, Precision precision, int threads);
   // Forces of all pairs (see the contract); returns the number of overlapping pairs.
   // `range_pad`: the reach's (contact acting apart when > 0 with effects enabled).
   template <bool kEnergy>
@@ -58,7 +73,8 @@ class PairForces {
                       double dt, double range_pad, int threads, NeighborList* nl, ActiveZone* zone,
                       EnergyLedger* ledger);
   std::size_t Bytes() const {
-    return pos_.capacity() * sizeof(PackedPosition) + vel_.capacity() * sizeof(PackedVelocity);
+    return pos_.capacity() * sizeof(PackedPosition) + vel_.capacity() * sizeof(PackedVelocity) +
+           off_.capacity() * sizeof(PackedOffset) + sep0_.capacity() * sizeof(PairSeparation);
   }
 
  private:
@@ -73,13 +89,17 @@ class PairForces {
     }
     return kScalar;
   }
-  // Compute's loop, with the active zone's tests compiled in (kZone) or out.
-  template <bool kEnergy, bool kZone>
+  // Compute's loop, with the active zone's tests compiled in (kZone) or out, and the distance
+  // test in double or (kMixed) from the float offsets.
+  template <bool kEnergy, bool kZone, bool kMixed>
   std::size_t Loop(ParticleArrays& p, const MaterialTable& mt, const SimulationOptions& options,
                    double dt, double range_pad, int threads, NeighborList* nl, ActiveZone* zone,
                    EnergyLedger* ledger);
   std::vector<PackedPosition> pos_;
   std::vector<PackedVelocity> vel_;
+  std::vector<PackedOffset> off_;
+  std::vector<PairSeparation> sep0_;  // Per listed pair (kMixed).
+  bool mixed_ = false;
   // Thread ranges over the owners, balanced by the time each thread took last step (a settled
   // bed sorted by cell has its dense, floor-touching layers at the low indices, so equal counts
   // leave one thread waiting).

@@ -153,6 +153,7 @@ std::string Scenario::CanonicalText() const {
   if (o.dashpot_overlap != defaults.dashpot_overlap || o.dashpot_speed != defaults.dashpot_speed) {
     s += fmt::format("dashpot {} {}\n", D(o.dashpot_overlap), D(o.dashpot_speed));
   }
+  if (o.precision != defaults.precision) s += fmt::format("precision {}\n", ToString(o.precision));
   if (o.active_zone.enabled) {
     s += fmt::format("active_zone {} {} {}\n", D(o.active_zone.rest_speed),
                      D(o.active_zone.wake_distance), o.active_zone.interval);

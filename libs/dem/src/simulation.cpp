@@ -23,6 +23,22 @@ using internal::ContactInput;
 using internal::ContactOut;
 using internal::ContactState;
 
+const char* ToString(Precision p) {
+  switch (p) {
+    case Precision::kDouble:
+      return "double";
+    case Precision::kMixed:
+      return "mixed";
+  }
+  return "?";
+}
+
+Result<Precision> PrecisionFromString(std::string_view s) {
+  if (s == "double") return Precision::kDouble;
+  if (s == "mixed") return Precision::kMixed;
+  return InvalidArgumentError(fmt::format("precision '{}': expected double or mixed", s));
+}
+
 void ParticleArrays::Resize(std::size_t n) {
   id.resize(n);
   material.resize(n);

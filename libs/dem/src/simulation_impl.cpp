@@ -106,7 +106,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
   neighbors.BuildReverse(n);
   walls.BuildCandidates(p, s->geometries_, s->time_, reach, threads);
   neighbors.SetReference(p);
-  pairs.PackAll(p, threads);
+  pairs.PackAll(p, neighbors, s->options_.precision, threads);
   s->stats_.neighbor_rebuilds++;
   s->stats_.neighbor_pairs = neighbors.nl_offset[n];
   return Status::Ok();

@@ -49,6 +49,9 @@ Result<Scenario> ParseScenarioYaml(std::string_view yaml, const std::filesystem:
                                                                  : DampingCalibration::kEdem;
   o.num_threads = j.value("threads", 0);
   o.track_energy = j.value("track_energy", true);
+  if (j.contains("precision")) {
+    SOILBIN_ASSIGN_OR_RETURN(o.precision, PrecisionFromString(j["precision"].get<std::string>()));
+  }
   o.max_speed = j.value("max_speed", o.max_speed);
   if (j.contains("domain")) {
     o.domain_min = Vec(j["domain"]["min"]);

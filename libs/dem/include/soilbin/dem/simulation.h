@@ -32,6 +32,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "soilbin/core/status.h"
@@ -100,6 +101,20 @@ struct ActiveZoneOptions {
   int interval = 50;           // Steps between freeze checks, >= 1.
 };
 
+// The arithmetic of the pair loop's distance test (docs/dem-engine.md "Precision").
+// kDouble: positions in double, as integrated. kMixed: each pair's separation in single
+// precision, formed from small numbers only, s_ij = (x_i^ref - x_j^ref) + (d_i - d_j), with the
+// separation of the two reference positions (where the particles were at the last neighbour
+// build) rounded to float once per build and d = x - x^ref the displacement since then (at most
+// half the skin), so its error is about 2^-24 |s_ij| (a nanometre at a 12 mm separation) wherever
+// the bed lies in the domain; the contact law, the forces and their sums stay in double. It halves
+// the bytes the distance test reads per neighbour and is not bit-identical to kDouble (a pair
+// within a float's rounding of touching may be kept or not); results stay bit-identical between
+// thread counts and across restarts in either mode.
+enum class Precision { kDouble, kMixed };
+const char* ToString(Precision p);
+Result<Precision> PrecisionFromString(std::string_view s);
+
 struct SimulationOptions {
   double time_step = 0;                // s; 0 means rayleigh_fraction x the Rayleigh step.
   double rayleigh_fraction = 0.2;      // Used when time_step = 0.
@@ -128,6 +143,7 @@ struct SimulationOptions {
   Eigen::Vector3d domain_min{-1, -1, -1};
   Eigen::Vector3d domain_max{1, 1, 1};
   ActiveZoneOptions active_zone;
+  Precision precision = Precision::kDouble;
   bool IsValid(std::string* error) const;
 };
 

@@ -1,0 +1,144 @@
+// Precision::kMixed (the pair loop's distance test in float, from separations formed at the last
+// neighbour build): Hertz theory far from the origin, agreement with kDouble on a settling bed,
+// and bit-identity across threads and checkpoints, as kDouble has.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "dem_test_util.h"
+#include "test_util.h"
+
+namespace soilbin::dem {
+namespace {
+
+using soilbin::testing::ExpectClose;
+using testing::BoxBed;
+
+constexpr double kRho = 2177, kG = 5.63e6, kNu = 0.32, kR = 1.5e-3;
+
+struct Collision {
+  double max_overlap = 0;
+  double max_force = 0;
+  double restitution = 0;
+};
+
+// Two equal spheres meeting head-on at relative speed v (elastic, no gravity), centred at x = x0
+// in a domain reaching 1 m from the origin.
+Collision HeadOnAt(double x0, Precision precision, double v = 0.5) {
+  SimulationOptions o;
+  o.gravity.setZero();
+  o.rayleigh_fraction = 0.005;
+  o.num_threads = 1;
+  o.precision = precision;
+  Simulation sim(testing::OneMaterial(kRho, kG, kNu, 1.0, 0.0), o);
+  ParticleSpec a, b;
+  a.radius = b.radius = kR;
+  a.position = Eigen::Vector3d(x0 - kR - 1e-5, 0, 0);
+  b.position = Eigen::Vector3d(x0 + kR + 1e-5, 0, 0);
+  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
+  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
+  EXPECT_TRUE(sim.AddParticle(a).ok());
+  EXPECT_TRUE(sim.AddParticle(b).ok());
+  EXPECT_TRUE(sim.Initialize().ok());
+  Collision c;
+  bool touched = false;
+  for (int s = 0; s < 200000; ++s) {
+    const Status st = sim.Step();
+    EXPECT_TRUE(st.ok()) << st.ToString();
+    if (!st.ok()) break;
+    const auto& p = sim.particles();
+    const int ia = p.id[0] == 0 ? 0 : 1, ib = 1 - ia;
+    const double overlap = 2 * kR - (p.x[ib] - p.x[ia]);
+    if (overlap > 0) {
+      touched = true;
+      c.max_overlap = std::max(c.max_overlap, overlap);
+      c.max_force = std::max(c.max_force, std::fabs(p.fx[ia]));
+    } else if (touched) {
+      c.restitution = (p.vx[ib] - p.vx[ia]) / v;
+      break;
+    }
+  }
+  return c;
+}
+
+TEST(DemPrecisionTest, NamesRoundTripAndAnUnknownOneIsRefused) {
+  for (Precision p : {Precision::kDouble, Precision::kMixed}) {
+    EXPECT_EQ(PrecisionFromString(ToString(p)).value(), p);
+  }
+  const Result<Precision> bad = PrecisionFromString("single");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("expected double or mixed"), std::string::npos);
+}
+
+TEST(DemPrecisionTest, AnImpactNineHundredMillimetresFromTheOriginIsHertzAsInDouble) {
+  // At x = 0.9 m a float coordinate is good to 3e-8 m, 0.06 % of this impact's 48 um peak
+  // overlap: a distance test on absolute float positions would miss the 1e-4 below. The mixed
+  // test's separations are formed from the 3 mm apart reference positions, good to 2e-10 m.
+  const Collision d = HeadOnAt(0.9, Precision::kDouble);
+  const Collision m = HeadOnAt(0.9, Precision::kMixed);
+  const Collision m0 = HeadOnAt(0.0, Precision::kMixed);
+  const double E = 2 * kG * (1 + kNu), e_star = E / (2 * (1 - kNu * kNu)), r_star = kR / 2;
+  const double m_star = kRho * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR / 2;
+  const double v = 0.5;
+  // Johnson (1985) 11.2: delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5).
+  const double dmax = std::pow(15 * m_star * v * v / (16 * e_star * std::sqrt(r_star)), 0.4);
+  ExpectClose(m.max_overlap, dmax, 0, 2e-3, "mixed max overlap against Hertz");
+  ExpectClose(m.max_overlap, d.max_overlap, 0, 1e-4, "mixed against double at 0.9 m");
+  ExpectClose(m.max_force, d.max_force, 0, 1e-4, "mixed force against double at 0.9 m");
+  ExpectClose(m.max_overlap, m0.max_overlap, 0, 1e-4, "mixed at 0.9 m against at the origin");
+  ExpectClose(m.restitution, 1.0, 1e-4, 0, "elastic restitution, mixed");
+}
+
+TEST(DemPrecisionTest, ASettlingBedAgreesWithDoubleAndIsNotItsBits) {
+  auto d = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kDouble);
+  auto m = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kMixed);
+  ASSERT_TRUE(d->Step(3000).ok());
+  ASSERT_TRUE(m->Step(3000).ok());
+  ASSERT_GT(d->stats().touching_pairs, 100u);
+  // The floor's load and the heights after 60 ms of falling and first impacts: the
+  // same to a few parts in 10^4 (a pair within a float's rounding of touching may differ).
+  const double fd = d->geometry_loads()[0].force.z(), fm = m->geometry_loads()[0].force.z();
+  ExpectClose(fm, fd, 0, 1e-3, "floor load, mixed against double");
+  const auto sd = testing::State(*d), sm = testing::State(*m);
+  ASSERT_EQ(sd.size(), sm.size());
+  // Trajectories of a granular bed diverge (a rounding's difference grows with each collision),
+  // so the bed is compared by its mean height and the largest height difference, against the
+  // 3 mm particles.
+  double dz_max = 0, zd = 0, zm = 0;
+  for (std::size_t k = 3; k < sd.size(); k += 10) {
+    dz_max = std::max(dz_max, std::fabs(sd[k] - sm[k]));
+    zd += sd[k];
+    zm += sm[k];
+  }
+  EXPECT_LT(std::fabs(zd - zm) / 300, 1e-7) << "mean height difference (m)";
+  EXPECT_LT(dz_max, 1e-5) << "largest height difference (m)";
+  // Not the same bits: the option does change the arithmetic (so this test can tell it is on).
+  EXPECT_NE(std::memcmp(sd.data(), sm.data(), sd.size() * sizeof(double)), 0);
+  EXPECT_LT(m->stats().neighbor_pairs, 100000u);
+}
+
+TEST(DemPrecisionTest, MixedIsBitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
+  soilbin::testing::ScratchDir dir;
+  auto a = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kMixed);
+  auto b = BoxBed(300, 2, 0.3, 0.5, 50, Precision::kMixed);
+  ASSERT_TRUE(a->Step(400).ok());
+  ASSERT_TRUE(b->Step(400).ok());
+  SOILBIN_ASSERT_OK(b->SaveCheckpoint(dir / "bed.ckpt", 0x77));
+  ASSERT_TRUE(a->Step(400).ok());
+  ASSERT_TRUE(b->Step(400).ok());
+  EXPECT_GT(a->stats().resorts, 1);
+  auto c = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kMixed);
+  SOILBIN_ASSERT_OK(c->LoadCheckpoint(dir / "bed.ckpt", 0x77));
+  ASSERT_TRUE(c->Step(400).ok());
+  const auto sa = testing::State(*a), sb = testing::State(*b), sc = testing::State(*c);
+  ASSERT_EQ(sa.size(), sb.size());
+  ASSERT_EQ(sa.size(), sc.size());
+  EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(double)), 0) << "1 vs 2 threads";
+  EXPECT_EQ(std::memcmp(sa.data(), sc.data(), sa.size() * sizeof(double)), 0) << "restart";
+  EXPECT_EQ(a->Energy().Total(), c->Energy().Total());
+}
+
+}  // namespace
+}  // namespace soilbin::dem
