@@ -17,9 +17,11 @@ constexpr double kLx = 0.060, kLy = 0.024;
 // A 300-sphere bed (3 mm, lattice from x = 16 mm, clear of the bar) in a 60 x 24 mm box and a
 // small raked bar (6 x 6 mm, tip at x = 6 mm) that waits `wait` s while the bed settles, then
 // moves along +x at 0.5 m/s. Optionally one sphere dropped from 80 mm over the far end.
-std::unique_ptr<Simulation> Bin(int threads, bool zone, bool drop = false, double wait = 0.08) {
+std::unique_ptr<Simulation> Bin(int threads, bool zone, bool drop = false, double wait = 0.08,
+                                Precision precision = Precision::kDouble) {
   SimulationOptions o;
   o.time_step = 2e-5;
+  o.precision = precision;
   o.num_threads = threads;
   o.min_particles_per_thread = 1;
   o.sort_interval = 200;
@@ -168,8 +170,9 @@ TEST(DemActiveZoneTest, AMovingParticleWakesTheFrozenBedItHits) {
   EXPECT_GT(on.z(), 0.0);
 }
 
-TEST(DemActiveZoneTest, BitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
-  auto a = Bin(1, true), b = Bin(2, true);
+// One run of the bit-identity test below.
+void ZoneBitIdentity(Precision precision) {
+  auto a = Bin(1, true, false, 0.08, precision), b = Bin(2, true, false, 0.08, precision);
   SOILBIN_ASSERT_OK(a->Step(4000));
   SOILBIN_ASSERT_OK(b->Step(4000));
   ASSERT_GT(Frozen(*a), 100u);
@@ -185,7 +188,7 @@ TEST(DemActiveZoneTest, BitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
   EXPECT_EQ(a->Energy().Total(), b->Energy().Total());
   EXPECT_EQ(a->geometry_loads().back().force, b->geometry_loads().back().force);
   // Restarted from the checkpoint (taken with particles frozen), on two threads.
-  auto c = Bin(2, true);
+  auto c = Bin(2, true, false, 0.08, precision);
   SOILBIN_ASSERT_OK(c->LoadCheckpoint(dir / "zone.ckpt", 0x77));
   SOILBIN_ASSERT_OK(c->Step(1500));
   const auto sc = testing::State(*c);
@@ -193,6 +196,15 @@ TEST(DemActiveZoneTest, BitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
   EXPECT_EQ(std::memcmp(sa.data(), sc.data(), sa.size() * sizeof(double)), 0);
   EXPECT_EQ(a->frozen(), c->frozen());
   EXPECT_EQ(a->geometry_loads().back().force, c->geometry_loads().back().force);
+}
+
+TEST(DemActiveZoneTest, BitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
+  // Both precisions (docs/dem-engine.md "Precision"): the frozen particles keep their packed
+  // records, in double positions or float offsets, until the next build.
+  for (Precision precision : {Precision::kDouble, Precision::kMixed}) {
+    SCOPED_TRACE(ToString(precision));
+    ZoneBitIdentity(precision);
+  }
 }
 
 TEST(DemActiveZoneTest, OffChangesNothingAndOptionsAreChecked) {

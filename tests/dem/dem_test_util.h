@@ -117,17 +117,18 @@ inline void FillLattice(Simulation* sim, double lx, double ly, int count, double
 }
 
 // A bed of n lattice-placed spheres (d uniform in [2.7, 3.3] mm, the article's soil particle,
-// G = 5.63 MPa) in a 24 x 24 mm open box, ready to settle: the fixture of the bed tests.
+// G = 5.63 MPa) in a 24 x 24 mm open box, ready to settle: the fixture of the bed tests. `tune`
+// changes the options further (precision, energy tracking ...).
 inline constexpr double kBedLx = 0.024, kBedLy = 0.024;
-inline std::unique_ptr<Simulation> BoxBed(int n, int threads, double e = 0.3, double mu = 0.5,
-                                          int sort_interval = 1000,
-                                          Precision precision = Precision::kDouble) {
+inline std::unique_ptr<Simulation> BoxBed(
+    int n, int threads, double e = 0.3, double mu = 0.5, int sort_interval = 1000,
+    const std::function<void(SimulationOptions*)>& tune = nullptr) {
   SimulationOptions o;
   o.time_step = 2e-5;
-  o.precision = precision;
   o.num_threads = threads;
   o.min_particles_per_thread = 1;
   o.sort_interval = sort_interval;
+  if (tune) tune(&o);
   auto sim = std::make_unique<Simulation>(OneMaterial(2177, 5.63e6, 0.32, e, mu), o);
   AddOpenBox(sim.get(), kBedLx, kBedLy);
   FillLattice(sim.get(), kBedLx, kBedLy, n, 2.7e-3, 3.3e-3, 7);

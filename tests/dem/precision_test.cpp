@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <numbers>
 
 #include "dem_test_util.h"
@@ -63,6 +64,14 @@ Collision HeadOnAt(double x0, Precision precision, double v = 0.5) {
   return c;
 }
 
+// BoxBed's options with this precision (and energy tracking).
+std::function<void(SimulationOptions*)> With(Precision precision, bool track_energy = true) {
+  return [=](SimulationOptions* o) {
+    o->precision = precision;
+    o->track_energy = track_energy;
+  };
+}
+
 TEST(DemPrecisionTest, NamesRoundTripAndAnUnknownOneIsRefused) {
   for (Precision p : {Precision::kDouble, Precision::kMixed}) {
     EXPECT_EQ(PrecisionFromString(ToString(p)).value(), p);
@@ -70,6 +79,12 @@ TEST(DemPrecisionTest, NamesRoundTripAndAnUnknownOneIsRefused) {
   const Result<Precision> bad = PrecisionFromString("single");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("expected double or mixed"), std::string::npos);
+  SimulationOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.precision = static_cast<Precision>(7);
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("precision"), std::string::npos) << error;
 }
 
 TEST(DemPrecisionTest, AnImpactNineHundredMillimetresFromTheOriginIsHertzAsInDouble) {
@@ -92,8 +107,8 @@ TEST(DemPrecisionTest, AnImpactNineHundredMillimetresFromTheOriginIsHertzAsInDou
 }
 
 TEST(DemPrecisionTest, ASettlingBedAgreesWithDoubleAndIsNotItsBits) {
-  auto d = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kDouble);
-  auto m = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kMixed);
+  auto d = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kDouble));
+  auto m = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kMixed));
   ASSERT_TRUE(d->Step(3000).ok());
   ASSERT_TRUE(m->Step(3000).ok());
   ASSERT_GT(d->stats().touching_pairs, 100u);
@@ -119,25 +134,68 @@ TEST(DemPrecisionTest, ASettlingBedAgreesWithDoubleAndIsNotItsBits) {
   EXPECT_LT(m->stats().neighbor_pairs, 100000u);
 }
 
-TEST(DemPrecisionTest, MixedIsBitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
+TEST(DemPrecisionTest, OneStepFromTheSameStateDiffersByRoundingAndWithoutBias) {
+  // The trajectories of the two modes diverge (the test above), so what the option does to a
+  // force is measured on one step from one state: a bed settled for 60 ms in double, loaded into
+  // a double and a mixed run. Each particle's force then differs by the float rounding of its
+  // contacts' separations (about 1e-10 m against micrometre overlaps), of either sign.
   soilbin::testing::ScratchDir dir;
-  auto a = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kMixed);
-  auto b = BoxBed(300, 2, 0.3, 0.5, 50, Precision::kMixed);
-  ASSERT_TRUE(a->Step(400).ok());
-  ASSERT_TRUE(b->Step(400).ok());
-  SOILBIN_ASSERT_OK(b->SaveCheckpoint(dir / "bed.ckpt", 0x77));
-  ASSERT_TRUE(a->Step(400).ok());
-  ASSERT_TRUE(b->Step(400).ok());
-  EXPECT_GT(a->stats().resorts, 1);
-  auto c = BoxBed(300, 1, 0.3, 0.5, 50, Precision::kMixed);
-  SOILBIN_ASSERT_OK(c->LoadCheckpoint(dir / "bed.ckpt", 0x77));
-  ASSERT_TRUE(c->Step(400).ok());
-  const auto sa = testing::State(*a), sb = testing::State(*b), sc = testing::State(*c);
-  ASSERT_EQ(sa.size(), sb.size());
-  ASSERT_EQ(sa.size(), sc.size());
-  EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(double)), 0) << "1 vs 2 threads";
-  EXPECT_EQ(std::memcmp(sa.data(), sc.data(), sa.size() * sizeof(double)), 0) << "restart";
-  EXPECT_EQ(a->Energy().Total(), c->Energy().Total());
+  auto settle = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kDouble, false));
+  ASSERT_TRUE(settle->Step(3000).ok());
+  SOILBIN_ASSERT_OK(settle->SaveCheckpoint(dir / "bed.ckpt", 0x5));
+  auto d = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kDouble, false));
+  auto m = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kMixed, false));
+  SOILBIN_ASSERT_OK(d->LoadCheckpoint(dir / "bed.ckpt", 0x5));
+  SOILBIN_ASSERT_OK(m->LoadCheckpoint(dir / "bed.ckpt", 0x5));
+  ASSERT_TRUE(d->Step().ok());
+  ASSERT_TRUE(m->Step().ok());
+  ASSERT_EQ(d->stats().touching_pairs, m->stats().touching_pairs);
+  const ParticleArrays &pd = d->particles(), &pm = m->particles();
+  double signed_sum = 0, abs_sum = 0, largest = 0, scale = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < pd.size(); ++i) {
+    const double fd = std::hypot(pd.fx[i], pd.fy[i], pd.fz[i]);
+    const double fm = std::hypot(pm.fx[i], pm.fy[i], pm.fz[i]);
+    if (pd.contacts[i] == 0) continue;
+    signed_sum += fm - fd;
+    abs_sum += std::fabs(fm - fd);
+    largest = std::max(largest, std::fabs(fm - fd));
+    scale += fd;
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  largest /= scale / n;  // Against the mean force (a net force can be near zero).
+  EXPECT_LT(largest, 3e-3) << "largest change of a particle's force against the mean force";
+  EXPECT_LT(abs_sum / scale, 3e-4) << "mean absolute relative change";
+  // No bias: the signed changes cancel to well below their absolute sum (measured: mean
+  // |dF| / F 9.3e-5, signed 7.3e-6, the largest 5.7e-4 of the mean force, 186 particles).
+  EXPECT_LT(std::fabs(signed_sum), 0.3 * abs_sum) << "signed " << signed_sum << " abs " << abs_sum;
+}
+
+TEST(DemPrecisionTest, MixedIsBitIdenticalOnOneAndTwoThreadsAndAcrossACheckpoint) {
+  // With the ledger on (the scalar contact law) and off (the vector kernel).
+  for (bool energy : {true, false}) {
+    SCOPED_TRACE(energy ? "ledger on" : "ledger off");
+    soilbin::testing::ScratchDir dir;
+    auto a = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kMixed, energy));
+    auto b = BoxBed(300, 2, 0.3, 0.5, 50, With(Precision::kMixed, energy));
+    ASSERT_TRUE(a->Step(1500).ok());
+    ASSERT_TRUE(b->Step(1500).ok());
+    SOILBIN_ASSERT_OK(b->SaveCheckpoint(dir / "bed.ckpt", 0x77));
+    ASSERT_TRUE(a->Step(1500).ok());
+    ASSERT_TRUE(b->Step(1500).ok());
+    EXPECT_GT(a->stats().resorts, 1);
+    EXPECT_GT(a->stats().touching_pairs, 100u);
+    auto c = BoxBed(300, 1, 0.3, 0.5, 50, With(Precision::kMixed, energy));
+    SOILBIN_ASSERT_OK(c->LoadCheckpoint(dir / "bed.ckpt", 0x77));
+    ASSERT_TRUE(c->Step(1500).ok());
+    const auto sa = testing::State(*a), sb = testing::State(*b), sc = testing::State(*c);
+    ASSERT_EQ(sa.size(), sb.size());
+    ASSERT_EQ(sa.size(), sc.size());
+    EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(double)), 0) << "threads";
+    EXPECT_EQ(std::memcmp(sa.data(), sc.data(), sa.size() * sizeof(double)), 0) << "restart";
+    EXPECT_EQ(a->Energy().Total(), c->Energy().Total());
+  }
 }
 
 }  // namespace

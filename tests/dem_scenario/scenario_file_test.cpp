@@ -114,6 +114,7 @@ TEST(DemScenarioFileTest, PrecisionIsReadAndHashedOnlyWhenNotTheDefault) {
   const Scenario m = ParseScenarioYaml(text, "m.yaml").value();
   EXPECT_EQ(m.options.precision, Precision::kMixed);
   EXPECT_NE(m.Hash(), a.Hash());
+  // Another value is refused by the schema's enum, with its line.
   text.replace(text.find("precision: mixed"), 16, "precision: single");
   const auto bad = ParseScenarioYaml(text, "s.yaml");
   ASSERT_FALSE(bad.ok());

@@ -31,8 +31,9 @@ class ActiveZone {
   bool Active(const SimulationOptions& o) const { return o.active_zone.enabled && num_frozen > 0; }
   void Permute(const std::vector<std::uint32_t>& order);
   // End of a step at `time`: contact wakes; with `check` also the freeze and the wake by distance
-  // to the moving meshes (mesh_ids). A particle frozen here is stopped and its packed copy
-  // refreshed (pairs). Updates the frozen counts in stats.
+  // to the moving meshes (mesh_ids). A particle frozen here is stopped and its packed velocity
+  // record refreshed (pairs; its position record is unchanged, as it is). Updates the frozen counts
+  // in stats.
   void Update(ParticleArrays& p, const SimulationOptions& options,
               const std::vector<Geometry>& geometries, const std::vector<int>& mesh_ids,
               double time, double dt, bool check, PairForces* pairs, SimulationStats* stats);

@@ -22,8 +22,9 @@ double KickDrift(ParticleArrays& p, const SimulationOptions& options, double dt,
 #pragma omp parallel num_threads(threads) reduction(max : max_d2)
   {
     // Every array as a local pointer (KickArrays); the packed copies written here as
-    // PairForces::Pack writes them. `nowait`: the region's end is the one barrier (the loop's
-    // own would be a second per step, and on a loaded machine every barrier waits for a core).
+    // PairForces::PackAll writes them (positions or, with Precision::kMixed, float offsets).
+    // `nowait`: the region's end is the one barrier (the loop's own would be a second per step, and
+    // on a loaded machine every barrier waits for a core).
     const KickArrays a(p);
     double* const x = p.x.data();
     double* const y = p.y.data();

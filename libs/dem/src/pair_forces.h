@@ -2,8 +2,10 @@
 // each pair once, by the particle with the smaller id.
 //
 // Contract:
-// - Reads positions, radii, velocities and inverse masses from the packed copies (Pack, refreshed
-//   by the integrator's drift and at each neighbour build), materials from the particles.
+// - Reads positions (double, or with Precision::kMixed float offsets from the last build and
+//   per-pair reference separations), radii, velocities and inverse masses from the packed copies
+//   (PackAll at each neighbour build and load, refreshed by the integrator's drift), materials
+//   from the particles.
 // - Writes the force, torque and contact count of each owner i (in list order, replacing last
 //   step's), j's side of each pair to the neighbour list's reverse buffer (zeros for a pair that
 //   does not act), each pair's history and touch flag, and with kEnergy the owner's energy tally

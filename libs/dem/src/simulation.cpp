@@ -68,6 +68,9 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (num_threads < 0) return fail("num_threads must be >= 0");
   if (health_interval < 1) return fail("health_interval must be >= 1");
   if (!(max_speed > 0) || !(runaway_factor > 1)) return fail("max_speed > 0, runaway_factor > 1");
+  if (precision != Precision::kDouble && precision != Precision::kMixed) {
+    return fail("precision must be double or mixed");
+  }
   if (!(domain_max.array() > domain_min.array()).all())
     return fail("domain_max must exceed domain_min");
   if (active_zone.enabled &&
