@@ -151,7 +151,7 @@ template <bool kEnergy, bool kEffects>
   if (touching) {
     // Dashpots c sqrt(S m*). (Sharing sqrt(sqrt(R* delta) m*) between the two, with c sqrt(2 E*)
     // and c sqrt(8 G*) precomputed per pair, saves a root but changes results in the last bits;
-    // kept bit-identical to the reference arithmetic, see docs/dem-engine.md "Speed".)
+    // kept bit-identical to the reference arithmetic, see docs/dem-speed.md, round of 2026-12-14.)
     const double gn = pm.damping * std::sqrt(terms.sn * in.m_eff);
     const double gt = pm.damping * std::sqrt(terms.st * in.m_eff);
     const double fn_damp = -gn * vn;
