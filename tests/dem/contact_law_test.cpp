@@ -15,48 +15,14 @@ using testing::OneMaterial;
 
 constexpr double kRho = 2177, kG = 5.63e6, kNu = 0.32, kR = 1.5e-3;
 
-struct Impact {
-  double restitution;  // -(v_rel after)/(v_rel before), normal component.
-  double max_overlap;
-  double max_force;
-  double duration;
-};
-
 // Head-on impact of two equal spheres approaching at relative speed v (no gravity).
-Impact HeadOn(MaterialTable t, double v, double dt_fraction = 0.02) {
-  SimulationOptions o;
-  o.gravity.setZero();
-  o.rayleigh_fraction = dt_fraction;
-  o.num_threads = 1;
-  Simulation sim(std::move(t), o);
-  testing::AddHeadOnPair(&sim, kR, v, 2e-5);
-  EXPECT_TRUE(sim.Initialize().ok());
-  Impact r{0, 0, 0, 0};
-  double t_in = -1, t_out = -1;
-  for (int s = 0; s < 200000; ++s) {
-    const Status st = sim.Step();
-    EXPECT_TRUE(st.ok()) << st.ToString();
-    if (!st.ok()) break;
-    const auto& p = sim.particles();
-    const int ia = p.id[0] == 0 ? 0 : 1, ib = 1 - ia;
-    const double overlap = 2 * kR - (p.x[ib] - p.x[ia]);
-    if (overlap > 0) {
-      if (t_in < 0) t_in = sim.time() - 0.5 * sim.time_step();
-      r.max_overlap = std::max(r.max_overlap, overlap);
-      r.max_force = std::max(r.max_force, std::fabs(p.fx[ia]));
-    } else if (t_in >= 0) {
-      t_out = sim.time() - 0.5 * sim.time_step();
-      r.restitution = (p.vx[ib] - p.vx[ia]) / v;
-      break;
-    }
-  }
-  r.duration = t_out - t_in;
-  return r;
+testing::Impact HeadOn(MaterialTable t, double v, double dt_fraction = 0.02) {
+  return testing::MeasureHeadOn(std::move(t), kR, v, dt_fraction);
 }
 
 TEST(DemContactLawTest, HertzOverlapForceAndDurationMatchTheory) {
   const double v = 0.5;
-  const Impact r = HeadOn(OneMaterial(kRho, kG, kNu, 1.0, 0.0), v, 0.005);
+  const testing::Impact r = HeadOn(OneMaterial(kRho, kG, kNu, 1.0, 0.0), v, 0.005);
   const double E = 2 * kG * (1 + kNu);
   const double e_star = E / (2 * (1 - kNu * kNu));
   const double r_star = kR / 2;
@@ -75,7 +41,7 @@ TEST(DemContactLawTest, HertzOverlapForceAndDurationMatchTheory) {
 
 TEST(DemContactLawTest, ExactDampingReproducesTheSetRestitution) {
   for (double e : {0.01, 0.1, 0.3, 0.5, 0.7, 0.9}) {
-    const Impact r =
+    const testing::Impact r =
         HeadOn(OneMaterial(kRho, kG, kNu, e, 0.0, 0.0, {}, DampingCalibration::kExact), 0.3);
     ExpectClose(r.restitution, e, 2e-3, 0.01, "restitution for e=" + std::to_string(e));
   }
@@ -93,7 +59,7 @@ TEST(DemContactLawTest, EdemDampingReproducesTheRestitution) {
   for (double e : {0.01, 0.1, 0.5, 0.9}) {
     const double predicted = RestitutionForDamping(EdemDampingCoefficient(e));
     ExpectClose(predicted, e, 1e-3, 0, "ODE restitution of EDEM's damping, e=" + std::to_string(e));
-    const Impact r = HeadOn(OneMaterial(kRho, kG, kNu, e, 0.0), 0.3);
+    const testing::Impact r = HeadOn(OneMaterial(kRho, kG, kNu, e, 0.0), 0.3);
     ExpectClose(r.restitution, e, 2e-3, 0.01, "EDEM damping e=" + std::to_string(e));
   }
 }

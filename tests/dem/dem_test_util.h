@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 
@@ -34,17 +36,61 @@ inline MaterialTable OneMaterial(double rho, double g, double nu, double e, doub
   return t;
 }
 
-// Adds two equal spheres of radius r on the x axis, `gap` apart (surface to surface), approaching
-// head-on at relative speed v (each at v/2).
-inline void AddHeadOnPair(Simulation* sim, double r, double v, double gap) {
+// Adds two equal spheres of radius r on the x axis, `gap` apart (surface to surface) about
+// x = x0, approaching head-on at relative speed v (each at v/2).
+inline void AddHeadOnPair(Simulation* sim, double r, double v, double gap, double x0 = 0.0) {
   ParticleSpec a, b;
   a.radius = b.radius = r;
-  a.position = Eigen::Vector3d(-r - 0.5 * gap, 0, 0);
-  b.position = Eigen::Vector3d(r + 0.5 * gap, 0, 0);
+  a.position = Eigen::Vector3d(x0 - r - 0.5 * gap, 0, 0);
+  b.position = Eigen::Vector3d(x0 + r + 0.5 * gap, 0, 0);
   a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
   b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
   EXPECT_TRUE(sim->AddParticle(a).ok());
   EXPECT_TRUE(sim->AddParticle(b).ok());
+}
+
+// What a head-on impact of two equal spheres measures (MeasureHeadOn).
+struct Impact {
+  double restitution = 0;  // -(v_rel after)/(v_rel before), normal component.
+  double max_overlap = 0;
+  double max_force = 0;
+  double duration = 0;
+};
+
+// Two equal spheres of radius r, 20 um apart and centred at x = x0, meeting head-on at relative
+// speed v without gravity (one thread, the step dt_fraction x Rayleigh, `precision`); their
+// impact measured until they separate.
+inline Impact MeasureHeadOn(MaterialTable t, double r, double v, double dt_fraction,
+                            double x0 = 0.0, Precision precision = Precision::kDouble) {
+  SimulationOptions o;
+  o.gravity.setZero();
+  o.rayleigh_fraction = dt_fraction;
+  o.num_threads = 1;
+  o.precision = precision;
+  Simulation sim(std::move(t), o);
+  AddHeadOnPair(&sim, r, v, 2e-5, x0);
+  EXPECT_TRUE(sim.Initialize().ok());
+  Impact out;
+  double t_in = -1, t_out = -1;
+  for (int s = 0; s < 200000; ++s) {
+    const Status st = sim.Step();
+    EXPECT_TRUE(st.ok()) << st.ToString();
+    if (!st.ok()) break;
+    const auto& p = sim.particles();
+    const int ia = p.id[0] == 0 ? 0 : 1, ib = 1 - ia;
+    const double overlap = 2 * r - (p.x[ib] - p.x[ia]);
+    if (overlap > 0) {
+      if (t_in < 0) t_in = sim.time() - 0.5 * sim.time_step();
+      out.max_overlap = std::max(out.max_overlap, overlap);
+      out.max_force = std::max(out.max_force, std::fabs(p.fx[ia]));
+    } else if (t_in >= 0) {
+      t_out = sim.time() - 0.5 * sim.time_step();
+      out.restitution = (p.vx[ib] - p.vx[ia]) / v;
+      break;
+    }
+  }
+  out.duration = t_out - t_in;
+  return out;
 }
 
 inline Geometry Plane(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,

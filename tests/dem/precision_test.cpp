@@ -19,49 +19,10 @@ using testing::BoxBed;
 
 constexpr double kRho = 2177, kG = 5.63e6, kNu = 0.32, kR = 1.5e-3;
 
-struct Collision {
-  double max_overlap = 0;
-  double max_force = 0;
-  double restitution = 0;
-};
-
-// Two equal spheres meeting head-on at relative speed v (elastic, no gravity), centred at x = x0
-// in a domain reaching 1 m from the origin.
-Collision HeadOnAt(double x0, Precision precision, double v = 0.5) {
-  SimulationOptions o;
-  o.gravity.setZero();
-  o.rayleigh_fraction = 0.005;
-  o.num_threads = 1;
-  o.precision = precision;
-  Simulation sim(testing::OneMaterial(kRho, kG, kNu, 1.0, 0.0), o);
-  ParticleSpec a, b;
-  a.radius = b.radius = kR;
-  a.position = Eigen::Vector3d(x0 - kR - 1e-5, 0, 0);
-  b.position = Eigen::Vector3d(x0 + kR + 1e-5, 0, 0);
-  a.velocity = Eigen::Vector3d(0.5 * v, 0, 0);
-  b.velocity = Eigen::Vector3d(-0.5 * v, 0, 0);
-  EXPECT_TRUE(sim.AddParticle(a).ok());
-  EXPECT_TRUE(sim.AddParticle(b).ok());
-  EXPECT_TRUE(sim.Initialize().ok());
-  Collision c;
-  bool touched = false;
-  for (int s = 0; s < 200000; ++s) {
-    const Status st = sim.Step();
-    EXPECT_TRUE(st.ok()) << st.ToString();
-    if (!st.ok()) break;
-    const auto& p = sim.particles();
-    const int ia = p.id[0] == 0 ? 0 : 1, ib = 1 - ia;
-    const double overlap = 2 * kR - (p.x[ib] - p.x[ia]);
-    if (overlap > 0) {
-      touched = true;
-      c.max_overlap = std::max(c.max_overlap, overlap);
-      c.max_force = std::max(c.max_force, std::fabs(p.fx[ia]));
-    } else if (touched) {
-      c.restitution = (p.vx[ib] - p.vx[ia]) / v;
-      break;
-    }
-  }
-  return c;
+// The head-on impact of two 3 mm spheres at 0.5 m/s, elastic, centred at x = x0.
+testing::Impact HeadOnAt(double x0, Precision precision) {
+  return testing::MeasureHeadOn(testing::OneMaterial(kRho, kG, kNu, 1.0, 0.0), kR, 0.5, 0.005, x0,
+                                precision);
 }
 
 // BoxBed's options with this precision (and energy tracking).
@@ -91,9 +52,9 @@ TEST(DemPrecisionTest, AnImpactNineHundredMillimetresFromTheOriginIsHertzAsInDou
   // At x = 0.9 m a float coordinate is good to 3e-8 m, 0.06 % of this impact's 48 um peak
   // overlap: a distance test on absolute float positions would miss the 1e-4 below. The mixed
   // test's separations are formed from the 3 mm apart reference positions, good to 2e-10 m.
-  const Collision d = HeadOnAt(0.9, Precision::kDouble);
-  const Collision m = HeadOnAt(0.9, Precision::kMixed);
-  const Collision m0 = HeadOnAt(0.0, Precision::kMixed);
+  const testing::Impact d = HeadOnAt(0.9, Precision::kDouble);
+  const testing::Impact m = HeadOnAt(0.9, Precision::kMixed);
+  const testing::Impact m0 = HeadOnAt(0.0, Precision::kMixed);
   const double E = 2 * kG * (1 + kNu), e_star = E / (2 * (1 - kNu * kNu)), r_star = kR / 2;
   const double m_star = kRho * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR / 2;
   const double v = 0.5;
