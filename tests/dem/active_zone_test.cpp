@@ -24,6 +24,7 @@ std::unique_ptr<Simulation> Bin(int threads, bool zone, bool drop = false, doubl
   o.precision = precision;
   o.num_threads = threads;
   o.min_particles_per_thread = 1;
+  o.scatter_chunk = 64;  // Several chunks: local and cross-chunk pairs, split between threads.
   o.sort_interval = 200;
   o.domain_min = Eigen::Vector3d(-0.01, -0.01, -0.01);
   o.domain_max = Eigen::Vector3d(0.1, 0.05, 0.2);

@@ -2,9 +2,11 @@
 // and energy balance of a fully settled bed are in bed_packing_long_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <utility>
 
 #include "dem_test_util.h"
 #include "test_util.h"
@@ -51,6 +53,50 @@ TEST(DemBedTest, CheckpointRestartIsBitIdentical) {
   const Status s = c->LoadCheckpoint(dir / "bed.ckpt", 0x9999);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message().find("scenario hash"), std::string::npos) << s.message();
+}
+
+TEST(DemBedTest, ScatterChunksChangeOnlyTheOrderOfEachSum) {
+  // The pair loop adds j's side of a pair within one scatter chunk to j directly and sends a
+  // pair across chunks through the reverse lists (neighbor_list.h). Whatever the chunks, every
+  // particle gets the same terms, so one step from one settled state with every pair through the
+  // reverse lists (chunks of 1), the tests' chunks (64), and every pair local (one chunk), on
+  // one and two threads, gives each particle the same force and torque to rounding and the same
+  // contact count exactly. A term lost or added twice is a whole contact force off.
+  soilbin::testing::ScratchDir dir;
+  auto settle = BoxBed(300, 1, 0.3, 0.5, 50);
+  ASSERT_TRUE(settle->Step(3000).ok());
+  SOILBIN_ASSERT_OK(settle->SaveCheckpoint(dir / "bed.ckpt", 0x7));
+  const auto chunked = [](int chunk) {
+    return [chunk](SimulationOptions* o) { o->scatter_chunk = chunk; };
+  };
+  auto ref = BoxBed(300, 1, 0.3, 0.5, 50, chunked(1));
+  SOILBIN_ASSERT_OK(ref->LoadCheckpoint(dir / "bed.ckpt", 0x7));
+  ASSERT_TRUE(ref->Step().ok());
+  const ParticleArrays& pr = ref->particles();
+  double scale = 0;
+  int touching = 0;
+  for (std::size_t i = 0; i < pr.size(); ++i) {
+    scale += std::hypot(pr.fx[i], pr.fy[i], pr.fz[i]);
+    touching += pr.contacts[i] > 0;
+  }
+  ASSERT_GT(touching, 150);
+  scale /= static_cast<double>(pr.size());  // The mean force (a net force can be near zero).
+  for (const auto& [chunk, threads] : {std::pair{64, 1}, {64, 2}, {1 << 20, 1}, {1, 2}}) {
+    auto b = BoxBed(300, threads, 0.3, 0.5, 50, chunked(chunk));
+    SOILBIN_ASSERT_OK(b->LoadCheckpoint(dir / "bed.ckpt", 0x7));
+    ASSERT_TRUE(b->Step().ok());
+    const ParticleArrays& pb = b->particles();
+    double largest = 0;
+    for (std::size_t i = 0; i < pr.size(); ++i) {
+      ASSERT_EQ(pb.contacts[i], pr.contacts[i]) << "particle " << i << ", chunks of " << chunk;
+      // Torques divided by the radius: a force too.
+      const double r = pr.radius[i];
+      largest = std::max({largest, std::fabs(pb.fx[i] - pr.fx[i]), std::fabs(pb.fy[i] - pr.fy[i]),
+                          std::fabs(pb.fz[i] - pr.fz[i]), std::fabs(pb.tx[i] - pr.tx[i]) / r,
+                          std::fabs(pb.ty[i] - pr.ty[i]) / r, std::fabs(pb.tz[i] - pr.tz[i]) / r});
+    }
+    EXPECT_LT(largest / scale, 1e-10) << "chunks of " << chunk << ", " << threads << " thread(s)";
+  }
 }
 
 TEST(DemBedTest, EffectOnAnAbsentPairLeavesResultsBitIdentical) {
@@ -102,6 +148,7 @@ TEST(DemBedTest, LedgerOffGivesTheSameBitsThroughTheVectorKernel) {
     o.time_step = 2e-5;
     o.num_threads = threads;
     o.min_particles_per_thread = 1;
+    o.scatter_chunk = 64;  // Several chunks: local and cross-chunk pairs, split between threads.
     o.track_energy = track_energy;
     auto sim = std::make_unique<Simulation>(std::move(t), o);
     testing::AddOpenBox(sim.get(), kLx, kLy);

@@ -173,6 +173,7 @@ inline std::unique_ptr<Simulation> BoxBed(
   o.time_step = 2e-5;
   o.num_threads = threads;
   o.min_particles_per_thread = 1;
+  o.scatter_chunk = 64;  // Several chunks: local and cross-chunk pairs, split between threads.
   o.sort_interval = sort_interval;
   if (tune) tune(&o);
   auto sim = std::make_unique<Simulation>(OneMaterial(2177, 5.63e6, 0.32, e, mu), o);

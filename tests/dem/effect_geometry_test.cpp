@@ -116,6 +116,7 @@ TEST(DemEffectGeometryTest, MoistBedIsDeterministicAcrossThreadsAndItsBudgetClos
     o.time_step = 2e-5;
     o.num_threads = threads;
     o.min_particles_per_thread = 1;
+    o.scatter_chunk = 64;  // Several chunks: local and cross-chunk pairs, split between threads.
     o.gravity = Eigen::Vector3d(0, 0, -g);
     auto sim = std::make_unique<Simulation>(
         testing::OneMaterial(

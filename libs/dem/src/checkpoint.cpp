@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "simulation_impl.h"
@@ -21,7 +22,7 @@ using internal::kMaxActiveEffects;
 using internal::kMaxWallContacts;
 
 constexpr char kMagic[17] = "SOILBIN-DEM-CKPT";
-constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kVersion = 4;  // 4: reverse lists of cross-chunk pairs only.
 
 class Writer {
  public:
@@ -183,7 +184,12 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
         size_is("wall_energy", m.walls.wall_energy.size(), m.walls.wall.size()));
   }
   SOILBIN_RETURN_IF_ERROR(size_is("mesh_disp_build", mesh_disp.size(), 3 * ng));
-  SOILBIN_RETURN_IF_ERROR(size_is("stats", stats.size(), 3));
+  SOILBIN_RETURN_IF_ERROR(size_is("stats", stats.size(), 4));
+  // The scatter chunk the file's reverse lists were built with (SimulationOptions).
+  if (!(stats[3] >= 1 && stats[3] <= std::numeric_limits<std::int32_t>::max())) {
+    return bad("stats", fmt::format("scatter chunk {}, expected 1 .. 2^31 - 1", stats[3]));
+  }
+  const auto scatter_chunk = static_cast<std::uint32_t>(stats[3]);
   // Scalars: time step, time, step count, initial energy, last sort step (the geometry count
   // was checked by the caller). The step counts become integers, so they must fit one exactly.
   constexpr double kMaxStep = 9007199254740992.0;  // 2^53.
@@ -263,10 +269,11 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
     }
   }
   // Reverse lists: derived from the half list (NeighborList::BuildReverse), so they must be exactly
-  // what it gives: slots counted per j, filled in list order.
-  std::vector<std::uint32_t> rev_offset(n + 1, 0);
-  for (std::size_t k = 0; k < pairs; ++k) ++rev_offset[m.neighbors.nl_j[k] + 1];
-  for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
+  // what it gives with the file's scatter chunks: cross-chunk slots counted per j, filled in
+  // list order.
+  std::vector<std::uint32_t> rev_offset, rev_pos;
+  internal::NeighborList::ReverseLists(n, scatter_chunk, m.neighbors.nl_offset, m.neighbors.nl_j,
+                                       &rev_offset, &rev_pos);
   for (std::size_t i = 0; i <= n; ++i) {
     if (m.neighbors.rev_offset[i] != rev_offset[i]) {
       return bad_entry(
@@ -274,17 +281,11 @@ Status ValidateLoadedState(const std::string& where, const ParticleArrays& p,
           fmt::format("{}, the neighbour list gives {}", m.neighbors.rev_offset[i], rev_offset[i]));
     }
   }
-  {
-    std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = m.neighbors.nl_offset[i]; k < m.neighbors.nl_offset[i + 1]; ++k) {
-        const std::uint32_t want = fill[m.neighbors.nl_j[k]]++;
-        if (m.neighbors.rev_pos[k] != want) {
-          return bad_entry(
-              "rev_pos", k,
-              fmt::format("{}, the neighbour list gives {}", m.neighbors.rev_pos[k], want));
-        }
-      }
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (m.neighbors.rev_pos[k] != rev_pos[k]) {
+      return bad_entry(
+          "rev_pos", k,
+          fmt::format("{}, the neighbour list gives {}", m.neighbors.rev_pos[k], rev_pos[k]));
     }
   }
   // Mesh candidates: offsets as the neighbour list's; each entry a triangle of a mesh geometry.
@@ -346,7 +347,8 @@ Status Simulation::SaveCheckpoint(const std::filesystem::path& path,
   for (const auto& d : m.walls.mesh_disp_build)
     mesh_disp.insert(mesh_disp.end(), {d.x(), d.y(), d.z()});
   w.Block("mesh_disp_build", mesh_disp);
-  std::vector<std::int64_t> st = {stats_.steps, stats_.neighbor_rebuilds, stats_.resorts};
+  std::vector<std::int64_t> st = {stats_.steps, stats_.neighbor_rebuilds, stats_.resorts,
+                                  static_cast<std::int64_t>(m.neighbors.scatter_chunk())};
   w.Block("stats", st);
   // The active zone's frozen flags (all zero without it; the wake marks are clear between steps).
   w.Block("frozen", m.zone.frozen);
@@ -448,8 +450,10 @@ Status Simulation::LoadCheckpoint(const std::filesystem::path& path, std::uint64
   }
   m.walls.near_geom.assign(n, 1);  // Until the next build every particle checks its geometry.
   m.pairs.PackAll(p_, m.neighbors, options_.precision, 1);
-  m.neighbors.rev_buf.assign(6 * m.neighbors.nl_j.size(), 0.0);
-  m.neighbors.rev_touch.assign(m.neighbors.nl_j.size(), 0);
+  // The reverse lists for this run's scatter chunks (the ones read, if the file's chunks are the
+  // same), the reverse buffers and local sums cleared. A run with other chunks continues the
+  // same state with its sums in another order (the last bits differ).
+  m.neighbors.BuildReverse(n, static_cast<std::uint32_t>(options_.scatter_chunk));
   m.reach.r_max = 0;
   for (double rr : p_.radius) m.reach.r_max = std::max(m.reach.r_max, rr);
   stats_.steps = st[0];

@@ -52,15 +52,35 @@ Status NeighborList::Bin(const ParticleArrays& p, const SimulationOptions& optio
     return static_cast<std::uint32_t>((static_cast<std::size_t>(cz) * ny_ + cy) * nx_ + cx);
   };
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = cell_index(i);
-  // Counting sort of the particles by cell (stable, so deterministic).
+  // The cells' sort order: brick by brick, so that a run of particle indices (a scatter chunk of
+  // the pair loop, neighbor_list.h) is a compact block of the bed rather than a few rows of one
+  // layer of cells, and most of its pairs stay inside it.
+  cell_rank_.resize(ncell);
+  {
+    std::uint32_t r = 0;
+    for (int bz = 0; bz < nz_; bz += kBrick) {
+      for (int by = 0; by < ny_; by += kBrick) {
+        for (int bx = 0; bx < nx_; bx += kBrick) {
+          for (int z = bz; z < std::min(nz_, bz + kBrick); ++z) {
+            for (int y = by; y < std::min(ny_, by + kBrick); ++y) {
+              for (int x = bx; x < std::min(nx_, bx + kBrick); ++x) {
+                cell_rank_[(static_cast<std::size_t>(z) * ny_ + y) * nx_ + x] = r++;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  // Counting sort of the particles by the cells' rank (stable, so deterministic).
   cell_start_.assign(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_rank_[cell_of_[i]] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_list_.resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      cell_list_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+      cell_list_[fill[cell_rank_[cell_of_[i]]]++] = static_cast<std::uint32_t>(i);
   }
   return Status::Ok();
 }
@@ -115,7 +135,7 @@ void NeighborList::BuildPairs(const ParticleArrays& p, const ContactReach& reach
         for (int dx = -1; dx <= 1; ++dx) {
           const int x = cx + dx;
           if (x < 0 || x >= nx) continue;
-          const std::size_t cc = (static_cast<std::size_t>(z) * ny + y) * nx + x;
+          const std::uint32_t cc = cell_rank_[(static_cast<std::size_t>(z) * ny + y) * nx + x];
           for (std::uint32_t k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
             const std::uint32_t j = cell_list_[k];
             if (p.id[j] <= idi) continue;
@@ -170,22 +190,37 @@ void NeighborList::BuildPairs(const ParticleArrays& p, const ContactReach& reach
   }
 }
 
-void NeighborList::BuildReverse(std::size_t n) {
-  // Serial, fixed order: slot k's contribution to its j is written at rev_pos[k], so that each
-  // particle reads its j-side contributions contiguously, in list order.
-  const std::size_t m = nl_offset[n];
-  rev_offset.assign(n + 1, 0);
-  for (std::size_t k = 0; k < m; ++k) ++rev_offset[nl_j[k] + 1];
-  for (std::size_t i = 0; i < n; ++i) rev_offset[i + 1] += rev_offset[i];
-  rev_pos.resize(m);
-  rev_buf.assign(6 * m, 0.0);
-  rev_touch.assign(m, 0);
-  {
-    std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = nl_offset[i]; k < nl_offset[i + 1]; ++k) rev_pos[k] = fill[nl_j[k]]++;
+void NeighborList::ReverseLists(std::size_t n, std::uint32_t chunk,
+                                const std::vector<std::uint32_t>& offset,
+                                const std::vector<std::uint32_t>& j,
+                                std::vector<std::uint32_t>* rev_offset,
+                                std::vector<std::uint32_t>* rev_pos) {
+  // Serial, fixed order: a cross-chunk slot k's contribution to its j is written at rev_pos[k],
+  // so that each particle reads its j-side contributions contiguously, in list order.
+  const std::size_t m = offset[n];
+  rev_offset->assign(n + 1, 0);
+  rev_pos->assign(m, kLocalPair);
+  const auto local = [chunk](std::size_t a, std::size_t b) { return a / chunk == b / chunk; };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+      if (!local(i, j[k])) ++(*rev_offset)[j[k] + 1];
     }
   }
+  for (std::size_t i = 0; i < n; ++i) (*rev_offset)[i + 1] += (*rev_offset)[i];
+  std::vector<std::uint32_t> fill(rev_offset->begin(), rev_offset->end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+      if (!local(i, j[k])) (*rev_pos)[k] = fill[j[k]]++;
+    }
+  }
+}
+
+void NeighborList::BuildReverse(std::size_t n, std::uint32_t chunk) {
+  scatter_chunk_ = chunk;
+  ReverseLists(n, chunk, nl_offset, nl_j, &rev_offset, &rev_pos);
+  rev_buf.assign(6 * static_cast<std::size_t>(rev_offset[n]), 0.0);
+  rev_touch.assign(rev_offset[n], 0);
+  local_sums.assign(n, LocalSums());
 }
 
 std::size_t NeighborList::Bytes() const {
@@ -193,8 +228,10 @@ std::size_t NeighborList::Bytes() const {
          nl_state.capacity() * sizeof(ContactState) + nl_eff.capacity() * 8 + nl_touch.capacity() +
          nl_energy.capacity() * sizeof(ContactEnergyState) + rev_offset.capacity() * 4 +
          rev_pos.capacity() * 4 + rev_buf.capacity() * 8 + rev_touch.capacity() +
+         local_sums.capacity() * sizeof(LocalSums) +
          (xr.capacity() + yr.capacity() + zr.capacity()) * 8 +
-         (cell_start_.capacity() + cell_list_.capacity() + cell_of_.capacity() + perm_.capacity()) *
+         (cell_start_.capacity() + cell_list_.capacity() + cell_of_.capacity() +
+          cell_rank_.capacity() + perm_.capacity()) *
              4;
 }
 

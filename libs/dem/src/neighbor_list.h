@@ -12,9 +12,13 @@
 //   The lists depend on positions and ids only, never on the thread count.
 // - Until the next build, no particle moves more than skin / 2 from its reference position
 //   (xr, yr, zr: where it was at this build); the integrator checks that and asks for a build.
-// - The pair loop (pair_forces.h) writes a pair's result on i directly and j's side to
-//   rev_buf[6 rev_pos[k]] (zeros while it does not act); GatherReverse adds them to j in list
-//   order, so every particle's sum is in a fixed order.
+// - Scatter chunks: the particles in runs of `scatter_chunk` indices (SimulationOptions; fixed,
+//   whatever the thread count; the pair loop's threads take whole chunks). A pair whose i and j are
+//   in the same chunk is *local*: the pair loop adds j's side to local_sums[j] (only the chunk's
+//   thread writes it). A pair across two chunks goes through the reverse lists: it writes j's side
+//   to rev_buf[6 rev_pos[k]] (zeros while it does not act). GatherReverse adds to i's own sum its
+//   local sums (and clears them for the next step), then its reverse slots in list order; so
+//   every particle's force is summed in a fixed order, whatever the thread count.
 #ifndef SOILBIN_DEM_SRC_NEIGHBOR_LIST_H_
 #define SOILBIN_DEM_SRC_NEIGHBOR_LIST_H_
 
@@ -32,6 +36,15 @@
 
 namespace soilbin::dem::internal {
 
+// rev_pos of a local pair: it has no reverse slot.
+inline constexpr std::uint32_t kLocalPair = 0xffffffffu;
+// What a particle received as j from its chunk's local pairs this step (one cache line; zero
+// between steps).
+struct alignas(64) LocalSums {
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+  std::int64_t contacts = 0;
+};
+
 class NeighborList {
  public:
   // Checks that every particle is finite and inside [domain_min, domain_max] (an error naming
@@ -44,8 +57,19 @@ class NeighborList {
   // The half list with histories carried over from the previous list (see the contract).
   void BuildPairs(const ParticleArrays& p, const ContactReach& reach, bool track_energy,
                   int threads);
-  // The reverse lists of the current half list, and the reverse buffers cleared.
-  void BuildReverse(std::size_t n);
+  // The reverse lists of the current half list for scatter chunks of `chunk` particles, the
+  // reverse buffers and local sums cleared.
+  void BuildReverse(std::size_t n, std::uint32_t chunk);
+  // The reverse lists a half list of n particles gives with scatter chunks of `chunk` (the
+  // cross-chunk slots counted per j, filled in list order; kLocalPair for a local pair):
+  // BuildReverse's, and what a checkpoint's stored lists are checked against.
+  static void ReverseLists(std::size_t n, std::uint32_t chunk,
+                           const std::vector<std::uint32_t>& offset,
+                           const std::vector<std::uint32_t>& j,
+                           std::vector<std::uint32_t>* rev_offset,
+                           std::vector<std::uint32_t>* rev_pos);
+  // The chunk size of the current reverse lists.
+  std::uint32_t scatter_chunk() const { return scatter_chunk_; }
   // Reference positions for the skin test: the positions now.
   void SetReference(const ParticleArrays& p) {
     xr = p.x;
@@ -86,16 +110,19 @@ class NeighborList {
       (void)t;
     }
   }
-  // Adds what particle i received as j (contiguous, in list order) to its own sum.
-  void GatherReverse(ParticleArrays& p, std::size_t i) const {
+  // Adds what particle i received as j to its own sum: its local sums (then cleared), then its
+  // reverse slots (contiguous, in list order).
+  [[gnu::always_inline]] void GatherReverse(ParticleArrays& p, std::size_t i) {
+    LocalSums& l = local_sums[i];
+    double fx = p.fx[i] + l.fx, fy = p.fy[i] + l.fy, fz = p.fz[i] + l.fz, tx = p.tx[i] + l.tx,
+           ty = p.ty[i] + l.ty, tz = p.tz[i] + l.tz;
+    int c = p.contacts[i] + static_cast<int>(l.contacts);
+    l = LocalSums();
     const std::uint32_t rb = rev_offset[i], re = rev_offset[i + 1];
-    if (rb == re) return;
-    double fx = p.fx[i], fy = p.fy[i], fz = p.fz[i], tx = p.tx[i], ty = p.ty[i], tz = p.tz[i];
-    int c = p.contacts[i];
     // Slots of pairs that do not act hold zeros (the pair loop clears them), and adding +0
     // changes no sum here (none of them is -0: each starts from +0), so no branch on rev_touch,
     // which would be mispredicted about every other slot.
-    const double* b = &rev_buf[6 * static_cast<std::size_t>(rb)];
+    const double* b = rev_buf.data() + 6 * static_cast<std::size_t>(rb);
     for (std::uint32_t r = rb; r < re; ++r, b += 6) {
       fx += b[0];
       fy += b[1];
@@ -127,23 +154,30 @@ class NeighborList {
   std::vector<double> nl_eff;
   std::vector<std::uint8_t> nl_touch;
   std::vector<ContactEnergyState> nl_energy;
-  // Reverse lists: the slots in which a particle is j, at rev_offset[j] .. rev_offset[j + 1];
-  // slot k writes what j receives (-force, torque on j) to rev_buf[6 rev_pos[k]] and whether it
-  // acts to rev_touch[rev_pos[k]]. Offsets and positions checkpointed; buffers rebuilt.
+  // Reverse lists: the cross-chunk slots in which a particle is j, at rev_offset[j] ..
+  // rev_offset[j + 1]; such a slot k writes what j receives (-force, torque on j) to
+  // rev_buf[6 rev_pos[k]] and whether it acts to rev_touch[rev_pos[k]] (rev_pos[k] = kLocalPair
+  // for a local pair). Offsets and positions checkpointed; buffers rebuilt.
   std::vector<std::uint32_t> rev_offset, rev_pos;
   std::vector<double> rev_buf;
   std::vector<std::uint8_t> rev_touch;
+  // Per particle (not checkpointed: zero between steps).
+  std::vector<LocalSums> local_sums;
   // Positions at the last build (checkpointed).
   std::vector<double> xr, yr, zr;
   std::int64_t last_sort_step = -1;
 
  private:
-  // Cells of the last build: origin, size, counts, per cell its particles (cell_start[c] ..
-  // cell_start[c + 1] in cell_list), per particle its cell.
+  std::uint32_t scatter_chunk_ = 1;
+  // Cells of the last build: origin, size, counts, per particle its cell (c = (z ny + y) nx + x),
+  // per cell its rank in the sort order (bricks of kBrick^3 cells, x fastest, then the cells of
+  // a brick, x fastest) and its particles (cell_start[rank[c]] .. cell_start[rank[c] + 1] in
+  // cell_list).
+  static constexpr int kBrick = 4;
   Eigen::Vector3d cell_min_ = Eigen::Vector3d::Zero();
   double cell_ = 0;
   int nx_ = 1, ny_ = 1, nz_ = 1;
-  std::vector<std::uint32_t> cell_start_, cell_list_, cell_of_;
+  std::vector<std::uint32_t> cell_start_, cell_list_, cell_of_, cell_rank_;
   std::vector<std::uint32_t> perm_;
 };
 

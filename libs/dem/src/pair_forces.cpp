@@ -102,6 +102,7 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
   std::uint8_t* const ntouch = nl->nl_touch.data();
   std::uint8_t* const rtouch = nl->rev_touch.data();
   double* const rbuf = nl->rev_buf.data();
+  LocalSums* const lsum = nl->local_sums.data();
   ContactState* const nstate = nl->nl_state.data();
   const PairModel& pm0 = mt.model(0, 0);
   // Active zone: pairs of two frozen particles are skipped (their history and reverse slot keep
@@ -123,12 +124,18 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
   const std::uint8_t* const vkind = vec_kind_.data();
   std::size_t touching = 0;
   // Each pair once (by the particle with the smaller id): the force and torque on i are summed
-  // in list order; what j receives is written to j's reverse buffer.
-  split_.Prepare(n, threads);
+  // in list order; what j receives is added to j's local sums (a local pair: j in i's scatter
+  // chunk) or written to j's reverse buffer (neighbor_list.h). The threads take whole scatter
+  // chunks, so only the chunk's thread writes a particle's local sums.
+  const std::size_t chunk = nl->scatter_chunk();
+  const std::size_t nchunks = (n + chunk - 1) / chunk;
+  split_.Prepare(nchunks, threads);
 #pragma omp parallel num_threads(threads) reduction(+ : touching)
   {
     const double t0 = WallSeconds();
-    const auto [i_begin, i_end] = split_.Range(ThreadId(), NumThreads());
+    const auto [ch_begin, ch_end] = split_.Range(ThreadId(), NumThreads());
+    const std::size_t i_begin = std::min(n, ch_begin * chunk);
+    const std::size_t i_end = std::min(n, ch_end * chunk);
     // The owners' pairs are contiguous in the list, so the thread walks its range of the list
     // in blocks of up to kBlock kept pairs, across owners: enough touching pairs per block for
     // the vector kernel (an owner lists about 6). The running sums of the owner `io`, written
@@ -160,13 +167,39 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
       ++io;
     };
     // A pair that no longer interacts: its history released (with what the ledger books for it),
-    // its touch flags cleared and j's reverse slot zeroed.
-    const auto release = [&](std::uint32_t k, std::uint32_t rp, double* rb) {
+    // its touch flags cleared and (a cross-chunk pair) j's reverse slot zeroed.
+    const auto release = [&](std::uint32_t k, std::uint32_t rp) {
       if (ntouch[k]) nl->ReleasePair<kEnergy>(k, &tally);
       nl->ClearPair(k);
       ntouch[k] = 0;
-      rtouch[rp] = 0;
-      std::fill_n(rb, 6, 0.0);
+      if (rp != kLocalPair) {
+        rtouch[rp] = 0;
+        std::fill_n(rbuf + 6 * static_cast<std::size_t>(rp), 6, 0.0);
+      }
+    };
+    // What j receives of a pair that acts: added to j's local sums (a local pair; not while j
+    // is frozen) or written to its reverse slot.
+    const auto to_j = [&](std::uint32_t j, std::uint32_t rp, double fxj, double fyj, double fzj,
+                          double txj, double tyj, double tzj, bool over) {
+      if (rp == kLocalPair) {
+        if (zone && fr[j] != 0) return;
+        LocalSums& a = lsum[j];
+        a.fx += fxj;
+        a.fy += fyj;
+        a.fz += fzj;
+        a.tx += txj;
+        a.ty += tyj;
+        a.tz += tzj;
+        a.contacts += over ? 1 : 0;
+        return;
+      }
+      double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
+      rb[0] = fxj;
+      rb[1] = fyj;
+      rb[2] = fzj;
+      rb[3] = txj;
+      rb[4] = tyj;
+      rb[5] = tzj;
     };
     PairBlock blk;
     if (nm == 1 && !kEnergy) {
@@ -222,7 +255,9 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           // With the ledger on there is no gather: j's reverse slot requested here, as the
           // energy-free path does in its gather below.
           if constexpr (kEnergy) {
-            __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
+            if (rpos[k] != kLocalPair) {
+              __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
+            }
           }
           double dx, dy, dz, rj;
           bool overlap;
@@ -266,9 +301,11 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
       if constexpr (!kEnergy) {
         for (std::uint32_t a = 0; a < nk; ++a) {
           const std::uint32_t k = keep[a], i = owner[a], j = nj[k];
-          // The scatter writes j's reverse slot after the kernel: requested now (kept pairs
-          // only; the others write nothing).
-          __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
+          // The scatter writes a cross-chunk pair's reverse slot after the kernel: requested
+          // now (kept pairs only; the others write nothing).
+          if (rpos[k] != kLocalPair) {
+            __builtin_prefetch(rbuf + 6 * static_cast<std::size_t>(rpos[k]), 1);
+          }
           const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2];
           const double rj = kMixed ? vel[j].r : sep[a][3];
           const double ri = kMixed ? vel[i].r : pos[i].r;
@@ -338,12 +375,11 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
         const std::size_t i = io;
         const bool fi = zone && fr[i] != 0;
         const std::uint32_t rp = rpos[k];
-        double* rb = rbuf + 6 * static_cast<std::size_t>(rp);
         if (!kEnergy && lane[a] >= 0) {
           // The kernel's result for this pair, applied exactly as the scalar one below.
           const int l = lane[a];
           if (blk.act[l] == 0) {
-            release(k, rp, rb);
+            release(k, rp);
             continue;
           }
           double* sh = nstate[k].shear;
@@ -363,7 +399,7 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
             }
           }
           ntouch[k] = 2;
-          rtouch[rp] = 2;
+          if (rp != kLocalPair) rtouch[rp] = 2;
           ++touching;
           ++c;
           fx += blk.fx[l];
@@ -372,12 +408,8 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           tx += blk.tix[l];
           ty += blk.tiy[l];
           tz += blk.tiz[l];
-          rb[0] = -blk.fx[l];
-          rb[1] = -blk.fy[l];
-          rb[2] = -blk.fz[l];
-          rb[3] = blk.tjx[l];
-          rb[4] = blk.tjy[l];
-          rb[5] = blk.tjz[l];
+          to_j(j, rp, -blk.fx[l], -blk.fy[l], -blk.fz[l], blk.tjx[l], blk.tjy[l], blk.tjz[l],
+               /*over=*/true);
           continue;
         }
         const double dx = sep[a][0], dy = sep[a][1], dz = sep[a][2];
@@ -391,8 +423,10 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
           if (ntouch[k]) {
             nl->ReleasePair<kEnergy>(k, &tally);
             ntouch[k] = 0;
-            rtouch[rp] = 0;
-            std::fill_n(rb, 6, 0.0);
+            if (rp != kLocalPair) {
+              rtouch[rp] = 0;
+              std::fill_n(rbuf + 6 * static_cast<std::size_t>(rp), 6, 0.0);
+            }
           }
           continue;
         }
@@ -416,7 +450,7 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
         ContactEnergyOut eo;
         if (!internal::ComputeContact<kEnergy>(in, pm, &nstate[k], nl->EffectState(k),
                                                nl->EnergySlot<kEnergy>(k), &o, &eo)) {
-          release(k, rp, rb);
+          release(k, rp);
           continue;
         }
         const bool over = d2 < cut * cut;
@@ -429,7 +463,7 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
         }
         const std::uint8_t t = over ? 2 : 1;
         ntouch[k] = t;
-        rtouch[rp] = t;
+        if (rp != kLocalPair) rtouch[rp] = t;
         touching += over ? 1 : 0;
         c += over ? 1 : 0;
         fx += o.force_i.x();
@@ -438,12 +472,8 @@ std::size_t PairForces::Loop(ParticleArrays& p, const MaterialTable& mt,
         tx += o.torque_i.x();
         ty += o.torque_i.y();
         tz += o.torque_i.z();
-        rb[0] = -o.force_i.x();
-        rb[1] = -o.force_i.y();
-        rb[2] = -o.force_i.z();
-        rb[3] = o.torque_j.x();
-        rb[4] = o.torque_j.y();
-        rb[5] = o.torque_j.z();
+        to_j(j, rp, -o.force_i.x(), -o.force_i.y(), -o.force_i.z(), o.torque_j.x(), o.torque_j.y(),
+             o.torque_j.z(), over);
         if constexpr (kEnergy) {
           ledger->Add(eo, pm, &tally);
         }

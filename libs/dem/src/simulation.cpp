@@ -66,6 +66,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
   if (!(skin >= 0)) return fail("skin must be >= 0");
   if (sort_interval < 0) return fail("sort_interval must be >= 0");
   if (num_threads < 0) return fail("num_threads must be >= 0");
+  if (scatter_chunk < 1) return fail("scatter_chunk must be >= 1");
   if (health_interval < 1) return fail("health_interval must be >= 1");
   if (!(max_speed > 0) || !(runaway_factor > 1)) return fail("max_speed > 0, runaway_factor > 1");
   if (precision != Precision::kDouble && precision != Precision::kMixed) {

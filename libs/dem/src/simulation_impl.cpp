@@ -103,7 +103,7 @@ Status Simulation::Impl::BuildNeighbors(Simulation* s, bool sort) {
     neighbors.last_sort_step = s->step_;
   }
   neighbors.BuildPairs(p, reach, s->options_.track_energy, threads);
-  neighbors.BuildReverse(n);
+  neighbors.BuildReverse(n, static_cast<std::uint32_t>(s->options_.scatter_chunk));
   walls.BuildCandidates(p, s->geometries_, s->time_, reach, threads);
   neighbors.SetReference(p);
   pairs.PackAll(p, neighbors, s->options_.precision, threads);

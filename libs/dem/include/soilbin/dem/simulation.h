@@ -135,6 +135,14 @@ struct SimulationOptions {
   // Fewer particles than this per thread run on fewer threads (tiny systems lose to the OpenMP
   // barriers). Results do not depend on it.
   int min_particles_per_thread = 2000;
+  // Particles per scatter chunk of the pair loop (docs/dem-engine.md "Each pair once"): a pair
+  // within one chunk adds j's side to j directly, a pair across two goes through the reverse
+  // lists, and the pair loop's threads take whole chunks. Results depend on it (the order of
+  // each particle's sum), never on the thread count; the default suits beds of 10^4 and more
+  // (two threads need a few chunks each to balance). Not a scenario key: tests set it small so
+  // that a few hundred particles span several chunks. A checkpoint is read with the value it
+  // was written with.
+  int scatter_chunk = 1024;
   bool track_energy = true;      // Energy budget (costs a few % per step).
   int health_interval = 100;     // Steps between health checks.
   double max_speed = 100.0;      // m/s.
