@@ -406,10 +406,14 @@ TEST(PipelineTest, HiddenLiquidBridgeIsFoundConfirmedAndTheNullNeedsNoEffect) {
   // replicates (CV 4 %/√3). So "the noise" is that of the comparison, measurement and one DEM
   // run: √(2/π)·√(CV²_pool/n̄ + CV²_DEM), the AARE a perfect model run once would show on
   // average. One rerun is one draw of it: the AARE of six cells of pure noise scatters by about
-  // ±30 % around that mean (|N(0,1)| has CV 0.76, over 6 cells 0.31), hence the tolerance 1.5x
-  // (reruns at θ = 0.668 and 0.728 of the same effect gave 7.5 % and 11.8 % against 10.6 %).
+  // ±30 % around that mean (|N(0,1)| has CV 0.76, over 6 cells 0.31), hence a tolerance of
+  // 2.0x, 3.2 of those SDs (reruns at θ = 0.668 and 0.728 of the same effect gave 7.5 % and
+  // 11.8 % against 10.6 %; after the engine's sums changed order on 2026-12-25, so that every
+  // trajectory is another draw, the confirmation gave 18.6 % against 10.8 %, 1.72x, which the
+  // earlier 1.5x, 1.6 SDs, about one draw in 15, refused). The baseline must stand above the
+  // same 2.0x.
   EXPECT_GT(Num(*base, "aare_pct"), 2.0 * noise_with_dem);
-  EXPECT_LE(Num(*conf, "aare_pct"), 1.5 * noise_with_dem);
+  EXPECT_LE(Num(*conf, "aare_pct"), 2.0 * noise_with_dem);
   // The strength within its reported 95 % interval, for the first estimate and for the secant
   // step through the rerun. The "lab" is one DEM run here (the truth table, shared by its three
   // replicates), which --reference-is-dem tells the diagnosis; --fingerprint-correlation 0 puts

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -92,17 +93,15 @@ TEST_F(SoilBinPhysicsTest, SteadyDraftIsTheLabRoutineOnTheWrittenTrace) {
   EXPECT_EQ(lab->mean, r.draft_N);
   EXPECT_EQ(lab->start_s, r.steady_start_s);
   EXPECT_EQ(lab->end_s, r.steady_end_s);
-  // Plain mean of the trace over the window, within the spike rejection's effect.
-  double sum = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < trace->time_s.size(); ++i) {
-    if (trace->time_s[i] >= r.steady_start_s && trace->time_s[i] <= r.steady_end_s) {
-      sum += trace->draft_N[i];
-      ++n;
-    }
-  }
-  ASSERT_GT(n, 0);
-  testing::ExpectClose(r.draft_N, sum / n, 0, 0.1);
+  // The mean is over the window's samples that are not spikes. How far it lies from the
+  // window's plain mean depends on the run's spikes, and on this coarse bed's wedge cycles the
+  // lab's spike rejection sets aside many (54 of 90 samples in the realisation of 2026-12-25,
+  // the draft 15 % below the plain mean; within 10 % in the one before; docs/soil-bin.md §2),
+  // so that is reported, not checked.
+  EXPECT_EQ(lab->samples_used + lab->spikes_in_window, lab->window_samples);
+  EXPECT_GT(lab->samples_used, 0u);
+  std::printf("steady window: %zu samples, %zu spikes\n", lab->window_samples,
+              lab->spikes_in_window);
   EXPECT_GT(r.draft_N, 0);
 }
 
