@@ -121,6 +121,29 @@ TEST(DemScenarioFileTest, PrecisionIsReadAndHashedOnlyWhenNotTheDefault) {
   EXPECT_NE(bad.status().message().find("s.yaml:4:"), std::string::npos) << bad.status().message();
 }
 
+TEST(DemScenarioFileTest, ABedOfTheCheckpointVersionBeforeStillSeedsARun) {
+  // tests/data/dem/bed_v3.ckpt: 27 spheres of 3 mm written by the build before checkpoint
+  // version 4 (tests/data/bad/checkpoint/scenario.yaml with output.checkpoint). Its particles
+  // are read (a cached or prepared bed keeps working), a restart from it is refused by version.
+  const auto bed = soilbin::testing::TestDataPath("dem/bed_v3.ckpt");
+  auto ps = ReadCheckpointParticles(bed);
+  ASSERT_TRUE(ps.ok()) << ps.status().ToString();
+  ASSERT_EQ(ps->size(), 27u);
+  for (const auto& p : *ps) {
+    EXPECT_DOUBLE_EQ(p.radius, 1.5e-3);
+    EXPECT_TRUE((p.position.array() > -0.005).all() && (p.position.array() < 0.045).all())
+        << p.position.transpose();
+  }
+  auto sc = LoadScenarioFile(soilbin::testing::TestDataPath("bad/checkpoint/scenario.yaml"));
+  ASSERT_TRUE(sc.ok()) << sc.status().ToString();
+  auto sim = BuildSimulation(*sc);
+  ASSERT_TRUE(sim.ok()) << sim.status().ToString();
+  const Status s = (*sim)->LoadCheckpoint(bed, 0);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("checkpoint version 3, this build reads 4"), std::string::npos)
+      << s.message();
+}
+
 TEST(DemScenarioFileTest, CommonRandomNumbersGiveTheSameBedWithAnotherEffect) {
   const Scenario a = ParseScenarioYaml(kTiny, "a.yaml").value();
   Scenario b = a;

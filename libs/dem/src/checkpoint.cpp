@@ -23,6 +23,9 @@ using internal::kMaxWallContacts;
 
 constexpr char kMagic[17] = "SOILBIN-DEM-CKPT";
 constexpr std::uint32_t kVersion = 4;  // 4: reverse lists of cross-chunk pairs only.
+// The oldest version whose particles ReadCheckpointParticles reads (the particle blocks are
+// unchanged since).
+constexpr std::uint32_t kOldestParticleVersion = 3;
 
 class Writer {
  public:
@@ -489,9 +492,13 @@ Result<std::vector<ParticleSpec>> ReadCheckpointParticles(const std::filesystem:
   r.pos = 16;
   std::uint32_t version = 0;
   r.Pod(&version);
-  if (version != kVersion) {
+  // Only the particles are read, and their blocks are the same in version 3 (before the reverse
+  // lists held the cross-chunk pairs only), so a bed prepared by the build before still seeds a
+  // run; a restart (LoadCheckpoint) needs this build's version.
+  if (version < kOldestParticleVersion || version > kVersion) {
     return ParseError(
-        fmt::format("{}: checkpoint version {}, this build reads {}", where, version, kVersion));
+        fmt::format("{}: checkpoint version {}, this build reads {} (particles also {})", where,
+                    version, kVersion, kOldestParticleVersion));
   }
   r.pos = 28;
   while (r.pos < data.size()) {
