@@ -140,8 +140,8 @@ struct SimulationOptions {
   // lists, and the pair loop's threads take whole chunks. Results depend on it (the order of
   // each particle's sum), never on the thread count; the default suits beds of 10^4 and more
   // (two threads need a few chunks each to balance). Not a scenario key: tests set it small so
-  // that a few hundred particles span several chunks. A checkpoint is read with the value it
-  // was written with.
+  // that a few hundred particles span several chunks. A checkpoint records the value its
+  // reverse lists were built with; a run with another value rebuilds them on load.
   int scatter_chunk = 1024;
   bool track_energy = true;      // Energy budget (costs a few % per step).
   int health_interval = 100;     // Steps between health checks.
